@@ -1,0 +1,27 @@
+"""The paper's reduced models and the analyses that run on them.
+
+Models (no analysis imports): :class:`rigid.RigidLinear` (eq 21),
+:class:`rigid.RigidNonlinear` (eqs 19-20), :class:`flexible.FlexibleLinear` (eq 31).
+Analyses (take any model through :mod:`system`): :mod:`frequencies`, :mod:`flutter`,
+:mod:`response`. Plotting: :mod:`plotting`.
+"""
+
+from .flexible import FlexibleLinear
+from .rigid import RigidLinear, RigidNonlinear
+
+__all__ = ["FlexibleLinear", "RigidLinear", "RigidNonlinear", "make_model", "MODEL_NAMES"]
+
+MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "flexible")
+
+
+def make_model(name: str, case, terms: int = 3, **options):
+    """Model by CLI name; ``rigid`` is the linear rigid model (eq 21)."""
+    from ujoint.errors import InputError
+
+    if name in ("rigid", "rigid-linear"):
+        return RigidLinear(case, **options)
+    if name == "rigid-nonlinear":
+        return RigidNonlinear(case, **options)
+    if name == "flexible":
+        return FlexibleLinear(case, terms=terms, **options)
+    raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")

@@ -1,0 +1,111 @@
+"""Flexible Rayleigh shaft by Galerkin's method (eqs 29-31), N terms per plane.
+
+States q = (F_1..F_N, G_1..G_N) with ``U = sum Phi_i F_i`` (x plane) and
+``V = sum Psi_i G_i`` (y plane), U = u/l, V = v/l. Built from the Appendix A coefficients
+of :mod:`galerkin` exactly as eq 31 (torque group Gamma1 = 2 Gamma / 3 with J = m l^2 / 3).
+
+``rotary``:
+
+* ``"paper"`` (default): the rotary-inertia and gyroscopic matrices are the Appendix A
+  integrals ``int A_m B_i''`` of the strong form with the Euler-Bernoulli end conditions.
+  For a rigid rotation (``Phi = Z``) these integrals vanish, so the rotary and gyroscopic
+  inertia of the shaft's rigid-body motion is lost.
+* ``"consistent"``: the weak form ``-int A_m' B_i'`` of a Rayleigh beam with its own natural
+  end condition; its rigid-body limit has the gyroscopic term ``eta nu^2`` of eq 21.
+
+Both groups are of order eta ~ 1e-5..1e-3 and move the paper's frequencies by < 1e-4.
+
+Rigid-limit map used in the comparisons: ``beta ~ U(1) = sum F_i``,
+``gamma ~ -V(1) = -sum G_i`` (normalized functions are 1 at Z = 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ujoint.cases import Case
+from ujoint.errors import InputError
+
+from .galerkin import Coefficients, coefficients, mode_shape
+from .kinematics import SPEED_RATIO_FORMS
+from .system import LinearModel, PeriodicCoefficients
+
+ROTARY_FORMS = ("paper", "consistent")
+
+
+class FlexibleLinear(LinearModel):
+    """Eq 31 with ``terms`` Galerkin functions per plane."""
+
+    name = "flexible"
+
+    def __init__(self, case: Case, terms: int = 3, speed_ratio: str = "exact",
+                 rotary: str = "paper"):
+        if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or terms < 1:
+            raise InputError(f"terms must be an integer >= 1, got {terms!r}")
+        if speed_ratio not in SPEED_RATIO_FORMS:
+            raise InputError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
+        if rotary not in ROTARY_FORMS:
+            raise InputError(f"rotary must be one of {ROTARY_FORMS}, got {rotary!r}")
+        self.case = case
+        self.terms = int(terms)
+        self.n_dof = 2 * self.terms
+        self.speed_ratio = speed_ratio
+        self.rotary = rotary
+        self.coef: Coefficients = coefficients(case.kx_beam, case.ky_beam, self.terms)
+        self.dof_names = tuple(f"F{i + 1}" for i in range(terms)) + tuple(
+            f"G{i + 1}" for i in range(terms)
+        )
+
+    def _lambdas(self):
+        k = self.coef
+        lams = (k.lambda1, k.lambda2, k.lambda3, k.lambda4)
+        if self.rotary == "paper":
+            return lams
+        return tuple(l - b for l, b in zip(lams, (k.bnd1, k.bnd2, k.bnd3, k.bnd4)))
+
+    def coefficients(self, nu, gamma):
+        c, k = self.case, self.coef
+        l1, l2, l3, l4 = self._lambdas()
+        n = self.terms
+        Z = np.zeros((n, n))
+        g1 = c.gamma1(float(gamma))
+        a0, d0 = c.alpha0, c.delta0
+        blk = np.block
+        return PeriodicCoefficients(
+            M=nu**2 * blk([[k.gamma1 - c.X3 * l1, Z], [Z, k.gamma2 - c.X3 * l2]]),
+            C0=nu * blk([[c.d1 * k.xi1, Z], [Z, c.d2 * k.xi2]]),
+            Cp=nu**2 * c.X4 * blk([[Z, -l3], [l4, Z]]),
+            K0=blk([[c.X2 * k.alpha1, g1 * k.delta3], [-g1 * k.delta2, c.X2 * k.alpha2]]),
+            Kp=g1 * blk([[Z, k.beta1], [-k.beta2, Z]]),
+            Ks=g1 * blk([[k.delta1, Z], [Z, -k.delta4]]),
+            Kc=g1 * blk([[Z, -k.delta3], [-k.delta2, Z]]),
+            f0=0.5 * g1 * np.concatenate([d0 * k.dphi0, a0 * k.dpsi0]),
+            fs=0.5 * g1 * np.concatenate([-a0 * k.dphi0, -d0 * k.dpsi0]),
+            fc=0.5 * g1 * np.concatenate([-d0 * k.dphi0, a0 * k.dpsi0]),
+            alpha0=a0,
+            delta0=d0,
+            speed_ratio=self.speed_ratio,
+        )
+
+    def end_map(self):
+        one, zero = np.ones(self.terms), np.zeros(self.terms)
+        return np.array([np.concatenate([one, zero]), np.concatenate([zero, one])])
+
+    def shapes(self, stations, derivative: int = 0):
+        """(Phi(Z), Psi(Z)) at the stations, shapes (N, P)."""
+        Z = np.asarray(stations, dtype=float)
+        if np.any((Z < 0) | (Z > 1)):
+            raise InputError(f"stations must lie in [0, 1] (Z = z / l), got {list(Z)}")
+        return (mode_shape(self.coef.Hx, Z, derivative), mode_shape(self.coef.Hy, Z, derivative))
+
+    def observe(self, x, stations=(0.5, 1.0)):
+        x = np.asarray(x)
+        n = self.terms
+        F, G = x[:n], x[n : 2 * n]
+        phi, psi = self.shapes(stations)
+        U, V = phi.T @ F, psi.T @ G
+        out = {"gamma": -G.sum(axis=0), "beta": F.sum(axis=0)}
+        for j, z in enumerate(np.asarray(stations, dtype=float)):
+            out[f"U@{z:g}"] = self.case.length * U[j]
+            out[f"V@{z:g}"] = self.case.length * V[j]
+        return out

@@ -1,0 +1,98 @@
+"""Flutter (section 5): eigenvalues of the constant-coefficient systems eqs 35-37.
+
+Eigenvalues ``lambda`` are per unit tau (the paper's convention: ``x ~ exp(lambda tau)``),
+so ``Re lambda * 2 pi`` is the growth exponent per driving revolution.
+
+The flutter boundary Gamma_f(nu) is the smallest Gamma > 0 at which the largest real part
+crosses zero, found by a logarithmic scan in Gamma followed by Brent's method (relative
+accuracy 1e-10). A real part counts as positive only above ``tol * max|lambda|`` with
+``tol = 1e-11`` (the eigenvalue round-off is ~1e-15 |lambda|), so an undamped conservative
+system at Gamma = 0 is not reported unstable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ujoint.errors import InputError
+
+from .frequencies import _first_order
+from .system import LinearModel
+
+TOL = 1e-11
+
+
+def flutter_eigenvalues(model: LinearModel, nu: float, gamma: float) -> np.ndarray:
+    """Eigenvalues of eq 35 (rigid) or eq 36 (flexible), per unit tau."""
+    if not np.isfinite(nu) or nu <= 0:
+        raise InputError(f"nu must be finite and > 0, got {nu!r}")
+    M, C, K = model.coefficients(nu, gamma).constant()
+    return np.linalg.eigvals(_first_order(M, C, K))
+
+
+def growth_margin(model: LinearModel, nu: float, gamma: float) -> float:
+    """max Re lambda minus the round-off allowance; > 0 means flutter."""
+    lam = flutter_eigenvalues(model, nu, gamma)
+    return float(np.max(lam.real) - TOL * np.max(np.abs(lam)))
+
+
+def flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_scan: int = 241,
+                  gamma_min: float = 1e-9) -> float:
+    """Gamma_f(nu): onset of flutter in (gamma_min, gamma_max]; ``inf`` if none, and
+    ``gamma_min`` if the system is already unstable there (e.g. with zero damping)."""
+    grid = np.geomspace(gamma_min, gamma_max, n_scan)
+    prev_g, prev_m = None, None
+    for g in grid:
+        m = growth_margin(model, nu, g)
+        if m > 0:
+            if prev_g is None:
+                return float(g)
+            return float(brentq(lambda x: growth_margin(model, nu, x), prev_g, g, rtol=1e-10))
+        prev_g, prev_m = g, m
+    return float("inf")
+
+
+@dataclass
+class FlutterResult:
+    case: str
+    model: str
+    nu: np.ndarray
+    gamma_f: np.ndarray
+    gamma_box: float
+    nu_box: float
+
+    def to_dict(self):
+        return {
+            "case": self.case,
+            "model": self.model,
+            "nu": [float(x) for x in self.nu],
+            "gamma_f": [None if not np.isfinite(g) else float(g) for g in self.gamma_f],
+        }
+
+    def outside_box(self) -> bool:
+        """True if no flutter occurs in nu <= nu_box, Gamma <= gamma_box."""
+        inside = self.nu <= self.nu_box
+        return bool(np.all(self.gamma_f[inside] > self.gamma_box))
+
+    def plot(self, ax=None, label=None):
+        from .plotting import plot_flutter
+
+        return plot_flutter(self, ax=ax, label=label)
+
+    def save(self, path):
+        np.savez(path, nu=self.nu, gamma_f=self.gamma_f, case=self.case, model=self.model)
+
+
+def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> FlutterResult:
+    nus = np.asarray(nus, dtype=float)
+    return FlutterResult(
+        case=model.case.name,
+        model=model.name,
+        nu=nus,
+        gamma_f=np.array([flutter_gamma(model, nu, gamma_max) for nu in nus]),
+        gamma_box=model.case.gamma_max,
+        nu_box=model.case.nu_max,
+    )

@@ -1,0 +1,106 @@
+"""Natural frequencies of the constant-coefficient part at Gamma = 0 (eqs 35-37).
+
+Eigenvalues s of ``M x'' + C(nu) x' + K x = 0`` in the time ``Omega0 t``, so
+``nu_n = Im s`` is the paper's dimensionless natural frequency Omega_n / Omega0 at the
+driving speed ratio ``nu`` (gyroscopic terms grow with nu). Damping is kept; the reported
+frequencies are damped frequencies and ``damping_ratio = -Re s / |s|``.
+
+Whirl: an eigenvector's bearing-end orbit ``(u, v) e^{i w t}`` turns with the spin (+z) when
+``Im(u conj(v)) > 0`` (forward), against it when < 0 (backward); ``planar`` when the orbit
+is a line to round-off (at nu = 0 the planes decouple).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ujoint.errors import InputError
+
+from .system import LinearModel
+
+
+def _first_order(M, C, K):
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+
+
+@dataclass
+class FrequencyResult:
+    case: str
+    model: str
+    nu: float
+    nu_n: np.ndarray
+    damping_ratio: np.ndarray
+    whirl: list[str]
+    extras: dict = field(default_factory=dict)
+
+    def to_dict(self):
+        return {
+            "case": self.case,
+            "model": self.model,
+            "nu": self.nu,
+            "nu_n": [float(x) for x in self.nu_n],
+            "damping_ratio": [float(x) for x in self.damping_ratio],
+            "whirl": list(self.whirl),
+            **self.extras,
+        }
+
+
+def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0) -> FrequencyResult:
+    """Frequencies at speed ratio ``nu`` (>= 0), ascending, with whirl and damping ratio."""
+    if not np.isfinite(nu) or nu < 0:
+        raise InputError(f"nu must be finite and >= 0, got {nu!r}")
+    M, C, K = model.constant_physical(nu, gamma)
+    s, vec = np.linalg.eig(_first_order(M, C, K))
+    keep = s.imag > 0
+    s, vec = s[keep], vec[: M.shape[0], keep]
+    order = np.argsort(s.imag)
+    s, vec = s[order], vec[:, order]
+    u, v = model.end_map() @ vec
+    sense = np.imag(u * np.conj(v)) / (np.abs(u) ** 2 + np.abs(v) ** 2)
+    # A planar mode (no spin, or decoupled planes) has no whirl sense beyond round-off.
+    whirl = ["planar" if abs(x) < 1e-9 else "forward" if x > 0 else "backward" for x in sense]
+    return FrequencyResult(
+        case=model.case.name,
+        model=model.name,
+        nu=float(nu),
+        nu_n=s.imag,
+        damping_ratio=-s.real / np.abs(s),
+        whirl=whirl,
+        extras={"terms": model.terms} if hasattr(model, "terms") else {},
+    )
+
+
+@dataclass
+class CampbellResult:
+    """Natural frequencies against nu (a Campbell diagram in the paper's units)."""
+
+    case: str
+    model: str
+    nu: np.ndarray
+    nu_n: np.ndarray  # (len(nu), n_modes)
+    forward: np.ndarray  # bool, same shape
+
+    def plot(self, ax=None, n_modes=None):
+        from .plotting import plot_campbell
+
+        return plot_campbell(self, ax=ax, n_modes=n_modes)
+
+    def save(self, path):
+        np.savez(path, nu=self.nu, nu_n=self.nu_n, forward=self.forward,
+                 case=self.case, model=self.model)
+
+
+def campbell(model: LinearModel, nus) -> CampbellResult:
+    nus = np.asarray(nus, dtype=float)
+    res = [natural_frequencies(model, nu) for nu in nus]
+    return CampbellResult(
+        case=model.case.name,
+        model=model.name,
+        nu=nus,
+        nu_n=np.array([r.nu_n for r in res]),
+        forward=np.array([[w == "forward" for w in r.whirl] for r in res]),
+    )

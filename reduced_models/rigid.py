@@ -1,0 +1,159 @@
+"""Rigid driven shaft: linear model (eq 21) and non-linear model (eqs 19-20).
+
+Coordinates q = (gamma, beta): the Euler angles of the shaft's moving frame (beta about y,
+then gamma about x1; Fig 2). The bearing end sits at ``l (sin b cos g, -sin g, cos b cos g)``
+in the undeflected frame xyz, so the lateral displacement there is ``u = l sin b cos g``,
+``v = -l sin g``.
+
+Errata applied (notes.md items 1-2): the beta equation's damping is ``C~x`` (eq 20 prints
+``C~y``), and eq 21's ``C~y2, C~x2`` are ``C~y, C~x``.
+
+The non-linear model uses the exact joint moment of :func:`kinematics.joint_moment`
+(``M e_n`` with ``M e_n . K = T0`` and the exact crosspiece normal, no small-angle step),
+so its Jacobian at the origin equals eq 21 exactly when alpha0 = delta0 = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ujoint.cases import Case
+
+from .kinematics import SPEED_RATIO_FORMS, joint_cosine, joint_moment, speed_ratios
+from .system import LinearModel, PeriodicCoefficients
+
+_G = np.array([[0.0, 1.0], [-1.0, 0.0]])
+BEARING_LAWS = ("paper", "fixed")
+
+
+def _check_form(speed_ratio):
+    if speed_ratio not in SPEED_RATIO_FORMS:
+        raise ValueError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
+
+
+def _observe_rigid(case: Case, x, stations):
+    gamma, beta = np.asarray(x)[0], np.asarray(x)[1]
+    out = {"gamma": gamma, "beta": beta}
+    for z in stations:
+        out[f"U@{z:g}"] = z * case.length * np.sin(beta) * np.cos(gamma)
+        out[f"V@{z:g}"] = -z * case.length * np.sin(gamma)
+    return out
+
+
+class RigidLinear(LinearModel):
+    """Eq 21. ``speed_ratio`` selects p2 (see :mod:`kinematics`); default exact."""
+
+    name = "rigid-linear"
+    n_dof = 2
+    dof_names = ("gamma", "beta")
+
+    def __init__(self, case: Case, speed_ratio: str = "exact"):
+        _check_form(speed_ratio)
+        self.case = case
+        self.speed_ratio = speed_ratio
+
+    def coefficients(self, nu, gamma):
+        c = self.case
+        a0, d0 = c.alpha0, c.delta0
+        G = float(gamma)
+        return PeriodicCoefficients(
+            M=nu**2 * np.eye(2),
+            C0=nu * np.diag([c.Cy_t, c.Cx_t]),
+            Cp=nu**2 * c.eta * _G,
+            K0=np.diag([c.Ky_t, c.Kx_t]) + G * _G,
+            Kp=np.zeros((2, 2)),
+            Ks=G * np.array([[-1.0, 0.0], [0.0, 1.0]]),
+            Kc=G * np.array([[0.0, 1.0], [1.0, 0.0]]),
+            f0=G * np.array([-a0, d0]),
+            fs=G * np.array([d0, -a0]),
+            fc=G * np.array([-a0, -d0]),
+            alpha0=a0,
+            delta0=d0,
+            speed_ratio=self.speed_ratio,
+        )
+
+    def end_map(self):
+        return np.array([[0.0, 1.0], [-1.0, 0.0]])
+
+    def observe(self, x, stations=(0.5, 1.0)):
+        return _observe_rigid(self.case, x, stations)
+
+
+class RigidNonlinear:
+    """Eqs 19-20 with the exact joint moment.
+
+    ``bearing``: ``"paper"`` is the law of eqs 9-12 (spring forces ``K l sin`` along the
+    moving axes i2, j2); ``"fixed"`` is a linear spring-damper acting along the fixed x, y
+    axes on the actual bearing-end displacement ``(l sin b cos g, -l sin g)``. Both
+    linearize to eq 21.
+    """
+
+    name = "rigid-nonlinear"
+    n_dof = 2
+    gamma_limit = np.radians(89.0)  # eq 20 divides by cos(gamma)
+    joint_limit = np.radians(85.0)  # M = T0 / (e_n . K) grows without bound at 90 deg
+    validity_message = ("the state left the model's domain (|gamma| -> 90 deg: Euler-angle "
+                        "singularity, or total joint angle -> 90 deg: joint lock)")
+    dof_names = ("gamma", "beta")
+
+    def __init__(self, case: Case, speed_ratio: str = "exact", bearing: str = "paper"):
+        _check_form(speed_ratio)
+        if bearing not in BEARING_LAWS:
+            raise ValueError(f"bearing must be one of {BEARING_LAWS}, got {bearing!r}")
+        self.case = case
+        self.speed_ratio = speed_ratio
+        self.bearing = bearing
+
+    def bearing_moment(self, nu, g, b, gd, bd):
+        """Dimensionless bearing moment (x2, y2 components) on the shaft about O."""
+        c = self.case
+        cg, sg, cb, sb = np.cos(g), np.sin(g), np.cos(b), np.sin(b)
+        if self.bearing == "paper":  # eqs 11-12 over J Omega0^2
+            mx = -c.Ky_t * sg * cb - c.Cy_t * nu * gd
+            my = -c.Kx_t * sb - c.Cx_t * nu * bd * cg
+            return mx, my
+        # End point r = (sb cg, -sg, cb cg) (units of l); velocity in d/dtau.
+        rx, ry = sb * cg, -sg
+        vx, vy = cb * cg * bd - sb * sg * gd, -cg * gd
+        fx = -c.Kx_t * rx - c.Cx_t * nu * vx  # force x l / (J Omega0^2), along fixed x
+        fy = -c.Ky_t * ry - c.Cy_t * nu * vy
+        rz = cb * cg
+        # moment r x F with F = (fx, fy, 0), then to x2y2z2 (Rm^T)
+        Mx, My, Mz = -rz * fy, rz * fx, rx * fy - ry * fx
+        mx2 = cb * Mx - sb * Mz
+        my2 = sb * sg * Mx + cg * My + cb * sg * Mz
+        return mx2, my2
+
+    def validity(self, tau, x):
+        """> 0 inside the model's domain; the integrator stops where it reaches 0."""
+        g, b = x[0], x[1]
+        cos_joint = joint_cosine(b, g, self.case.alpha0, self.case.delta0)
+        return min(self.gamma_limit - abs(g), cos_joint - np.cos(self.joint_limit))
+
+    def forces(self, tau, x, nu, gamma):
+        """Right-hand sides of eqs 19 and 20 (moments), for a state x = (g, b, g', b')."""
+        c = self.case
+        g, b, gd, bd = x
+        mjx, mjy, _ = joint_moment(tau, b, g, c.alpha0, c.delta0)
+        mbx, mby = self.bearing_moment(nu, g, b, gd, bd)
+        return 2.0 * gamma * mjx + mbx, 2.0 * gamma * mjy + mby
+
+    def rhs(self, nu, gamma):
+        c = self.case
+        eta, form = c.eta, self.speed_ratio
+        a0, d0 = c.alpha0, c.delta0
+        nu2 = nu * nu
+
+        def f(tau, x):
+            g, b, gd, bd = x
+            _, p2 = speed_ratios(tau, a0, d0, form)
+            mx, my = self.forces(tau, x, nu, gamma)
+            cg, sg = np.cos(g), np.sin(g)
+            gdd = (mx - nu2 * ((1.0 - eta) * bd * bd * cg * sg + eta * bd * cg * p2)) / nu2
+            bdd = (my - nu2 * ((eta - 2.0) * bd * gd * sg - eta * gd * p2)) / (nu2 * cg)
+            return np.array([gd, bd, gdd, bdd])
+
+        return f
+
+    def observe(self, x, stations=(0.5, 1.0)):
+        return _observe_rigid(self.case, x, stations)

@@ -1,0 +1,166 @@
+"""The small interface every reduced model implements, and the periodic-coefficient form.
+
+All reduced models are written in the paper's dimensionless time ``tau = Omega t`` (one
+driving revolution is ``2 pi``) with primes for d/dtau. A *linear* model returns, for a
+speed ratio ``nu`` and torque group ``Gamma``, a :class:`PeriodicCoefficients`:
+
+    M q'' + (C0 + p2(tau) Cp) q' + (K0 + p1(tau) Kp + sin 2tau Ks + cos 2tau Kc) q
+        = f0 + sin 2tau fs + cos 2tau fc
+
+which is eq 21 (rigid) or eq 31 (flexible) term by term. The coefficient period is pi
+(half a driving revolution) for every speed-ratio form. Analyses need nothing else:
+
+* natural frequencies and flutter use :meth:`PeriodicCoefficients.constant` (eqs 35-37);
+* Floquet analysis uses :meth:`PeriodicCoefficients.state_matrix`;
+* direct integration uses :meth:`Model.rhs` (linear models get it from the coefficients,
+  the non-linear model writes its own).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Protocol, Sequence
+
+import numpy as np
+
+from ujoint.cases import Case
+
+from .kinematics import speed_ratios
+
+PERIOD = np.pi  # period of every coefficient in tau
+
+
+@dataclass(frozen=True)
+class PeriodicCoefficients:
+    """Second-order periodic form of a linear reduced model (see module docstring)."""
+
+    M: np.ndarray
+    C0: np.ndarray
+    Cp: np.ndarray
+    K0: np.ndarray
+    Kp: np.ndarray
+    Ks: np.ndarray
+    Kc: np.ndarray
+    f0: np.ndarray
+    fs: np.ndarray
+    fc: np.ndarray
+    alpha0: float
+    delta0: float
+    speed_ratio: str = "exact"
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    def at(self, tau):
+        """(C, K, f) at ``tau`` (scalar or 1-D array; arrays gain a leading axis)."""
+        tau = np.asarray(tau, dtype=float)
+        p1, p2 = speed_ratios(tau, self.alpha0, self.delta0, self.speed_ratio)
+        s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
+        e = (...,) + (None, None)
+        C = self.C0 + p2[e] * self.Cp
+        K = self.K0 + p1[e] * self.Kp + s[e] * self.Ks + c[e] * self.Kc
+        f = self.f0 + s[..., None] * self.fs + c[..., None] * self.fc
+        return C, K, f
+
+    def constant(self):
+        """(M, C, K) of eqs 35-37: p1 = p2 = 1 and the 2tau terms dropped."""
+        return self.M, self.C0 + self.Cp, self.K0 + self.Kp
+
+    def state_matrix(self, tau):
+        """First-order A(tau) for x = (q, q'); shape (..., 2n, 2n)."""
+        n = self.n_dof
+        C, K = self.at(tau)[:2]
+        Minv = np.linalg.inv(self.M)
+        A = np.zeros(np.shape(tau) + (2 * n, 2 * n))
+        A[..., :n, n:] = np.eye(n)
+        A[..., n:, :n] = -Minv @ K
+        A[..., n:, n:] = -Minv @ C
+        return A
+
+    def forcing_state(self, tau):
+        """First-order forcing g(tau) with x' = A x + g; shape (..., 2n)."""
+        n = self.n_dof
+        f = self.at(tau)[2]
+        g = np.zeros(np.shape(tau) + (2 * n,))
+        g[..., n:] = np.linalg.solve(self.M, f[..., None])[..., 0]
+        return g
+
+    def homogeneous(self) -> "PeriodicCoefficients":
+        """The same system with the forcing removed (the Mathieu-Hill part)."""
+        z = np.zeros_like(self.f0)
+        return PeriodicCoefficients(
+            self.M, self.C0, self.Cp, self.K0, self.Kp, self.Ks, self.Kc, z, z, z,
+            self.alpha0, self.delta0, self.speed_ratio,
+        )
+
+
+class Model(Protocol):
+    """What an analysis may ask of any reduced model."""
+
+    case: Case
+    name: str
+    n_dof: int
+
+    def rhs(self, nu: float, gamma: float) -> Callable[[float, np.ndarray], np.ndarray]:
+        """f(tau, x) with x' = f(tau, x), x = (q, q'), for scipy's integrators."""
+
+    def observe(self, x: np.ndarray, stations: Sequence[float]) -> dict[str, np.ndarray]:
+        """Physical outputs of states x (shape (2n, T)): angles in rad or lengths in m."""
+
+
+class LinearModel:
+    """Base class of the linear models: everything follows from :meth:`coefficients`."""
+
+    case: Case
+    name: str
+    n_dof: int
+    speed_ratio: str
+
+    def coefficients(self, nu: float, gamma: float) -> PeriodicCoefficients:  # pragma: no cover
+        raise NotImplementedError
+
+    def end_map(self) -> np.ndarray:  # pragma: no cover
+        """2 x n matrix taking q to the bearing-end displacement (u/l, v/l), linearized."""
+        raise NotImplementedError
+
+    def constant_physical(self, nu, gamma):
+        """(M, C, K) of eqs 35-37 in the time ``Omega0 t`` (eigenvalues in units of Omega0).
+
+        Uses the scaling of the paper's form: M ~ nu^2, C0 ~ nu, Cp ~ nu^2 (gyroscopic),
+        K independent of nu, so nu = 0 (no spin) is allowed.
+        """
+        pc = self.coefficients(1.0, gamma)
+        return pc.M, pc.C0 + nu * pc.Cp, pc.K0 + pc.Kp
+
+    def rhs(self, nu, gamma, columns: int = 0):
+        """f(tau, x) for x' = A(tau) x + g(tau).
+
+        With ``columns = k > 0`` the state is a flattened (2n, k + 1) matrix ``[Y | y]``
+        whose first k columns obey the homogeneous equation and whose last column carries
+        the forcing: the form used to integrate a fundamental matrix and a particular
+        solution together.
+        """
+        pc = self.coefficients(nu, gamma)
+        n = pc.n_dof
+        Minv = np.linalg.inv(pc.M)
+        a0, d0, form = pc.alpha0, pc.delta0, pc.speed_ratio
+        MC0, MCp = Minv @ pc.C0, Minv @ pc.Cp
+        MK0, MKp, MKs, MKc = (Minv @ k for k in (pc.K0, pc.Kp, pc.Ks, pc.Kc))
+        g0, gs, gc = (Minv @ f for f in (pc.f0, pc.fs, pc.fc))
+        shape = (2 * n, columns + 1) if columns else (2 * n,)
+
+        def f(tau, x):
+            x = x.reshape(shape)
+            p1, p2 = speed_ratios(tau, a0, d0, form)
+            s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
+            q, qd = x[:n], x[n:]
+            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + s * MKs + c * MKc) @ q
+            force = g0 + s * gs + c * gc
+            if columns:
+                acc[:, -1] += force
+            else:
+                acc += force
+            return np.concatenate([qd, acc]).ravel()
+
+        return f

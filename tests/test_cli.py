@@ -1,0 +1,79 @@
+"""The ujoint command line: JSON shapes, files written, one-line errors with exit 2."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from comparisons import paper
+
+LAB = (Path(__file__).parents[1] / "ujoint" / "data" / "lab.toml").read_text()
+
+
+def ujoint(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ujoint", *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+def test_cases_lists_builtins():
+    r = ujoint("cases")
+    assert r.returncode == 0
+    assert r.stdout.splitlines()[0].startswith("automotive") and "lab" in r.stdout
+
+
+def test_frequencies_json():
+    r = ujoint("frequencies", "--case", "lab", "--model", "flexible", "--terms", "4", "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert {"case", "model", "nu", "nu_n"} <= set(doc)
+    assert doc["nu_n"] == sorted(doc["nu_n"]) and len(doc["nu_n"]) == 8
+    assert doc["nu_n"][2] == pytest.approx(paper.NATURAL_FREQUENCIES["laboratory"][2], rel=0.01)
+
+
+def test_flutter_json():
+    r = ujoint("flutter", "--case", "lab", "--model", "rigid", "--nu", "0.1:2:3", "--json")
+    doc = json.loads(r.stdout)
+    assert doc["nu"] == [0.1, 1.05, 2.0] and doc["outside_practical_box"] is True
+    assert all(g > 0.0021 for g in doc["gamma_f"])
+
+
+def test_simulate_writes_npz_and_png(tmp_path):
+    r = ujoint("simulate", "--model", "flexible", "--terms", "2", "--nu", "0.0605", "--gamma", "0.0002",
+               "--revolutions", "5", "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    for name in doc["files"]:
+        assert (tmp_path / name).stat().st_size > 0
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["frequencies", "--case", "nosuch"], "not a built-in case"),
+    (["frequencies", "--model", "wobbly"], "--model"),
+    (["frequencies", "--terms", "0"], "terms"),
+    (["flutter", "--nu", "2:1:5"], "--nu"),
+    (["flutter", "--nu", "0:1:5"], "--nu"),
+    (["flutter", "--nu", "0.1:1:x"], "--nu"),
+    (["simulate", "--nu", "0.1", "--gamma", "-1", "--revolutions", "1"], "gamma"),
+    (["simulate", "--nu", "0.1", "--gamma", "0"], "--revolutions"),
+])
+def test_bad_arguments_give_one_line_and_exit_2(args, needle):
+    r = ujoint(*args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in r.stderr
+
+
+def test_bad_case_file_names_file_and_field(tmp_path):
+    bad = tmp_path / "typo.toml"
+    bad.write_text(LAB.replace("ky = 7.74", "kyy = 7.74"))
+    r = ujoint("frequencies", "--case", str(bad))
+    assert r.returncode == 2
+    assert str(bad) in r.stderr and "bearing.kyy" in r.stderr and len(r.stderr.splitlines()) == 1
+
+
+def test_solver_failure_exits_2():
+    r = ujoint("simulate", "--model", "rigid-nonlinear", "--nu", "0.067", "--gamma", "0.05",
+               "--revolutions", "50", "--initial-deg", "5,5")
+    assert r.returncode == 2 and "left the model's domain" in r.stderr

@@ -1,0 +1,349 @@
+"""Cases: one physical system described by a TOML file, validated, and its derived groups.
+
+This module is the single source of truth for parameters. Every model (reduced or
+multibody) reads a :class:`Case`; every dimensionless group of the paper is a property of
+:class:`Case` computed here and nowhere else.
+
+Choices where the paper is inconsistent (``shared/reference/notes.md`` items 3-5):
+
+* ``I``: the stated ``area_moment`` is used when given (laboratory: 2.53e-11 m^4). It makes
+  Omega0 = 283.6 rad/s, which reproduces the paper's own rpm conversions.
+* ``eta``: the stated ``inertia_ratio`` is used when given; otherwise
+  ``eta = 3 (Ro^2 + Ri^2) / (2 l^2)``. The flexible model's rotary and gyroscopic groups are
+  derived from the same eta (``X4 = eta/3``, ``X3 = X4/2``), which equals the paper's
+  ``R^2/(2 l^2)`` for a solid shaft with geometric eta, so that both models see one inertia.
+* ``J = m l^2 / 3`` (a slender rod about its end). The torque pairs quoted in the paper imply
+  J about 5 % lower (laboratory) and 10 % higher (automotive); we do not follow them.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from .errors import CaseError
+
+BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
+
+# section -> {key: required?}
+_SCHEMA: dict[str, dict[str, bool]] = {
+    "shaft": {
+        "length": True,
+        "youngs_modulus": True,
+        "density": True,
+        "outer_radius": True,
+        "inner_radius": True,
+        "area_moment": False,
+        "inertia_ratio": False,
+    },
+    "bearing": {"kx": True, "ky": True, "cx": True, "cy": True},
+    "joint": {"alpha0_deg": True, "delta0_deg": True},
+    "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True},
+}
+_TOP = {"name": True, "description": True}
+
+_POSITIVE = {
+    "shaft.length",
+    "shaft.youngs_modulus",
+    "shaft.density",
+    "shaft.outer_radius",
+    "shaft.area_moment",
+    "shaft.inertia_ratio",
+    "operating_range.nu_max",
+    "operating_range.gamma_max",
+    "operating_range.gamma_yield",
+}
+_NON_NEGATIVE = {"shaft.inner_radius", "bearing.kx", "bearing.ky", "bearing.cx", "bearing.cy"}
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case, SI units inside (angles in radians)."""
+
+    name: str
+    description: str
+    length: float
+    youngs_modulus: float
+    density: float
+    outer_radius: float
+    inner_radius: float
+    kx: float
+    ky: float
+    cx: float
+    cy: float
+    alpha0: float
+    delta0: float
+    nu_max: float
+    gamma_max: float
+    gamma_yield: float
+    area_moment_given: float | None = None
+    inertia_ratio_given: float | None = None
+    source: str = field(default="<memory>", compare=False)
+
+    # ---- geometry and inertia -------------------------------------------------------
+    @property
+    def area(self) -> float:
+        return math.pi * (self.outer_radius**2 - self.inner_radius**2)
+
+    @property
+    def area_moment(self) -> float:
+        if self.area_moment_given is not None:
+            return self.area_moment_given
+        return math.pi / 4.0 * (self.outer_radius**4 - self.inner_radius**4)
+
+    @property
+    def bending_stiffness(self) -> float:
+        """EI, N m^2."""
+        return self.youngs_modulus * self.area_moment
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho A, kg/m."""
+        return self.density * self.area
+
+    @property
+    def mass(self) -> float:
+        return self.mass_per_length * self.length
+
+    @property
+    def J(self) -> float:
+        """Transverse moment of inertia about the joint centre, m l^2 / 3 (kg m^2)."""
+        return self.mass * self.length**2 / 3.0
+
+    @property
+    def eta(self) -> float:
+        """Polar over transverse inertia, J_z / J."""
+        if self.inertia_ratio_given is not None:
+            return self.inertia_ratio_given
+        return 1.5 * (self.outer_radius**2 + self.inner_radius**2) / self.length**2
+
+    @property
+    def Jz(self) -> float:
+        return self.eta * self.J
+
+    # ---- reference frequency and torque scale ----------------------------------------
+    @property
+    def omega0(self) -> float:
+        """Omega0 = (pi/l)^2 sqrt(EI / rho A): first pinned-pinned bending frequency, rad/s."""
+        return (math.pi / self.length) ** 2 * math.sqrt(self.bending_stiffness / self.mass_per_length)
+
+    def rpm(self, nu):
+        """Driving speed in rpm for the speed ratio nu = Omega / Omega0."""
+        return nu * self.omega0 * 60.0 / (2.0 * math.pi)
+
+    def nu_from_rpm(self, rpm):
+        return rpm * 2.0 * math.pi / 60.0 / self.omega0
+
+    def torque(self, gamma):
+        """Driving torque T0 (N m) for the torque group Gamma = T0 / (2 J Omega0^2)."""
+        return 2.0 * self.J * self.omega0**2 * gamma
+
+    def gamma_from_torque(self, torque):
+        return torque / (2.0 * self.J * self.omega0**2)
+
+    # ---- rigid groups (eqs 19-21) ----------------------------------------------------
+    @property
+    def Kx_t(self) -> float:
+        return self.length**2 * self.kx / (self.J * self.omega0**2)
+
+    @property
+    def Ky_t(self) -> float:
+        return self.length**2 * self.ky / (self.J * self.omega0**2)
+
+    @property
+    def Cx_t(self) -> float:
+        return self.length**2 * self.cx / (self.J * self.omega0)
+
+    @property
+    def Cy_t(self) -> float:
+        return self.length**2 * self.cy / (self.J * self.omega0)
+
+    # ---- flexible groups (eqs 29-31) -------------------------------------------------
+    def gamma1(self, gamma):
+        """Gamma1 = T0 / (rho A Omega0^2 l^3) for the torque group Gamma; equals 2 Gamma / 3."""
+        return self.torque(gamma) / (self.mass_per_length * self.omega0**2 * self.length**3)
+
+    @property
+    def X2(self) -> float:
+        """EI / (rho A Omega0^2 l^4); 1/pi^4 by the choice of Omega0."""
+        return self.bending_stiffness / (self.mass_per_length * self.omega0**2 * self.length**4)
+
+    @property
+    def X4(self) -> float:
+        """Gyroscopic group, polar inertia per length over rho A l^2: eta / 3."""
+        return self.eta / 3.0
+
+    @property
+    def X3(self) -> float:
+        """Rotary-inertia group, X4 / 2 (the paper's R^2 / 4 l^2 for a solid shaft)."""
+        return self.X4 / 2.0
+
+    @property
+    def d1(self) -> float:
+        return self.cx / (self.mass_per_length * self.omega0 * self.length)
+
+    @property
+    def d2(self) -> float:
+        return self.cy / (self.mass_per_length * self.omega0 * self.length)
+
+    @property
+    def kx_beam(self) -> float:
+        """K_x l^3 / EI, the spring group of eq 34."""
+        return self.kx * self.length**3 / self.bending_stiffness
+
+    @property
+    def ky_beam(self) -> float:
+        return self.ky * self.length**3 / self.bending_stiffness
+
+    # ---- damping ratios ----------------------------------------------------------------
+    @property
+    def zeta_gamma(self) -> float:
+        """Damping ratio of the gamma (y-spring) rigid mode at nu -> 0: C~y / (2 sqrt(K~y))."""
+        return self.Cy_t / (2.0 * math.sqrt(self.Ky_t))
+
+    @property
+    def zeta_beta(self) -> float:
+        """Damping ratio of the beta (x-spring) rigid mode at nu -> 0: C~x / (2 sqrt(K~x))."""
+        return self.Cx_t / (2.0 * math.sqrt(self.Kx_t))
+
+    def with_damping_ratio(self, zeta: float) -> "Case":
+        """A copy whose bearing dampers give damping ratio ``zeta`` on both rigid modes."""
+        if not (math.isfinite(zeta) and zeta >= 0):
+            raise CaseError(f"damping ratio must be finite and >= 0, got {zeta!r}")
+        scale = self.J * self.omega0 / self.length**2
+        cx = 2.0 * zeta * math.sqrt(self.Kx_t) * scale
+        cy = 2.0 * zeta * math.sqrt(self.Ky_t) * scale
+        return self.replace(cx=cx, cy=cy)
+
+    def replace(self, **changes) -> "Case":
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+    def groups(self) -> dict[str, float]:
+        """Every derived quantity, for reports and --json output."""
+        return {
+            "Omega0_rad_s": self.omega0,
+            "mass_kg": self.mass,
+            "J_kg_m2": self.J,
+            "eta": self.eta,
+            "area_moment_m4": self.area_moment,
+            "Kx_t": self.Kx_t,
+            "Ky_t": self.Ky_t,
+            "Cx_t": self.Cx_t,
+            "Cy_t": self.Cy_t,
+            "X2": self.X2,
+            "X3": self.X3,
+            "X4": self.X4,
+            "d1": self.d1,
+            "d2": self.d2,
+            "zeta_gamma": self.zeta_gamma,
+            "zeta_beta": self.zeta_beta,
+            "torque_per_gamma_N_m": self.torque(1.0),
+            "gamma1_per_gamma": self.gamma1(1.0),
+        }
+
+
+def builtin_names() -> list[str]:
+    return sorted(BUILTIN)
+
+
+def load_case(spec: str | Path) -> Case:
+    """Load a case from a built-in name (``lab``, ``automotive``) or a TOML path."""
+    spec_s = str(spec)
+    if spec_s in BUILTIN:
+        text = resources.files("ujoint.data").joinpath(BUILTIN[spec_s]).read_text()
+        return parse_case(text, source=f"built-in case '{spec_s}'")
+    path = Path(spec_s)
+    if not path.is_file():
+        raise CaseError(
+            f"case '{spec_s}': not a built-in case ({', '.join(builtin_names())}) and no such file"
+        )
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(f"{path}: cannot read case file: {exc}") from None
+    return parse_case(text, source=str(path))
+
+
+def parse_case(text: str, source: str = "<string>") -> Case:
+    """Parse and validate TOML text; every error names ``source`` and the field."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{source}: malformed TOML: {exc}") from None
+
+    def fail(fieldname: str, why: str):
+        raise CaseError(f"{source}: field '{fieldname}': {why}")
+
+    for key in doc:
+        if key not in _TOP and key not in _SCHEMA:
+            fail(key, "unknown key")
+    for key, required in _TOP.items():
+        if key not in doc:
+            fail(key, "missing")
+        if not isinstance(doc[key], str):
+            fail(key, "must be a string")
+
+    values: dict[str, float] = {}
+    for section, keys in _SCHEMA.items():
+        table = doc.get(section)
+        if table is None:
+            fail(section, "missing section")
+        if not isinstance(table, dict):
+            fail(section, "must be a table")
+        for key in table:
+            if key not in keys:
+                fail(f"{section}.{key}", "unknown key")
+        for key, required in keys.items():
+            dotted = f"{section}.{key}"
+            if key not in table:
+                if required:
+                    fail(dotted, "missing")
+                continue
+            value = table[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                fail(dotted, f"must be a number, got {value!r}")
+            value = float(value)
+            if not math.isfinite(value):
+                fail(dotted, f"must be finite, got {value!r}")
+            if dotted in _POSITIVE and value <= 0:
+                fail(dotted, f"must be > 0, got {value!r}")
+            if dotted in _NON_NEGATIVE and value < 0:
+                fail(dotted, f"must be >= 0, got {value!r}")
+            values[dotted] = value
+
+    if values["shaft.inner_radius"] >= values["shaft.outer_radius"]:
+        fail("shaft.inner_radius", "must be smaller than shaft.outer_radius")
+    for dotted in ("joint.alpha0_deg", "joint.delta0_deg"):
+        if abs(values[dotted]) >= 45.0:
+            fail(dotted, f"must lie in (-45, 45) degrees, got {values[dotted]!r}")
+    for dotted in ("bearing.kx", "bearing.ky"):
+        if values[dotted] == 0:
+            # A free end has a zero-frequency rigid mode that the eq 32-34 functions miss.
+            fail(dotted, "must be > 0 (the shaft must rest on the bearing spring)")
+
+    return Case(
+        name=doc["name"],
+        description=doc["description"],
+        length=values["shaft.length"],
+        youngs_modulus=values["shaft.youngs_modulus"],
+        density=values["shaft.density"],
+        outer_radius=values["shaft.outer_radius"],
+        inner_radius=values["shaft.inner_radius"],
+        area_moment_given=values.get("shaft.area_moment"),
+        inertia_ratio_given=values.get("shaft.inertia_ratio"),
+        kx=values["bearing.kx"],
+        ky=values["bearing.ky"],
+        cx=values["bearing.cx"],
+        cy=values["bearing.cy"],
+        alpha0=math.radians(values["joint.alpha0_deg"]),
+        delta0=math.radians(values["joint.delta0_deg"]),
+        nu_max=values["operating_range.nu_max"],
+        gamma_max=values["operating_range.gamma_max"],
+        gamma_yield=values["operating_range.gamma_yield"],
+        source=source,
+    )

@@ -1,0 +1,278 @@
+"""The ``ujoint`` command line.
+
+Every user error (bad case file, bad argument, a solver that fails) ends in one line on
+stderr and exit status 2; ``--json`` prints exactly one JSON document on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .cases import builtin_names, load_case
+from .errors import InputError, UjointError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, no usage dump
+        sys.stderr.write(f"ujoint: error: {message}\n")
+        raise SystemExit(2)
+
+
+def parse_range(text: str, name: str = "range"):
+    """``A:B:N`` -> N points from A to B inclusive (N >= 1; N = 1 needs A == B)."""
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise InputError(f"--{name} must be A:B:N, got {text!r}")
+    try:
+        a, b = float(parts[0]), float(parts[1])
+        n = int(parts[2])
+    except ValueError:
+        raise InputError(f"--{name} must be A:B:N with numbers A, B and an integer N, got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise InputError(f"--{name}: A and B must be finite, got {text!r}")
+    if n < 1 or n > 100_000:
+        raise InputError(f"--{name}: N must lie in 1..100000, got {n}")
+    if b < a or (n == 1 and a != b):
+        raise InputError(f"--{name}: need A <= B (and A == B when N = 1), got {text!r}")
+    return np.linspace(a, b, n)
+
+
+def _positive(name):
+    def conv(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(v) or v <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be finite and > 0, got {text!r}")
+        return v
+    return conv
+
+
+def _non_negative(name):
+    def conv(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(v) or v < 0:
+            raise argparse.ArgumentTypeError(f"{name} must be finite and >= 0, got {text!r}")
+        return v
+    return conv
+
+
+def _terms(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"terms must be an integer, got {text!r}") from None
+    if n < 1 or n > 40:
+        raise argparse.ArgumentTypeError(f"terms must lie in 1..40, got {n}")
+    return n
+
+
+def _pair(text):
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers 'A,B', got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise argparse.ArgumentTypeError(f"values must be finite, got {text!r}")
+    return a, b
+
+
+def _emit(args, payload, text_lines):
+    if getattr(args, "json", False):
+        print(json.dumps(payload))
+    else:
+        print("\n".join(text_lines))
+
+
+def _case(args):
+    case = load_case(args.case)
+    if getattr(args, "joint_deg", None) is not None:
+        a, d = args.joint_deg
+        if abs(a) >= 45 or abs(d) >= 45:
+            raise InputError(f"--joint-deg angles must lie in (-45, 45), got {a}, {d}")
+        case = case.replace(alpha0=math.radians(a), delta0=math.radians(d))
+    if getattr(args, "damping_ratio", None) is not None:
+        case = case.with_damping_ratio(args.damping_ratio)
+    return case
+
+
+def _model(args, case, allowed):
+    from reduced_models import make_model
+
+    if args.model not in allowed:
+        raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
+    options = {}
+    if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
+        options["bearing"] = args.bearing
+    return make_model(args.model, case, terms=args.terms, **options)
+
+
+# ---------------------------------------------------------------------------------------
+def cmd_cases(args):
+    rows = []
+    for name in builtin_names():
+        c = load_case(name)
+        rows.append({"name": name, "title": c.name, "description": c.description,
+                     "omega0_rad_s": c.omega0})
+    _emit(args, {"cases": rows},
+          [f"{r['name']:<11} {r['description']} (Omega0 = {r['omega0_rad_s']:.1f} rad/s)" for r in rows])
+
+
+def cmd_frequencies(args):
+    from reduced_models.frequencies import natural_frequencies
+
+    case = _case(args)
+    model = _model(args, case, ("rigid", "flexible"))
+    r = natural_frequencies(model, args.nu)
+    payload = {"case": case.name, "model": args.model, "nu": args.nu,
+               "nu_n": [float(x) for x in r.nu_n], "whirl": r.whirl,
+               "damping_ratio": [float(x) for x in r.damping_ratio]}
+    if args.model == "flexible":
+        payload["terms"] = args.terms
+    _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
+        f"  nu_n = {f:.6f}  ({case.rpm(f):8.1f} rpm)  {w:<8}  zeta = {z:.2e}"
+        for f, w, z in zip(r.nu_n, r.whirl, r.damping_ratio)])
+
+
+def cmd_flutter(args):
+    from reduced_models.flutter import flutter_boundary
+
+    case = _case(args)
+    model = _model(args, case, ("rigid", "flexible"))
+    nus = parse_range(args.nu, "nu") if args.nu else np.linspace(case.nu_max / 20, case.nu_max, 20)
+    if np.any(nus <= 0):
+        raise InputError(f"--nu values must be > 0, got {args.nu!r}")
+    r = flutter_boundary(model, nus, gamma_max=args.gamma_max)
+    payload = {"case": case.name, "model": args.model, **{k: v for k, v in r.to_dict().items()
+                                                           if k in ("nu", "gamma_f")},
+               "outside_practical_box": r.outside_box(),
+               "box": {"nu_max": case.nu_max, "gamma_max": case.gamma_max}}
+    lines = [f"{case.name}, {args.model}: flutter onset Gamma_f(nu)"] + [
+        f"  nu = {nu:8.4f}  Gamma_f = " + (f"{g:.6f} ({case.torque(g):.4g} N m)" if np.isfinite(g) else "none")
+        for nu, g in zip(r.nu, r.gamma_f)] + [f"  outside practical box: {r.outside_box()}"]
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        r.save(out / "flutter.npz")
+        from reduced_models.plotting import save
+        save(r.plot(), out / "flutter.png")
+    _emit(args, payload, lines)
+
+
+def cmd_simulate(args):
+    from reduced_models.plotting import save
+    from reduced_models.response import simulate
+
+    case = _case(args)
+    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "flexible"))
+    x0 = np.zeros(2 * model.n_dof)
+    if args.initial_deg is not None:
+        g0, b0 = np.radians(args.initial_deg)
+        if args.model == "flexible":  # rigid-like start: first function in each plane
+            x0[0], x0[model.terms] = b0, -g0
+        else:
+            x0[0], x0[1] = g0, b0
+    stations = tuple(args.stations) if args.stations else (0.5, 1.0)
+    r = simulate(model, args.nu, args.gamma, args.revolutions, x0, rtol=args.rtol,
+                 stations=stations)
+    summary = r.summary()
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        stem = f"{case.name}_{args.model}_nu{args.nu:g}_G{args.gamma:g}"
+        r.save(out / f"{stem}.npz")
+        save(r.plot(), out / f"{stem}.png")
+        summary["files"] = [f"{stem}.npz", f"{stem}.png"]
+    _emit(args, summary, [f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}"
+                          for k, v in summary.items()])
+
+
+def cmd_reproduce(args):
+    from comparisons.reproduce import run
+
+    case = _case(args)
+    quiet = args.quiet or not sys.stdout.isatty()
+    res = run(case, Path(args.out), revolutions=args.revolutions,
+              progress=(lambda s: None) if quiet else print)
+    print(f"wrote {Path(args.out) / 'report.md'} and {Path(args.out) / 'results.json'}"
+          f" ({len(res) - 2} parts)")
+
+
+# ---------------------------------------------------------------------------------------
+def build_parser():
+    p = _Parser(prog="ujoint", description="Stability of a shaft driven through a universal joint.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def common(sp, model_choices=None, default_model=None):
+        sp.add_argument("--case", default="lab", help="built-in name (lab, automotive) or TOML path")
+        sp.add_argument("--json", action="store_true", help="print one JSON document")
+        if model_choices:
+            sp.add_argument("--model", default=default_model, help=" | ".join(model_choices))
+            sp.add_argument("--terms", type=_terms, default=3, help="Galerkin terms per plane")
+        sp.add_argument("--joint-deg", type=_pair, metavar="ALPHA0,DELTA0",
+                        help="override the case's joint angles (degrees)")
+        sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
+                        help="set bearing dampers for this damping ratio on both rigid modes")
+
+    sp = sub.add_parser("cases", help="list the built-in cases")
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=cmd_cases)
+
+    sp = sub.add_parser("frequencies", help="natural frequencies at Gamma = 0")
+    common(sp, ("rigid", "flexible"), "rigid")
+    sp.add_argument("--nu", type=_non_negative("nu"), default=0.0)
+    sp.set_defaults(func=cmd_frequencies)
+
+    sp = sub.add_parser("flutter", help="flutter boundary Gamma_f(nu), eqs 35-37")
+    common(sp, ("rigid", "flexible"), "rigid")
+    sp.add_argument("--nu", metavar="A:B:N")
+    sp.add_argument("--gamma-max", type=_positive("gamma-max"), default=1.0)
+    sp.add_argument("--out", help="directory for flutter.npz and flutter.png")
+    sp.set_defaults(func=cmd_flutter)
+
+    sp = sub.add_parser("simulate", help="direct integration (free and forced response)")
+    common(sp, ("rigid-linear", "rigid-nonlinear", "flexible"), "rigid-linear")
+    sp.add_argument("--nu", type=_positive("nu"), required=True)
+    sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
+    sp.add_argument("--revolutions", type=_positive("revolutions"), required=True)
+    sp.add_argument("--initial-deg", type=_pair, metavar="GAMMA,BETA",
+                    help="initial bearing-end angles in degrees (default: at rest)")
+    sp.add_argument("--stations", type=_non_negative("station"), nargs="+", metavar="Z",
+                    help="stations Z = z/l for U, V output (default 0.5 1)")
+    sp.add_argument("--bearing", choices=("paper", "fixed"), default="paper",
+                    help="rigid-nonlinear bearing law: eqs 9-12 or fixed-axis springs")
+    sp.add_argument("--rtol", type=_positive("rtol"), default=1e-8)
+    sp.add_argument("--out", help="directory for the .npz and the PNG")
+    sp.set_defaults(func=cmd_simulate)
+
+    sp = sub.add_parser("reproduce", help="reduced-model reproduction of the paper, with report")
+    sp.add_argument("--case", default="lab")
+    sp.add_argument("--out", required=True)
+    sp.add_argument("--revolutions", type=_positive("revolutions"), default=1500)
+    sp.add_argument("--quiet", action="store_true")
+    sp.set_defaults(func=cmd_reproduce, joint_deg=None, damping_ratio=None)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.func(args)
+    except UjointError as exc:
+        sys.stderr.write(f"ujoint: error: {exc}\n")
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
