@@ -44,14 +44,13 @@ def flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_scan:
     """Gamma_f(nu): onset of flutter in (gamma_min, gamma_max]; ``inf`` if none, and
     ``gamma_min`` if the system is already unstable there (e.g. with zero damping)."""
     grid = np.geomspace(gamma_min, gamma_max, n_scan)
-    prev_g, prev_m = None, None
+    prev_g = None
     for g in grid:
-        m = growth_margin(model, nu, g)
-        if m > 0:
+        if growth_margin(model, nu, g) > 0:
             if prev_g is None:
                 return float(g)
             return float(brentq(lambda x: growth_margin(model, nu, x), prev_g, g, rtol=1e-10))
-        prev_g, prev_m = g, m
+        prev_g = g
     return float("inf")
 
 

@@ -33,7 +33,7 @@ QUAD_TOL = 1e-13
 
 
 def _g(H, kappa):
-    """Pole-free form of eq 34 (divided by H^3 cos H cosh H-free factors)."""
+    """Eq 34 times cos(H) / H^3: the same positive roots, no poles."""
     return np.sin(H) - np.tanh(H) * np.cos(H) - 2.0 * kappa * np.tanh(H) * np.sin(H) / H**3
 
 

@@ -106,18 +106,20 @@ def joint_cosine(beta, gamma, alpha0, delta0):
     return -sa * sb * cg - ca * sd * sg + ca * cd * cb * cg
 
 
+def _arm_in_moving_frame(tau, beta, gamma, alpha0, delta0):
+    """Components of a1 in x2y2z2 (``Rm^T R0^T a1``); the third is ``a1 . k2``."""
+    a, b, c = _arm_in_driven_frame(tau, alpha0, delta0)
+    cb, sb, cg, sg = np.cos(beta), np.sin(beta), np.cos(gamma), np.sin(gamma)
+    return (cb * a - sb * c, sb * sg * a + cg * b + cb * sg * c, sb * cg * a - sg * b + cb * cg * c)
+
+
 def joint_moment(tau, beta, gamma, alpha0, delta0):
     """Exact moment M e_n of the joint on the driven shaft, over T0, in x2y2z2 components.
 
     ``M = T0 / (e_n . K)`` (eq 18) with the exact e_n. Returns ``(m_x2, m_y2, m_z2)``; scalars
     or arrays broadcasting together. m_z2 is the transmitted torque ratio along the shaft.
     """
-    a, b, c = _arm_in_driven_frame(tau, alpha0, delta0)
-    cb, sb, cg, sg = np.cos(beta), np.sin(beta), np.cos(gamma), np.sin(gamma)
-    # a1 in x2y2z2 = Rm^T (a, b, c)
-    ax2 = cb * a - sb * c
-    ay2 = sb * sg * a + cg * b + cb * sg * c
-    az2 = sb * cg * a - sg * b + cb * cg * c  # = a1 . k2
+    ax2, ay2, az2 = _arm_in_moving_frame(tau, beta, gamma, alpha0, delta0)
     # M e_n = T0 eps / (k2.K) * (k2 - c a1) / eps
     scale = 1.0 / joint_cosine(beta, gamma, alpha0, delta0)
     return -az2 * ax2 * scale, -az2 * ay2 * scale, (1.0 - az2 * az2) * scale
@@ -125,10 +127,6 @@ def joint_moment(tau, beta, gamma, alpha0, delta0):
 
 def crosspiece_normal(tau, beta, gamma, alpha0, delta0):
     """Exact unit normal e_n of the crosspiece in x2y2z2 components (cf. eqs 13-16)."""
-    a, b, c = _arm_in_driven_frame(tau, alpha0, delta0)
-    cb, sb, cg, sg = np.cos(beta), np.sin(beta), np.cos(gamma), np.sin(gamma)
-    ax2 = cb * a - sb * c
-    ay2 = sb * sg * a + cg * b + cb * sg * c
-    az2 = sb * cg * a - sg * b + cb * cg * c
+    ax2, ay2, az2 = _arm_in_moving_frame(tau, beta, gamma, alpha0, delta0)
     eps = np.sqrt(ax2 * ax2 + ay2 * ay2)
     return np.stack(np.broadcast_arrays(-az2 * ax2 / eps, -az2 * ay2 / eps, eps))

@@ -84,6 +84,11 @@ class ResponseResult:
         return plot_response(self, names=names, ax=ax)
 
 
+def _where(model, nu, gamma):
+    """Names the case, model and operating point in every solver error."""
+    return f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}"
+
+
 def _period_map(model, nu, gamma, x0, revolutions, samples_per_rev, rtol, atol):
     """Response of a linear periodic model by repeated one-period affine maps."""
     n = 2 * model.n_dof
@@ -93,8 +98,8 @@ def _period_map(model, nu, gamma, x0, revolutions, samples_per_rev, rtol, atol):
     Y0 = np.hstack([np.eye(n), np.zeros((n, 1))]).ravel()
     sol = solve_ivp(f, (0.0, np.pi), Y0, method="DOP853", rtol=rtol, atol=atol, t_eval=s)
     if not sol.success:
-        raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}: "
-                          f"one-period integration failed: {sol.message}")
+        raise SolverError(f"{_where(model, nu, gamma)}: one-period integration failed: "
+                          f"{sol.message}")
     Y = sol.y.T.reshape(per + 1, n, n + 1)
     Phi, p = Y[:, :, :n], Y[:, :, n]
     n_periods = int(np.ceil(2.0 * revolutions))
@@ -151,7 +156,7 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
         events.append(singular)
     sol = solve_ivp(f, (0.0, tau_end), x0, method="DOP853", rtol=rtol, atol=atol,
                     dense_output=True, events=events or None)
-    where = f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}"
+    where = _where(model, nu, gamma)
     if sol.status == 1:
         raise SolverError(f"{where}: at revolution {sol.t[-1] / 2 / np.pi:.2f} "
                           f"{model.validity_message}; no result")
@@ -164,8 +169,7 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
 
 def _result(model, nu, gamma, tau, x, stations, rtol, atol, method, nfev):
     if not np.all(np.isfinite(x)):
-        raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}: "
-                          "non-finite state; no result")
+        raise SolverError(f"{_where(model, nu, gamma)}: non-finite state; no result")
     return ResponseResult(
         case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma), tau=tau, x=x,
         outputs=model.observe(x, stations),

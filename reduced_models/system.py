@@ -86,14 +86,6 @@ class PeriodicCoefficients:
         g[..., n:] = np.linalg.solve(self.M, f[..., None])[..., 0]
         return g
 
-    def homogeneous(self) -> "PeriodicCoefficients":
-        """The same system with the forcing removed (the Mathieu-Hill part)."""
-        z = np.zeros_like(self.f0)
-        return PeriodicCoefficients(
-            self.M, self.C0, self.Cp, self.K0, self.Kp, self.Ks, self.Kc, z, z, z,
-            self.alpha0, self.delta0, self.speed_ratio,
-        )
-
 
 class Model(Protocol):
     """What an analysis may ask of any reduced model."""

@@ -18,6 +18,7 @@ Choices where the paper is inconsistent (``shared/reference/notes.md`` items 3-5
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -43,7 +44,7 @@ _SCHEMA: dict[str, dict[str, bool]] = {
     "joint": {"alpha0_deg": True, "delta0_deg": True},
     "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True},
 }
-_TOP = {"name": True, "description": True}
+_TOP = ("name", "description")
 
 _POSITIVE = {
     "shaft.length",
@@ -219,9 +220,8 @@ class Case:
         return self.replace(cx=cx, cy=cy)
 
     def replace(self, **changes) -> "Case":
-        from dataclasses import replace
-
-        return replace(self, **changes)
+        """A copy with some fields changed (SI units, angles in radians)."""
+        return dataclasses.replace(self, **changes)
 
     def groups(self) -> dict[str, float]:
         """Every derived quantity, for reports and --json output."""
@@ -282,7 +282,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
     for key in doc:
         if key not in _TOP and key not in _SCHEMA:
             fail(key, "unknown key")
-    for key, required in _TOP.items():
+    for key in _TOP:
         if key not in doc:
             fail(key, "missing")
         if not isinstance(doc[key], str):

@@ -43,28 +43,27 @@ def parse_range(text: str, name: str = "range"):
     return np.linspace(a, b, n)
 
 
-def _positive(name):
+def _number(name, strict):
+    """argparse type: a finite number, > 0 when ``strict`` else >= 0."""
+    bound = "> 0" if strict else ">= 0"
+
     def conv(text):
         try:
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(v) or v <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be finite and > 0, got {text!r}")
+        if not math.isfinite(v) or v < 0 or (strict and v == 0):
+            raise argparse.ArgumentTypeError(f"{name} must be finite and {bound}, got {text!r}")
         return v
     return conv
+
+
+def _positive(name):
+    return _number(name, strict=True)
 
 
 def _non_negative(name):
-    def conv(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(v) or v < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be finite and >= 0, got {text!r}")
-        return v
-    return conv
+    return _number(name, strict=False)
 
 
 def _terms(text):
@@ -134,11 +133,7 @@ def cmd_frequencies(args):
     case = _case(args)
     model = _model(args, case, ("rigid", "flexible"))
     r = natural_frequencies(model, args.nu)
-    payload = {"case": case.name, "model": args.model, "nu": args.nu,
-               "nu_n": [float(x) for x in r.nu_n], "whirl": r.whirl,
-               "damping_ratio": [float(x) for x in r.damping_ratio]}
-    if args.model == "flexible":
-        payload["terms"] = args.terms
+    payload = {**r.to_dict(), "model": args.model}
     _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
         f"  nu_n = {f:.6f}  ({case.rpm(f):8.1f} rpm)  {w:<8}  zeta = {z:.2e}"
         for f, w, z in zip(r.nu_n, r.whirl, r.damping_ratio)])
