@@ -99,3 +99,40 @@ def save(ax, path):
 
     plt.close(ax.figure)
     return path
+
+
+def plot_chart(result, ax=None, box=True, points=None):
+    """Stability chart in the paper's style: unstable regions hatched, the practical box,
+    zone labels, nu and Gamma axes with rpm and N m on the secondary axes.
+
+    ``points``: optional iterable of (nu, gamma, unstable: bool) to mark (e.g. simulations).
+    """
+    ax = _axes(ax, figsize=(7.5, 4.6))
+    case = result.case
+    unstable = result.unstable.astype(float)
+    ax.contourf(result.nu, result.gamma, unstable, levels=[0.5, 1.5], colors="none",
+                hatches=["////"])
+    ax.contourf(result.nu, result.gamma, unstable, levels=[0.5, 1.5], colors=["C3"], alpha=0.25)
+    ax.contour(result.nu, result.gamma, unstable, levels=[0.5], colors="C3", linewidths=0.8)
+    if box:
+        from matplotlib.patches import Rectangle
+
+        ax.add_patch(Rectangle((0, 0), case.nu_max, case.gamma_max, fill=False, ls="--",
+                               color="k", lw=1.0))
+    for label, nu_c, g in result.labels:
+        ax.annotate(label.split(":")[0], (nu_c, g), xytext=(0, 4), textcoords="offset points",
+                    ha="center", va="bottom", fontsize=8,
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    if points is not None:
+        for nu, g, uns in points:
+            ax.plot(nu, g, "o" if uns else "s", ms=4, mfc="k" if uns else "w", mec="k")
+    ax.set_xlim(result.nu[0], result.nu[-1])
+    ax.set_ylim(result.gamma[0], result.gamma[-1])
+    ax.set_xlabel("speed ratio nu")
+    ax.set_ylabel("torque group Gamma")
+    top = ax.secondary_xaxis("top", functions=(case.rpm, case.nu_from_rpm))
+    top.set_xlabel("driving speed (rpm)")
+    right = ax.secondary_yaxis("right", functions=(case.torque, case.gamma_from_torque))
+    right.set_ylabel("driving torque T0 (N m)")
+    ax.set_title(f"{case.name}, {result.model}: unstable hatched (rho > 1)", fontsize=9)
+    return ax

@@ -192,6 +192,57 @@ def cmd_simulate(args):
                           for k, v in summary.items()])
 
 
+def _span(text, name):
+    """``A:B`` -> (A, B) with 0 < A < B."""
+    parts = text.split(":")
+    try:
+        a, b = (float(x) for x in parts)
+    except ValueError:
+        raise InputError(f"--{name} must be A:B with numbers, got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b) and 0 < a < b):
+        raise InputError(f"--{name}: need 0 < A < B, got {text!r}")
+    return a, b
+
+
+def cmd_zones(args):
+    from reduced_models.stability import zones
+
+    case = _case(args)
+    model = _model(args, case, ("rigid", "flexible"))
+    lo, hi = _span(args.nu, "nu")
+    z = zones(model, args.gamma, lo, hi, n_scan=args.scan)
+    payload = {**z.to_dict(), "case": case.name, "model": args.model}
+    lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
+             f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [
+        f"  {iv['label']:<28} nu = {iv['nu_lo']:.5f} .. {iv['nu_hi']:.5f}   width {iv['width_rpm']:7.2f} rpm"
+        for iv in z.intervals]
+    _emit(args, payload, lines)
+
+
+def cmd_chart(args):
+    from reduced_models.plotting import save
+    from reduced_models.stability import chart
+
+    case = _case(args)
+    model = _model(args, case, ("rigid", "flexible"))
+    nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
+    if np.any(nus <= 0) or np.any(gammas < 0):
+        raise InputError("--nu values must be > 0 and --gamma values >= 0")
+    if len(nus) * len(gammas) > 4_000_000:
+        raise InputError(f"--nu x --gamma is {len(nus) * len(gammas)} points; at most 4e6")
+    ch = chart(model, nus, gammas)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = f"chart_{case.name}_{args.model}"
+    ch.save(out / f"{stem}.npz")
+    save(ch.plot(), out / f"{stem}.png")
+    payload = {**ch.to_dict(), "case": case.name, "model": args.model,
+               "files": [f"{stem}.npz", f"{stem}.png"]}
+    _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
+                          f"unstable fraction {payload['unstable_fraction']:.3f}, "
+                          f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
+
+
 def cmd_reproduce(args):
     from comparisons.reproduce import run
 
@@ -249,6 +300,20 @@ def build_parser():
     sp.add_argument("--rtol", type=_positive("rtol"), default=1e-8)
     sp.add_argument("--out", help="directory for the .npz and the PNG")
     sp.set_defaults(func=cmd_simulate)
+
+    sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
+    common(sp, ("rigid", "flexible"), "rigid")
+    sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
+    sp.add_argument("--nu", metavar="A:B", required=True)
+    sp.add_argument("--scan", type=int, default=2001, help="scan points before root finding")
+    sp.set_defaults(func=cmd_zones)
+
+    sp = sub.add_parser("chart", help="stability chart over (nu, Gamma) (monodromy)")
+    common(sp, ("rigid", "flexible"), "rigid")
+    sp.add_argument("--nu", metavar="A:B:N", required=True)
+    sp.add_argument("--gamma", metavar="A:B:N", required=True)
+    sp.add_argument("--out", required=True)
+    sp.set_defaults(func=cmd_chart)
 
     sp = sub.add_parser("reproduce", help="reduced-model reproduction of the paper, with report")
     sp.add_argument("--case", default="lab")

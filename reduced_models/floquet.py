@@ -1,0 +1,218 @@
+"""Floquet engine: monodromy matrices of periodic second-order systems, batched over a grid.
+
+A :class:`HillSystem` is a batch of P systems ``q'' + C(tau) q' + K(tau) q = 0`` with
+
+    K(tau) = sum_k fK_k(tau) K_k,   C(tau) = sum_k fC_k(tau) C_k,   period T,
+
+where the scalar functions are shared by the whole batch (they are the joint's p1, p2,
+sin 2tau, cos 2tau) and only the matrices differ from point to point. The monodromy matrix
+``S = X(T)`` of ``x = (q, q')`` from ``X(0) = I`` is integrated for all points at once with a
+fixed-step explicit Runge-Kutta method of order 8 (the Dormand-Prince 8(5,3) tableau, 12
+stages; scipy's coefficients) in Nystrom form. One stage costs two batched products
+``K Y1`` and ``C Y2`` (the first-order matrix is never formed), so there is no Python loop
+per grid point.
+
+Step size. The error of an order-8 step depends on ``h w`` with w the highest frequency
+present (per unit tau), which grows like nu_n / nu at low speed. Each point gets
+``steps >= T w / h_omega`` (``h_omega = 0.35`` by default, at least 32 steps, rounded up to a
+multiple of 8) with w bounded by ``sqrt(||K||_F) + ||C||_F``; points with equal step counts
+are integrated together.
+
+Error estimate. For every step-count group a sample of points is integrated again with
+about 4/5 of the steps; ``|rho_h - rho_coarse| / ((h_coarse / h)^8 - 1)`` estimates the error of the
+spectral radius (``FloquetResult.error_estimate``, the largest over the samples).
+
+Check. Liouville's formula ``det S = exp(int_0^T tr A) = exp(-int_0^T tr C)`` is evaluated
+at every point (``FloquetResult.liouville_error``, relative).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.integrate._ivp import dop853_coefficients as _dop
+
+from ujoint.errors import InputError, SolverError
+
+_NS = _dop.N_STAGES
+_A = _dop.A[:_NS, :_NS]
+_B = _dop.B
+_C = _dop.C[:_NS]
+ORDER = 8
+CHUNK = 1024
+
+
+@dataclass
+class HillSystem:
+    """A batch of periodic second-order systems (see module docstring).
+
+    ``K``: (nK, P, n, n) matrices, ``fK(tau)`` -> (nK,) + tau.shape weights; same for C.
+    The integrator calls the functions with an array of node times of shape
+    (steps, stages): each row is one step, so a piecewise-constant coefficient whose
+    switches fall on step boundaries (step counts are multiples of 8) can take one value
+    per row and stay exact.
+    """
+
+    K: np.ndarray
+    fK: Callable[[np.ndarray], np.ndarray]
+    C: np.ndarray
+    fC: Callable[[np.ndarray], np.ndarray]
+    period: float
+
+    def __post_init__(self):
+        self.K = np.asarray(self.K, dtype=float)
+        self.C = np.asarray(self.C, dtype=float)
+        if self.K.ndim != 4 or self.C.ndim != 4 or self.K.shape[1:] != self.C.shape[1:]:
+            raise InputError("HillSystem: K and C must have shapes (nK, P, n, n) and (nC, P, n, n)")
+        if not (np.isfinite(self.period) and self.period > 0):
+            raise InputError(f"HillSystem: period must be > 0, got {self.period!r}")
+
+    @property
+    def n_points(self) -> int:
+        return self.K.shape[1]
+
+    @property
+    def n_dof(self) -> int:
+        return self.K.shape[2]
+
+    def take(self, idx) -> "HillSystem":
+        return HillSystem(self.K[:, idx], self.fK, self.C[:, idx], self.fC, self.period)
+
+    def frequency_bound(self) -> np.ndarray:
+        """Upper bound of the highest frequency per unit tau at each point."""
+        s = np.linspace(0.0, self.period, 65)
+        wk = np.max(np.abs(self.fK(s)), axis=1)
+        wc = np.max(np.abs(self.fC(s)), axis=1)
+        nk = np.einsum("k,kp->p", wk, np.linalg.norm(self.K, axis=(2, 3)))
+        nc = np.einsum("k,kp->p", wc, np.linalg.norm(self.C, axis=(2, 3)))
+        return np.sqrt(nk) + nc
+
+    def trace_integral(self) -> np.ndarray:
+        """int_0^T tr A dtau = -int_0^T tr C dtau, by 128-point Gauss-Legendre."""
+        x, w = np.polynomial.legendre.leggauss(128)
+        s = 0.5 * self.period * (x + 1.0)
+        mean = 0.5 * self.period * (self.fC(s) @ w)  # (nC,)
+        return -np.einsum("k,kp->p", mean, np.trace(self.C, axis1=2, axis2=3))
+
+
+def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
+    """S for every point of ``sys`` with ``steps`` equal DOP853 steps; (P, 2n, 2n).
+
+    Written in Runge-Kutta-Nystrom form: for ``q'' = g`` the first-order stages satisfy
+    ``Z1_s = Y1 + h c_s Y2 + h^2 sum_j (A^2)_sj g_j`` and ``Z2_s = Y2 + h sum_j A_sj g_j``, so
+    only the accelerations g_j (half of each stage) are stored and combined.
+    """
+    P, n = sys.n_points, sys.n_dof
+    nK, nC = sys.K.shape[0], sys.C.shape[0]
+    Kflat = np.ascontiguousarray(sys.K).reshape(nK, P * n * n)
+    Cflat = np.ascontiguousarray(sys.C).reshape(nC, P * n * n)
+    h = sys.period / steps
+    taus = (np.arange(steps)[:, None] + _C[None, :]) * h  # (steps, stages)
+    wK = np.reshape(sys.fK(taus), (nK, steps, _NS))
+    wC = np.reshape(sys.fC(taus), (nC, steps, _NS))
+    A2 = _A @ _A
+    coef = [np.stack([h * _A[s, :s], h * h * A2[s, :s]]) for s in range(_NS)]
+    bA = h * h * (_B @ _A)
+    Y1 = np.zeros((P, n, 2 * n))
+    Y2 = np.zeros((P, n, 2 * n))
+    Y1[:, np.arange(n), np.arange(n)] = 1.0
+    Y2[:, np.arange(n), n + np.arange(n)] = 1.0
+    g = np.empty((_NS, P, n, 2 * n))
+    for j in range(steps):
+        for s in range(_NS):
+            if s == 0:
+                Z1, Z2 = Y1, Y2
+            else:
+                d2, d1 = np.tensordot(coef[s], g[:s], axes=(1, 0))
+                Z1 = Y1 + (h * _C[s]) * Y2 + d1
+                Z2 = Y2 + d2
+            Ks = (wK[:, j, s] @ Kflat).reshape(P, n, n)
+            Cs = (wC[:, j, s] @ Cflat).reshape(P, n, n)
+            np.matmul(Ks, Z1, out=g[s])
+            g[s] += Cs @ Z2
+            np.negative(g[s], out=g[s])
+        Y1 = Y1 + h * Y2 + np.tensordot(bA, g, axes=(0, 0))
+        Y2 = Y2 + h * np.tensordot(_B, g, axes=(0, 0))
+    return np.concatenate([Y1, Y2], axis=1)
+
+
+@dataclass
+class FloquetResult:
+    multipliers: np.ndarray  # (P, 2n) complex, sorted by modulus, descending
+    spectral_radius: np.ndarray  # (P,)
+    steps: np.ndarray  # (P,) steps per period used
+    error_estimate: float  # estimated absolute error of the spectral radius
+    liouville_error: np.ndarray  # (P,) relative error of det S against Liouville's formula
+    period: float
+    monodromy: np.ndarray | None = None
+
+    @property
+    def growth_per_unit_tau(self) -> np.ndarray:
+        """Floquet exponent ln(rho) / T (per unit tau)."""
+        return np.log(self.spectral_radius) / self.period
+
+    def growth_per_revolution(self) -> np.ndarray:
+        """e-folds per driving revolution (2 pi in tau)."""
+        return 2.0 * np.pi * self.growth_per_unit_tau
+
+    def growth_per_second(self, nu, omega0) -> np.ndarray:
+        """e-folds per second at driving speed Omega = nu Omega0 (tau = Omega t)."""
+        return self.growth_per_unit_tau * np.asarray(nu) * omega0
+
+
+def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_check: int = 16,
+              keep_matrices: bool = False, liouville_tol: float | None = 1e-8) -> FloquetResult:
+    """Monodromy matrices, multipliers and spectral radius of every point of ``sys``."""
+    if not (0 < h_omega <= 2):
+        raise InputError(f"h_omega must lie in (0, 2], got {h_omega!r}")
+    P, n = sys.n_points, sys.n_dof
+    need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
+    steps = (8 * np.ceil(need / 8)).astype(int)
+    # groups of similar step counts share one integration (round up within 6 %)
+    levels = np.unique(steps)
+    merged = []
+    for s in levels:
+        if merged and s <= merged[-1][0] * 1.06:
+            merged[-1][1].append(s)
+        else:
+            merged.append([s, [s]])
+    S = np.empty((P, 2 * n, 2 * n))
+    used = np.empty(P, dtype=int)
+    err = 0.0
+    for first, members in merged:
+        top = max(members)
+        idx = np.nonzero(np.isin(steps, members))[0]
+        used[idx] = top
+        for c0 in range(0, len(idx), CHUNK):
+            part = idx[c0:c0 + CHUNK]
+            S[part] = _monodromy_fixed(sys.take(part), top)
+        if n_check:
+            pick = idx[np.unique(np.linspace(0, len(idx) - 1, min(n_check, len(idx))).astype(int))]
+            coarse_steps = min(int(8 * np.ceil(0.8 * top / 8)), top - 8)
+            Sc = _monodromy_fixed(sys.take(pick), coarse_steps)
+            rf = np.max(np.abs(np.linalg.eigvals(S[pick])), axis=1)
+            rc = np.max(np.abs(np.linalg.eigvals(Sc)), axis=1)
+            ratio = (top / coarse_steps) ** ORDER - 1.0
+            err = max(err, float(np.max(np.abs(rf - rc)) / ratio))
+    if not np.all(np.isfinite(S)):
+        raise SolverError("Floquet engine: non-finite monodromy matrix (step size too large?)")
+    mult = np.linalg.eigvals(S)
+    order = np.argsort(-np.abs(mult), axis=1)
+    mult = np.take_along_axis(mult, order, axis=1)
+    expected = np.exp(sys.trace_integral())
+    liou = np.abs(np.linalg.det(S) - expected) / expected
+    if liouville_tol is not None and np.max(liou) > liouville_tol:
+        worst = int(np.argmax(liou))
+        raise SolverError(f"Floquet engine: Liouville check failed at point {worst} "
+                          f"(relative error {liou[worst]:.1e} > {liouville_tol:g})")
+    return FloquetResult(
+        multipliers=mult,
+        spectral_radius=np.abs(mult[:, 0]),
+        steps=used,
+        error_estimate=err,
+        liouville_error=liou,
+        period=sys.period,
+        monodromy=S if keep_matrices else None,
+    )

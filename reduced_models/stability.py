@@ -1,0 +1,302 @@
+"""Parametric stability (section 6): charts, unstable intervals and their labels.
+
+Any linear model enters through :meth:`LinearModel.coefficients`. The paper's form is
+linear in Gamma and scales with nu as M ~ nu^2, C0 ~ nu, Cp ~ nu^2, K ~ 1 (see
+:mod:`system`), so two coefficient evaluations give the :class:`floquet.HillSystem` of a
+whole (nu, Gamma) grid without a Python loop per point:
+
+    q'' + (C0/nu + p2 Cp) q' + (K0 + p1 Kp + sin 2tau Ks + cos 2tau Kc)/nu^2 q = 0
+
+(all multiplied by M(1)^-1). The forcing does not enter stability.
+
+A point is unstable when the spectral radius of its monodromy matrix exceeds
+``1 + tol`` with ``tol = max(10 * error estimate, 1e-9)``; edges of unstable intervals are
+found by Brent's method on ``rho(nu) - 1 - tol`` (``xtol`` 1e-7 in nu).
+
+Labels (eqs 39-40): an interval is named after the lowest-order emanation point inside it,
+computed from the natural frequencies at Gamma = 0 and the interval's centre speed:
+principal ``nu_i / j``, sum ``(nu_i + nu_j) / 2k`` or difference ``(nu_j - nu_i) / 2k``;
+if none lies inside and the constant-coefficient system (eqs 35-37) is unstable there, the
+interval is ``flutter``. For the paper's two cases the paper's Roman numerals are added.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ujoint.errors import InputError
+
+from .floquet import FloquetResult, HillSystem, monodromy
+from .flutter import growth_margin
+from .frequencies import natural_frequencies
+from .kinematics import speed_ratios
+from .system import PERIOD, LinearModel
+
+TOL_FLOOR = 1e-9
+
+
+def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
+    """The homogeneous part of ``model`` at the points (nu[p], gamma[p]) as a HillSystem."""
+    nu = np.atleast_1d(np.asarray(nu, dtype=float))
+    gamma = np.atleast_1d(np.asarray(gamma, dtype=float))
+    nu, gamma = np.broadcast_arrays(nu, gamma)
+    nu, gamma = nu.ravel(), gamma.ravel()
+    if np.any(~np.isfinite(nu)) or np.any(nu <= 0):
+        raise InputError("nu must be finite and > 0 at every point")
+    if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
+        raise InputError("gamma must be finite and >= 0 at every point")
+    base, one = model.coefficients(1.0, 0.0), model.coefficients(1.0, 1.0)
+    Minv = np.linalg.inv(base.M)
+    a0, d0, form = base.alpha0, base.delta0, base.speed_ratio
+
+    def k_term(name):
+        b, g = Minv @ getattr(base, name), Minv @ (getattr(one, name) - getattr(base, name))
+        return (b[None] + gamma[:, None, None] * g[None]) / (nu**2)[:, None, None]
+
+    K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")])
+    C = np.stack([(Minv @ base.C0)[None] / nu[:, None, None],
+                  np.broadcast_to(Minv @ base.Cp, (len(nu),) + base.Cp.shape)])
+
+    def fK(t):
+        t = np.asarray(t, dtype=float)
+        p1 = speed_ratios(t, a0, d0, form)[0]
+        return np.stack([np.ones_like(t), p1, np.sin(2 * t), np.cos(2 * t)])
+
+    def fC(t):
+        t = np.asarray(t, dtype=float)
+        return np.stack([np.ones_like(t), speed_ratios(t, a0, d0, form)[1]])
+
+    return HillSystem(K, fK, C, fC, PERIOD)
+
+
+def floquet(model: LinearModel, nu, gamma, **engine) -> FloquetResult:
+    """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together)."""
+    return monodromy(hill_system(model, nu, gamma), **engine)
+
+
+# ---------------------------------------------------------------------------------------
+@dataclass
+class ChartResult:
+    """Spectral radius and growth on a (Gamma, nu) grid; arrays are (len(gamma), len(nu))."""
+
+    case: object
+    model: str
+    nu: np.ndarray
+    gamma: np.ndarray
+    spectral_radius: np.ndarray
+    growth_per_revolution: np.ndarray
+    error_estimate: float
+    liouville_max: float
+    steps_max: int
+    labels: list = field(default_factory=list)  # (label, nu_centre, gamma) for the plot
+
+    @property
+    def tolerance(self) -> float:
+        return max(10 * self.error_estimate, TOL_FLOOR)
+
+    @property
+    def unstable(self) -> np.ndarray:
+        return self.spectral_radius > 1.0 + self.tolerance
+
+    def save(self, path):
+        np.savez(path, nu=self.nu, gamma=self.gamma, spectral_radius=self.spectral_radius,
+                 growth_per_revolution=self.growth_per_revolution,
+                 error_estimate=self.error_estimate, liouville_max=self.liouville_max,
+                 case=self.case.name, model=self.model)
+
+    def to_dict(self):
+        return {"case": self.case.name, "model": self.model,
+                "nu": [float(self.nu[0]), float(self.nu[-1]), len(self.nu)],
+                "gamma": [float(self.gamma[0]), float(self.gamma[-1]), len(self.gamma)],
+                "unstable_fraction": float(self.unstable.mean()),
+                "max_spectral_radius": float(self.spectral_radius.max()),
+                "error_estimate": self.error_estimate, "liouville_max": self.liouville_max,
+                "steps_max": self.steps_max,
+                "labels": [{"label": l, "nu": n, "gamma": g} for l, n, g in self.labels]}
+
+    def plot(self, ax=None, **kw):
+        from .plotting import plot_chart
+
+        return plot_chart(self, ax=ax, **kw)
+
+
+def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **engine) -> ChartResult:
+    """Stability chart over the grid ``gammas x nus`` (one batched Floquet run)."""
+    nus = np.asarray(nus, dtype=float)
+    gammas = np.asarray(gammas, dtype=float)
+    if nus.ndim != 1 or gammas.ndim != 1 or len(nus) < 1 or len(gammas) < 1:
+        raise InputError("chart: nu and gamma must be non-empty 1-D grids")
+    if len(nus) * len(gammas) > 4_000_000:
+        raise InputError(f"chart: {len(nus)} x {len(gammas)} points is too large (max 4e6)")
+    G, N = np.meshgrid(gammas, nus, indexing="ij")
+    res = floquet(model, N.ravel(), G.ravel(), **engine)
+    shape = G.shape
+    out = ChartResult(
+        case=model.case, model=model.name, nu=nus, gamma=gammas,
+        spectral_radius=res.spectral_radius.reshape(shape),
+        growth_per_revolution=res.growth_per_revolution().reshape(shape),
+        error_estimate=res.error_estimate, liouville_max=float(res.liouville_error.max()),
+        steps_max=int(res.steps.max()),
+    )
+    # labels on the row nearest label_gamma (default: the top row with unstable points)
+    row = _label_row(out, label_gamma)
+    if row is not None:
+        for lo, hi in _runs(out.unstable[row], nus):
+            info = label_interval(model, lo, hi, gammas[row])
+            out.labels.append((info["label"], 0.5 * (lo + hi), float(gammas[row])))
+    return out
+
+
+def _label_row(ch: ChartResult, label_gamma):
+    """The row at label_gamma, else the highest row with the most separate unstable runs
+    (zones are widest there but not yet merged)."""
+    if label_gamma is not None:
+        return int(np.argmin(np.abs(ch.gamma - label_gamma)))
+    counts = [len(_runs(row, ch.nu)) for row in ch.unstable]
+    if max(counts) == 0:
+        return None
+    best = max(counts)
+    return int(max(i for i, c in enumerate(counts) if c == best))
+
+
+def _runs(mask, nus):
+    """(nu_lo, nu_hi) of the runs of True in mask (grid resolution)."""
+    out = []
+    idx = np.nonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))[0]
+    for a, b in zip(idx[::2], idx[1::2]):
+        out.append((float(nus[a]), float(nus[b - 1])))
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+ROMAN = {1: "I", 2: "II", 3: "III", 4: "IV", 5: "V", 6: "VI", 7: "VII", 8: "VIII", 9: "IX",
+         10: "X", 11: "XI"}
+
+
+def _candidates(nu_n, max_order=4):
+    """Emanation points of eqs 39-40: (nu, kind, modes, order)."""
+    out = []
+    m = len(nu_n)
+    for i in range(m):
+        for j in range(1, max_order + 1):
+            out.append((nu_n[i] / j, "principal", (i + 1,), j))
+    for i in range(m):
+        for k in range(i + 1, m):
+            for o in range(1, max_order + 1):
+                out.append(((nu_n[i] + nu_n[k]) / (2 * o), "sum", (i + 1, k + 1), o))
+                out.append(((nu_n[k] - nu_n[i]) / (2 * o), "difference", (i + 1, k + 1), o))
+    return out
+
+
+def paper_name(case_name: str, kind: str, modes, order: int):
+    """The paper's Roman numeral for a zone of the laboratory or automotive case, or None."""
+    if kind == "flutter":
+        return "XI" if case_name == "automotive" else None
+    if order != 1:
+        return None
+    table = {
+        ("principal", (1,)): 1, ("principal", (2,)): 2, ("sum", (1, 2)): 3,
+        ("difference", (1, 2)): 4,
+    }
+    # Rigid-flexible combinations come in close pairs (nu3 ~ nu4); the paper names a pair
+    # once. Laboratory: V, VI difference with nu2, nu1 (the lower two in nu), VII, VIII sum
+    # with nu1, nu2; IX, X principal of nu3, nu4. Automotive: V (nu3+nu1)/2, VI (nu4+nu2)/2.
+    if case_name == "laboratory":
+        table.update({("difference", (2, 3)): 5, ("difference", (2, 4)): 5,
+                      ("difference", (1, 3)): 6, ("difference", (1, 4)): 6,
+                      ("sum", (1, 3)): 7, ("sum", (1, 4)): 7,
+                      ("sum", (2, 3)): 8, ("sum", (2, 4)): 8,
+                      ("principal", (3,)): 9, ("principal", (4,)): 10})
+    elif case_name == "automotive":
+        table.update({("sum", (1, 3)): 5, ("sum", (1, 4)): 5, ("sum", (2, 3)): 6,
+                      ("sum", (2, 4)): 6})
+    else:
+        return None
+    n = table.get((kind, tuple(modes)))
+    return ROMAN[n] if n else None
+
+
+def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> dict:
+    """Classify the unstable interval [lo, hi] at ``gamma`` (see module docstring)."""
+    centre = 0.5 * (lo + hi)
+    nu_n = natural_frequencies(model, centre).nu_n
+    inside = [c for c in _candidates(nu_n) if lo <= c[0] <= hi]
+    if inside:
+        nu_c, kind, modes, order = min(inside, key=lambda c: (c[3], abs(c[0] - centre)))
+    elif growth_margin(model, centre, gamma) > 0:
+        nu_c, kind, modes, order = centre, "flutter", (), 0
+    else:
+        nu_c, kind, modes, order = min(_candidates(nu_n), key=lambda c: abs(c[0] - centre))
+    if kind == "principal":
+        text = f"nu{modes[0]}/{order}"
+    elif kind == "flutter":
+        text = "flutter"
+    else:
+        sign = "+" if kind == "sum" else "-"
+        text = f"(nu{modes[1]}{sign}nu{modes[0]})/{2 * order}" if kind == "difference" else \
+            f"(nu{modes[0]}{sign}nu{modes[1]})/{2 * order}"
+    name = paper_name(model.case.name, kind, modes, order)
+    return {"label": f"{name}: {text}" if name else text, "paper_name": name, "kind": kind,
+            "modes": list(modes), "order": order, "emanation_nu": float(nu_c)}
+
+
+@dataclass
+class ZonesResult:
+    case: str
+    model: str
+    gamma: float
+    nu_range: tuple
+    scan_step: float
+    intervals: list
+
+    def to_dict(self):
+        return {"case": self.case, "model": self.model, "gamma": self.gamma,
+                "nu_range": list(self.nu_range), "scan_step": self.scan_step,
+                "intervals": self.intervals}
+
+
+def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: int = 2001,
+          xtol: float = 1e-7, **engine) -> ZonesResult:
+    """Unstable intervals in [nu_lo, nu_hi] at ``gamma``, edges refined by root finding.
+
+    Intervals narrower than the scan step ``(nu_hi - nu_lo) / (n_scan - 1)`` may be missed.
+    """
+    if not (np.isfinite(nu_lo) and np.isfinite(nu_hi) and 0 < nu_lo < nu_hi):
+        raise InputError(f"nu range must satisfy 0 < A < B, got {nu_lo!r}:{nu_hi!r}")
+    if not (np.isfinite(gamma) and gamma >= 0):
+        raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
+    nus = np.linspace(nu_lo, nu_hi, n_scan)
+    scan = floquet(model, nus, gamma, **engine)
+    tol = max(10 * scan.error_estimate, TOL_FLOOR)
+    excess = scan.spectral_radius - 1.0 - tol
+
+    def f(nu):
+        return floquet(model, nu, gamma, n_check=0, **engine).spectral_radius[0] - 1.0 - tol
+
+    def multiplier_type(nu):
+        s = floquet(model, nu, gamma, n_check=0, **engine).multipliers[0, 0]
+        if abs(s.imag) > 1e-3 * abs(s):
+            return "complex"
+        return "+1" if s.real > 0 else "-1"
+
+    intervals = []
+    mask = excess > 0
+    idx = np.nonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))[0]
+    for a, b in zip(idx[::2], idx[1::2]):
+        lo = nu_lo if a == 0 else brentq(f, nus[a - 1], nus[a], xtol=xtol)
+        hi = nu_hi if b == len(nus) else brentq(f, nus[b - 1], nus[b], xtol=xtol)
+        info = label_interval(model, lo, hi, gamma)
+        intervals.append({
+            "label": info["label"], "kind": info["kind"], "modes": info["modes"],
+            "paper_name": info["paper_name"], "nu_lo": float(lo), "nu_hi": float(hi),
+            "width_rpm": float(model.case.rpm(hi - lo)),
+            "emanation_nu": info["emanation_nu"],
+            "crossing": multiplier_type(0.5 * (lo + hi)),
+            "open_lo": bool(a == 0), "open_hi": bool(b == len(nus)),
+        })
+    return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
+                       nu_range=(float(nu_lo), float(nu_hi)),
+                       scan_step=float(nus[1] - nus[0]), intervals=intervals)
