@@ -27,3 +27,7 @@ FORCED = {
     "midspan_static_mm": 0.53,
     "nu_flexible_candidate": 0.7815,  # = 1.5630 / 2
 }
+
+# Section 6: zone widths in rpm.
+LAB_WIDTHS_0_0008 = {"IV": 47.0, "I": 18.0, "III": 54.0, "II": 11.0}
+AUTO_WIDTHS_0_0002 = {"I": 101.0, "III": 76.0, "II": 25.0}

@@ -21,7 +21,7 @@ from reduced_models.plotting import plot_response, save
 from reduced_models.response import simulate
 from ujoint.cases import Case
 
-from . import paper
+from . import paper, section6
 
 
 def _atomic_write(path: Path, text: str):
@@ -192,6 +192,8 @@ def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
     done("frequencies", frequency_table(case))
     done("campbell", campbell_figure(case, out, nu_hi))
     done("flutter", flutter_part(case, out, nu_hi))
+    if case.name in ("laboratory", "automotive"):
+        done("section6", section6.run(case, out))
     if case.name == "laboratory":
         done("responses", response_part(case, out, revolutions))
     return results
@@ -262,6 +264,8 @@ def render(results) -> str:
         for label, e in r["forced"].items():
             if isinstance(e, dict) and "figure" in e:
                 lines += [f"![{label}]({e['figure']})", ""]
+    if results.get("section6"):
+        lines += section6.render(results["section6"], results["case"])
     if "campbell" in results:
         lines += ["## Campbell diagram (flexible, N = 3)", "", f"![campbell]({results['campbell']})", ""]
     return "\n".join(lines)

@@ -15,8 +15,8 @@ per grid point.
 Step size. The error of an order-8 step depends on ``h w`` with w the highest frequency
 present (per unit tau), which grows like nu_n / nu at low speed. Each point gets
 ``steps >= T w / h_omega`` (``h_omega = 0.35`` by default, at least 32 steps, rounded up to a
-multiple of 8) with w bounded by ``sqrt(||K||_F) + ||C||_F``; points with equal step counts
-are integrated together.
+multiple of 8) with w from :meth:`HillSystem.frequency_bound`; points with equal step
+counts are integrated together.
 
 Error estimate. For every step-count group a sample of points is integrated again with
 about 4/5 of the steps; ``|rho_h - rho_coarse| / ((h_coarse / h)^8 - 1)`` estimates the error of the
@@ -41,7 +41,7 @@ _A = _dop.A[:_NS, :_NS]
 _B = _dop.B
 _C = _dop.C[:_NS]
 ORDER = 8
-CHUNK = 1024
+CHUNK_BYTES = 16e6  # size of the stored stage accelerations per batch (fits the caches)
 
 
 @dataclass
@@ -81,13 +81,25 @@ class HillSystem:
         return HillSystem(self.K[:, idx], self.fK, self.C[:, idx], self.fC, self.period)
 
     def frequency_bound(self) -> np.ndarray:
-        """Upper bound of the highest frequency per unit tau at each point."""
+        """Highest frequency per unit tau at each point: the largest |eigenvalue| of the
+        period-averaged first-order matrix, plus a bound on the shift the periodic parts
+        can cause (``||dK|| / 2w + ||dC||``, dK, dC the largest deviations from the mean)."""
         s = np.linspace(0.0, self.period, 65)
-        wk = np.max(np.abs(self.fK(s)), axis=1)
-        wc = np.max(np.abs(self.fC(s)), axis=1)
-        nk = np.einsum("k,kp->p", wk, np.linalg.norm(self.K, axis=(2, 3)))
-        nc = np.einsum("k,kp->p", wc, np.linalg.norm(self.C, axis=(2, 3)))
-        return np.sqrt(nk) + nc
+        fk, fc = self.fK(s), self.fC(s)
+        mk, mc = fk.mean(axis=1), fc.mean(axis=1)
+        dk = np.max(np.abs(fk - mk[:, None]), axis=1)
+        dc = np.max(np.abs(fc - mc[:, None]), axis=1)
+        n = self.n_dof
+        Kbar = np.einsum("k,kpij->pij", mk, self.K)
+        Cbar = np.einsum("k,kpij->pij", mc, self.C)
+        A = np.zeros((self.n_points, 2 * n, 2 * n))
+        A[:, :n, n:] = np.eye(n)
+        A[:, n:, :n] = -Kbar
+        A[:, n:, n:] = -Cbar
+        w = np.max(np.abs(np.linalg.eigvals(A)), axis=1)
+        dK = np.einsum("k,kp->p", dk, np.linalg.norm(self.K, axis=(2, 3)))
+        dC = np.einsum("k,kp->p", dc, np.linalg.norm(self.C, axis=(2, 3)))
+        return w + dK / (2 * np.maximum(w, 1e-300)) + dC + np.sqrt(dK) * (w < 1e-12)
 
     def trace_integral(self) -> np.ndarray:
         """int_0^T tr A dtau = -int_0^T tr C dtau, by 128-point Gauss-Legendre."""
@@ -113,29 +125,33 @@ def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
     wK = np.reshape(sys.fK(taus), (nK, steps, _NS))
     wC = np.reshape(sys.fC(taus), (nC, steps, _NS))
     A2 = _A @ _A
-    coef = [np.stack([h * _A[s, :s], h * h * A2[s, :s]]) for s in range(_NS)]
-    bA = h * h * (_B @ _A)
-    Y1 = np.zeros((P, n, 2 * n))
-    Y2 = np.zeros((P, n, 2 * n))
-    Y1[:, np.arange(n), np.arange(n)] = 1.0
-    Y2[:, np.arange(n), n + np.arange(n)] = 1.0
-    g = np.empty((_NS, P, n, 2 * n))
+    # r_s = [K C] [Z1; Z2] = -g_s is stored, so the combination weights carry the sign
+    coef = [-np.stack([h * _A[s, :s], h * h * A2[s, :s]]) for s in range(_NS)]
+    bA = -h * h * (_B @ _A)
+    bB = -h * _B
+    Y = np.zeros((P, 2 * n, 2 * n))
+    Y[:, np.arange(2 * n), np.arange(2 * n)] = 1.0
+    Y1, Y2 = Y[:, :n], Y[:, n:]
+    Z = np.empty_like(Y)
+    KC = np.empty((P, n, 2 * n))
+    r = np.empty((_NS, P, n, 2 * n))
     for j in range(steps):
         for s in range(_NS):
             if s == 0:
-                Z1, Z2 = Y1, Y2
+                Zs = Y
             else:
-                d2, d1 = np.tensordot(coef[s], g[:s], axes=(1, 0))
-                Z1 = Y1 + (h * _C[s]) * Y2 + d1
-                Z2 = Y2 + d2
-            Ks = (wK[:, j, s] @ Kflat).reshape(P, n, n)
-            Cs = (wC[:, j, s] @ Cflat).reshape(P, n, n)
-            np.matmul(Ks, Z1, out=g[s])
-            g[s] += Cs @ Z2
-            np.negative(g[s], out=g[s])
-        Y1 = Y1 + h * Y2 + np.tensordot(bA, g, axes=(0, 0))
-        Y2 = Y2 + h * np.tensordot(_B, g, axes=(0, 0))
-    return np.concatenate([Y1, Y2], axis=1)
+                d2, d1 = np.tensordot(coef[s], r[:s], axes=(1, 0))
+                np.add(Y1, d1, out=Z[:, :n])
+                Z[:, :n] += (h * _C[s]) * Y2
+                np.add(Y2, d2, out=Z[:, n:])
+                Zs = Z
+            KC[:, :, :n] = (wK[:, j, s] @ Kflat).reshape(P, n, n)
+            KC[:, :, n:] = (wC[:, j, s] @ Cflat).reshape(P, n, n)
+            np.matmul(KC, Zs, out=r[s])
+        Y1 += h * Y2
+        Y1 += np.tensordot(bA, r, axes=(0, 0))
+        Y2 += np.tensordot(bB, r, axes=(0, 0))
+    return Y
 
 
 @dataclass
@@ -162,14 +178,21 @@ class FloquetResult:
         return self.growth_per_unit_tau * np.asarray(nu) * omega0
 
 
+def step_counts(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32) -> np.ndarray:
+    """Steps per period for every point: ``T w / h_omega``, at least ``min_steps``, a
+    multiple of 8."""
+    need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
+    return (8 * np.ceil(need / 8)).astype(int)
+
+
 def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_check: int = 16,
               keep_matrices: bool = False, liouville_tol: float | None = 1e-8) -> FloquetResult:
     """Monodromy matrices, multipliers and spectral radius of every point of ``sys``."""
     if not (0 < h_omega <= 2):
         raise InputError(f"h_omega must lie in (0, 2], got {h_omega!r}")
     P, n = sys.n_points, sys.n_dof
-    need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
-    steps = (8 * np.ceil(need / 8)).astype(int)
+    steps = step_counts(sys, h_omega, min_steps)
+    chunk = max(64, int(CHUNK_BYTES / (_NS * n * 2 * n * 8)))
     # groups of similar step counts share one integration (round up within 6 %)
     levels = np.unique(steps)
     merged = []
@@ -185,8 +208,8 @@ def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_che
         top = max(members)
         idx = np.nonzero(np.isin(steps, members))[0]
         used[idx] = top
-        for c0 in range(0, len(idx), CHUNK):
-            part = idx[c0:c0 + CHUNK]
+        for c0 in range(0, len(idx), chunk):
+            part = idx[c0:c0 + chunk]
             S[part] = _monodromy_fixed(sys.take(part), top)
         if n_check:
             pick = idx[np.unique(np.linspace(0, len(idx) - 1, min(n_check, len(idx))).astype(int))]

@@ -13,11 +13,11 @@ A point is unstable when the spectral radius of its monodromy matrix exceeds
 ``1 + tol`` with ``tol = max(10 * error estimate, 1e-9)``; edges of unstable intervals are
 found by Brent's method on ``rho(nu) - 1 - tol`` (``xtol`` 1e-7 in nu).
 
-Labels (eqs 39-40): an interval is named after the lowest-order emanation point inside it,
-computed from the natural frequencies at Gamma = 0 and the interval's centre speed:
-principal ``nu_i / j``, sum ``(nu_i + nu_j) / 2k`` or difference ``(nu_j - nu_i) / 2k``;
-if none lies inside and the constant-coefficient system (eqs 35-37) is unstable there, the
-interval is ``flutter``. For the paper's two cases the paper's Roman numerals are added.
+Labels (eqs 39-40): an interval whose centre is unstable already for the constant-
+coefficient system (eqs 35-37) is ``flutter``; otherwise it is named after the lowest-order
+emanation point inside it, computed from the natural frequencies at Gamma = 0 and the
+interval's centre speed: principal ``nu_i / j``, sum ``(nu_i + nu_j) / 2k`` or difference
+``(nu_j - nu_i) / 2k`` (the nearest one if none lies inside). For the paper's two cases the paper's Roman numerals are added.
 """
 
 from __future__ import annotations
@@ -224,10 +224,10 @@ def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> di
     centre = 0.5 * (lo + hi)
     nu_n = natural_frequencies(model, centre).nu_n
     inside = [c for c in _candidates(nu_n) if lo <= c[0] <= hi]
-    if inside:
-        nu_c, kind, modes, order = min(inside, key=lambda c: (c[3], abs(c[0] - centre)))
-    elif growth_margin(model, centre, gamma) > 0:
+    if growth_margin(model, centre, gamma) > 0:
         nu_c, kind, modes, order = centre, "flutter", (), 0
+    elif inside:
+        nu_c, kind, modes, order = min(inside, key=lambda c: (c[3], abs(c[0] - centre)))
     else:
         nu_c, kind, modes, order = min(_candidates(nu_n), key=lambda c: abs(c[0] - centre))
     if kind == "principal":
@@ -239,6 +239,13 @@ def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> di
         text = f"(nu{modes[1]}{sign}nu{modes[0]})/{2 * order}" if kind == "difference" else \
             f"(nu{modes[0]}{sign}nu{modes[1]})/{2 * order}"
     name = paper_name(model.case.name, kind, modes, order)
+    if kind != "flutter":
+        # overlapping zones (e.g. IX and X around nu3 ~ nu4) are named together
+        names = sorted({n for c in inside if c[3] == order
+                        for n in [paper_name(model.case.name, c[1], c[2], c[3])] if n},
+                       key=lambda n: list(ROMAN.values()).index(n))
+        if len(names) > 1:
+            name = "+".join(names)
     return {"label": f"{name}: {text}" if name else text, "paper_name": name, "kind": kind,
             "modes": list(modes), "order": order, "emanation_nu": float(nu_c)}
 
