@@ -10,7 +10,9 @@ sin 2tau, cos 2tau) and only the matrices differ from point to point. The monodr
 fixed-step explicit Runge-Kutta method of order 8 (the Dormand-Prince 8(5,3) tableau, 12
 stages; scipy's coefficients) in Nystrom form. One stage costs two batched products
 ``K Y1`` and ``C Y2`` (the first-order matrix is never formed), so there is no Python loop
-per grid point.
+per grid point. With numba installed the same arithmetic runs compiled, one point per
+iteration of a parallel loop (:mod:`_floquet_kernel`); ``UJOINT_FLOQUET=numpy`` forces the
+numpy form.
 
 Step size. The error of an order-8 step depends on ``h w`` with w the highest frequency
 present (per unit tau), which grows like nu_n / nu at low speed. Each point gets
@@ -28,6 +30,7 @@ at every point (``FloquetResult.liouville_error``, relative).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Callable
 
@@ -37,9 +40,9 @@ from scipy.integrate._ivp import dop853_coefficients as _dop
 from ujoint.errors import InputError, SolverError
 
 _NS = _dop.N_STAGES
-_A = _dop.A[:_NS, :_NS]
-_B = _dop.B
-_C = _dop.C[:_NS]
+_A = np.ascontiguousarray(_dop.A[:_NS, :_NS])
+_B = np.ascontiguousarray(_dop.B)
+_C = np.ascontiguousarray(_dop.C[:_NS])
 ORDER = 8
 CHUNK_BYTES = 16e6  # size of the stored stage accelerations per batch (fits the caches)
 
@@ -109,8 +112,36 @@ class HillSystem:
         return -np.einsum("k,kp->p", mean, np.trace(self.C, axis1=2, axis2=3))
 
 
+def _kernel():
+    """The compiled kernel, or None (numba missing, or UJOINT_FLOQUET=numpy)."""
+    if os.environ.get("UJOINT_FLOQUET", "").lower() == "numpy":
+        return None
+    try:
+        from ._floquet_kernel import monodromy_kernel
+    except ImportError:
+        return None
+    return monodromy_kernel
+
+
 def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
     """S for every point of ``sys`` with ``steps`` equal DOP853 steps; (P, 2n, 2n).
+
+    Uses the compiled kernel when available (same arithmetic, all cores), else numpy.
+    """
+    kernel = _kernel()
+    if kernel is not None:
+        h = sys.period / steps
+        taus = (np.arange(steps)[:, None] + _C[None, :]) * h
+        wK = np.ascontiguousarray(np.reshape(sys.fK(taus), (sys.K.shape[0], steps, _NS)), float)
+        wC = np.ascontiguousarray(np.reshape(sys.fC(taus), (sys.C.shape[0], steps, _NS)), float)
+        return kernel(np.ascontiguousarray(sys.K.transpose(1, 0, 2, 3)),
+                      np.ascontiguousarray(sys.C.transpose(1, 0, 2, 3)), wK, wC, h, steps,
+                      _A, _A @ _A, _B, _B @ _A, _C)
+    return _monodromy_numpy(sys, steps)
+
+
+def _monodromy_numpy(sys: HillSystem, steps: int) -> np.ndarray:
+    """The numpy form of :func:`_monodromy_fixed` (the reference; no compiler needed).
 
     Written in Runge-Kutta-Nystrom form: for ``q'' = g`` the first-order stages satisfy
     ``Z1_s = Y1 + h c_s Y2 + h^2 sum_j (A^2)_sj g_j`` and ``Z2_s = Y2 + h sum_j A_sj g_j``, so

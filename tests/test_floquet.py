@@ -120,3 +120,15 @@ def test_hsu_sum_combination_zone_width():
     eps, w1, w2 = 1e-3, 1.0, 1.6
     lo, hi = _edges(eps, w1 + w2, eps, w1=w1, w2=w2)
     assert (hi - lo) / 2 == pytest.approx(eps * np.sqrt(0.7 * 0.4 / (w1 * w2)), rel=0.03)
+
+
+def test_compiled_kernel_matches_numpy_form(lab):
+    """The numba kernel and the numpy reference do the same arithmetic."""
+    from reduced_models import FlexibleLinear
+    from reduced_models import floquet as fq
+    from reduced_models.stability import hill_system
+
+    if fq._kernel() is None:
+        pytest.skip("numba not installed")
+    hs = hill_system(FlexibleLinear(lab, 2), np.array([0.05, 0.8, 1.5]), np.array([0.0, 0.001, 0.002]))
+    assert np.allclose(fq._monodromy_fixed(hs, 64), fq._monodromy_numpy(hs, 64), rtol=0, atol=1e-12)
