@@ -77,3 +77,34 @@ def test_solver_failure_exits_2():
     r = ujoint("simulate", "--model", "rigid-nonlinear", "--nu", "0.067", "--gamma", "0.05",
                "--revolutions", "50", "--initial-deg", "5,5")
     assert r.returncode == 2 and "left the model's domain" in r.stderr
+
+
+def test_zones_json_shape():
+    r = ujoint("zones", "--case", "lab", "--model", "rigid", "--gamma", "0.0008", "--nu", "0.06:0.075",
+               "--scan", "151", "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert {"case", "model", "gamma", "intervals"} <= set(doc)
+    (iv,) = doc["intervals"]
+    assert {"label", "kind", "modes", "nu_lo", "nu_hi", "width_rpm"} <= set(iv)
+    assert iv["kind"] == "principal" and iv["modes"] == [1] and iv["label"].startswith("I:")
+
+
+def test_chart_writes_files(tmp_path):
+    r = ujoint("chart", "--model", "rigid", "--nu", "0.06:0.075:12", "--gamma", "0:0.001:4",
+               "--damping-ratio", "0.01", "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    for name in doc["files"]:
+        assert (tmp_path / name).stat().st_size > 0
+    assert doc["liouville_max"] < 1e-8
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["zones", "--gamma", "0.001", "--nu", "0.1:0.05"], "--nu"),
+    (["zones", "--gamma", "0.001", "--nu", "abc"], "--nu"),
+    (["chart", "--nu", "0.05:0.08:3000", "--gamma", "0:0.001:3000", "--out", "x"], "4e6"),
+])
+def test_stability_bad_input(args, needle):
+    r = ujoint(*args)
+    assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1
