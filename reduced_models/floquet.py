@@ -31,6 +31,7 @@ at every point (``FloquetResult.liouville_error``, relative).
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass
 from typing import Callable
 
@@ -112,6 +113,9 @@ class HillSystem:
         return -np.einsum("k,kp->p", mean, np.trace(self.C, axis1=2, axis2=3))
 
 
+_KERNEL_FAILED = False
+
+
 def _kernel():
     """The compiled kernel, or None (numba missing, or UJOINT_FLOQUET=numpy)."""
     if os.environ.get("UJOINT_FLOQUET", "").lower() == "numpy":
@@ -128,15 +132,20 @@ def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
 
     Uses the compiled kernel when available (same arithmetic, all cores), else numpy.
     """
-    kernel = _kernel()
+    global _KERNEL_FAILED
+    kernel = None if _KERNEL_FAILED else _kernel()
     if kernel is not None:
         h = sys.period / steps
         taus = (np.arange(steps)[:, None] + _C[None, :]) * h
         wK = np.ascontiguousarray(np.reshape(sys.fK(taus), (sys.K.shape[0], steps, _NS)), float)
         wC = np.ascontiguousarray(np.reshape(sys.fC(taus), (sys.C.shape[0], steps, _NS)), float)
-        return kernel(np.ascontiguousarray(sys.K.transpose(1, 0, 2, 3)),
-                      np.ascontiguousarray(sys.C.transpose(1, 0, 2, 3)), wK, wC, h, steps,
-                      _A, _A @ _A, _B, _B @ _A, _C)
+        try:
+            return kernel(np.ascontiguousarray(sys.K.transpose(1, 0, 2, 3)),
+                          np.ascontiguousarray(sys.C.transpose(1, 0, 2, 3)), wK, wC, h, steps,
+                          _A, _A @ _A, _B, _B @ _A, _C)
+        except Exception as exc:  # a compiler problem must not stop the analysis
+            _KERNEL_FAILED = True
+            warnings.warn(f"compiled Floquet kernel unavailable ({exc}); using numpy", RuntimeWarning)
     return _monodromy_numpy(sys, steps)
 
 
