@@ -127,6 +127,15 @@ def _kernel():
     return monodromy_kernel
 
 
+def _stage_weights(sys: HillSystem, steps: int):
+    """Step h and the coefficient weights at every stage node: (nK|nC, steps, stages)."""
+    h = sys.period / steps
+    taus = (np.arange(steps)[:, None] + _C[None, :]) * h
+    wK = np.ascontiguousarray(np.reshape(sys.fK(taus), (sys.K.shape[0], steps, _NS)), float)
+    wC = np.ascontiguousarray(np.reshape(sys.fC(taus), (sys.C.shape[0], steps, _NS)), float)
+    return h, wK, wC
+
+
 def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
     """S for every point of ``sys`` with ``steps`` equal DOP853 steps; (P, 2n, 2n).
 
@@ -135,10 +144,7 @@ def _monodromy_fixed(sys: HillSystem, steps: int) -> np.ndarray:
     global _KERNEL_FAILED
     kernel = None if _KERNEL_FAILED else _kernel()
     if kernel is not None:
-        h = sys.period / steps
-        taus = (np.arange(steps)[:, None] + _C[None, :]) * h
-        wK = np.ascontiguousarray(np.reshape(sys.fK(taus), (sys.K.shape[0], steps, _NS)), float)
-        wC = np.ascontiguousarray(np.reshape(sys.fC(taus), (sys.C.shape[0], steps, _NS)), float)
+        h, wK, wC = _stage_weights(sys, steps)
         try:
             return kernel(np.ascontiguousarray(sys.K.transpose(1, 0, 2, 3)),
                           np.ascontiguousarray(sys.C.transpose(1, 0, 2, 3)), wK, wC, h, steps,
@@ -160,10 +166,7 @@ def _monodromy_numpy(sys: HillSystem, steps: int) -> np.ndarray:
     nK, nC = sys.K.shape[0], sys.C.shape[0]
     Kflat = np.ascontiguousarray(sys.K).reshape(nK, P * n * n)
     Cflat = np.ascontiguousarray(sys.C).reshape(nC, P * n * n)
-    h = sys.period / steps
-    taus = (np.arange(steps)[:, None] + _C[None, :]) * h  # (steps, stages)
-    wK = np.reshape(sys.fK(taus), (nK, steps, _NS))
-    wC = np.reshape(sys.fC(taus), (nC, steps, _NS))
+    h, wK, wC = _stage_weights(sys, steps)
     A2 = _A @ _A
     # r_s = [K C] [Z1; Z2] = -g_s is stored, so the combination weights carry the sign
     coef = [-np.stack([h * _A[s, :s], h * h * A2[s, :s]]) for s in range(_NS)]
@@ -244,7 +247,7 @@ def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_che
     S = np.empty((P, 2 * n, 2 * n))
     used = np.empty(P, dtype=int)
     err = 0.0
-    for first, members in merged:
+    for _, members in merged:
         top = max(members)
         idx = np.nonzero(np.isin(steps, members))[0]
         used[idx] = top

@@ -38,6 +38,11 @@ from .system import PERIOD, LinearModel
 TOL_FLOOR = 1e-9
 
 
+def unstable_tolerance(error_estimate: float) -> float:
+    """How far above 1 the spectral radius must be to count as unstable."""
+    return max(10 * error_estimate, TOL_FLOOR)
+
+
 def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
     """The homogeneous part of ``model`` at the points (nu[p], gamma[p]) as a HillSystem."""
     nu = np.atleast_1d(np.asarray(nu, dtype=float))
@@ -95,7 +100,7 @@ class ChartResult:
 
     @property
     def tolerance(self) -> float:
-        return max(10 * self.error_estimate, TOL_FLOOR)
+        return unstable_tolerance(self.error_estimate)
 
     @property
     def unstable(self) -> np.ndarray:
@@ -162,13 +167,15 @@ def _label_row(ch: ChartResult, label_gamma):
     return int(max(i for i, c in enumerate(counts) if c == best))
 
 
+def _run_bounds(mask):
+    """(start, stop) indices of the runs of True in a 1-D mask (stop exclusive)."""
+    idx = np.nonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))[0]
+    return list(zip(idx[::2], idx[1::2]))
+
+
 def _runs(mask, nus):
     """(nu_lo, nu_hi) of the runs of True in mask (grid resolution)."""
-    out = []
-    idx = np.nonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))[0]
-    for a, b in zip(idx[::2], idx[1::2]):
-        out.append((float(nus[a]), float(nus[b - 1])))
-    return out
+    return [(float(nus[a]), float(nus[b - 1])) for a, b in _run_bounds(mask)]
 
 
 # ---------------------------------------------------------------------------------------
@@ -277,7 +284,7 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     nus = np.linspace(nu_lo, nu_hi, n_scan)
     scan = floquet(model, nus, gamma, **engine)
-    tol = max(10 * scan.error_estimate, TOL_FLOOR)
+    tol = unstable_tolerance(scan.error_estimate)
     excess = scan.spectral_radius - 1.0 - tol
 
     def f(nu):
@@ -290,9 +297,7 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         return "+1" if s.real > 0 else "-1"
 
     intervals = []
-    mask = excess > 0
-    idx = np.nonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))[0]
-    for a, b in zip(idx[::2], idx[1::2]):
+    for a, b in _run_bounds(excess > 0):
         lo = nu_lo if a == 0 else brentq(f, nus[a - 1], nus[a], xtol=xtol)
         hi = nu_hi if b == len(nus) else brentq(f, nus[b - 1], nus[b], xtol=xtol)
         info = label_interval(model, lo, hi, gamma)
