@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ujoint.errors import InputError
+from ujoint.results import FrequencyResult
 
 from .system import LinearModel
 
@@ -25,28 +26,6 @@ def _first_order(M, C, K):
     n = M.shape[0]
     Minv = np.linalg.inv(M)
     return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-
-
-@dataclass
-class FrequencyResult:
-    case: str
-    model: str
-    nu: float
-    nu_n: np.ndarray
-    damping_ratio: np.ndarray
-    whirl: list[str]
-    extras: dict = field(default_factory=dict)
-
-    def to_dict(self):
-        return {
-            "case": self.case,
-            "model": self.model,
-            "nu": self.nu,
-            "nu_n": [float(x) for x in self.nu_n],
-            "damping_ratio": [float(x) for x in self.damping_ratio],
-            "whirl": list(self.whirl),
-            **self.extras,
-        }
 
 
 def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0) -> FrequencyResult:

@@ -9,41 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-
-def _axes(ax, figsize=(7.0, 3.6)):
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=figsize, constrained_layout=True)
-    return ax
-
-
-def _scaled(name, y):
-    if name in ("gamma", "beta"):
-        return np.degrees(y), f"{name} (deg)"
-    return 1e3 * y, f"{name.replace('@', ' at Z = ')} (mm)"
-
-
-def plot_response(result, names=None, ax=None, label=None):
-    """Time series against driving revolutions; angles in degrees, displacements in mm."""
-    ax = _axes(ax)
-    names = names or [k for k in ("gamma", "beta") if k in result.outputs]
-    ylabel = ""
-    for name in names:
-        y, ylabel = _scaled(name, result.outputs[name])
-        tag = f"{label}: {name}" if label else name
-        ax.plot(result.revolutions, y, lw=0.7, label=tag)
-    ax.set_xlabel("driving revolutions")
-    ax.set_ylabel(ylabel if len(names) == 1 else ("angle (deg)" if names[0] in ("gamma", "beta")
-                                                   else "displacement (mm)"))
-    who = result.case if label else f"{result.case}, {result.model}"
-    ax.set_title(f"{who}: nu = {result.nu:g}, Gamma = {result.gamma:g}", fontsize=9)
-    ax.legend(fontsize=8, loc="best")
-    ax.grid(alpha=0.3)
-    return ax
+from ujoint.plotting import _axes, plot_response, save  # noqa: F401  (shared with multibody)
 
 
 def plot_campbell(result, ax=None, n_modes=None):
@@ -91,14 +57,6 @@ def plot_flutter(result, ax=None, label=None):
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(alpha=0.3)
     return ax
-
-
-def save(ax, path):
-    ax.figure.savefig(path, dpi=120)
-    import matplotlib.pyplot as plt
-
-    plt.close(ax.figure)
-    return path
 
 
 def plot_chart(result, ax=None, box=True, points=None):

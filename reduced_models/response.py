@@ -21,67 +21,13 @@ returned as success.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ujoint.errors import InputError, SolverError
+from ujoint.results import ResponseResult
 
 from .system import LinearModel
-
-@dataclass
-class ResponseResult:
-    """Time series of one run. ``outputs``: gamma, beta (rad) and U@Z, V@Z (m)."""
-
-    case: str
-    model: str
-    nu: float
-    gamma: float
-    tau: np.ndarray
-    x: np.ndarray
-    outputs: dict
-    settings: dict = field(default_factory=dict)
-
-    @property
-    def revolutions(self) -> np.ndarray:
-        return self.tau / (2.0 * np.pi)
-
-    def window(self, fraction: float = 0.2):
-        """Boolean mask of the last ``fraction`` of the run."""
-        r = self.revolutions
-        return r >= r[-1] - fraction * (r[-1] - r[0])
-
-    def amplitude(self, name: str, fraction: float = 0.2) -> float:
-        """Half the peak-to-peak of output ``name`` over the last ``fraction`` of the run."""
-        y = self.outputs[name][self.window(fraction)]
-        return 0.5 * float(np.max(y) - np.min(y))
-
-    def peak(self, name: str, fraction: float = 1.0) -> float:
-        """Largest |output| over the last ``fraction`` of the run."""
-        return float(np.max(np.abs(self.outputs[name][self.window(fraction)])))
-
-    def mean(self, name: str, fraction: float = 0.2) -> float:
-        return float(np.mean(self.outputs[name][self.window(fraction)]))
-
-    def summary(self) -> dict:
-        out = {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma,
-               "revolutions": float(self.revolutions[-1]), **self.settings}
-        for k in self.outputs:
-            scale, unit = (np.degrees(1.0), "deg") if k in ("gamma", "beta") else (1e3, "mm")
-            out[f"{k}_peak_{unit}"] = scale * self.peak(k)
-            out[f"{k}_final_amplitude_{unit}"] = scale * self.amplitude(k)
-            out[f"{k}_final_mean_{unit}"] = scale * self.mean(k)
-        return out
-
-    def save(self, path):
-        np.savez(path, tau=self.tau, x=self.x, case=self.case, model=self.model, nu=self.nu,
-                 gamma=self.gamma, **{f"out_{k}": v for k, v in self.outputs.items()})
-
-    def plot(self, names=None, ax=None):
-        from .plotting import plot_response
-
-        return plot_response(self, names=names, ax=ax)
 
 
 def _where(model, nu, gamma):

@@ -68,6 +68,8 @@ def test_damping_ratio_override(lab):
         ("ky = 7.74", "ky = inf", "bearing.ky"),
         ("alpha0_deg = 10.0", 'alpha0_deg = "ten"', "joint.alpha0_deg"),
         ("[operating_range]", "[operating_rang]", "operating_rang"),
+        ("density = 7830.0", "density = 7830.0\npoisson_ratio = 0.5", "shaft.poisson_ratio"),
+        ("density = 7830.0", "density = 7830.0\npoisson_ratio = -0.1", "shaft.poisson_ratio"),
     ],
 )
 def test_invalid_fields_are_named(tmp_path, old, new, field):
@@ -90,3 +92,12 @@ def test_malformed_toml(tmp_path):
 def test_unknown_case_name():
     with pytest.raises(CaseError, match="not a built-in case"):
         load_case("no-such-case")
+
+
+def test_beam_section_groups(lab):
+    """Shear modulus, Timoshenko factor and torsional stiffness of a solid steel rod."""
+    G = 2.07e11 / 2.6
+    assert lab.shear_modulus == pytest.approx(G)
+    assert lab.shear_correction == pytest.approx(7.8 / 8.8)
+    assert lab.torsional_stiffness == pytest.approx(G * 2 * 2.53e-11)
+    assert lab.polar_inertia_per_length * lab.length == pytest.approx(lab.Jz)

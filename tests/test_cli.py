@@ -108,3 +108,46 @@ def test_chart_writes_files(tmp_path):
 def test_stability_bad_input(args, needle):
     r = ujoint(*args)
     assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+# ---- the Exudyn models through the same verbs -----------------------------------------------
+def test_frequencies_json_same_shape_for_exudyn_models():
+    for twin, extra in (("rigid", ["--model", "exudyn-rigid"]),
+                        ("flexible", ["--model", "exudyn-beam", "--elements", "8"])):
+        reduced = json.loads(ujoint("frequencies", "--model", twin, "--json").stdout)
+        r = ujoint("frequencies", *extra, "--json")
+        assert r.returncode == 0, r.stderr
+        doc = json.loads(r.stdout)
+        assert set(reduced) - {"terms"} <= set(doc)
+        assert doc["nu_n"][:2] == pytest.approx(reduced["nu_n"][:2], rel=2e-4)
+        assert len(doc["nu_n"]) == len(doc["damping_ratio"]) == len(doc["whirl"])
+
+
+def test_simulate_exudyn_writes_npz_and_png(tmp_path):
+    r = ujoint("simulate", "--model", "exudyn-beam", "--elements", "8", "--nu", "0.0605",
+               "--gamma", "0.0002", "--revolutions", "2", "--initial-deg", "0.5,0.5",
+               "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["model"] == "exudyn-beam" and doc["elements"] == 8
+    assert {"spin_final_mean_ratio", "torque_final_mean_Nm", "U@0.5_peak_mm"} <= set(doc)
+    for f in doc["files"]:
+        assert (tmp_path / f).stat().st_size > 0
+
+
+@pytest.mark.parametrize("args, words", [
+    (["simulate", "--model", "exudyn-beam", "--elements", "7", "--nu", "0.06", "--gamma", "0",
+      "--revolutions", "1"], "--elements"),
+    (["simulate", "--model", "exudyn-rigid", "--nu", "0.06", "--gamma", "0", "--revolutions",
+      "1", "--rtol", "1e-6"], "--rtol"),
+    (["simulate", "--model", "rigid-linear", "--nu", "0.06", "--gamma", "0", "--revolutions",
+      "1", "--elements", "8"], "--elements"),
+    (["frequencies", "--model", "exudyn-rigid", "--nu", "0.1"], "nu must be 0"),
+    (["simulate", "--model", "exudyn-rigid", "--nu", "0.067", "--gamma", "1.0",
+      "--revolutions", "2"], "outside the kinematically possible band"),
+])
+def test_exudyn_errors_are_one_line_exit_2(args, words):
+    r = ujoint(*args)
+    assert r.returncode == 2
+    assert words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in r.stderr

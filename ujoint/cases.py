@@ -39,6 +39,7 @@ _SCHEMA: dict[str, dict[str, bool]] = {
         "inner_radius": True,
         "area_moment": False,
         "inertia_ratio": False,
+        "poisson_ratio": False,
     },
     "bearing": {"kx": True, "ky": True, "cx": True, "cy": True},
     "joint": {"alpha0_deg": True, "delta0_deg": True},
@@ -82,6 +83,7 @@ class Case:
     gamma_yield: float
     area_moment_given: float | None = None
     inertia_ratio_given: float | None = None
+    poisson_ratio: float = 0.3
     source: str = field(default="<memory>", compare=False)
 
     # ---- geometry and inertia -------------------------------------------------------
@@ -124,6 +126,29 @@ class Case:
     @property
     def Jz(self) -> float:
         return self.eta * self.J
+
+    # ---- beam section (the multibody beam; the paper's models are torsionally rigid) -------
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + poisson)), Pa; ``shaft.poisson_ratio`` defaults to 0.3 (steel)."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def shear_correction(self) -> float:
+        """Timoshenko factor of a solid circle, 6(1+p)/(7+6p); also used for tubes, since
+        shear moves the bending frequencies of these slender shafts by < 1e-4."""
+        p = self.poisson_ratio
+        return 6.0 * (1.0 + p) / (7.0 + 6.0 * p)
+
+    @property
+    def torsional_stiffness(self) -> float:
+        """GJ with the polar area moment 2 I, N m^2."""
+        return self.shear_modulus * 2.0 * self.area_moment
+
+    @property
+    def polar_inertia_per_length(self) -> float:
+        """Jz / l (kg m), so that a beam has the same polar inertia as the rigid shaft."""
+        return self.Jz / self.length
 
     # ---- reference frequency and torque scale ----------------------------------------
     @property
@@ -316,6 +341,8 @@ def parse_case(text: str, source: str = "<string>") -> Case:
                 fail(dotted, f"must be >= 0, got {value!r}")
             values[dotted] = value
 
+    if not 0.0 <= values.get("shaft.poisson_ratio", 0.3) < 0.5:
+        fail("shaft.poisson_ratio", f"must lie in [0, 0.5), got {values['shaft.poisson_ratio']!r}")
     if values["shaft.inner_radius"] >= values["shaft.outer_radius"]:
         fail("shaft.inner_radius", "must be smaller than shaft.outer_radius")
     for dotted in ("joint.alpha0_deg", "joint.delta0_deg"):
@@ -336,6 +363,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         inner_radius=values["shaft.inner_radius"],
         area_moment_given=values.get("shaft.area_moment"),
         inertia_ratio_given=values.get("shaft.inertia_ratio"),
+        poisson_ratio=values.get("shaft.poisson_ratio", 0.3),
         kx=values["bearing.kx"],
         ky=values["bearing.ky"],
         cx=values["bearing.cx"],

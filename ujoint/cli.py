@@ -66,14 +66,24 @@ def _non_negative(name):
     return _number(name, strict=False)
 
 
-def _terms(text):
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"terms must be an integer, got {text!r}") from None
-    if n < 1 or n > 40:
-        raise argparse.ArgumentTypeError(f"terms must lie in 1..40, got {n}")
-    return n
+def _integer(name, lo, hi, step=1, why=""):
+    """argparse type: an integer in lo..hi that is a multiple of ``step``."""
+    what = f"a multiple of {step} in {lo}..{hi}" if step > 1 else f"an integer in {lo}..{hi}"
+
+    def conv(text):
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if not lo <= n <= hi or n % step:
+            raise argparse.ArgumentTypeError(f"{name} must be {what}{why}, got {n}")
+        return n
+    return conv
+
+
+_terms = _integer("terms", 1, 40)
+_elements = _integer("elements", 2, 512, 2, " (a node at mid-span)")
+_steps = _integer("steps-per-rev", 64, 100_000, 64, " (output is 64 samples per revolution)")
 
 
 def _pair(text):
@@ -105,11 +115,24 @@ def _case(args):
     return case
 
 
-def _model(args, case, allowed):
-    from reduced_models import make_model
+EXUDYN_MODELS = ("exudyn-rigid", "exudyn-beam")
 
+
+def _model(args, case, allowed):
     if args.model not in allowed:
         raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
+    if args.model in EXUDYN_MODELS:
+        from multibody import make_model as make_multibody
+
+        options = {k: getattr(args, k) for k in ("bearing", "load", "beam_theory")
+                   if getattr(args, k, None) is not None}
+        return make_multibody(args.model, case, elements=args.elements, **options)
+    from reduced_models import make_model
+
+    for flag in ("elements", "beam_theory", "load"):
+        if getattr(args, flag, None) is not None:
+            raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models only, "
+                             f"not --model {args.model}")
     options = {}
     if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
         options["bearing"] = args.bearing
@@ -128,10 +151,12 @@ def cmd_cases(args):
 
 
 def cmd_frequencies(args):
-    from reduced_models.frequencies import natural_frequencies
-
     case = _case(args)
-    model = _model(args, case, ("rigid", "flexible"))
+    model = _model(args, case, ("rigid", "flexible") + EXUDYN_MODELS)
+    if args.model in EXUDYN_MODELS:
+        from multibody.frequencies import natural_frequencies
+    else:
+        from reduced_models.frequencies import natural_frequencies
     r = natural_frequencies(model, args.nu)
     payload = {**r.to_dict(), "model": args.model}
     _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
@@ -164,12 +189,32 @@ def cmd_flutter(args):
     _emit(args, payload, lines)
 
 
+def _simulate_multibody(args, model):
+    from multibody.simulate import default_settings, simulate
+
+    if args.stations:
+        raise InputError("--stations is not available for the Exudyn models "
+                         "(outputs at Z = 0.5 and 1)")
+    if args.rtol is not None:
+        raise InputError("--rtol applies to the reduced models; the Exudyn models take "
+                         "--steps-per-rev")
+    changes = {"steps_per_rev": args.steps_per_rev} if args.steps_per_rev else {}
+    initial = np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)
+    return simulate(model, args.nu, args.gamma, args.revolutions, initial=tuple(initial),
+                    settings=default_settings(model, args.nu, **changes))
+
+
 def cmd_simulate(args):
-    from reduced_models.plotting import save
     from reduced_models.response import simulate
 
     case = _case(args)
-    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "flexible"))
+    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "flexible") + EXUDYN_MODELS)
+    if args.model in EXUDYN_MODELS:
+        _finish_simulate(args, case, _simulate_multibody(args, model))
+        return
+    if args.steps_per_rev is not None:
+        raise InputError("--steps-per-rev applies to the Exudyn models; the reduced models "
+                         "take --rtol")
     x0 = np.zeros(2 * model.n_dof)
     if args.initial_deg is not None:
         g0, b0 = np.radians(args.initial_deg)
@@ -178,8 +223,14 @@ def cmd_simulate(args):
         else:
             x0[0], x0[1] = g0, b0
     stations = tuple(args.stations) if args.stations else (0.5, 1.0)
-    r = simulate(model, args.nu, args.gamma, args.revolutions, x0, rtol=args.rtol,
-                 stations=stations)
+    r = simulate(model, args.nu, args.gamma, args.revolutions, x0,
+                 rtol=1e-8 if args.rtol is None else args.rtol, stations=stations)
+    _finish_simulate(args, case, r)
+
+
+def _finish_simulate(args, case, r):
+    from .plotting import save
+
     summary = r.summary()
     if args.out:
         out = Path(args.out)
@@ -265,6 +316,13 @@ def build_parser():
         if model_choices:
             sp.add_argument("--model", default=default_model, help=" | ".join(model_choices))
             sp.add_argument("--terms", type=_terms, default=3, help="Galerkin terms per plane")
+            if set(model_choices) & set(EXUDYN_MODELS):
+                sp.add_argument("--elements", type=_elements, default=None,
+                                help="beam elements of exudyn-beam (even; default 32)")
+                sp.add_argument("--beam-theory", choices=("timoshenko", "rayleigh",
+                                                          "euler-bernoulli"),
+                                help="exudyn-beam: remove shear (rayleigh) or shear and rotary "
+                                     "inertia (euler-bernoulli); default timoshenko")
         sp.add_argument("--joint-deg", type=_pair, metavar="ALPHA0,DELTA0",
                         help="override the case's joint angles (degrees)")
         sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
@@ -275,7 +333,7 @@ def build_parser():
     sp.set_defaults(func=cmd_cases)
 
     sp = sub.add_parser("frequencies", help="natural frequencies at Gamma = 0")
-    common(sp, ("rigid", "flexible"), "rigid")
+    common(sp, ("rigid", "flexible") + EXUDYN_MODELS, "rigid")
     sp.add_argument("--nu", type=_non_negative("nu"), default=0.0)
     sp.set_defaults(func=cmd_frequencies)
 
@@ -287,7 +345,7 @@ def build_parser():
     sp.set_defaults(func=cmd_flutter)
 
     sp = sub.add_parser("simulate", help="direct integration (free and forced response)")
-    common(sp, ("rigid-linear", "rigid-nonlinear", "flexible"), "rigid-linear")
+    common(sp, ("rigid-linear", "rigid-nonlinear", "flexible") + EXUDYN_MODELS, "rigid-linear")
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--revolutions", type=_positive("revolutions"), required=True)
@@ -295,9 +353,14 @@ def build_parser():
                     help="initial bearing-end angles in degrees (default: at rest)")
     sp.add_argument("--stations", type=_non_negative("station"), nargs="+", metavar="Z",
                     help="stations Z = z/l for U, V output (default 0.5 1)")
-    sp.add_argument("--bearing", choices=("paper", "fixed"), default="paper",
-                    help="rigid-nonlinear bearing law: eqs 9-12 or fixed-axis springs")
-    sp.add_argument("--rtol", type=_positive("rtol"), default=1e-8)
+    sp.add_argument("--bearing", choices=("paper", "fixed"),
+                    help="bearing law: eqs 9-12 or fixed-axis springs (default: paper for "
+                         "rigid-nonlinear, fixed for the Exudyn models)")
+    sp.add_argument("--load", choices=("power", "constant"),
+                    help="Exudyn load torque: T0/p2 (driving torque T0, default) or T0")
+    sp.add_argument("--rtol", type=_positive("rtol"), help="reduced models (default 1e-8)")
+    sp.add_argument("--steps-per-rev", type=_steps, help="Exudyn models: time steps per "
+                    "driving revolution (default 256)")
     sp.add_argument("--out", help="directory for the .npz and the PNG")
     sp.set_defaults(func=cmd_simulate)
 

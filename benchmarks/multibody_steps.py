@@ -1,0 +1,88 @@
+"""Time-step and Newton-tolerance study of the Exudyn models (run by hand; a few minutes).
+
+Reference responses (laboratory case, fixed bearing, power load law):
+
+* rigid: nu = 0.0605, Gamma = 0.0002 (the forced resonance at nu_n2 / 2), 20 revolutions;
+* beam: the same point, and nu = 0.78, Gamma = 0.0002 (the forced resonance of the first
+  bending mode, nu_n3 / 2), 20 revolutions.
+
+For each steps-per-revolution value the script prints the largest deviation of the
+bearing-end displacement U(1), V(1) from the finest run (relative to the finest run's peak)
+and the wall time. Usage: ``python benchmarks/multibody_steps.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+from multibody import make_model
+from multibody.simulate import default_settings, default_steps, simulate
+from ujoint.cases import load_case
+from ujoint.errors import SolverError
+
+
+def study(model, nu, gamma, revolutions, steps, **changes):
+    runs = {}
+    for n in steps:
+        t = time.perf_counter()
+        try:
+            r = simulate(model, nu, gamma, revolutions,
+                         settings=default_settings(model, steps_per_rev=n, **changes))
+        except SolverError:
+            r = None
+        runs[n] = (r, time.perf_counter() - t)
+    ref, _ = runs[steps[-1]]
+    scale = max(ref.peak("U@1"), ref.peak("V@1"))
+    rows = []
+    for n in steps:
+        r, wall = runs[n]
+        if r is None:
+            rows.append((n, float("nan"), wall))
+            continue
+        err = max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
+        rows.append((n, err, wall))
+    return rows, scale
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser()
+    p.add_argument("--quick", action="store_true")
+    a = p.parse_args(argv)
+    case = load_case("lab")
+    steps = [128, 256, 512, 1024] if a.quick else [128, 256, 512, 1024, 2048, 4096]
+    plan = [("exudyn-rigid", None, 0.04), ("exudyn-rigid", None, 0.0605),
+            ("exudyn-beam", 16, 0.0605), ("exudyn-beam", 32, 0.0605),
+            ("exudyn-beam", 16, 0.78), ("exudyn-beam", 32, 0.78)]
+    print("| model | elements | nu | steps/rev (default) | max dev of U(1), V(1) / peak | wall s |")
+    print("|---|---|---|---|---|---|")
+    for name, el, nu in plan:
+        model = make_model(name, case, elements=el)
+        rows, scale = study(model, nu, 0.0002, 20, steps)
+        default = default_steps(model, nu)
+        for n, err, wall in rows[:-1]:
+            tag = f"{n} (default {default})" if n == rows[0][0] else f"{n}"
+            shown = "Newton failed" if err != err else f"{err:.2e}"
+            print(f"| {name} | {el or '-'} | {nu} | {tag} | {shown} | {wall:.2f} |")
+        print(f"| {name} | {el or '-'} | {nu} | {rows[-1][0]} | reference (peak {1e3 * scale:.3f} mm)"
+              f" | {rows[-1][2]:.2f} |")
+        sys.stdout.flush()
+    # Newton absolute tolerance of the beam (residuals in N; EA ~ 3.7e6 N)
+    model = make_model("exudyn-beam", case, elements=16)
+    print("\n| beam newton_atol | max dev / peak vs 3e-8 | wall s |\n|---|---|---|")
+    ref = simulate(model, 0.0605, 0.0002, 20, settings=default_settings(model, 0.0605,
+                                                                        newton_atol=3e-8))
+    scale = max(ref.peak("U@1"), ref.peak("V@1"))
+    for atol in (1e-5, 1e-6, 1e-7):
+        t = time.perf_counter()
+        r = simulate(model, 0.0605, 0.0002, 20, settings=default_settings(model, 0.0605,
+                                                                          newton_atol=atol))
+        err = max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
+        print(f"| {atol:g} | {err:.2e} | {time.perf_counter() - t:.2f} |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,360 @@
+"""The paper's machine built in Exudyn: driving shaft, cardan cross, driven shaft, bearing.
+
+Independent of the reduced models: nothing here uses their equations of motion, only the
+case parameters of :class:`ujoint.cases.Case` and the joint geometry of :mod:`.geometry`.
+
+Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geometry`):
+
+* driving shaft: a rigid body (Tait-Bryan node) on a revolute joint to ground about K;
+  a coordinate constraint on its spin angle prescribes ``Omega t`` (constant speed).
+  The constraint's Lagrange multiplier is the driving torque.
+* cardan joint: a cross-piece rigid body (rotation-vector Lie-group node) on two revolute joints,
+  about a1 to the driving body and about a2 to the driven shaft, both at O.
+  Its inertia is ``cross_inertia`` (default 1 % of the shaft's polar inertia, isotropic).
+* driven shaft: ``"rigid"``, one rigid body (mass m, transverse inertia m l^2/12 about the
+  centre of mass, polar inertia eta J: J = m l^2 / 3 about O as in the case); or ``"beam"``,
+  ``elements`` 3D geometrically exact (shear-deformable) beam elements on Lie-group rigid
+  nodes with EA, kGA, GJ = G 2I, EI and section inertias (polar Jz/l, bending half of it);
+  ``beam_theory`` can remove shear (Rayleigh) and rotary inertia (Euler-Bernoulli).
+* bearing at z = l: ``"fixed"``, a Cartesian spring-damper (kx, ky, cx, cy) along the fixed
+  lateral axes x, y of the undeflected frame, free axially and in every rotation; or
+  ``"paper"``, the law of eqs 9-10: forces ``-Kx l sin b i2 + Ky l sin g cos b j2`` and
+  ``-Cx l b' cos g i2 + Cy l g' j2`` along the moving axes i2, j2 of the bearing-end chord.
+  Both are the same to first order; ``"fixed"`` is the default (a physical bearing).
+* load: a torque about the shaft's own axis at the bearing end, ``-T_L`` with
+  ``T_L = T0 s(t) q(t)``: ``s`` a smooth ramp ``(1 - cos(pi t / t_r)) / 2`` over
+  ``ramp_revolutions`` driving turns and ``T0 = 2 J Omega0^2 Gamma``.
+  ``load="power"`` (default) takes ``q = 1 / p2(Omega t)`` with the nominal speed ratio of
+  the undeflected joint, so that the quasi-static driving torque is the constant T0 of the
+  paper (power ``T0 Omega = T_L omega``). ``load="constant"`` takes ``q = 1``; the driving
+  torque then fluctuates as ``T0 p2``. A load law on the *measured* spin
+  (``T0 Omega / omega``) would act as a negative torsional damper of T0 / omega, which for
+  the laboratory beam is ten times the critical damping of its torsion mode, so it is not
+  offered.
+
+Initial state: the steady rotation of the undeflected machine (every body with the rates
+of :func:`.geometry.joint_rates`), optionally with the shaft turned rigidly about O by the
+bearing-end angles (gamma0, beta0): the user's small lateral perturbation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ujoint.cases import Case
+from ujoint.errors import InputError
+
+from . import geometry as geo
+
+SHAFTS = ("rigid", "beam")
+BEARINGS = ("fixed", "paper")
+LOADS = ("power", "constant")
+BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
+# Limits of the shear-deformable element: (shear stiffness, bending rotary inertia) scales.
+# x 100 shear leaves 1e-4 of the automotive shear shift; x 1e-3 rotary inertia leaves 4e-6.
+# Larger factors (1e4, 1e-6) made the eigenproblem ill-conditioned (spurious lab modes).
+_THEORY = {"timoshenko": (1.0, 1.0), "rayleigh": (100.0, 1.0), "euler-bernoulli": (100.0, 1e-3)}
+MODEL_NAMES = ("exudyn-rigid", "exudyn-beam")
+DEFAULT_ELEMENTS = 32  # first bending frequency +0.14 % against the converged mesh
+
+# local beam axis (x) -> shaft axis (z): columns are the node's local x, y, z in shaft axes
+_BEAM_AXES = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+
+
+def _exudyn():
+    import exudyn as exu
+
+    return exu
+
+
+@dataclass(frozen=True)
+class Built:
+    """Handles into one assembled Exudyn system."""
+
+    SC: object
+    mbs: object
+    Omega: float
+    T0: float
+    drive_constraint: int
+    end_marker: int
+    shaft_body: int | None
+    nodes: tuple
+    sensors: dict
+    energy_parts: dict = field(default_factory=dict)
+
+
+class ExudynModel:
+    """The multibody machine for one case; :meth:`build` assembles it at (nu, Gamma).
+
+    ``shaft``: ``"rigid"`` or ``"beam"``; ``elements``: beam elements (even, >= 2);
+    ``bearing``: ``"fixed"`` or ``"paper"``; ``load``: ``"power"`` or ``"constant"``;
+    ``cross_inertia``: kg m^2 (default 1 % of the shaft's polar inertia);
+    ``beam_theory``: ``"timoshenko"`` (default: the element as it is, shear-deformable with
+    rotary inertia), ``"rayleigh"`` (shear removed: the paper's flexible model) or
+    ``"euler-bernoulli"`` (shear and bending rotary inertia removed: eq 34).
+    """
+
+    def __init__(self, case: Case, shaft: str = "rigid", elements: int = DEFAULT_ELEMENTS,
+                 bearing: str = "fixed", load: str = "power", cross_inertia: float | None = None,
+                 ramp_revolutions: float = 2.0, beam_theory: str = "timoshenko"):
+        if shaft not in SHAFTS:
+            raise InputError(f"shaft must be one of {SHAFTS}, got {shaft!r}")
+        if bearing not in BEARINGS:
+            raise InputError(f"bearing must be one of {BEARINGS}, got {bearing!r}")
+        if load not in LOADS:
+            raise InputError(f"load must be one of {LOADS}, got {load!r}")
+        if (isinstance(elements, bool) or not isinstance(elements, (int, np.integer))
+                or elements < 2 or elements % 2 or elements > 512):
+            raise InputError(f"elements must be an even integer in 2..512 (a node at mid-span),"
+                             f" got {elements!r}")
+        if cross_inertia is not None and not (math.isfinite(cross_inertia) and cross_inertia > 0):
+            raise InputError(f"cross_inertia must be finite and > 0, got {cross_inertia!r}")
+        if not (math.isfinite(ramp_revolutions) and ramp_revolutions >= 0):
+            raise InputError(f"ramp_revolutions must be finite and >= 0, got {ramp_revolutions!r}")
+        if beam_theory not in BEAM_THEORIES:
+            raise InputError(f"beam_theory must be one of {BEAM_THEORIES}, got {beam_theory!r}")
+        self.case = case
+        self.shaft = shaft
+        self.elements = int(elements)
+        self.bearing = bearing
+        self.load = load
+        self.cross_inertia = 0.01 * case.Jz if cross_inertia is None else float(cross_inertia)
+        self.ramp_revolutions = float(ramp_revolutions)
+        self.beam_theory = beam_theory
+
+    @property
+    def name(self) -> str:
+        return f"exudyn-{self.shaft}"
+
+    def describe(self) -> dict:
+        d = {"shaft": self.shaft, "bearing": self.bearing, "load": self.load,
+             "cross_inertia_kg_m2": self.cross_inertia, "ramp_revolutions": self.ramp_revolutions}
+        if self.shaft == "beam":
+            d.update(elements=self.elements, beam_theory=self.beam_theory)
+        return d
+
+    # ------------------------------------------------------------------------------------
+    def build(self, nu: float, gamma: float, initial=(0.0, 0.0)) -> Built:
+        """Assemble the system at speed ratio ``nu`` (0 = at rest) and torque group ``gamma``.
+
+        ``initial``: bearing-end angles (gamma0, beta0) in rad, a rigid turn of the shaft
+        about O (the lateral perturbation)."""
+        exu = _exudyn()
+        import exudyn.utilities as eu
+
+        c = self.case
+        Omega = float(nu) * c.omega0
+        T0 = c.torque(gamma)
+        l, m = c.length, c.mass
+        D = geo.driving_frame(c.alpha0, c.delta0)
+        K, a1 = D[:, 2], D[:, 0]
+        S = geo.shaft_frame(*initial)
+        k = S[:, 2]
+        C = geo.cross_frame(a1, k)
+        r1, _, w = geo.joint_rates(Omega, K, a1, C[:, 1], k)
+        omega_shaft = w * k
+        omega_cross = Omega * K + r1 * a1
+
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        ground = mbs.CreateGround(referencePosition=[0.0, 0.0, 0.0])
+
+        # Driving shaft: inertia immaterial (speed prescribed); the shaft's, for scale.
+        drive = mbs.CreateRigidBody(
+            referencePosition=[0.0, 0.0, 0.0], referenceRotationMatrix=D,
+            initialAngularVelocity=list(Omega * K),
+            inertia=eu.RigidBodyInertia(mass=m, inertiaTensor=np.diag([c.J, c.J, c.Jz])),
+            nodeType=exu.NodeType.RotationRxyz)
+        mbs.CreateRevoluteJoint(itemNumbers=[ground, drive], position=[0.0, 0.0, 0.0],
+                                axis=list(K))
+        n_drive = mbs.GetObject(drive)["nodeNumber"]
+        n_g = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+        m_g = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=n_g, coordinate=0))
+        m_spin = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=n_drive, coordinate=5))
+        # Rxyz angles with reference R = Rx Ry Rz: the z increment turns about local z = K.
+        drive_cc = mbs.AddObject(eu.CoordinateConstraint(
+            markerNumbers=[m_g, m_spin],
+            offsetUserFunction=lambda mbs_, t, item, off: Omega * t,
+            offsetUserFunction_t=lambda mbs_, t, item, off: Omega))
+
+        ic = self.cross_inertia
+        cross = mbs.CreateRigidBody(
+            referencePosition=[0.0, 0.0, 0.0], referenceRotationMatrix=C,
+            initialAngularVelocity=list(omega_cross),
+            inertia=eu.RigidBodyInertia(mass=0.01 * m, inertiaTensor=ic * np.eye(3)),
+            nodeType=exu.NodeType.RotationRotationVector)
+        mbs.CreateRevoluteJoint(itemNumbers=[drive, cross], position=[0.0, 0.0, 0.0],
+                                axis=list(a1))
+
+        if self.shaft == "rigid":
+            parts = self._rigid_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
+        else:
+            parts = self._beam_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
+        end_marker, axis_local, shaft_body, nodes, end_ref = parts
+
+        self._bearing(mbs, eu, exu, ground, end_marker, end_ref, parts)
+        self._load(mbs, eu, exu, end_marker, axis_local, Omega, T0)
+        sensors = self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross)
+        mbs.Assemble()
+        return Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
+                     end_marker=end_marker, shaft_body=shaft_body, nodes=nodes,
+                     sensors=sensors, energy_parts={"cross": cross})
+
+    # ---- driven shaft variants -------------------------------------------------------------
+    def _rigid_shaft(self, mbs, eu, exu, S, omega_shaft, cross, a2):
+        c = self.case
+        l, m = c.length, c.mass
+        inertia = eu.RigidBodyInertia(
+            mass=m, inertiaTensor=np.diag([m * l**2 / 12.0, m * l**2 / 12.0, c.Jz]),
+            com=[0.0, 0.0, 0.5 * l], inertiaTensorAtCOM=True)
+        body = mbs.CreateRigidBody(
+            referencePosition=[0.0, 0.0, 0.0], referenceRotationMatrix=S,
+            initialVelocity=[0.0, 0.0, 0.0], initialAngularVelocity=list(omega_shaft),
+            inertia=inertia, nodeType=exu.NodeType.RotationRotationVector)
+        mbs.CreateRevoluteJoint(itemNumbers=[cross, body], position=[0.0, 0.0, 0.0],
+                                axis=list(a2))
+        end = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, l]))
+        return end, np.array([0.0, 0.0, 1.0]), body, (), S @ np.array([0.0, 0.0, l])
+
+    def _beam_shaft(self, mbs, eu, exu, S, omega_shaft, cross, a2):
+        c = self.case
+        n, l = self.elements, c.length
+        R = S @ _BEAM_AXES
+        rotvec = list(eu.RotationMatrix2RotationVector(R))
+        w_local = list(R.T @ omega_shaft)
+        nodes = []
+        for i in range(n + 1):
+            p = S @ np.array([0.0, 0.0, l * i / n])
+            v = np.cross(omega_shaft, p)
+            nodes.append(mbs.AddNode(eu.NodeRigidBodyRotVecLG(
+                referenceCoordinates=list(p) + rotvec,
+                initialVelocities=list(v) + w_local)))
+        sec = exu.BeamSection()
+        shear, rotary = _THEORY[self.beam_theory]
+        EA = c.youngs_modulus * c.area
+        kGA = shear * c.shear_correction * c.shear_modulus * c.area
+        EI = c.bending_stiffness
+        sec.stiffnessMatrix = np.diag([EA, kGA, kGA, c.torsional_stiffness, EI, EI])
+        jp = c.polar_inertia_per_length
+        sec.inertia = np.diag([jp, 0.5 * jp * rotary, 0.5 * jp * rotary])
+        sec.massPerLength = c.mass_per_length
+        for i in range(n):
+            mbs.AddObject(eu.ObjectBeamGeometricallyExact(
+                nodeNumbers=[nodes[i], nodes[i + 1]], length=l / n, sectionData=sec))
+        root = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0]))
+        mbs.CreateRevoluteJoint(itemNumbers=[cross, root], position=[],
+                                axis=list(a2))
+        end = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1]))
+        return end, np.array([1.0, 0.0, 0.0]), None, tuple(nodes), S @ np.array([0.0, 0.0, l])
+
+    # ---- bearing and load ------------------------------------------------------------------
+    def _bearing(self, mbs, eu, exu, ground, end_marker, end_ref, parts):
+        c = self.case
+        l = c.length
+        g_marker = mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=ground,
+                                                       localPosition=[0.0, 0.0, l]))
+        if self.bearing == "fixed":
+            mbs.AddObject(eu.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[g_marker, end_marker], stiffness=[c.kx, c.ky, 0.0],
+                damping=[c.cx, c.cy, 0.0]))
+            return
+        state = self._end_state_reader(parts)
+
+        def paper_force(mbs_, t, load):
+            p, v = state(mbs_)
+            r = float(np.linalg.norm(p))
+            kk = p / r
+            kd = (v - (v @ kk) * kk) / r
+            g, b = geo.angles_from_axis(kk)
+            cg, sg, cb, sb = math.cos(g), math.sin(g), math.cos(b), math.sin(b)
+            gd = -kd[1] / cg
+            bd = (kk[2] * kd[0] - kk[0] * kd[2]) / (kk[0] ** 2 + kk[2] ** 2)
+            i2 = np.array([cb, 0.0, -sb])
+            j2 = np.array([sb * sg, cg, cb * sg])
+            fi = -c.kx * l * sb - c.cx * l * bd * cg
+            fj = c.ky * l * sg * cb + c.cy * l * gd
+            return list(fi * i2 + fj * j2)
+
+        mbs.AddLoad(eu.LoadForceVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
+                                       loadVectorUserFunction=paper_force))
+
+    def _end_state_reader(self, parts):
+        exu = _exudyn()
+        _, _, body, nodes, _ = parts
+        cur = exu.ConfigurationType.Current
+        l = self.case.length
+        if body is not None:
+            def state(mbs_):
+                return (np.asarray(mbs_.GetObjectOutputBody(body, exu.OutputVariableType.Position,
+                                                            [0.0, 0.0, l], cur)),
+                        np.asarray(mbs_.GetObjectOutputBody(body, exu.OutputVariableType.Velocity,
+                                                            [0.0, 0.0, l], cur)))
+        else:
+            last = nodes[-1]
+
+            def state(mbs_):
+                return (np.asarray(mbs_.GetNodeOutput(last, exu.OutputVariableType.Position, cur)),
+                        np.asarray(mbs_.GetNodeOutput(last, exu.OutputVariableType.Velocity, cur)))
+        return state
+
+    def load_torque(self, t, Omega: float, T0: float):
+        """T_L(t) = T0 s(t) q(t), N m (see the module docstring); arrays allowed."""
+        t = np.asarray(t, dtype=float)
+        t_r = self._ramp_time(Omega)
+        s = np.where(t >= t_r, 1.0, 0.5 * (1.0 - np.cos(np.pi * t / max(t_r, 1e-300))))
+        if self.load == "power":
+            return T0 * s / geo.nominal_speed_ratio(Omega * t, self.case.alpha0, self.case.delta0)
+        return T0 * s
+
+    def _ramp_time(self, Omega):
+        return 2.0 * math.pi * self.ramp_revolutions / Omega if Omega > 0 else 0.0
+
+    def _load(self, mbs, eu, exu, end_marker, axis_local, Omega, T0):
+        if T0 == 0.0:
+            return
+        # Scalar twin of load_torque: Exudyn calls it several times per step.
+        ax, ay, az = (-float(x) for x in axis_local)
+        t_r = self._ramp_time(Omega)
+        ratio = geo.speed_ratio_function(self.case.alpha0, self.case.delta0)
+        power = self.load == "power"
+
+        def torque(mbs_, t, load):
+            s = 1.0 if t >= t_r else 0.5 * (1.0 - math.cos(math.pi * t / t_r))
+            T = T0 * s / ratio(Omega * t) if power else T0 * s
+            return [T * ax, T * ay, T * az]
+
+        mbs.AddLoad(eu.LoadTorqueVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
+                                        bodyFixed=True, loadVectorUserFunction=torque))
+
+    # ---- sensors -------------------------------------------------------------------------------
+    def _sensors(self, mbs, exu, drive_cc, body, nodes, cross):
+        import exudyn.utilities as eu
+
+        ovt = exu.OutputVariableType
+        l = self.case.length
+        s = {"torque": mbs.AddSensor(eu.SensorObject(objectNumber=drive_cc, storeInternal=True,
+                                                      writeToFile=False, outputVariableType=ovt.Force))}
+        if body is not None:
+            def at(z, var):
+                return mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=[0.0, 0.0, z],
+                                                   storeInternal=True, writeToFile=False,
+                                                   outputVariableType=var))
+            s.update(end=at(l, ovt.Position), mid=at(0.5 * l, ovt.Position),
+                     end_v=at(l, ovt.Velocity), spin=at(l, ovt.AngularVelocityLocal),
+                     com_v=at(0.5 * l, ovt.Velocity), omega=at(0.0, ovt.AngularVelocity))
+            spin_axis = 2
+        else:
+            def node(i, var):
+                return mbs.AddSensor(eu.SensorNode(nodeNumber=nodes[i], storeInternal=True,
+                                                   writeToFile=False, outputVariableType=var))
+            s.update(end=node(-1, ovt.Position), mid=node(len(nodes) // 2, ovt.Position),
+                     end_v=node(-1, ovt.Velocity), spin=node(-1, ovt.AngularVelocityLocal))
+            spin_axis = 0
+        s["cross_omega"] = mbs.AddSensor(eu.SensorBody(bodyNumber=cross, storeInternal=True,
+                                                       writeToFile=False,
+                                                       outputVariableType=ovt.AngularVelocity))
+        s["_spin_axis"] = spin_axis
+        return s

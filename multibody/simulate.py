@@ -1,0 +1,264 @@
+"""Time integration of the multibody machine, with loud failures.
+
+Integrator: Exudyn's implicit generalized-alpha (second order, index-3 constraints) at a
+fixed step of ``1 / steps_per_rev`` driving revolution, spectral radius 0.8 (1.0 diverged
+with these constraints; 0.8 damps the beam's torsion and axial modes, ~1e4 rad/s, while
+the measured algorithmic damping of the lateral modes at 256 steps per revolution is below
+2e-6, a thousandth of the bearing damping; see docs/multibody.md for the step study).
+Rigid shaft: modified Newton (Jacobian kept across steps); beam: modified Newton with the
+Jacobian rebuilt once per step, sparse LU.
+
+Failures are loud: a Newton failure, a non-finite state, a driven spin ratio outside the
+kinematically possible band ``[cos(theta), 1 / cos(theta)]`` (theta: the nominal joint
+angle plus the sanity bound on the shaft's own angle), or a bearing-end lateral
+displacement beyond ``max_deflection`` (default l / 2, i.e. 30 deg) stops the run and
+raises :class:`ujoint.errors.SolverError` naming the case, the model and the simulated
+time. No partial result is returned as success.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ujoint.errors import InputError, SolverError
+from ujoint.results import ResponseResult
+
+from . import geometry as geo
+from .model import ExudynModel
+
+
+@dataclass(frozen=True)
+class StepSettings:
+    """Solver settings; the defaults per shaft come from :func:`default_settings`."""
+
+    steps_per_rev: int = 256
+    samples_per_rev: int = 64
+    spectral_radius: float = 0.8
+    newton_rtol: float = 1e-8
+    newton_atol: float = 1e-10
+    modified_newton: bool = True
+    jacobian_every_step: bool = False
+    sparse: bool = False
+    threads: int = 1
+    # Exudyn's own defaults, kept switchable for the benchmark baseline only: a solution
+    # file every 0.01 s and step halving on a Newton failure (which would hide failures).
+    solution_file: bool = False
+    adaptive_step: bool = False
+
+    def check(self):
+        if not (isinstance(self.steps_per_rev, (int, np.integer)) and self.steps_per_rev >= 8):
+            raise InputError(f"steps_per_rev must be an integer >= 8, got {self.steps_per_rev!r}")
+        if (not isinstance(self.samples_per_rev, (int, np.integer)) or self.samples_per_rev < 2
+                or self.steps_per_rev % self.samples_per_rev):
+            raise InputError(f"samples_per_rev must divide steps_per_rev ({self.steps_per_rev}),"
+                             f" got {self.samples_per_rev!r}")
+        if not (isinstance(self.threads, (int, np.integer)) and 1 <= self.threads <= 64):
+            raise InputError(f"threads must be an integer in 1..64, got {self.threads!r}")
+        if not 0.0 <= self.spectral_radius < 1.0:
+            raise InputError(f"spectral_radius must lie in [0, 1), got {self.spectral_radius!r}")
+        for name in ("newton_rtol", "newton_atol"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise InputError(f"{name} must be finite and > 0, got {v!r}")
+
+
+STEPS_PER_PERIOD = 320
+
+
+def resolved_modes(model: ExudynModel, nu: float) -> list[float]:
+    """Natural frequencies (nu_n) the step must resolve at speed ratio ``nu``.
+
+    Always the bearing (rigid-like) modes ``sqrt(Kx~), sqrt(Ky~)``; for the beam also its
+    bending modes up to ``4 nu``, the second harmonic of the 2 nu excitation (modes above it
+    respond quasi-statically, and generalized-alpha damps their unresolved part). Bending
+    frequencies are bounded by the pinned-free values ``(n + 1/4)^2`` (1.5625, 5.06, ...),
+    taken 2 % high so that the bound does not depend on the spring or the mesh."""
+    c = model.case
+    modes = [math.sqrt(c.Kx_t), math.sqrt(c.Ky_t)]
+    if model.shaft == "beam":
+        n = 1
+        while 1.02 * (n + 0.25) ** 2 <= 4.0 * nu:
+            modes.append(1.02 * (n + 0.25) ** 2)
+            n += 1
+    return modes
+
+
+def default_steps(model: ExudynModel, nu: float) -> int:
+    """Steps per driving revolution: 320 per period of the fastest resolved mode
+    (:func:`resolved_modes`), at least 256, rounded up to a multiple of 64 (the output
+    rate). The step study (docs/multibody.md) gives 0.2-0.4 % of the peak over 20
+    revolutions of forced resonance at this density."""
+    per_rev = STEPS_PER_PERIOD * max(resolved_modes(model, nu)) / nu
+    return int(64 * math.ceil(max(256.0, per_rev) / 64.0))
+
+
+def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> StepSettings:
+    """Settings chosen by the step and mesh study (docs/multibody.md); ``nu`` sets the step
+    (:func:`default_steps`; 256 per revolution without it)."""
+    steps = 256 if nu is None else default_steps(model, nu)
+    if model.shaft == "rigid":
+        base = StepSettings(steps_per_rev=steps)
+    else:
+        # Modified Newton with a fresh Jacobian every step: keeping it across steps let an
+        # unloaded straight beam drift 0.2 mm; full Newton is 1.5x slower for the same result.
+        # 1e-7 N is the tightest residual the beam reaches (1e-8 fails under load).
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, jacobian_every_step=True,
+                            sparse=True)
+    return StepSettings(**{**base.__dict__, **changes})
+
+
+@dataclass
+class MultibodyResult(ResponseResult):
+    """A :class:`ResponseResult` plus the raw sensor histories (SI, global frame)."""
+
+    raw: dict = field(default_factory=dict)
+
+
+def _settings(exu, st: StepSettings, t_end: float, n_steps: int, sample_dt: float):
+    s = exu.SimulationSettings()
+    ti = s.timeIntegration
+    ti.endTime = t_end
+    ti.numberOfSteps = n_steps
+    ti.adaptiveStep = st.adaptive_step  # off: a step that fails is a failure, not a retry
+    ti.verboseMode = 0
+    ti.generalizedAlpha.spectralRadius = st.spectral_radius
+    ti.newton.relativeTolerance = st.newton_rtol
+    ti.newton.absoluteTolerance = st.newton_atol
+    ti.newton.useModifiedNewton = st.modified_newton
+    ti.newton.modifiedNewtonJacUpdatePerStep = st.jacobian_every_step
+    s.parallel.numberOfThreads = st.threads
+    s.solution.file.write = st.solution_file
+    if st.solution_file:
+        import os
+        import tempfile
+
+        s.solution.file.name = os.path.join(tempfile.gettempdir(), "ujoint_exudyn_solution.txt")
+    s.solution.sensors.writePeriod = sample_dt * (1.0 - 1e-9)
+    s.show.computationTime = False
+    if st.sparse:
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    return s
+
+
+def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
+             initial=(0.0, 0.0), settings: StepSettings | None = None,
+             max_deflection: float | None = None) -> MultibodyResult:
+    """Integrate the machine at (nu, Gamma) over ``revolutions`` driving turns.
+
+    ``initial``: bearing-end angles (gamma0, beta0), rad. Output sampled
+    ``settings.samples_per_rev`` times per driving revolution, in the paper's coordinates.
+    """
+    for name, value in (("nu", nu), ("revolutions", revolutions)):
+        if not (np.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be finite and > 0, got {value!r}")
+    if not (np.isfinite(gamma) and gamma >= 0):
+        raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
+    g0, b0 = (float(x) for x in initial)
+    if not (abs(g0) < 0.5 and abs(b0) < 0.5):
+        raise InputError(f"initial angles must be small (|angle| < 0.5 rad), got {initial!r}")
+    st = settings or default_settings(model, nu)
+    st.check()
+    c = model.case
+    l = c.length
+    bound = 0.5 * l if max_deflection is None else float(max_deflection)
+    if not (math.isfinite(bound) and bound > 0):
+        raise InputError(f"max_deflection must be finite and > 0, got {max_deflection!r}")
+
+    exu = __import__("exudyn")
+    built = model.build(nu, gamma, initial=(g0, b0))
+    mbs, Omega = built.mbs, built.Omega
+    T_rev = 2.0 * math.pi / Omega
+    n_steps = int(round(st.steps_per_rev * revolutions))
+    t_end = n_steps * T_rev / st.steps_per_rev
+    where = f"{c.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}"
+
+    theta = geo.joint_angle(c.alpha0, c.delta0) + math.asin(min(1.0, bound / l))
+    lo, hi = math.cos(min(theta, 1.4)), 1.0 / math.cos(min(theta, 1.4))
+    trouble: list[str] = []
+    cur = exu.ConfigurationType.Current
+    ovt = exu.OutputVariableType
+    axis = built.sensors["_spin_axis"]
+    if built.shaft_body is not None:
+        def probe(mbs_):
+            p = mbs_.GetObjectOutputBody(built.shaft_body, ovt.Position, [0.0, 0.0, l], cur)
+            w = mbs_.GetObjectOutputBody(built.shaft_body, ovt.AngularVelocityLocal,
+                                         [0.0, 0.0, l], cur)
+            return p, w
+    else:
+        last = built.nodes[-1]
+
+        def probe(mbs_):
+            return (mbs_.GetNodeOutput(last, ovt.Position, cur),
+                    mbs_.GetNodeOutput(last, ovt.AngularVelocityLocal, cur))
+
+    def watch(mbs_, t):
+        p, w = probe(mbs_)
+        t_state = t - T_rev / st.steps_per_rev  # the state is that of the step's start
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(w))):
+            trouble.append(f"non-finite state at t = {t_state:.6g} s")
+            return False
+        lateral = math.hypot(p[0], p[1])
+        if lateral > bound:
+            trouble.append(f"bearing-end displacement {1e3 * lateral:.4g} mm beyond the sanity "
+                           f"bound {1e3 * bound:.4g} mm at t = {t_state:.6g} s")
+            return False
+        ratio = w[axis] / Omega
+        if not lo <= ratio <= hi:
+            trouble.append(f"driven spin ratio {ratio:.6g} outside the kinematically possible "
+                           f"band [{lo:.4f}, {hi:.4f}] at t = {t_state:.6g} s")
+            return False
+        return True
+
+    mbs.SetPreStepUserFunction(watch)
+    sim = _settings(exu, st, t_end, n_steps, T_rev / st.samples_per_rev)
+    wall = time.perf_counter()
+    detail = ""
+    printing = exu.config.printToConsole
+    exu.config.printToConsole = False  # its failure banner would corrupt --json output
+    try:
+        ok = exu.SolveDynamic(mbs, sim, showHints=False, showCausingItems=False)
+    except Exception as exc:  # Exudyn raises when Newton or the linear solver gives up
+        ok = False
+        detail = f" (Exudyn: {str(exc).strip().splitlines()[-1] if str(exc).strip() else exc!r})"
+    finally:
+        exu.config.printToConsole = printing
+    wall = time.perf_counter() - wall
+    t_now = mbs.systemData.GetTime()
+    rev = f"revolution {Omega * t_now / 2 / math.pi:.2f}"
+    if trouble:
+        raise SolverError(f"{where}: {trouble[0]} ({rev}); no result")
+    if not ok or t_now < t_end * (1.0 - 1e-9):
+        raise SolverError(f"{where}: Newton iteration failed at t = {t_now:.6g} s ({rev}){detail};"
+                          f" reduce the step (steps_per_rev) or loosen newton_atol; no result")
+
+    raw = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in built.sensors.items()
+           if not k.startswith("_")}
+    return _result(model, built, nu, gamma, raw, st, wall, n_steps, where)
+
+
+def _result(model, built, nu, gamma, raw, st, wall, n_steps, where):
+    t = raw["end"][:, 0]
+    n = min(len(v) for v in raw.values())
+    raw = {k: v[:n] for k, v in raw.items()}
+    t = t[:n]
+    if not all(np.allclose(v[:, 0], t) for v in raw.values()):
+        raise SolverError(f"{where}: sensor histories are not aligned in time; no result")
+    for k, v in raw.items():
+        if not np.all(np.isfinite(v)):
+            raise SolverError(f"{where}: non-finite sensor '{k}'; no result")
+    end, mid = raw["end"][:, 1:4], raw["mid"][:, 1:4]
+    g, b = geo.angles_from_axis(end)
+    outputs = {"gamma": g, "beta": b, "U@0.5": mid[:, 0], "V@0.5": mid[:, 1],
+               "U@1": end[:, 0], "V@1": end[:, 1],
+               "spin": raw["spin"][:, 1 + built.sensors["_spin_axis"]] / built.Omega,
+               "torque": -raw["torque"][:, 1]}  # the multiplier is the reaction on the drive
+    settings = {**model.describe(), **st.__dict__, "steps": n_steps,
+                "wall_seconds": wall, "wall_seconds_per_rev": wall / (built.Omega * t[-1] / 2 / np.pi)}
+    x = np.vstack([outputs[k] for k in outputs])
+    return MultibodyResult(case=model.case.name, model=model.name, nu=float(nu),
+                           gamma=float(gamma), tau=built.Omega * t, x=x, outputs=outputs,
+                           settings=settings, raw=raw)

@@ -1,0 +1,240 @@
+"""The Exudyn multibody model against closed forms, conservation laws and the reduced models.
+
+Expected values come from outside the model: the exact Hooke-joint ratio and its expansion
+(:mod:`reduced_models.kinematics`, closed forms), sqrt(K l^2 / J), the roots of eq 34
+(own root finder in ``test_frequencies``), energy conservation, and the reduced models.
+Runs are short (a few revolutions); long studies live in ``benchmarks/``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from multibody import make_model
+from multibody.energy import energy_balance
+from multibody.frequencies import natural_frequencies
+from multibody.geometry import nominal_speed_ratio
+from multibody.simulate import default_settings, simulate
+from reduced_models import FlexibleLinear, RigidNonlinear
+from reduced_models.frequencies import natural_frequencies as reduced_frequencies
+from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
+from reduced_models.response import simulate as reduced_simulate
+from tests.test_frequencies import eb_frequencies
+from ujoint.errors import InputError, SolverError
+
+
+def _spin_error(case, form, steps=1024, revolutions=2):
+    """Largest |omega/Omega - form| of an unloaded exudyn-rigid run (shaft on its axis)."""
+    m = make_model("exudyn-rigid", case)
+    st = default_settings(m, steps_per_rev=steps, newton_rtol=1e-10, newton_atol=1e-12)
+    r = simulate(m, 0.067, 0.0, revolutions, settings=st)
+    return float(np.max(np.abs(r.outputs["spin"] - form(r.tau, case.alpha0, case.delta0))))
+
+
+def test_geometry_speed_ratio_is_the_exact_hooke_formula(lab):
+    tau = np.linspace(0.0, 7.0, 101)
+    for a, d in ((0.17, 0.17), (0.3, -0.1), (0.0, 0.4)):
+        assert nominal_speed_ratio(tau, a, d) == pytest.approx(p2_exact(tau, a, d), abs=1e-14)
+
+
+def test_driven_spin_matches_exact_hooke_joint_ratio(lab):
+    # 1024 steps per revolution, tight Newton: the generalized-alpha velocity error (second
+    # order; 6.8e-6 at 256, 4.6e-7 at 1024 measured) is below the issue's 1e-6.
+    assert _spin_error(lab, p2_exact) <= 1e-6
+
+
+def test_driven_spin_against_eq6_is_order_angle_4_and_erratum(lab):
+    """The corrected second-order ratio misses the spin by O(angle^4); eq 6 as printed by
+    O(angle^2) (its mean is 1 - (a0^2 + d0^2)/2, the erratum in kinematics.py)."""
+    small, large = (lab.replace(alpha0=math.radians(a), delta0=math.radians(a)) for a in (6, 12))
+    e2 = [_spin_error(c, p2_second_order, steps=1024) for c in (small, large)]
+    e6 = [_spin_error(c, p2_paper, steps=1024) for c in (small, large)]
+    assert 12.0 < e2[1] / e2[0] < 20.0  # doubling the angle: x 16
+    assert 3.5 < e6[1] / e6[0] < 4.5  # x 4
+    assert e6[0] == pytest.approx(math.radians(6) ** 2, rel=0.05)  # the constant offset
+
+
+@pytest.mark.parametrize("name", ["exudyn-rigid", "exudyn-beam"])
+def test_straight_unloaded_shaft_stays_on_its_axis(lab, name):
+    case = lab.replace(alpha0=0.0, delta0=0.0)
+    m = make_model(name, case, elements=8 if name == "exudyn-beam" else None)
+    r = simulate(m, 0.067, 0.0, 3)
+    # the beam's Newton residual floor (1e-7 N) allows ~1e-12 m and a spin error of 2e-8
+    assert r.peak("U@1") < 1e-9 and r.peak("V@1") < 1e-9
+    assert r.outputs["spin"] == pytest.approx(1.0, abs=1e-7)
+
+
+def test_energy_conserved_without_damping_and_torque(lab):
+    """Angled joint, 1 and 2 deg perturbation, no dampers, no load: the driving constraint's
+    work equals the change of mechanical energy. Tolerance 1e-4 of the energy content:
+    measured 1.5e-5 at 1024 steps per revolution (generalized-alpha's energy error)."""
+    m = make_model("exudyn-rigid", lab.replace(cx=0.0, cy=0.0))
+    st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
+    r = simulate(m, 0.0605, 0.0, 10, initial=(0.02, 0.03), settings=st)
+    eb = energy_balance(m, r)
+    assert eb.dissipated[-1] == 0.0 and eb.load_work[-1] == 0.0
+    assert eb.relative_residual() < 1e-4
+
+
+def test_power_balance_with_load_and_damping(lab):
+    """W_drive + W_load - D = Delta(KE + PE) at the forced-resonance point. Tolerance 1e-5
+    of the transmitted work (measured 8e-6 at 256 steps, 5e-7 at 1024) and 1 % of the
+    dissipated energy, the smallest term."""
+    m = make_model("exudyn-rigid", lab)
+    st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
+    r = simulate(m, 0.0605, 0.0002, 10, initial=(0.02, 0.03), settings=st)
+    eb = energy_balance(m, r)
+    assert eb.relative_residual() < 1e-5
+    assert abs(eb.residual[-1]) < 0.01 * eb.dissipated[-1]
+    # the driving torque averages T0 (power-consistent load): within the inertial share
+    assert np.mean(r.outputs["torque"][r.revolutions > 5]) == pytest.approx(lab.torque(0.0002),
+                                                                             rel=0.03)
+
+
+@pytest.mark.parametrize("case_name", ["lab", "automotive"])
+def test_rigid_frequencies_are_sqrt_k(case_name, request):
+    """sqrt(K~) within 5e-5 with a straight joint: damping lowers the damped frequency by
+    zeta^2 / 2 (1.5e-5 automotive) and the cross-piece (1 % of the polar inertia) turns with
+    a tilt about the driving arm (2.3e-5 automotive); laboratory < 1e-6. At the 10/10 deg
+    joint a tilt also turns the shaft about its axis (Hooke coupling), adding polar inertia:
+    -1e-4 for the automotive tube (eta = 4.6e-3). The issue asks 0.5 %."""
+    case = request.getfixturevalue(case_name)
+    expect = sorted([math.sqrt(case.Kx_t), math.sqrt(case.Ky_t)])
+    straight = natural_frequencies(make_model("exudyn-rigid", case.replace(alpha0=0.0, delta0=0.0)))
+    assert straight.nu_n == pytest.approx(expect, rel=5e-5)
+    r = natural_frequencies(make_model("exudyn-rigid", case))
+    assert r.nu_n == pytest.approx(expect, rel=2e-4)
+    assert set(r.to_dict()) >= {"case", "model", "nu", "nu_n", "damping_ratio", "whirl"}
+
+
+@pytest.mark.parametrize("case_name", ["lab", "automotive"])
+def test_beam_bending_frequency_converges_to_eq34(case_name, request):
+    """Euler-Bernoulli limit of the beam, 8/16/32/64 elements, against the exact root of
+    eq 34: errors fall about 4x per doubling (two-node elements; measured 2.24, 0.55, 0.13,
+    0.02 % automotive), 64 elements are within 0.05 %, and the Richardson extrapolation of
+    32 and 64 is within 2e-4; the rigid-like modes are within 0.05 % at every mesh. Straight joint, as eq 34
+    assumes: at 10/10 deg the automotive y-plane bending mode is 0.08 % lower (the Hooke
+    coupling of root slope and spin, see test_rigid_frequencies_are_sqrt_k). Cross-piece
+    inertia 1e-6 of the polar inertia: the default 1 % turns with the root slope of the
+    y-plane mode and lowers it by 2e-4 (automotive)."""
+    case = request.getfixturevalue(case_name).replace(alpha0=0.0, delta0=0.0)
+    exact = {"x-plane": eb_frequencies(case.kx_beam, 2), "y-plane": eb_frequencies(case.ky_beam, 2)}
+    errs, freqs = [], []
+    for n in (8, 16, 32, 64):
+        r = natural_frequencies(make_model("exudyn-beam", case, elements=n,
+                                           beam_theory="euler-bernoulli",
+                                           cross_inertia=1e-6 * case.Jz), n_modes=4)
+        kinds = r.extras["kind"]
+        ref = np.array([exact[k][kinds[:i].count(k)] for i, k in enumerate(kinds)])
+        e = r.nu_n / ref - 1.0
+        assert np.all(np.abs(e[:2]) < 5e-4)
+        errs.append(np.max(np.abs(e[2:])))
+        freqs.append(r.nu_n[2:] / ref[2:])
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    # second order until the 1e-4 left by the x 100 shear stiffness shows at 64 elements
+    assert np.all((ratios[:2] > 3.5) & (ratios[:2] < 5.0)), (errs, ratios)
+    assert errs[-1] < 5e-4
+    richardson = (4.0 * freqs[-1] - freqs[-2]) / 3.0
+    assert np.all(np.abs(richardson - 1.0) < 2e-4), richardson
+
+
+def test_beam_rayleigh_limit_matches_weak_form_reduced_model(lab, automotive):
+    """With shear removed the beam is a Rayleigh beam; its first bending pair agrees with
+    the reduced flexible model in the weak (consistent) rotary form to the mesh error
+    (+0.14 % at 32 elements), not with the paper's strong form on the automotive shaft."""
+    for case in (lab, automotive):
+        mb = natural_frequencies(make_model("exudyn-beam", case, elements=32,
+                                            beam_theory="rayleigh"), n_modes=4).nu_n
+        red = reduced_frequencies(FlexibleLinear(case, terms=6, rotary="consistent")).nu_n[:4]
+        assert mb == pytest.approx(red, rel=2.5e-3)
+
+
+def test_exudyn_rigid_follows_reduced_nonlinear_model(lab):
+    """Same bearing law (fixed axes), torque applied at once in both: at nu = 0.04 (no
+    resonance) the bearing-end angles agree to 2 % of their peak over 15 revolutions.
+    Measured: 0.35 % (gamma) and 0.93 % (beta) at the default 960 steps per revolution;
+    0.29 % and 0.73 % at 4096, the modelling difference (the reduced model takes the spin
+    and the joint moment from the undeflected joint)."""
+    m = make_model("exudyn-rigid", lab, ramp_revolutions=0.0)
+    r = simulate(m, 0.04, 0.0002, 15)
+    red = reduced_simulate(RigidNonlinear(lab, bearing="fixed"), 0.04, 0.0002, 15)
+    for k in ("gamma", "beta"):
+        dev = np.max(np.abs(r.outputs[k] - red.outputs[k]))
+        assert dev < 0.02 * red.peak(k), k
+
+
+def test_paper_bearing_law_follows_reduced_paper_law(lab):
+    """The paper's bearing law (eqs 9-12) in both models from a 5 / 3 deg start: 3 % of the
+    peak (measured 1.1 % gamma, 0.54 % beta)."""
+    g0, b0 = math.radians(5.0), math.radians(3.0)
+    m = make_model("exudyn-rigid", lab, bearing="paper", ramp_revolutions=0.0)
+    r = simulate(m, 0.0605, 0.0002, 8, initial=(g0, b0))
+    red = reduced_simulate(RigidNonlinear(lab, bearing="paper"), 0.0605, 0.0002, 8,
+                           np.array([g0, b0, 0.0, 0.0]))
+    for k in ("gamma", "beta"):
+        assert np.max(np.abs(r.outputs[k] - red.outputs[k])) < 0.03 * red.peak(k), k
+
+
+def test_time_step_convergence_of_reference_response(lab):
+    """Forced-resonance response, 8 revolutions: the default step (640 per revolution here)
+    lies within 0.5 % of the peak from a 4x finer run, and halving it cuts the deviation
+    about 4x (second order)."""
+    m = make_model("exudyn-rigid", lab)
+    n0 = default_settings(m, 0.0605).steps_per_rev
+    runs = {k: simulate(m, 0.0605, 0.0002, 8, settings=default_settings(m, steps_per_rev=k * n0))
+            for k in (1, 2, 4)}
+    dev = {k: np.max(np.abs(runs[k].outputs["U@1"] - runs[4].outputs["U@1"]))
+           / runs[4].peak("U@1") for k in (1, 2)}
+    assert dev[1] < 5e-3
+    assert dev[2] < dev[1] / 2.5
+
+
+# ---- failures are loud ---------------------------------------------------------------------
+def test_displacement_beyond_sanity_bound_stops_the_run(lab):
+    m = make_model("exudyn-rigid", lab)
+    with pytest.raises(SolverError, match=r"laboratory, exudyn-rigid.*sanity bound.*t = "):
+        simulate(m, 0.067, 0.001, 3, max_deflection=1e-4)
+
+
+def test_spin_outside_kinematic_band_stops_the_run(lab):
+    m = make_model("exudyn-rigid", lab)
+    with pytest.raises(SolverError, match=r"spin ratio .* outside the kinematically possible"):
+        simulate(m, 0.067, 1.0, 2, max_deflection=1e3,
+                 settings=default_settings(m, steps_per_rev=64))
+
+
+def test_newton_failure_is_reported_not_returned(lab):
+    """Exudyn's default absolute tolerance (1e-10 N) is below the beam's round-off residual
+    (EA ~ 3.7e6 N): Newton fails, and the run says so (notes.md)."""
+    m = make_model("exudyn-beam", lab, elements=8)
+    with pytest.raises(SolverError, match=r"exudyn-beam.*Newton iteration failed at t = "):
+        simulate(m, 0.067, 0.0008, 1, settings=default_settings(m, newton_atol=1e-10,
+                                                                modified_newton=True))
+
+
+def test_bad_arguments(lab):
+    with pytest.raises(InputError, match="elements"):
+        make_model("exudyn-beam", lab, elements=7)
+    with pytest.raises(InputError, match="elements applies to exudyn-beam"):
+        make_model("exudyn-rigid", lab, elements=8)
+    with pytest.raises(InputError, match="bearing"):
+        make_model("exudyn-rigid", lab, bearing="soft")
+    with pytest.raises(InputError, match="nu must be 0"):
+        natural_frequencies(make_model("exudyn-rigid", lab), nu=0.1)
+    m = make_model("exudyn-rigid", lab)
+    with pytest.raises(InputError, match="nu"):
+        simulate(m, 0.0, 0.0, 1)
+    with pytest.raises(InputError, match="samples_per_rev"):
+        simulate(m, 0.05, 0.0, 1, settings=default_settings(m, samples_per_rev=100))
+
+
+def test_result_saves_and_plots(lab, tmp_path):
+    from ujoint.plotting import save
+
+    r = simulate(make_model("exudyn-beam", lab, elements=8), 0.0605, 0.0002, 2)
+    r.save(tmp_path / "run.npz")
+    data = np.load(tmp_path / "run.npz")
+    assert set(data.files) >= {"tau", "out_gamma", "out_U@0.5", "out_spin", "out_torque"}
+    save(r.plot(["U@0.5", "V@0.5"]), tmp_path / "run.png")
+    assert (tmp_path / "run.png").stat().st_size > 1000
