@@ -350,8 +350,10 @@ class ExudynModel:
             def node(i, var):
                 return mbs.AddSensor(eu.SensorNode(nodeNumber=nodes[i], storeInternal=True,
                                                    writeToFile=False, outputVariableType=var))
+            # spin at the joint end: the bearing end adds the torsional vibration, whose
+            # rate is large (torsion mode ~1e4 rad/s) even for micro-radian twists
             s.update(end=node(-1, ovt.Position), mid=node(len(nodes) // 2, ovt.Position),
-                     end_v=node(-1, ovt.Velocity), spin=node(-1, ovt.AngularVelocityLocal))
+                     end_v=node(-1, ovt.Velocity), spin=node(0, ovt.AngularVelocityLocal))
             spin_axis = 0
         s["cross_omega"] = mbs.AddSensor(eu.SensorBody(bodyNumber=cross, storeInternal=True,
                                                        writeToFile=False,

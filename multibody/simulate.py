@@ -5,8 +5,7 @@ fixed step of ``1 / steps_per_rev`` driving revolution, spectral radius 0.8 (1.0
 with these constraints; 0.8 damps the beam's torsion and axial modes, ~1e4 rad/s, while
 the measured algorithmic damping of the lateral modes at 256 steps per revolution is below
 2e-6, a thousandth of the bearing damping; see docs/multibody.md for the step study).
-Rigid shaft: modified Newton (Jacobian kept across steps); beam: modified Newton with the
-Jacobian rebuilt once per step, sparse LU.
+Rigid shaft: modified Newton (Jacobian kept across steps); beam: full Newton, sparse LU.
 
 Failures are loud: a Newton failure, a non-finite state, a driven spin ratio outside the
 kinematically possible band ``[cos(theta), 1 / cos(theta)]`` (theta: the nominal joint
@@ -101,12 +100,14 @@ def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> 
     (:func:`default_steps`; 256 per revolution without it)."""
     steps = 256 if nu is None else default_steps(model, nu)
     if model.shaft == "rigid":
-        base = StepSettings(steps_per_rev=steps)
+        # 1e-8 N: at nu = 2 the inertial residuals leave 1e-10 out of reach (Newton failed)
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-8)
     else:
-        # Modified Newton with a fresh Jacobian every step: keeping it across steps let an
-        # unloaded straight beam drift 0.2 mm; full Newton is 1.5x slower for the same result.
-        # 1e-7 N is the tightest residual the beam reaches (1e-8 fails under load).
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, jacobian_every_step=True,
+        # Full Newton. Modified Newton accepted bad steps near a quiet state: with the
+        # Jacobian kept across steps an unloaded straight beam drifted 0.2 mm; with it rebuilt
+        # every step the lateral state of a loaded straight beam jumped from 1e-8 to 5e-4 m in
+        # one revolution. 1e-7 N is the tightest residual the beam reaches (1e-8 fails under load).
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, modified_newton=False,
                             sparse=True)
     return StepSettings(**{**base.__dict__, **changes})
 
@@ -178,7 +179,7 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
 
     theta = geo.joint_angle(c.alpha0, c.delta0) + math.asin(min(1.0, bound / l))
     lo, hi = math.cos(min(theta, 1.4)), 1.0 / math.cos(min(theta, 1.4))
-    trouble: list[str] = []
+    trouble: list[str] = []  # the band applies to the joint end (for the beam: node 0)
     cur = exu.ConfigurationType.Current
     ovt = exu.OutputVariableType
     axis = built.sensors["_spin_axis"]
@@ -189,11 +190,11 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
                                          [0.0, 0.0, l], cur)
             return p, w
     else:
-        last = built.nodes[-1]
+        last, root = built.nodes[-1], built.nodes[0]
 
         def probe(mbs_):
             return (mbs_.GetNodeOutput(last, ovt.Position, cur),
-                    mbs_.GetNodeOutput(last, ovt.AngularVelocityLocal, cur))
+                    mbs_.GetNodeOutput(root, ovt.AngularVelocityLocal, cur))
 
     def watch(mbs_, t):
         p, w = probe(mbs_)

@@ -305,6 +305,23 @@ def cmd_reproduce(args):
           f" ({len(res) - 2} parts)")
 
 
+def cmd_validate(args):
+    from comparisons.validate import CHECKS, run_suite
+
+    cases = [load_case(c) for c in (args.case or ["lab"])]
+    for n in args.only or []:
+        if n not in CHECKS:
+            raise InputError(f"--only: unknown check {n!r}; choose from {', '.join(CHECKS)}")
+    quiet = args.quiet or not sys.stdout.isatty()
+    res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
+                    progress=(lambda s: None) if quiet else print)
+    failed = [f"{r.name} ({r.case})" for r in res if not r.passed]
+    print(f"wrote {Path(args.out) / 'report.md'} and results.json: {len(res) - len(failed)} of "
+          f"{len(res)} checks passed" + (f"; failed: {', '.join(failed)}" if failed else ""))
+    if failed:
+        raise SystemExit(1)
+
+
 # ---------------------------------------------------------------------------------------
 def build_parser():
     p = _Parser(prog="ujoint", description="Stability of a shaft driven through a universal joint.")
@@ -384,6 +401,16 @@ def build_parser():
     sp.add_argument("--revolutions", type=_positive("revolutions"), default=1500)
     sp.add_argument("--quiet", action="store_true")
     sp.set_defaults(func=cmd_reproduce, joint_deg=None, damping_ratio=None)
+
+    sp = sub.add_parser("validate", help="cross-validation suite: reduced models against Exudyn")
+    sp.add_argument("--case", action="append", help="built-in name or TOML path (repeatable; "
+                    "default lab)")
+    sp.add_argument("--only", action="append", metavar="NAME", help="run only this check "
+                    "(repeatable): frequencies, kinematics, growth, zone-edge, fig15, forced, flutter")
+    sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
+    sp.add_argument("--out", required=True)
+    sp.add_argument("--quiet", action="store_true")
+    sp.set_defaults(func=cmd_validate, joint_deg=None, damping_ratio=None)
     return p
 
 

@@ -1,0 +1,639 @@
+"""The cross-validation suite: named checks that run independent models side by side.
+
+Each check runs two or more models (reduced: ``reduced_models``; multibody:
+``multibody``), computes one metric per model, compares the models with a stated
+tolerance and with the paper where the paper has a number, and draws a figure. A check's
+``passed`` is the cross-model verdict at its tolerance; its agreement with the paper is
+reported separately (``paper_agrees``) because several of the paper's numbers are known to
+be off for reasons documented in the README (the E I item, eq 6, Fig 15). ``quick`` runs a
+CI-sized subset (rigid models only where the beam is slow).
+
+``ujoint validate [--quick] [--case C ...] [--only NAME ...] --out DIR`` runs
+:func:`run_suite`; results are written after every check (atomically), so a killed run
+keeps what it had finished.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from multibody import make_model as make_multibody
+from multibody.frequencies import natural_frequencies as multibody_frequencies
+from multibody.simulate import default_settings
+from multibody.simulate import simulate as simulate_multibody
+from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
+from reduced_models.frequencies import natural_frequencies
+from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
+from reduced_models.response import simulate
+from reduced_models.stability import chart, floquet, zones
+from ujoint.cases import Case
+from ujoint.errors import InputError, SolverError, UjointError
+from ujoint.plotting import _axes, plot_response, save
+
+from . import paper
+from .growth import MeasuredGrowth, envelope, measured_growth
+
+
+@dataclass
+class CheckResult:
+    name: str
+    case: str
+    models: list
+    metrics: dict  # model label -> value (or dict of values)
+    tolerance: str
+    passed: bool
+    paper: object = None
+    paper_agrees: bool | None = None
+    figure: str | None = None
+    summary: str = ""
+    details: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+
+CHECKS: dict = {}
+
+
+def check(name, cases=("laboratory",)):
+    """Register a check for the named cases (``None``: any case)."""
+    def deco(fn):
+        CHECKS[name] = (fn, cases)
+        return fn
+    return deco
+
+
+def _rel(a, b):
+    return abs(a - b) / abs(b)
+
+
+def _straight(case: Case) -> Case:
+    return case.replace(alpha0=0.0, delta0=0.0)
+
+
+# ---- 1. natural frequencies ---------------------------------------------------------------
+@check("frequencies", cases=("laboratory", "automotive"))
+def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
+    """nu_n at rest: reduced rigid, reduced flexible N = 1..4, exudyn-rigid, exudyn-beam
+    (64 elements, +0.035 % mesh error) against each other and the paper. Tolerance 1 %.
+
+    Pairs compared: rigid-like modes of reduced rigid and exudyn-rigid (same physics;
+    measured <= 1e-4), of reduced flexible N = 4 and the beam; bending modes of flexible
+    N = 4 and the beam in its Rayleigh limit (the reduced model is a Rayleigh beam; its
+    printed rotary form is 0.6 % above the weak form for the automotive tube, inside 1 %).
+    The shear-deformable (Timoshenko) beam is reported but not compared: shear, absent from
+    the paper's models, lowers the automotive bending pair a further 1.2 %."""
+    m = {"rigid": natural_frequencies(RigidLinear(case)).nu_n[:2].tolist()}
+    for n in (1, 2, 3, 4):
+        m[f"flexible N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
+    m["exudyn-rigid"] = multibody_frequencies(make_multibody("exudyn-rigid", case)).nu_n[:2].tolist()
+    for theory in ("rayleigh", "timoshenko"):
+        r = multibody_frequencies(make_multibody("exudyn-beam", case, elements=64,
+                                                 beam_theory=theory), n_modes=4)
+        m[f"exudyn-beam {theory}"] = r.nu_n.tolist()
+    pairs = [("rigid", "exudyn-rigid", 2), ("flexible N=4", "exudyn-beam rayleigh", 4)]
+    dev = {f"{a} vs {b}": max(_rel(m[b][i], m[a][i]) for i in range(k)) for a, b, k in pairs}
+    passed = all(d <= 0.01 for d in dev.values())
+    ref = paper.NATURAL_FREQUENCIES.get(case.name)
+    paper_dev = None
+    if ref:
+        paper_dev = {k: [100 * (v[i] / ref[i] - 1) for i in range(len(v))] for k, v in m.items()}
+    ax = _axes(None, figsize=(7.5, 3.8))
+    for j, (k, v) in enumerate(m.items()):
+        base = ref if ref else m["flexible N=4"]
+        ax.plot(range(1, len(v) + 1), [100 * (x / base[i] - 1) for i, x in enumerate(v)], "o-",
+                ms=4, lw=0.8, label=k, color=f"C{j % 10}")
+    ax.axhspan(-1, 1, color="0.9", zorder=0)
+    ax.set_xticks([1, 2, 3, 4])
+    ax.set_xlabel("mode")
+    ax.set_ylabel("deviation from the paper (%)" if ref else "deviation from flexible N=4 (%)")
+    ax.set_title(f"{case.name}: natural frequencies at rest (band: 1 %)", fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig = f"frequencies_{case.name}.png"
+    save(ax, out / fig)
+    agrees = None if not ref else all(abs(x) <= 1.0 for x in paper_dev["exudyn-rigid"] + paper_dev["flexible N=4"])
+    return CheckResult(
+        name="frequencies", case=case.name, models=list(m), metrics=m, tolerance="1 % between "
+        "models (rigid-like and bending pairs)", passed=passed, paper=list(ref) if ref else None,
+        paper_agrees=agrees, figure=fig, details={"deviation": dev, "paper_deviation_pct": paper_dev},
+        summary=(f"largest model-model deviation {100 * max(dev.values()):.3f} %. "
+                 + ("Against the paper: " + ", ".join(f"{k} {max(abs(x) for x in v):.2f} %"
+                                                      for k, v in paper_dev.items()) + "." if ref else "")))
+
+
+# ---- 2. cardan kinematics -------------------------------------------------------------------
+@check("kinematics")
+def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Exudyn driven spin (unloaded, 1024 steps per revolution, tight Newton) against the
+    exact Hooke ratio (tolerance 2e-6: the generalized-alpha velocity error is 4.6e-7).
+    Laboratory only: the automotive tube's polar inertia (eta = 4.6e-3, 100x the rod's)
+    needs a torque to follow the spin fluctuation, which tilts the shaft on its soft
+    bearing and moves the spin 2.9e-5 off the ratio of the undeflected joint (physics, not
+    error). The check also compares
+    against the corrected second-order ratio (its truncation, O(angle^4), must match the
+    closed-form difference to 2e-6) and against eq 6 as printed (reported: its error is the
+    constant (alpha0^2 + delta0^2)/2, the erratum)."""
+    m = make_multibody("exudyn-rigid", case)
+    st = default_settings(m, steps_per_rev=1024, newton_rtol=1e-10, newton_atol=1e-12)
+    r = simulate_multibody(m, 0.067, 0.0, 2, settings=st)
+    a0, d0, tau, spin = case.alpha0, case.delta0, r.tau, r.outputs["spin"]
+    e_exact = float(np.max(np.abs(spin - p2_exact(tau, a0, d0))))
+    e_so = float(np.max(np.abs(spin - p2_second_order(tau, a0, d0))))
+    trunc = float(np.max(np.abs(p2_exact(tau, a0, d0) - p2_second_order(tau, a0, d0))))
+    e6 = float(np.max(np.abs(spin - p2_paper(tau, a0, d0))))
+    passed = e_exact <= 2e-6 and abs(e_so - trunc) <= 2e-6
+    ax = _axes(None)
+    rev = r.revolutions
+    ax.plot(rev, spin, "k-", lw=2.0, alpha=0.4, label="exudyn-rigid")
+    ax.plot(rev, p2_exact(tau, a0, d0), "C0--", lw=1, label="exact Hooke ratio")
+    ax.plot(rev, p2_paper(tau, a0, d0), "C3:", lw=1.2, label="eq 6 as printed")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("driven spin / driving speed")
+    ax.set_title(f"{case.name}: driven spin, joint {math.degrees(a0):g}/{math.degrees(d0):g} deg"
+                 f" (errors: exact {e_exact:.1e}, eq 6 {e6:.1e})", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig = f"kinematics_{case.name}.png"
+    save(ax, out / fig)
+    metrics = {"exudyn vs exact": e_exact, "exudyn vs second order": e_so,
+               "second-order truncation (closed form)": trunc, "exudyn vs eq 6 printed": e6,
+               "eq 6 mean offset (alpha0^2 + delta0^2)/2": 0.5 * (a0**2 + d0**2)}
+    return CheckResult(
+        name="kinematics", case=case.name, models=["exudyn-rigid", "closed forms"], metrics=metrics,
+        tolerance="2e-6 (exact); truncation matched to 2e-6", passed=passed, figure=fig,
+        summary=(f"spin error against the exact ratio {e_exact:.1e}; against eq 6 as printed "
+                 f"{e6:.2e}, equal to its mean offset {0.5 * (a0**2 + d0**2):.2e} (erratum)."))
+
+
+# ---- 3. growth rates in parametric zones ----------------------------------------------------
+GROWTH_GAMMA = 0.0008
+PERTURBATION = 1e-5  # rad: small-amplitude regime (growth factors <= 1e4 keep it < 0.1 rad)
+
+
+def _zone_points(case: Case):
+    """Centres of zones I, II, III of the straight-joint rigid model at GROWTH_GAMMA, and
+    two stable points between them."""
+    z = zones(RigidLinear(case), GROWTH_GAMMA, 0.015, 0.15)
+    pts = {}
+    for iv in z.intervals:
+        if iv["paper_name"] in ("I", "II", "III"):
+            pts[f"zone {iv['paper_name']}"] = 0.5 * (iv["nu_lo"] + iv["nu_hi"])
+    byname = {iv["paper_name"]: iv for iv in z.intervals}
+    if "I" in byname and "III" in byname:
+        pts["stable I-III"] = 0.5 * (byname["I"]["nu_hi"] + byname["III"]["nu_lo"])
+    if "III" in byname and "II" in byname:
+        pts["stable III-II"] = 0.5 * (byname["III"]["nu_hi"] + byname["II"]["nu_lo"])
+    return pts
+
+
+def _run_growth(label, model, case, nu, gamma, revolutions, names=("U@1", "V@1")):
+    a = PERTURBATION
+    if label == "rigid-linear":
+        r = simulate(model, nu, gamma, revolutions, np.array([a, a, 0.0, 0.0]))
+    elif label.startswith("flexible"):
+        x0 = np.zeros(2 * model.n_dof)
+        x0[0], x0[model.terms] = a, -a
+        r = simulate(model, nu, gamma, revolutions, x0)
+    else:
+        try:
+            r = simulate_multibody(model, nu, gamma, revolutions, initial=(a, a))
+        except SolverError as exc:  # grew out of the model's sanity bounds: report, go on
+            return None, MeasuredGrowth(math.inf, math.inf, 0, math.nan, note=str(exc))
+    return r, measured_growth(r, names)
+
+
+@check("growth")
+def growth(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Floquet growth rate (e-folds per revolution) against the growth measured on time
+    responses (one-period map fitted by least squares, :mod:`comparisons.growth`), straight
+    joint (no forcing), 1e-5 rad start. Zones I, II, III and two stable points at
+    Gamma = 0.0008 for the reduced linear rigid model and exudyn-rigid, against the rigid
+    Floquet rate. Tolerance 5 % of the rate in a zone; at stable points every model must
+    decay. Measured agreement of the rigid models: 1e-4 to 5e-3 (the same linear physics;
+    generalized-alpha's damping is 2e-6).
+
+    Full suite, exudyn-beam (16 elements) against the flexible (N = 3)
+    Floquet rate: the same points, zone I at Gamma = 0.0002, and the flexible combination
+    zone (nu_n1 + nu_n3) / 2 at its fastest point, Gamma = gamma_max. At Gamma = 0.0008 the
+    beam has an instability of its own, about 0.4 per revolution, which neither reduced
+    model has (see the README: it needs the torque carried along a flexible shaft)."""
+    sc = _straight(case)
+    rigid, flex = RigidLinear(sc), FlexibleLinear(sc, 3)
+    points = [(k, nu, GROWTH_GAMMA) for k, nu in _zone_points(sc).items()]
+    models = {"rigid-linear": rigid, "exudyn-rigid": make_multibody("exudyn-rigid", sc)}
+    beam_points = []
+    if not quick:
+        beam_points = [k for k, _, _ in points]
+        models["exudyn-beam"] = make_multibody("exudyn-beam", sc, elements=16)
+        nus = np.linspace(0.6, 1.0, 201)
+        gf = floquet(flex, nus, case.gamma_max).growth_per_revolution()
+        points += [("zone I, Gamma 0.0002", _zone_points_at(sc, 0.0002), 0.0002),
+                   ("flexible zone (nu1+nu3)/2", float(nus[np.argmax(gf)]), case.gamma_max)]
+        beam_points += ["zone I, Gamma 0.0002", "flexible zone (nu1+nu3)/2"]
+    metrics, verdicts, runs = {}, {}, {}
+    for pname, nu, gam in points:
+        ref_r = float(floquet(rigid, nu, gam).growth_per_revolution()[0])
+        ref_f = float(floquet(flex, nu, gam).growth_per_revolution()[0])
+        row = {"nu": nu, "gamma": gam, "floquet rigid": ref_r, "floquet flexible N=3": ref_f}
+        for label, model in models.items():
+            if label == "exudyn-beam" and pname not in beam_points:
+                continue
+            if label != "exudyn-beam" and pname in ("zone I, Gamma 0.0002",
+                                                     "flexible zone (nu1+nu3)/2"):
+                continue
+            # about 6 e-folds of the expected growth (the fitted map needs the unstable
+            # mode to dominate), within 20..80 revolutions; 40 at stable points
+            expect = ref_f if label == "exudyn-beam" else ref_r
+            revs = int(np.clip(6.0 / expect, 20, 80)) if expect > 0 else 40
+            r, g = _run_growth(label, model, sc, nu, gam, revs)
+            row[label] = g.growth_per_revolution
+            ref = ref_f if label == "exudyn-beam" else ref_r
+            if ref > 0:
+                verdicts[f"{pname} {label}"] = _rel(g.growth_per_revolution, ref) <= 0.05
+            else:
+                verdicts[f"{pname} {label}"] = g.growth_per_revolution < 0.0
+            if pname == "zone I" and r is not None:
+                runs[label] = r
+        metrics[pname] = row
+    passed = all(verdicts.values())
+    ax = _axes(None)
+    for j, (label, r) in enumerate(runs.items()):
+        rev, env = envelope(r)
+        ax.semilogy(rev, env * 1e3, "-", lw=1.0, color=f"C{j}", label=label)
+    rev, env = envelope(runs["rigid-linear"])
+    g0 = metrics["zone I"]["floquet rigid"]
+    ax.semilogy(rev, env[-2] * 1e3 * np.exp(g0 * (rev - rev[-2])), "k--", lw=0.8,
+                label=f"Floquet rigid {g0:.4f}/rev (slope)")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("bearing-end displacement (mm)")
+    ax.set_title(f"{case.name}: zone I, nu = {metrics['zone I']['nu']:.4f}, Gamma = "
+                 f"{GROWTH_GAMMA} (Exudyn ramps the torque over 2 revolutions)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    fig = f"growth_{case.name}.png"
+    save(ax, out / fig)
+    failed = [k for k, v in verdicts.items() if not v]
+    return CheckResult(
+        name="growth", case=case.name, models=["floquet"] + list(models), metrics=metrics,
+        tolerance="5 % of the Floquet rate in zones; decay at stable points", passed=passed,
+        figure=fig, details={"verdicts": verdicts},
+        summary=("all models agree" if passed else "disagreements: " + ", ".join(failed)))
+
+
+def _zone_points_at(case: Case, gamma: float) -> float:
+    """Centre of zone I of the rigid model at ``gamma``."""
+    z = zones(RigidLinear(case), gamma, 0.05, 0.08)
+    iv = next(i for i in z.intervals if i["paper_name"] == "I")
+    return 0.5 * (iv["nu_lo"] + iv["nu_hi"])
+
+
+# ---- 4. a zone edge from simulation ---------------------------------------------------------
+@check("zone-edge")
+def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Zone I at Gamma = 0.0008 (straight joint): exudyn-rigid growth measured at points
+    across each edge; the simulated edge is the zero of the measured growth, interpolated
+    linearly between the two points around it, against the monodromy edge. Tolerance
+    0.002 in nu (the issue's; measured growth agrees with Floquet to 1e-4, so the simulated
+    edge is limited by the interpolation between points 0.001 apart)."""
+    sc = _straight(case)
+    z = zones(RigidLinear(sc), GROWTH_GAMMA, 0.05, 0.08)
+    iv = next(i for i in z.intervals if i["paper_name"] == "I")
+    lo, hi = iv["nu_lo"], iv["nu_hi"]
+    m = make_multibody("exudyn-rigid", sc)
+    offsets = (-0.0015, -0.0005, 0.0005, 0.0015) if quick else (-0.003, -0.0015, -0.0005,
+                                                                0.0005, 0.0015, 0.003)
+    pts = []
+    for edge in (lo, hi):
+        for d in offsets:
+            nu = edge + d
+            _, g = _run_growth("exudyn-rigid", m, sc, nu, GROWTH_GAMMA, 40)
+            pts.append((nu, g.growth_per_revolution))
+    pts.sort()
+    nus = np.array([p[0] for p in pts])
+    g = np.array([p[1] for p in pts])
+    edges = []
+    for i in range(len(nus) - 1):
+        if (g[i] < 0) != (g[i + 1] < 0):
+            edges.append(float(nus[i] - g[i] * (nus[i + 1] - nus[i]) / (g[i + 1] - g[i])))
+    sim = {"lower": min(edges, key=lambda e: abs(e - lo)) if edges else None,
+           "upper": min(edges, key=lambda e: abs(e - hi)) if edges else None}
+    dev = {k: (abs(sim[k] - ref) if sim[k] is not None else math.inf)
+           for k, ref in (("lower", lo), ("upper", hi))}
+    passed = all(d <= 0.002 for d in dev.values())
+    ch = chart(RigidLinear(sc), np.linspace(0.055, 0.08, 126), np.linspace(0.0, 0.0012, 61))
+    ax = ch.plot(points=[(nu, GROWTH_GAMMA, gg > 0) for nu, gg in pts])
+    ax.axhline(GROWTH_GAMMA, color="k", lw=0.5, ls=":")
+    fig = f"zone_edge_{case.name}.png"
+    save(ax, out / fig)
+    return CheckResult(
+        name="zone-edge", case=case.name, models=["rigid monodromy", "exudyn-rigid"],
+        metrics={"monodromy": {"lower": lo, "upper": hi}, "exudyn-rigid": sim},
+        tolerance="0.002 in nu", passed=passed, figure=fig,
+        details={"points": [{"nu": float(a), "growth_per_revolution": float(b)} for a, b in pts],
+                 "deviation": dev},
+        summary=f"edge deviations: lower {dev['lower']:.2e}, upper {dev['upper']:.2e} in nu")
+
+
+# ---- 5. non-linear response (Fig 15) --------------------------------------------------------
+@check("fig15")
+def fig15(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Fig 15: Gamma = 0.0002, nu = 0.067, straight joint, 1 deg start (as the
+    reproduction), paper's bearing law (eqs 9-12) in both non-linear models. Reduced
+    linear: unbounded (growth factor reported); reduced non-linear and exudyn-rigid:
+    bounded, peak |gamma| within a tolerance of 10 % of each other (they differ only in the spin and joint
+    moment taken from the actual rather than the undeflected joint, 1 % in small-amplitude
+    runs); paper: about 43 deg."""
+    sc = _straight(case)
+    nu, g = paper.FIG15["nu"], paper.FIG15["gamma"]
+    revs = 300 if quick else 600
+    x0 = np.radians([1.0, 1.0, 0.0, 0.0])
+    lin = simulate(RigidLinear(sc), nu, g, 150, x0)
+    nl = simulate(RigidNonlinear(sc, bearing="paper"), nu, g, revs, x0)
+    mb = simulate_multibody(make_multibody("exudyn-rigid", sc, bearing="paper",
+                                           ramp_revolutions=0.0), nu, g, revs,
+                            initial=(math.radians(1.0), math.radians(1.0)))
+    peaks = {"rigid-nonlinear": math.degrees(nl.peak("gamma")),
+             "exudyn-rigid": math.degrees(mb.peak("gamma"))}
+    growth_lin = lin.peak("gamma", 0.1) / math.radians(1.0)
+    passed = (_rel(peaks["exudyn-rigid"], peaks["rigid-nonlinear"]) <= 0.10 and growth_lin > 100
+              and max(peaks.values()) < 80)
+    ax = plot_response(nl, ["gamma"], label="reduced non-linear")
+    ax.lines[-1].set_color("0.75")
+    for r, style, tag in ((nl, "C0-", "reduced non-linear"), (mb, "C1--", "exudyn-rigid")):
+        rev, env = envelope(r, ("gamma",))
+        ax.plot(rev, np.degrees(env), style, lw=1.4, label=f"{tag}: peak |gamma| per revolution")
+    ax.legend(fontsize=8, loc="lower right")
+    fig = f"fig15_{case.name}.png"
+    save(ax, out / fig)
+    return CheckResult(
+        name="fig15", case=case.name, models=["rigid-linear", "rigid-nonlinear", "exudyn-rigid"],
+        metrics={"rigid-linear growth factor (150 rev)": growth_lin, **{f"{k} peak gamma deg": v
+                                                                        for k, v in peaks.items()}},
+        tolerance="10 % between the non-linear models", passed=passed,
+        paper=paper.FIG15["amplitude_deg"],
+        paper_agrees=all(_rel(v, paper.FIG15["amplitude_deg"]) <= 0.10 for v in peaks.values()),
+        figure=fig, summary=(f"linear x{growth_lin:.3g} in 150 revolutions; non-linear peaks "
+                             f"{peaks['rigid-nonlinear']:.2f} and {peaks['exudyn-rigid']:.2f} deg"
+                             f" (paper 43)"))
+
+
+# ---- 6. forced resonance at nu_n / 2 ---------------------------------------------------------
+def _peak_location(nus, amps):
+    """Parabola through the largest sample and its neighbours."""
+    i = int(np.argmax(amps))
+    if 0 < i < len(nus) - 1:
+        c = np.polyfit(nus[i - 1:i + 2], amps[i - 1:i + 2], 2)
+        if c[0] < 0:
+            return float(-c[1] / (2 * c[0]))
+    return float(nus[i])
+
+
+def _curves(runners, grid, name="U@1"):
+    curves = {k: [1e3 * f(nu).peak(name) for nu in grid] for k, f in runners.items()}
+    return curves, {k: _peak_location(grid, np.array(v)) for k, v in curves.items()}
+
+
+def _forced_runners(case, g, revs, quick):
+    r = {"rigid-linear": lambda nu: simulate(RigidLinear(case), nu, g, revs),
+         "rigid-nonlinear": lambda nu: simulate(RigidNonlinear(case, bearing="fixed"), nu, g, revs),
+         "exudyn-rigid": lambda nu: simulate_multibody(make_multibody("exudyn-rigid", case), nu, g,
+                                                       revs)}
+    if not quick:
+        beam = make_multibody("exudyn-beam", case, elements=16)
+        r["flexible"] = lambda nu: simulate(FlexibleLinear(case, 3), nu, g, revs)
+        r["exudyn-beam"] = lambda nu: simulate_multibody(beam, nu, g, revs)
+    return r
+
+
+@check("forced")
+def forced(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Section 8, Gamma = 0.0002: resonance curves (largest bearing-end displacement over 60
+    revolutions from rest) around nu_n2 / 2 from the reduced linear and non-linear rigid
+    models and exudyn-rigid (full suite: also the flexible model and exudyn-beam, 16
+    elements), and around nu_n3 / 2 (full suite) from the flexible model and the beam.
+
+    The forcing is proportional to the joint angles. With the case's 10/10 deg joint the
+    response at resonance reaches 20-30 deg and the non-linear curves soften: their peak
+    moves several per cent below the linear one, so peak locations are compared within a
+    class. Verdict (tolerance 1 % in nu, the issue's; rigid and flexible nu_n2 differ by
+    0.45 %): at a 1/1 deg joint (linear regime) every model's peak against the linear rigid
+    model's; at the case's joint the two non-linear models (same fixed-axis bearing law)
+    against each other. Also reported: the small response at nu = 0.04, the early linear
+    growth at nu = 0.0605 (R^2 of a straight line through the per-revolution peaks, first
+    20 revolutions), and mid-span amplitudes (paper 0.70 flexible, 0.23 rigid, 0.53 static)."""
+    g, revs = paper.FORCED["gamma"], 60
+    nu2 = natural_frequencies(RigidLinear(case)).nu_n[1]
+    small = case.replace(alpha0=math.radians(1.0), delta0=math.radians(1.0))
+    grid = nu2 / 2 * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
+    c_small, p_small = _curves(_forced_runners(small, g, revs, quick), grid)
+    grid_nl = nu2 / 2 * (1 + np.linspace(-0.09, 0.01, 6 if quick else 11))
+    nl_runners = {k: v for k, v in _forced_runners(case, g, revs, True).items()
+                  if k != "rigid-linear"}
+    c_nl, p_nl = _curves(nl_runners, grid_nl)
+    dev = {f"1 deg joint: {k}": _rel(v, p_small["rigid-linear"]) for k, v in p_small.items()}
+    dev["10 deg joint: exudyn-rigid vs rigid-nonlinear"] = _rel(p_nl["exudyn-rigid"],
+                                                                 p_nl["rigid-nonlinear"])
+    details = {"grid_1deg": grid.tolist(), "curves_1deg_mm": c_small, "peaks_1deg": p_small,
+               "grid_case_joint": grid_nl.tolist(), "curves_case_joint_mm": c_nl,
+               "peaks_case_joint": p_nl}
+    if not quick:
+        nu3 = natural_frequencies(FlexibleLinear(case, 3)).nu_n[2]
+        grid3 = nu3 / 2 * (1 + np.linspace(-0.012, 0.012, 5))
+        beam = make_multibody("exudyn-beam", small, elements=16)
+        c3, p3 = _curves({"flexible": lambda nu: simulate(FlexibleLinear(small, 3), nu, g, revs),
+                          "exudyn-beam": lambda nu: simulate_multibody(beam, nu, g, revs)},
+                         grid3, "U@0.5")
+        dev["bending, 1 deg joint: exudyn-beam vs flexible"] = _rel(p3["exudyn-beam"], p3["flexible"])
+        details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
+    passed = all(d <= 0.01 for d in dev.values())
+    nu_off, nu_c = paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
+    mb = make_multibody("exudyn-rigid", case)
+    off = {"rigid-linear": simulate(RigidLinear(case), nu_off, g, revs),
+           "rigid-nonlinear": simulate(RigidNonlinear(case), nu_off, g, revs),
+           "exudyn-rigid": simulate_multibody(mb, nu_off, g, revs)}
+    details["nu_0.04_peak_beta_deg"] = {k: math.degrees(r.peak("beta")) for k, r in off.items()}
+    cand = {"rigid-linear": simulate(RigidLinear(case), nu_c, g, revs),
+            "rigid-nonlinear": simulate(RigidNonlinear(case), nu_c, g, revs),
+            "exudyn-rigid": simulate_multibody(mb, nu_c, g, revs),
+            "flexible": simulate(FlexibleLinear(case, 3), nu_c, g, revs)}
+    lin_r2 = {}
+    for k, r in cand.items():
+        rev, env = envelope(r)
+        sel = rev < 20
+        fit = np.polyfit(rev[sel], env[sel], 1)
+        lin_r2[k] = float(1 - (env[sel] - np.polyval(fit, rev[sel])).var() / env[sel].var())
+    details["early_linear_growth_R2_at_0.0605"] = lin_r2
+    details["midspan_amplitude_mm_at_0.0605"] = {k: 1e3 * r.amplitude("U@0.5")
+                                                 for k, r in cand.items()}
+    ax = _axes(None, figsize=(7.5, 4.0))
+    for j, (k, v) in enumerate(c_small.items()):
+        ax.plot(grid, np.array(v) * 10, "o-", ms=3, lw=1, color=f"C{j}",
+                label=f"1 deg joint x 10: {k} ({p_small[k]:.5f})")
+    for j, (k, v) in enumerate(c_nl.items()):
+        ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
+                label=f"10 deg joint: {k} ({p_nl[k]:.5f})")
+    ax.axvline(nu_c, color="k", ls=":", lw=0.8, label="paper candidate 0.0605")
+    ax.set_xlabel("speed ratio nu")
+    ax.set_ylabel("largest bearing-end displacement, 60 rev (mm)")
+    ax.set_title(f"{case.name}: forced resonance near nu_n2 / 2, Gamma = {g}", fontsize=9)
+    ax.legend(fontsize=6.5)
+    ax.grid(alpha=0.3)
+    fig = f"forced_{case.name}.png"
+    save(ax, out / fig)
+    return CheckResult(
+        name="forced", case=case.name, models=list(c_small), metrics={"peak_nu_1deg": p_small,
+                                                                      "peak_nu_case_joint": p_nl},
+        tolerance="1 % in nu within a class", passed=passed, paper=nu_c,
+        paper_agrees=_rel(p_small["rigid-linear"], nu_c) <= 0.01, figure=fig,
+        details={**details, "deviation": dev},
+        summary=("1 deg joint peaks " + ", ".join(f"{k} {v:.5f}" for k, v in p_small.items())
+                 + "; 10 deg joint non-linear peaks " + ", ".join(f"{k} {v:.5f}"
+                                                                 for k, v in p_nl.items())
+                 + f"; largest deviation {100 * max(dev.values()):.2f} %"))
+
+
+# ---- 7. flutter ------------------------------------------------------------------------------
+@check("flutter", cases=("laboratory", "automotive"))
+def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
+    """With C = 0 (straight joint) the rigid system flutters at every point; exudyn-rigid
+    must grow at the Floquet rate at a sample point (nu = 0.2, Gamma = 0.5 gamma_max),
+    tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps per revolution keep the
+    integrator's damping below 1 % of it). With the case's damping, at the four corners of
+    the practical box (the low-speed side taken at nu = 0.2 nu_n1) exudyn-rigid must decay
+    exactly where the Floquet engine says so (sign agreement)."""
+    sc = _straight(case)
+    und = sc.replace(cx=0.0, cy=0.0)
+    nu_s, g_s = 0.2, 0.5 * case.gamma_max
+    ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
+    m0 = make_multibody("exudyn-rigid", und)
+    r0 = simulate_multibody(m0, nu_s, g_s, 200, initial=(PERTURBATION, PERTURBATION),
+                            settings=default_settings(m0, steps_per_rev=1024))
+    meas = measured_growth(r0).growth_per_revolution
+    nu_lo = 0.2 * natural_frequencies(RigidLinear(case)).nu_n[0]
+    corners = [(nu_lo, 0.0), (nu_lo, case.gamma_max), (case.nu_max, 0.0),
+               (case.nu_max, case.gamma_max)]
+    m = make_multibody("exudyn-rigid", sc)
+    rows = []
+    for nu, gam in corners:
+        fq = float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
+        # low speed: a few revolutions already span the zone-IV growth (0.4 per revolution)
+        _, gm = _run_growth("exudyn-rigid", m, sc, nu, gam, 15 if nu < 0.05 else 60)
+        rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": gm.growth_per_revolution,
+                     "agree": (fq < 0) == (gm.growth_per_revolution < 0)})
+    passed = _rel(meas, ref) <= 0.05 and all(r["agree"] for r in rows)
+    ax = _axes(None)
+    rev, env = envelope(r0)
+    ax.semilogy(rev, 1e3 * env, "C0-", lw=1, label=f"exudyn-rigid, C = 0: {meas:.3e}/rev")
+    ax.semilogy(rev, 1e3 * env[-2] * np.exp(ref * (rev - rev[-2])), "k--", lw=0.8,
+                label=f"Floquet {ref:.3e}/rev (slope)")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("bearing-end displacement (mm)")
+    ax.set_title(f"{case.name}: undamped flutter at nu = {nu_s}, Gamma = {g_s:g}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    fig = f"flutter_{case.name}.png"
+    save(ax, out / fig)
+    unstable = [r for r in rows if r["floquet"] > 0]
+    return CheckResult(
+        name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
+        metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
+        tolerance="5 % of the undamped rate; sign agreement at the corners", passed=passed,
+        figure=fig, paper="damped: no flutter in the practical box",
+        paper_agrees=not unstable,
+        summary=(f"undamped growth {meas:.3e} against {ref:.3e} per revolution; corners "
+                 + ", ".join(f"({r['nu']:.3g}, {r['gamma']:g}): {r['exudyn-rigid']:+.2e}"
+                             for r in rows)
+                 + ("" if not unstable else "; unstable corners lie in parametric zones")))
+
+
+# ---- the runner -------------------------------------------------------------------------------
+def _atomic_write(path: Path, text: str):
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def applicable(name: str, case: Case) -> bool:
+    cases = CHECKS[name][1]
+    return cases is None or case.name in cases
+
+
+def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
+    if name not in CHECKS:
+        raise InputError(f"unknown check {name!r}; choose from {', '.join(CHECKS)}")
+    out.mkdir(parents=True, exist_ok=True)
+    t = time.perf_counter()
+    res = CHECKS[name][0](case, out, quick)
+    res.seconds = time.perf_counter() - t
+    return res
+
+
+def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print):
+    """Run the checks on every case; writes report.md and results.json after each."""
+    only = list(only) if only else list(CHECKS)
+    for n in only:
+        if n not in CHECKS:
+            raise InputError(f"--only: unknown check {n!r}; choose from {', '.join(CHECKS)}")
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    plan = [(n, c) for c in cases for n in only if applicable(n, c)]
+    for i, (n, c) in enumerate(plan, 1):
+        progress(f"[validate {i}/{len(plan)}] {n} on {c.name} ...")
+        try:
+            r = run_check(n, c, out, quick)
+        except UjointError as exc:  # a solver that fails fails the check, loudly
+            r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
+                            passed=False, summary=f"the check could not run: {exc}")
+        results.append(r)
+        progress(f"[validate {i}/{len(plan)}] {n} on {c.name}: "
+                 f"{'pass' if r.passed else 'FAIL'} ({r.seconds:.0f} s)")
+        _atomic_write(out / "results.json", json.dumps([asdict(x) for x in results], indent=1,
+                                                        default=_jsonable))
+        _atomic_write(out / "report.md", render(results, quick))
+    return results
+
+
+def _jsonable(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.bool_):
+        return bool(x)
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return str(x)
+
+
+def _fmt(v):
+    if isinstance(v, dict):
+        return "; ".join(f"{k}: {_fmt(x)}" for k, x in v.items())
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    if isinstance(v, (float, np.floating)):
+        return f"{v:.5g}"
+    return str(v)
+
+
+def render(results, quick) -> str:
+    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "",
+             "| check | case | models | metric per model | paper | tolerance | verdict | paper agrees | figure |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        lines.append(f"| {r.name} | {r.case} | {', '.join(r.models)} | {_fmt(r.metrics)} | "
+                     f"{_fmt(r.paper) if r.paper is not None else '-'} | {r.tolerance} | "
+                     f"{'pass' if r.passed else '**FAIL**'} | "
+                     f"{'-' if r.paper_agrees is None else ('yes' if r.paper_agrees else 'no')} | "
+                     f"![]({r.figure}) |")
+    lines.append("")
+    for r in results:
+        doc = CHECKS[r.name][0].__doc__ or ""
+        lines += [f"## {r.name} ({r.case}): {'pass' if r.passed else 'FAIL'}", "",
+                  " ".join(doc.split()), "", f"Result: {r.summary}", ""]
+        if r.figure:
+            lines += [f"![{r.name}]({r.figure})", ""]
+    return "\n".join(lines)

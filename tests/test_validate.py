@@ -1,0 +1,92 @@
+"""Cross-model assertions: the quick checks of ``ujoint validate``, through the same code.
+
+Each check already compares independent models (reduced against Exudyn, both against the
+Floquet engine) at its stated tolerance; these tests require the verdict and spot-check the
+numbers behind it. About 3 minutes in all.
+"""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from comparisons.validate import CHECKS, run_check
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    return tmp_path_factory.mktemp("validate")
+
+
+@pytest.mark.parametrize("case_name", ["lab", "automotive"])
+def test_frequencies_check(case_name, request, out):
+    r = run_check("frequencies", request.getfixturevalue(case_name), out, quick=True)
+    assert r.passed, r.details["deviation"]
+    assert max(r.details["deviation"].values()) < 0.01
+    assert (out / r.figure).stat().st_size > 0
+
+
+def test_kinematics_check(lab, out):
+    r = run_check("kinematics", lab, out, quick=True)
+    assert r.passed
+    assert r.metrics["exudyn vs exact"] < 2e-6
+    # eq 6 as printed is off by its constant (alpha0^2 + delta0^2)/2 (the erratum)
+    assert r.metrics["exudyn vs eq 6 printed"] == pytest.approx(
+        r.metrics["eq 6 mean offset (alpha0^2 + delta0^2)/2"], rel=0.05)
+
+
+def test_growth_check(lab, out):
+    r = run_check("growth", lab, out, quick=True)
+    assert r.passed, r.details["verdicts"]
+    zone1 = r.metrics["zone I"]
+    assert zone1["exudyn-rigid"] == pytest.approx(zone1["floquet rigid"], rel=0.01)
+
+
+def test_zone_edge_check(lab, out):
+    r = run_check("zone-edge", lab, out, quick=True)
+    assert r.passed, r.details["deviation"]
+
+
+def test_fig15_check(lab, out):
+    r = run_check("fig15", lab, out, quick=True)
+    assert r.passed
+    assert r.metrics["rigid-linear growth factor (150 rev)"] > 100
+
+
+def test_forced_check(lab, out):
+    r = run_check("forced", lab, out, quick=True)
+    assert r.passed, r.details["deviation"]
+
+
+def test_flutter_check(lab, out):
+    r = run_check("flutter", lab, out, quick=True)
+    assert r.passed, r.metrics
+
+
+def test_cli_writes_report_and_json(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "ujoint", "validate", "--quick", "--only",
+                        "kinematics", "--only", "frequencies", "--case", "lab", "--case",
+                        "automotive", "--out", str(tmp_path)], capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stderr
+    doc = json.loads((tmp_path / "results.json").read_text())
+    # kinematics applies to the laboratory case only (see its docstring)
+    assert [(d["name"], d["case"]) for d in doc] == [
+        ("kinematics", "laboratory"), ("frequencies", "laboratory"), ("frequencies", "automotive")]
+    for d in doc:
+        assert {"name", "case", "passed", "metrics", "tolerance", "paper"} <= set(d)
+    text = (tmp_path / "report.md").read_text()
+    assert "| kinematics | laboratory |" in text and "![kinematics]" in text
+
+
+def test_cli_unknown_check_is_one_line_exit_2(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "ujoint", "validate", "--only", "nonsense",
+                        "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "unknown check 'nonsense'" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+
+
+def test_every_check_states_its_tolerance():
+    for name, (fn, _) in CHECKS.items():
+        assert fn.__doc__ and "olerance" in fn.__doc__, name
