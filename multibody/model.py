@@ -148,7 +148,7 @@ class ExudynModel:
         c = self.case
         Omega = float(nu) * c.omega0
         T0 = c.torque(gamma)
-        l, m = c.length, c.mass
+        m = c.mass
         D = geo.driving_frame(c.alpha0, c.delta0)
         K, a1 = D[:, 2], D[:, 0]
         S = geo.shaft_frame(*initial)

@@ -12,7 +12,7 @@ is a line to round-off (at nu = 0 the planes decouple).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
