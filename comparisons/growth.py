@@ -72,3 +72,13 @@ def envelope(result, names=RIGID_LIKE):
     edges = np.unique(k)
     edges = edges[edges < np.floor(rev[-1])]  # the last sample opens a revolution of its own
     return edges + 0.5, np.array([y[k == e].max() for e in edges])
+
+
+def linear_growth_r2(result, names=RIGID_LIKE, revolutions: float = 20.0):
+    """R^2 and slope of a straight line through the per-revolution peaks (:func:`envelope`)
+    over the first ``revolutions``: secular (resonant) growth is linear in time."""
+    rev, env = envelope(result, names)
+    sel = rev < revolutions
+    fit = np.polyfit(rev[sel], env[sel], 1)
+    resid = env[sel] - np.polyval(fit, rev[sel])
+    return float(1.0 - resid.var() / env[sel].var()), float(fit[0])

@@ -22,9 +22,11 @@ from reduced_models.response import simulate
 from ujoint.cases import Case
 
 from . import paper, section6
+from .growth import linear_growth_r2
 
 
-def _atomic_write(path: Path, text: str):
+def atomic_write(path: Path, text: str):
+    """Write via a temporary file and rename, so a killed run never leaves half a file."""
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
@@ -86,17 +88,6 @@ def closed_form_error(case: Case) -> float:
 
 
 # ---------------------------------------------------------------------------------------
-def _linear_growth_r2(result, name, revs):
-    """R^2 of a straight-line fit to the per-revolution peak |output| over the first revs."""
-    r = result.revolutions
-    peaks = np.array([np.max(np.abs(result.outputs[name][(r >= k) & (r < k + 1)]))
-                      for k in range(int(revs))])
-    k = np.arange(len(peaks)) + 0.5
-    fit = np.polyfit(k, peaks, 1)
-    resid = peaks - np.polyval(fit, k)
-    return float(1.0 - resid.var() / peaks.var()), float(fit[0])
-
-
 def response_part(case: Case, out: Path, revolutions: int):
     res = {}
     homog = case.replace(alpha0=0.0, delta0=0.0)
@@ -143,7 +134,7 @@ def response_part(case: Case, out: Path, revolutions: int):
                 "midspan_U_mean_mm": 1e3 * r.mean("U@0.5"),
                 "midspan_V_mean_mm": 1e3 * r.mean("V@0.5"),
             }
-        r2, slope = _linear_growth_r2(runs["rigid-linear"], "beta", 30)
+        r2, slope = linear_growth_r2(runs["rigid-linear"], ("beta",), 30)
         entry["linear_growth_r2_first_30rev"] = r2
         ax = plot_response(runs["rigid-linear"], ["beta"], label="linear")
         plot_response(runs["rigid-nonlinear"], ["beta"], ax=ax, label="non-linear")
@@ -184,8 +175,8 @@ def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
 
     def done(key, value):
         results[key] = value
-        _atomic_write(out / "results.json", json.dumps(results, indent=1, default=float))
-        _atomic_write(out / "report.md", render(results))
+        atomic_write(out / "results.json", json.dumps(results, indent=1, default=float))
+        atomic_write(out / "report.md", render(results))
         progress(f"[reproduce] {case.name}: {key} done")
 
     nu_hi = 2.0 if case.name == "laboratory" else 1.0

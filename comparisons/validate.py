@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -38,7 +37,8 @@ from ujoint.errors import InputError, SolverError, UjointError
 from ujoint.plotting import _axes, plot_response, save
 
 from . import paper
-from .growth import MeasuredGrowth, envelope, measured_growth
+from .growth import MeasuredGrowth, envelope, linear_growth_r2, measured_growth
+from .reproduce import atomic_write
 
 
 @dataclass
@@ -233,7 +233,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         models["exudyn-beam"] = make_multibody("exudyn-beam", sc, elements=16)
         nus = np.linspace(0.6, 1.0, 201)
         gf = floquet(flex, nus, case.gamma_max).growth_per_revolution()
-        points += [("zone I, Gamma 0.0002", _zone_points_at(sc, 0.0002), 0.0002),
+        zone1 = _zone_one(sc, 0.0002)
+        points += [("zone I, Gamma 0.0002", 0.5 * (zone1["nu_lo"] + zone1["nu_hi"]), 0.0002),
                    ("flexible zone (nu1+nu3)/2", float(nus[np.argmax(gf)]), case.gamma_max)]
         beam_points += ["zone I, Gamma 0.0002", "flexible zone (nu1+nu3)/2"]
     metrics, verdicts, runs = {}, {}, {}
@@ -286,11 +287,10 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         summary=("all models agree" if passed else "disagreements: " + ", ".join(failed)))
 
 
-def _zone_points_at(case: Case, gamma: float) -> float:
-    """Centre of zone I of the rigid model at ``gamma``."""
+def _zone_one(case: Case, gamma: float) -> dict:
+    """Zone I of the rigid model at ``gamma`` (its interval from :func:`zones`)."""
     z = zones(RigidLinear(case), gamma, 0.05, 0.08)
-    iv = next(i for i in z.intervals if i["paper_name"] == "I")
-    return 0.5 * (iv["nu_lo"] + iv["nu_hi"])
+    return next(i for i in z.intervals if i["paper_name"] == "I")
 
 
 # ---- 4. a zone edge from simulation ---------------------------------------------------------
@@ -302,8 +302,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     0.002 in nu (the issue's; measured growth agrees with Floquet to 1e-4, so the simulated
     edge is limited by the interpolation between points 0.001 apart)."""
     sc = _straight(case)
-    z = zones(RigidLinear(sc), GROWTH_GAMMA, 0.05, 0.08)
-    iv = next(i for i in z.intervals if i["paper_name"] == "I")
+    iv = _zone_one(sc, GROWTH_GAMMA)
     lo, hi = iv["nu_lo"], iv["nu_hi"]
     m = make_multibody("exudyn-rigid", sc)
     offsets = (-0.0015, -0.0005, 0.0005, 0.0015) if quick else (-0.003, -0.0015, -0.0005,
@@ -462,13 +461,8 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
             "rigid-nonlinear": simulate(RigidNonlinear(case), nu_c, g, revs),
             "exudyn-rigid": simulate_multibody(mb, nu_c, g, revs),
             "flexible": simulate(FlexibleLinear(case, 3), nu_c, g, revs)}
-    lin_r2 = {}
-    for k, r in cand.items():
-        rev, env = envelope(r)
-        sel = rev < 20
-        fit = np.polyfit(rev[sel], env[sel], 1)
-        lin_r2[k] = float(1 - (env[sel] - np.polyval(fit, rev[sel])).var() / env[sel].var())
-    details["early_linear_growth_R2_at_0.0605"] = lin_r2
+    details["early_linear_growth_R2_at_0.0605"] = {k: linear_growth_r2(r, revolutions=20)[0]
+                                                   for k, r in cand.items()}
     details["midspan_amplitude_mm_at_0.0605"] = {k: 1e3 * r.amplitude("U@0.5")
                                                  for k, r in cand.items()}
     ax = _axes(None, figsize=(7.5, 4.0))
@@ -553,12 +547,6 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
 
 
 # ---- the runner -------------------------------------------------------------------------------
-def _atomic_write(path: Path, text: str):
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
 def applicable(name: str, case: Case) -> bool:
     cases = CHECKS[name][1]
     return cases is None or case.name in cases
@@ -593,9 +581,9 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print):
         results.append(r)
         progress(f"[validate {i}/{len(plan)}] {n} on {c.name}: "
                  f"{'pass' if r.passed else 'FAIL'} ({r.seconds:.0f} s)")
-        _atomic_write(out / "results.json", json.dumps([asdict(x) for x in results], indent=1,
+        atomic_write(out / "results.json", json.dumps([asdict(x) for x in results], indent=1,
                                                         default=_jsonable))
-        _atomic_write(out / "report.md", render(results, quick))
+        atomic_write(out / "report.md", render(results, quick))
     return results
 
 

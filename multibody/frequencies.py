@@ -44,14 +44,13 @@ def _scores_rigid(built, v, case):
     adding to it is a rotation to first order)."""
     import exudyn as exu
 
-    mbs, body = built.mbs, built.shaft_body
+    mbs = built.mbs
     cur, ini = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
     q0 = np.asarray(mbs.systemData.GetODE2Coordinates(ini))
 
     def end(q):
         mbs.systemData.SetODE2Coordinates(q, cur)
-        return np.asarray(mbs.GetObjectOutputBody(body, exu.OutputVariableType.Position,
-                                                  [0.0, 0.0, case.length], cur))
+        return built.shaft_output(exu.OutputVariableType.Position, "end")
     d = (end(q0 + _EPS * v) - end(q0)) / _EPS
     mbs.systemData.SetODE2Coordinates(q0, cur)
     return {"x-plane": abs(d[0]), "y-plane": abs(d[1]), "axial": abs(d[2]), "torsion": 0.0}

@@ -40,7 +40,7 @@ bearing-end angles (gamma0, beta0): the user's small lateral perturbation.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -83,7 +83,19 @@ class Built:
     shaft_body: int | None
     nodes: tuple
     sensors: dict
-    energy_parts: dict = field(default_factory=dict)
+    length: float
+
+    def shaft_output(self, var, where: str = "end", mbs=None):
+        """Current ``var`` (an ``exu.OutputVariableType``) of the driven shaft at its
+        bearing end (``"end"``) or at the joint (``"joint"``): the rigid body at z = l or 0,
+        or the beam's last or first node. ``mbs``: the system a user function is given."""
+        cur = _exudyn().ConfigurationType.Current
+        mbs = self.mbs if mbs is None else mbs
+        if self.shaft_body is not None:
+            z = self.length if where == "end" else 0.0
+            return np.asarray(mbs.GetObjectOutputBody(self.shaft_body, var, [0.0, 0.0, z], cur))
+        node = self.nodes[-1] if where == "end" else self.nodes[0]
+        return np.asarray(mbs.GetNodeOutput(node, var, cur))
 
 
 class ExudynModel:
@@ -193,15 +205,15 @@ class ExudynModel:
             parts = self._rigid_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
         else:
             parts = self._beam_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
-        end_marker, axis_local, shaft_body, nodes, end_ref = parts
-
-        self._bearing(mbs, eu, exu, ground, end_marker, end_ref, parts)
+        end_marker, axis_local, shaft_body, nodes = parts
+        built = Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
+                      end_marker=end_marker, shaft_body=shaft_body, nodes=nodes, sensors={},
+                      length=c.length)
+        self._bearing(mbs, eu, exu, ground, built)
         self._load(mbs, eu, exu, end_marker, axis_local, Omega, T0)
-        sensors = self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross)
+        built.sensors.update(self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross))
         mbs.Assemble()
-        return Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
-                     end_marker=end_marker, shaft_body=shaft_body, nodes=nodes,
-                     sensors=sensors, energy_parts={"cross": cross})
+        return built
 
     # ---- driven shaft variants -------------------------------------------------------------
     def _rigid_shaft(self, mbs, eu, exu, S, omega_shaft, cross, a2):
@@ -217,7 +229,7 @@ class ExudynModel:
         mbs.CreateRevoluteJoint(itemNumbers=[cross, body], position=[0.0, 0.0, 0.0],
                                 axis=list(a2))
         end = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, l]))
-        return end, np.array([0.0, 0.0, 1.0]), body, (), S @ np.array([0.0, 0.0, l])
+        return end, np.array([0.0, 0.0, 1.0]), body, ()
 
     def _beam_shaft(self, mbs, eu, exu, S, omega_shaft, cross, a2):
         c = self.case
@@ -248,11 +260,12 @@ class ExudynModel:
         mbs.CreateRevoluteJoint(itemNumbers=[cross, root], position=[],
                                 axis=list(a2))
         end = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1]))
-        return end, np.array([1.0, 0.0, 0.0]), None, tuple(nodes), S @ np.array([0.0, 0.0, l])
+        return end, np.array([1.0, 0.0, 0.0]), None, tuple(nodes)
 
     # ---- bearing and load ------------------------------------------------------------------
-    def _bearing(self, mbs, eu, exu, ground, end_marker, end_ref, parts):
+    def _bearing(self, mbs, eu, exu, ground, built):
         c = self.case
+        end_marker = built.end_marker
         l = c.length
         g_marker = mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=ground,
                                                        localPosition=[0.0, 0.0, l]))
@@ -261,10 +274,11 @@ class ExudynModel:
                 markerNumbers=[g_marker, end_marker], stiffness=[c.kx, c.ky, 0.0],
                 damping=[c.cx, c.cy, 0.0]))
             return
-        state = self._end_state_reader(parts)
+        ovt = exu.OutputVariableType
 
         def paper_force(mbs_, t, load):
-            p, v = state(mbs_)
+            p = built.shaft_output(ovt.Position, mbs=mbs_)
+            v = built.shaft_output(ovt.Velocity, mbs=mbs_)
             r = float(np.linalg.norm(p))
             kk = p / r
             kd = (v - (v @ kk) * kk) / r
@@ -280,25 +294,6 @@ class ExudynModel:
 
         mbs.AddLoad(eu.LoadForceVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
                                        loadVectorUserFunction=paper_force))
-
-    def _end_state_reader(self, parts):
-        exu = _exudyn()
-        _, _, body, nodes, _ = parts
-        cur = exu.ConfigurationType.Current
-        l = self.case.length
-        if body is not None:
-            def state(mbs_):
-                return (np.asarray(mbs_.GetObjectOutputBody(body, exu.OutputVariableType.Position,
-                                                            [0.0, 0.0, l], cur)),
-                        np.asarray(mbs_.GetObjectOutputBody(body, exu.OutputVariableType.Velocity,
-                                                            [0.0, 0.0, l], cur)))
-        else:
-            last = nodes[-1]
-
-            def state(mbs_):
-                return (np.asarray(mbs_.GetNodeOutput(last, exu.OutputVariableType.Position, cur)),
-                        np.asarray(mbs_.GetNodeOutput(last, exu.OutputVariableType.Velocity, cur)))
-        return state
 
     def load_torque(self, t, Omega: float, T0: float):
         """T_L(t) = T0 s(t) q(t), N m (see the module docstring); arrays allowed."""

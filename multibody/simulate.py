@@ -180,24 +180,12 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
     theta = geo.joint_angle(c.alpha0, c.delta0) + math.asin(min(1.0, bound / l))
     lo, hi = math.cos(min(theta, 1.4)), 1.0 / math.cos(min(theta, 1.4))
     trouble: list[str] = []  # the band applies to the joint end (for the beam: node 0)
-    cur = exu.ConfigurationType.Current
     ovt = exu.OutputVariableType
     axis = built.sensors["_spin_axis"]
-    if built.shaft_body is not None:
-        def probe(mbs_):
-            p = mbs_.GetObjectOutputBody(built.shaft_body, ovt.Position, [0.0, 0.0, l], cur)
-            w = mbs_.GetObjectOutputBody(built.shaft_body, ovt.AngularVelocityLocal,
-                                         [0.0, 0.0, l], cur)
-            return p, w
-    else:
-        last, root = built.nodes[-1], built.nodes[0]
-
-        def probe(mbs_):
-            return (mbs_.GetNodeOutput(last, ovt.Position, cur),
-                    mbs_.GetNodeOutput(root, ovt.AngularVelocityLocal, cur))
 
     def watch(mbs_, t):
-        p, w = probe(mbs_)
+        p = built.shaft_output(ovt.Position, "end", mbs_)
+        w = built.shaft_output(ovt.AngularVelocityLocal, "joint", mbs_)
         t_state = t - T_rev / st.steps_per_rev  # the state is that of the step's start
         if not (np.all(np.isfinite(p)) and np.all(np.isfinite(w))):
             trouble.append(f"non-finite state at t = {t_state:.6g} s")
