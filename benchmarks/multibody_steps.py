@@ -15,36 +15,30 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 
 import numpy as np
 
 from multibody import make_model
-from multibody.simulate import default_settings, default_steps, simulate
+from comparisons.runs import Failed, Run, simulate_all
+from multibody.simulate import default_settings, default_steps
 from ujoint.cases import load_case
-from ujoint.errors import SolverError
 
 
 def study(model, nu, gamma, revolutions, steps, **changes):
-    runs = {}
-    for n in steps:
-        t = time.perf_counter()
-        try:
-            r = simulate(model, nu, gamma, revolutions,
-                         settings=default_settings(model, steps_per_rev=n, **changes))
-        except SolverError:
-            r = None
-        runs[n] = (r, time.perf_counter() - t)
-    ref, _ = runs[steps[-1]]
+    """Runs at every step count through the sweep interface (parallel, cached); the wall
+    time of each is measured inside its worker (one run per core, so comparable)."""
+    done = simulate_all([Run(model, nu, gamma, revolutions,
+                             settings=default_settings(model, steps_per_rev=n, **changes),
+                             allow_failure=True) for n in steps], label=f"steps {model.name}")
+    ref = done[-1]
     scale = max(ref.peak("U@1"), ref.peak("V@1"))
     rows = []
-    for n in steps:
-        r, wall = runs[n]
-        if r is None:
-            rows.append((n, float("nan"), wall))
+    for n, r in zip(steps, done):
+        if isinstance(r, Failed):
+            rows.append((n, float("nan"), float("nan")))
             continue
         err = max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
-        rows.append((n, err, wall))
+        rows.append((n, err, r.settings["wall_seconds"]))
     return rows, scale
 
 
@@ -73,15 +67,13 @@ def main(argv=None):
     # Newton absolute tolerance of the beam (residuals in N; EA ~ 3.7e6 N)
     model = make_model("exudyn-beam", case, elements=16)
     print("\n| beam newton_atol | max dev / peak vs 3e-8 | wall s |\n|---|---|---|")
-    ref = simulate(model, 0.0605, 0.0002, 20, settings=default_settings(model, 0.0605,
-                                                                        newton_atol=3e-8))
+    atols = (1e-5, 1e-6, 1e-7, 3e-8)
+    *runs, ref = simulate_all([Run(model, 0.0605, 0.0002, 20, settings=default_settings(
+        model, 0.0605, newton_atol=a)) for a in atols], label="newton_atol")
     scale = max(ref.peak("U@1"), ref.peak("V@1"))
-    for atol in (1e-5, 1e-6, 1e-7):
-        t = time.perf_counter()
-        r = simulate(model, 0.0605, 0.0002, 20, settings=default_settings(model, 0.0605,
-                                                                          newton_atol=atol))
+    for atol, r in zip(atols, runs):
         err = max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
-        print(f"| {atol:g} | {err:.2e} | {time.perf_counter() - t:.2f} |")
+        print(f"| {atol:g} | {err:.2e} | {r.settings['wall_seconds']:.2f} |")
 
 
 if __name__ == "__main__":

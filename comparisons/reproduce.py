@@ -18,11 +18,11 @@ from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.flutter import flutter_boundary, flutter_eigenvalues, growth_margin
 from reduced_models.frequencies import campbell, natural_frequencies
 from reduced_models.plotting import plot_response, save
-from reduced_models.response import simulate
 from ujoint.cases import Case
 
 from . import paper, section6
 from .growth import linear_growth_r2
+from .runs import Run, simulate_all
 
 
 def atomic_write(path: Path, text: str):
@@ -91,18 +91,19 @@ def closed_form_error(case: Case) -> float:
 def response_part(case: Case, out: Path, revolutions: int):
     res = {}
     homog = case.replace(alpha0=0.0, delta0=0.0)
-    x0 = np.radians([1.0, 1.0, 0.0, 0.0])
+    x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
     g = paper.FIG15["gamma"]
 
-    # Fig 15: parametric zone I, linear unbounded, non-linear bounded.
-    lin = simulate(RigidLinear(homog), paper.FIG15["nu"], g, 150, x0)
-    nl = simulate(RigidNonlinear(homog), paper.FIG15["nu"], g, revolutions, x0)
+    # Fig 15: parametric zone I, linear unbounded, non-linear bounded; and a speed sweep.
+    nus = (0.066, 0.0663, 0.0666, 0.0668, 0.067, 0.0672)
+    lin, *done = simulate_all(
+        [Run(RigidLinear(homog), paper.FIG15["nu"], g, 150, x0)]
+        + [Run(RigidNonlinear(homog), nu, g, revolutions, x0) for nu in
+           (paper.FIG15["nu"],) + nus], label="fig15")
+    nl = done[0]
     ax = plot_response(nl, ["gamma", "beta"])
     save(ax, out / "fig15_nonlinear.png")
-    sweep = {}
-    for nu in (0.066, 0.0663, 0.0666, 0.0668, 0.067, 0.0672):
-        r = simulate(RigidNonlinear(homog), nu, g, revolutions, x0)
-        sweep[f"{nu:g}"] = math.degrees(r.peak("gamma"))
+    sweep = {f"{nu:g}": math.degrees(r.peak("gamma")) for nu, r in zip(nus, done[1:])}
     res["fig15"] = {
         "linear_growth_factor_150rev": lin.peak("gamma", 0.1) / math.radians(1.0),
         "nonlinear_peak_deg": math.degrees(nl.peak("gamma")),
@@ -116,13 +117,14 @@ def response_part(case: Case, out: Path, revolutions: int):
     # nu_n2 / 2 (eq 41 with this model's frequency).
     nu_n2 = natural_frequencies(RigidLinear(case)).nu_n[1]
     forced = {}
-    for label, nu in (("paper_nu_0.0605", paper.FORCED["nu_candidate"]),
-                      ("model_nu_n2_over_2", nu_n2 / 2), ("off_resonance_0.04", paper.FORCED["nu_off"])):
-        runs = {
-            "rigid-linear": simulate(RigidLinear(case), nu, g, revolutions),
-            "rigid-nonlinear": simulate(RigidNonlinear(case), nu, g, revolutions),
-            "flexible": simulate(FlexibleLinear(case, 3), nu, g, revolutions),
-        }
+    points = (("paper_nu_0.0605", paper.FORCED["nu_candidate"]),
+              ("model_nu_n2_over_2", nu_n2 / 2), ("off_resonance_0.04", paper.FORCED["nu_off"]))
+    models = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
+              "flexible": FlexibleLinear(case, 3)}
+    done = iter(simulate_all([Run(m, nu, g, revolutions) for _, nu in points
+                              for m in models.values()], label="forced response"))
+    for label, nu in points:
+        runs = {k: next(done) for k in models}
         entry = {"nu": nu}
         for name, r in runs.items():
             entry[name] = {

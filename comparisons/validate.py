@@ -30,15 +30,16 @@ from multibody.simulate import simulate as simulate_multibody
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
-from reduced_models.response import simulate
 from reduced_models.stability import chart, floquet, zones
+from ujoint import sweep
 from ujoint.cases import Case
-from ujoint.errors import InputError, SolverError, UjointError
+from ujoint.errors import InputError, UjointError
 from ujoint.plotting import _axes, plot_response, save
 
 from . import paper
 from .growth import MeasuredGrowth, envelope, linear_growth_r2, measured_growth
 from .reproduce import atomic_write
+from .runs import Failed, Run, simulate_all
 
 
 @dataclass
@@ -55,6 +56,7 @@ class CheckResult:
     summary: str = ""
     details: dict = field(default_factory=dict)
     seconds: float = 0.0
+    work: dict = field(default_factory=dict)  # the check's sweeps: chunks, from cache, backend
 
 
 CHECKS: dict = {}
@@ -192,19 +194,23 @@ def _zone_points(case: Case):
     return pts
 
 
-def _run_growth(label, model, case, nu, gamma, revolutions, names=("U@1", "V@1")):
+def _growth_run(label, model, nu, gamma, revolutions) -> Run:
+    """A run from the small 1e-5 rad start; multibody runs that outgrow their sanity bound
+    are reported, not fatal."""
     a = PERTURBATION
     if label == "rigid-linear":
-        r = simulate(model, nu, gamma, revolutions, np.array([a, a, 0.0, 0.0]))
-    elif label.startswith("flexible"):
+        return Run(model, nu, gamma, revolutions, (a, a, 0.0, 0.0))
+    if label.startswith("flexible"):
         x0 = np.zeros(2 * model.n_dof)
         x0[0], x0[model.terms] = a, -a
-        r = simulate(model, nu, gamma, revolutions, x0)
-    else:
-        try:
-            r = simulate_multibody(model, nu, gamma, revolutions, initial=(a, a))
-        except SolverError as exc:  # grew out of the model's sanity bounds: report, go on
-            return None, MeasuredGrowth(math.inf, math.inf, 0, math.nan, note=str(exc))
+        return Run(model, nu, gamma, revolutions, tuple(x0))
+    return Run(model, nu, gamma, revolutions, (a, a), allow_failure=True)
+
+
+def _growth_of(r, names=("U@1", "V@1")):
+    """(response or None, measured growth) of a finished run."""
+    if isinstance(r, Failed):  # grew out of the model's sanity bounds: report, go on
+        return None, MeasuredGrowth(math.inf, math.inf, 0, math.nan, note=r.message)
     return r, measured_growth(r, names)
 
 
@@ -237,11 +243,12 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         points += [("zone I, Gamma 0.0002", 0.5 * (zone1["nu_lo"] + zone1["nu_hi"]), 0.0002),
                    ("flexible zone (nu1+nu3)/2", float(nus[np.argmax(gf)]), case.gamma_max)]
         beam_points += ["zone I, Gamma 0.0002", "flexible zone (nu1+nu3)/2"]
-    metrics, verdicts, runs = {}, {}, {}
+    metrics, verdicts, runs, plan = {}, {}, {}, []
     for pname, nu, gam in points:
         ref_r = float(floquet(rigid, nu, gam).growth_per_revolution()[0])
         ref_f = float(floquet(flex, nu, gam).growth_per_revolution()[0])
-        row = {"nu": nu, "gamma": gam, "floquet rigid": ref_r, "floquet flexible N=3": ref_f}
+        metrics[pname] = {"nu": nu, "gamma": gam, "floquet rigid": ref_r,
+                          "floquet flexible N=3": ref_f}
         for label, model in models.items():
             if label == "exudyn-beam" and pname not in beam_points:
                 continue
@@ -250,18 +257,19 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
                 continue
             # about 6 e-folds of the expected growth (the fitted map needs the unstable
             # mode to dominate), within 20..80 revolutions; 40 at stable points
-            expect = ref_f if label == "exudyn-beam" else ref_r
-            revs = int(np.clip(6.0 / expect, 20, 80)) if expect > 0 else 40
-            r, g = _run_growth(label, model, sc, nu, gam, revs)
-            row[label] = g.growth_per_revolution
             ref = ref_f if label == "exudyn-beam" else ref_r
-            if ref > 0:
-                verdicts[f"{pname} {label}"] = _rel(g.growth_per_revolution, ref) <= 0.05
-            else:
-                verdicts[f"{pname} {label}"] = g.growth_per_revolution < 0.0
-            if pname == "zone I" and r is not None:
-                runs[label] = r
-        metrics[pname] = row
+            revs = int(np.clip(6.0 / ref, 20, 80)) if ref > 0 else 40
+            plan.append((pname, label, ref, _growth_run(label, model, nu, gam, revs)))
+    done = simulate_all([p[3] for p in plan], label=f"growth {case.name}")
+    for (pname, label, ref, _), res in zip(plan, done):
+        r, g = _growth_of(res)
+        metrics[pname][label] = g.growth_per_revolution
+        if ref > 0:
+            verdicts[f"{pname} {label}"] = _rel(g.growth_per_revolution, ref) <= 0.05
+        else:
+            verdicts[f"{pname} {label}"] = g.growth_per_revolution < 0.0
+        if pname == "zone I" and r is not None:
+            runs[label] = r
     passed = all(verdicts.values())
     ax = _axes(None)
     for j, (label, r) in enumerate(runs.items()):
@@ -307,13 +315,10 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     m = make_multibody("exudyn-rigid", sc)
     offsets = (-0.0015, -0.0005, 0.0005, 0.0015) if quick else (-0.003, -0.0015, -0.0005,
                                                                 0.0005, 0.0015, 0.003)
-    pts = []
-    for edge in (lo, hi):
-        for d in offsets:
-            nu = edge + d
-            _, g = _run_growth("exudyn-rigid", m, sc, nu, GROWTH_GAMMA, 40)
-            pts.append((nu, g.growth_per_revolution))
-    pts.sort()
+    grid = [edge + d for edge in (lo, hi) for d in offsets]
+    done = simulate_all([_growth_run("exudyn-rigid", m, nu, GROWTH_GAMMA, 40) for nu in grid],
+                        label=f"zone edge {case.name}")
+    pts = sorted((nu, _growth_of(r)[1].growth_per_revolution) for nu, r in zip(grid, done))
     nus = np.array([p[0] for p in pts])
     g = np.array([p[1] for p in pts])
     edges = []
@@ -351,12 +356,12 @@ def fig15(case: Case, out: Path, quick: bool) -> CheckResult:
     sc = _straight(case)
     nu, g = paper.FIG15["nu"], paper.FIG15["gamma"]
     revs = 300 if quick else 600
-    x0 = np.radians([1.0, 1.0, 0.0, 0.0])
-    lin = simulate(RigidLinear(sc), nu, g, 150, x0)
-    nl = simulate(RigidNonlinear(sc, bearing="paper"), nu, g, revs, x0)
-    mb = simulate_multibody(make_multibody("exudyn-rigid", sc, bearing="paper",
-                                           ramp_revolutions=0.0), nu, g, revs,
-                            initial=(math.radians(1.0), math.radians(1.0)))
+    x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
+    lin, nl, mb = simulate_all([
+        Run(RigidLinear(sc), nu, g, 150, x0),
+        Run(RigidNonlinear(sc, bearing="paper"), nu, g, revs, x0),
+        Run(make_multibody("exudyn-rigid", sc, bearing="paper", ramp_revolutions=0.0), nu, g,
+            revs, x0[:2])], label=f"fig15 {case.name}")
     peaks = {"rigid-nonlinear": math.degrees(nl.peak("gamma")),
              "exudyn-rigid": math.degrees(mb.peak("gamma"))}
     growth_lin = lin.peak("gamma", 0.1) / math.radians(1.0)
@@ -393,21 +398,24 @@ def _peak_location(nus, amps):
     return float(nus[i])
 
 
-def _curves(runners, grid, name="U@1"):
-    curves = {k: [1e3 * f(nu).peak(name) for nu in grid] for k, f in runners.items()}
+def _curves(models, grid, g, revs, name="U@1", label="resonance"):
+    """Largest ``name`` (mm) over ``revs`` revolutions from rest at every speed of ``grid``,
+    for every model; and the peak location of each curve."""
+    keys = list(models)
+    done = iter(simulate_all([Run(models[k], nu, g, revs) for k in keys for nu in grid],
+                             label=label))
+    curves = {k: [1e3 * next(done).peak(name) for _ in grid] for k in keys}
     return curves, {k: _peak_location(grid, np.array(v)) for k, v in curves.items()}
 
 
-def _forced_runners(case, g, revs, quick):
-    r = {"rigid-linear": lambda nu: simulate(RigidLinear(case), nu, g, revs),
-         "rigid-nonlinear": lambda nu: simulate(RigidNonlinear(case, bearing="fixed"), nu, g, revs),
-         "exudyn-rigid": lambda nu: simulate_multibody(make_multibody("exudyn-rigid", case), nu, g,
-                                                       revs)}
+def _forced_models(case, quick):
+    m = {"rigid-linear": RigidLinear(case),
+         "rigid-nonlinear": RigidNonlinear(case, bearing="fixed"),
+         "exudyn-rigid": make_multibody("exudyn-rigid", case)}
     if not quick:
-        beam = make_multibody("exudyn-beam", case, elements=16)
-        r["flexible"] = lambda nu: simulate(FlexibleLinear(case, 3), nu, g, revs)
-        r["exudyn-beam"] = lambda nu: simulate_multibody(beam, nu, g, revs)
-    return r
+        m["flexible"] = FlexibleLinear(case, 3)
+        m["exudyn-beam"] = make_multibody("exudyn-beam", case, elements=16)
+    return m
 
 
 @check("forced")
@@ -430,11 +438,11 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     nu2 = natural_frequencies(RigidLinear(case)).nu_n[1]
     small = case.replace(alpha0=math.radians(1.0), delta0=math.radians(1.0))
     grid = nu2 / 2 * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
-    c_small, p_small = _curves(_forced_runners(small, g, revs, quick), grid)
+    c_small, p_small = _curves(_forced_models(small, quick), grid, g, revs,
+                               label=f"resonance 1 deg {case.name}")
     grid_nl = nu2 / 2 * (1 + np.linspace(-0.09, 0.01, 6 if quick else 11))
-    nl_runners = {k: v for k, v in _forced_runners(case, g, revs, True).items()
-                  if k != "rigid-linear"}
-    c_nl, p_nl = _curves(nl_runners, grid_nl)
+    nl_models = {k: v for k, v in _forced_models(case, True).items() if k != "rigid-linear"}
+    c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
     dev = {f"1 deg joint: {k}": _rel(v, p_small["rigid-linear"]) for k, v in p_small.items()}
     dev["10 deg joint: exudyn-rigid vs rigid-nonlinear"] = _rel(p_nl["exudyn-rigid"],
                                                                  p_nl["rigid-nonlinear"])
@@ -444,23 +452,22 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     if not quick:
         nu3 = natural_frequencies(FlexibleLinear(case, 3)).nu_n[2]
         grid3 = nu3 / 2 * (1 + np.linspace(-0.012, 0.012, 5))
-        beam = make_multibody("exudyn-beam", small, elements=16)
-        c3, p3 = _curves({"flexible": lambda nu: simulate(FlexibleLinear(small, 3), nu, g, revs),
-                          "exudyn-beam": lambda nu: simulate_multibody(beam, nu, g, revs)},
-                         grid3, "U@0.5")
+        c3, p3 = _curves({"flexible": FlexibleLinear(small, 3),
+                          "exudyn-beam": make_multibody("exudyn-beam", small, elements=16)},
+                         grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
         dev["bending, 1 deg joint: exudyn-beam vs flexible"] = _rel(p3["exudyn-beam"], p3["flexible"])
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
     passed = all(d <= 0.01 for d in dev.values())
     nu_off, nu_c = paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
     mb = make_multibody("exudyn-rigid", case)
-    off = {"rigid-linear": simulate(RigidLinear(case), nu_off, g, revs),
-           "rigid-nonlinear": simulate(RigidNonlinear(case), nu_off, g, revs),
-           "exudyn-rigid": simulate_multibody(mb, nu_off, g, revs)}
+    at = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
+          "exudyn-rigid": mb, "flexible": FlexibleLinear(case, 3)}
+    pairs = [("off", k) for k in list(at)[:3]] + [("cand", k) for k in at]
+    done = simulate_all([Run(at[k], nu_off if w == "off" else nu_c, g, revs) for w, k in pairs],
+                        label=f"forced points {case.name}")
+    off = {k: r for (w, k), r in zip(pairs, done) if w == "off"}
+    cand = {k: r for (w, k), r in zip(pairs, done) if w == "cand"}
     details["nu_0.04_peak_beta_deg"] = {k: math.degrees(r.peak("beta")) for k, r in off.items()}
-    cand = {"rigid-linear": simulate(RigidLinear(case), nu_c, g, revs),
-            "rigid-nonlinear": simulate(RigidNonlinear(case), nu_c, g, revs),
-            "exudyn-rigid": simulate_multibody(mb, nu_c, g, revs),
-            "flexible": simulate(FlexibleLinear(case, 3), nu_c, g, revs)}
     details["early_linear_growth_R2_at_0.0605"] = {k: linear_growth_r2(r, revolutions=20)[0]
                                                    for k, r in cand.items()}
     details["midspan_amplitude_mm_at_0.0605"] = {k: 1e3 * r.amplitude("U@0.5")
@@ -506,18 +513,22 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     nu_s, g_s = 0.2, 0.5 * case.gamma_max
     ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
     m0 = make_multibody("exudyn-rigid", und)
-    r0 = simulate_multibody(m0, nu_s, g_s, 200, initial=(PERTURBATION, PERTURBATION),
-                            settings=default_settings(m0, steps_per_rev=1024))
-    meas = measured_growth(r0).growth_per_revolution
     nu_lo = 0.2 * natural_frequencies(RigidLinear(case)).nu_n[0]
     corners = [(nu_lo, 0.0), (nu_lo, case.gamma_max), (case.nu_max, 0.0),
                (case.nu_max, case.gamma_max)]
     m = make_multibody("exudyn-rigid", sc)
+    # low speed: a few revolutions already span the zone-IV growth (0.4 per revolution)
+    done = simulate_all(
+        [Run(m0, nu_s, g_s, 200, (PERTURBATION, PERTURBATION),
+             default_settings(m0, steps_per_rev=1024))]
+        + [_growth_run("exudyn-rigid", m, nu, gam, 15 if nu < 0.05 else 60)
+           for nu, gam in corners], label=f"flutter {case.name}")
+    r0 = done[0]
+    meas = measured_growth(r0).growth_per_revolution
     rows = []
-    for nu, gam in corners:
+    for (nu, gam), res in zip(corners, done[1:]):
         fq = float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
-        # low speed: a few revolutions already span the zone-IV growth (0.4 per revolution)
-        _, gm = _run_growth("exudyn-rigid", m, sc, nu, gam, 15 if nu < 0.05 else 60)
+        gm = _growth_of(res)[1]
         rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": gm.growth_per_revolution,
                      "agree": (fq < 0) == (gm.growth_per_revolution < 0)})
     passed = _rel(meas, ref) <= 0.05 and all(r["agree"] for r in rows)
@@ -556,9 +567,10 @@ def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResu
     if name not in CHECKS:
         raise InputError(f"unknown check {name!r}; choose from {', '.join(CHECKS)}")
     out.mkdir(parents=True, exist_ok=True)
-    t = time.perf_counter()
+    t, start = time.perf_counter(), len(sweep.HISTORY)
     res = CHECKS[name][0](case, out, quick)
     res.seconds = time.perf_counter() - t
+    res.work = sweep.summarize(sweep.HISTORY[start:])
     return res
 
 
@@ -622,6 +634,10 @@ def render(results, quick) -> str:
         doc = CHECKS[r.name][0].__doc__ or ""
         lines += [f"## {r.name} ({r.case}): {'pass' if r.passed else 'FAIL'}", "",
                   " ".join(doc.split()), "", f"Result: {r.summary}", ""]
+        if r.work.get("chunks"):
+            w = r.work
+            lines += [f"Work: {w['chunks']} chunks in {w['sweeps']} sweeps, {w['cached']} from "
+                      f"the cache ({', '.join(w['backend'])}); {r.seconds:.0f} s.", ""]
         if r.figure:
             lines += [f"![{r.name}]({r.figure})", ""]
     return "\n".join(lines)

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ujoint import progress
+from ujoint.sweep import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
 
@@ -163,6 +165,8 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         raise InputError(f"initial angles must be small (|angle| < 0.5 rad), got {initial!r}")
     st = settings or default_settings(model, nu)
     st.check()
+    check_memory(st.samples_per_rev * revolutions * 8 * 64,  # ~ 8 sensors of 8 columns
+                 f"simulate: {revolutions:g} revolutions of {model.name}", "fewer revolutions")
     c = model.case
     l = c.length
     bound = 0.5 * l if max_deflection is None else float(max_deflection)
@@ -183,7 +187,10 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
     ovt = exu.OutputVariableType
     axis = built.sensors["_spin_axis"]
 
+    bar = progress.Tracker(round(revolutions), f"{model.name} nu={nu:g}", "rev")
+
     def watch(mbs_, t):
+        bar.to(t / T_rev)
         p = built.shaft_output(ovt.Position, "end", mbs_)
         w = built.shaft_output(ovt.AngularVelocityLocal, "joint", mbs_)
         t_state = t - T_rev / st.steps_per_rev  # the state is that of the step's start
@@ -215,6 +222,7 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         detail = f" (Exudyn: {str(exc).strip().splitlines()[-1] if str(exc).strip() else exc!r})"
     finally:
         exu.config.printToConsole = printing
+        bar.close()
     wall = time.perf_counter() - wall
     t_now = mbs.systemData.GetTime()
     rev = f"revolution {Omega * t_now / 2 / math.pi:.2f}"

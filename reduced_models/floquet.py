@@ -45,6 +45,7 @@ _A = np.ascontiguousarray(_dop.A[:_NS, :_NS])
 _B = np.ascontiguousarray(_dop.B)
 _C = np.ascontiguousarray(_dop.C[:_NS])
 ORDER = 8
+MAX_STEPS = 50_000  # per period; beyond this the point is too slow (nu far below the modes)
 CHUNK_BYTES = 16e6  # size of the stored stage accelerations per batch (fits the caches)
 
 
@@ -224,7 +225,15 @@ class FloquetResult:
 def step_counts(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32) -> np.ndarray:
     """Steps per period for every point: ``T w / h_omega``, at least ``min_steps``, a
     multiple of 8."""
-    need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
+    with np.errstate(over="ignore", invalid="ignore"):
+        need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
+    bad = ~(need <= MAX_STEPS)  # also catches inf and nan from extreme coefficients
+    if np.any(bad):
+        worst = int(np.argmax(bad))
+        many = f"{need[worst]:.3g}" if np.isfinite(need[worst]) else "unboundedly many"
+        raise InputError(f"Floquet engine: point {worst} needs {many} steps per "
+                         f"period (at most {MAX_STEPS}); its speed is too low, or its torque "
+                         "too high, against its natural frequencies")
     return (8 * np.ceil(need / 8)).astype(int)
 
 

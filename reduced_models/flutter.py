@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ujoint import sweep
 from ujoint.errors import InputError
 
 from .frequencies import _first_order
@@ -85,13 +86,24 @@ class FlutterResult:
         np.savez(path, nu=self.nu, gamma_f=self.gamma_f, case=self.case, model=self.model)
 
 
+def _flutter_chunk(model, gamma_max, nus):
+    return [flutter_gamma(model, nu, gamma_max) for nu in nus]
+
+
 def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> FlutterResult:
-    nus = np.asarray(nus, dtype=float)
+    """Gamma_f at every speed in ``nus``, through the sweep interface (chunks of 8)."""
+    nus = np.atleast_1d(np.asarray(nus, dtype=float))
+    if np.any(~np.isfinite(nus)) or np.any(nus <= 0):
+        raise InputError("flutter_boundary: nu must be finite and > 0 at every point")
+    if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
+        raise InputError(f"flutter_boundary: gamma_max must be finite and > 1e-9, got {gamma_max!r}")
+    gamma_f = sweep.map(_flutter_chunk, [float(x) for x in nus], common=(model, float(gamma_max)),
+                        chunk=8, label=f"flutter {model.name}")
     return FlutterResult(
         case=model.case.name,
         model=model.name,
         nu=nus,
-        gamma_f=np.array([flutter_gamma(model, nu, gamma_max) for nu in nus]),
+        gamma_f=np.array(gamma_f, dtype=float),
         gamma_box=model.case.gamma_max,
         nu_box=model.case.nu_max,
     )

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ujoint import sweep
 from ujoint.errors import InputError
 from ujoint.results import FrequencyResult
 
@@ -73,9 +74,15 @@ class CampbellResult:
                  case=self.case, model=self.model)
 
 
+def _frequencies_chunk(model, nus):
+    return [natural_frequencies(model, nu) for nu in nus]
+
+
 def campbell(model: LinearModel, nus) -> CampbellResult:
-    nus = np.asarray(nus, dtype=float)
-    res = [natural_frequencies(model, nu) for nu in nus]
+    """Natural frequencies and whirl at every speed of ``nus`` (a sweep, chunks of 32)."""
+    nus = np.atleast_1d(np.asarray(nus, dtype=float))
+    res = sweep.map(_frequencies_chunk, [float(x) for x in nus], common=(model,), chunk=32,
+                    label=f"Campbell {model.name}")
     return CampbellResult(
         case=model.case.name,
         model=model.name,

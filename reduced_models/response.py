@@ -24,6 +24,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ujoint import progress
+from ujoint.sweep import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
 
@@ -79,6 +81,9 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
     if samples_per_rev < 2 or samples_per_rev % 2:
         raise InputError(f"samples_per_rev must be an even integer >= 2, got {samples_per_rev!r}")
     n = 2 * model.n_dof
+    # states, outputs and the integrator's dense output, all at the sample rate or finer
+    check_memory(samples_per_rev * revolutions * (3 * n + 2 * len(stations) + 4) * 8,
+                 f"simulate: {revolutions:g} revolutions of {model.name}", "fewer revolutions")
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
     if x0.shape != (n,):
         raise InputError(f"initial state must have {n} entries for {model.name}, got {x0.shape}")
@@ -100,8 +105,16 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
             return validity(tau, x)
         singular.terminal = True
         events.append(singular)
-    sol = solve_ivp(f, (0.0, tau_end), x0, method="DOP853", rtol=rtol, atol=atol,
-                    dense_output=True, events=events or None)
+    bar = progress.Tracker(round(revolutions), f"{model.name} nu={nu:g}", "rev")
+
+    def f_tracked(tau, x):
+        bar.to(tau / (2.0 * np.pi))
+        return f(tau, x)
+
+    with bar:
+        sol = solve_ivp(f_tracked if progress.enabled() else f, (0.0, tau_end), x0,
+                        method="DOP853", rtol=rtol, atol=atol, dense_output=True,
+                        events=events or None)
     where = _where(model, nu, gamma)
     if sol.status == 1:
         raise SolverError(f"{where}: at revolution {sol.t[-1] / 2 / np.pi:.2f} "

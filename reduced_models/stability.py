@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
+from ujoint import sweep
 from ujoint.errors import InputError
 
 from .floquet import FloquetResult, HillSystem, monodromy
@@ -43,16 +44,20 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
+def _check_points(nu, gamma):
+    if np.any(~np.isfinite(nu)) or np.any(nu <= 0):
+        raise InputError("nu must be finite and > 0 at every point")
+    if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
+        raise InputError("gamma must be finite and >= 0 at every point")
+    return nu, gamma
+
+
 def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
     """The homogeneous part of ``model`` at the points (nu[p], gamma[p]) as a HillSystem."""
     nu = np.atleast_1d(np.asarray(nu, dtype=float))
     gamma = np.atleast_1d(np.asarray(gamma, dtype=float))
     nu, gamma = np.broadcast_arrays(nu, gamma)
-    nu, gamma = nu.ravel(), gamma.ravel()
-    if np.any(~np.isfinite(nu)) or np.any(nu <= 0):
-        raise InputError("nu must be finite and > 0 at every point")
-    if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
-        raise InputError("gamma must be finite and >= 0 at every point")
+    nu, gamma = _check_points(nu.ravel(), gamma.ravel())
     base, one = model.coefficients(1.0, 0.0), model.coefficients(1.0, 1.0)
     Minv = np.linalg.inv(base.M)
     a0, d0, form = base.alpha0, base.delta0, base.speed_ratio
@@ -61,9 +66,15 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
         b, g = Minv @ getattr(base, name), Minv @ (getattr(one, name) - getattr(base, name))
         return (b[None] + gamma[:, None, None] * g[None]) / (nu**2)[:, None, None]
 
-    K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")])
-    C = np.stack([(Minv @ base.C0)[None] / nu[:, None, None],
-                  np.broadcast_to(Minv @ base.Cp, (len(nu),) + base.Cp.shape)])
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")])
+        C = np.stack([(Minv @ base.C0)[None] / nu[:, None, None],
+                      np.broadcast_to(Minv @ base.Cp, (len(nu),) + base.Cp.shape)])
+    bad = ~(np.isfinite(K).all(axis=(0, 2, 3)) & np.isfinite(C).all(axis=(0, 2, 3)))
+    if np.any(bad):
+        p = int(np.argmax(bad))
+        raise InputError(f"the coefficients overflow at nu = {nu[p]:.3g}, gamma = {gamma[p]:.3g}"
+                         " (speed too low or torque too high for this model)")
 
     def fK(t):
         t = np.asarray(t, dtype=float)
@@ -78,8 +89,41 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
 
 
 def floquet(model: LinearModel, nu, gamma, **engine) -> FloquetResult:
-    """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together)."""
+    """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together), in
+    this process."""
     return monodromy(hill_system(model, nu, gamma), **engine)
+
+
+def chunk_points(n_dof: int) -> int:
+    """Points per sweep chunk: about half a second of one core for any model size."""
+    return max(128, 8192 // n_dof)
+
+
+def _floquet_chunk(model, engine, points):
+    r = floquet(model, points[0], points[1], **engine)
+    r.monodromy = None
+    return r
+
+
+def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", **engine) -> FloquetResult:
+    """:func:`floquet` through the sweep interface (:mod:`ujoint.sweep`): the points are
+    cut into chunks of :func:`chunk_points`, run in parallel and cached; the result is
+    the same as one batch except that ``error_estimate`` is the largest of the chunks'."""
+    if engine.get("keep_matrices"):
+        raise InputError("floquet_sweep does not keep monodromy matrices; use floquet")
+    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
+                                    np.atleast_1d(np.asarray(gamma, dtype=float)))
+    nu, gamma = _check_points(nu.ravel(), gamma.ravel())  # here, not in a worker
+    step = chunk_points(model.n_dof)
+    chunks = [(nu[a:a + step].copy(), gamma[a:a + step].copy()) for a in range(0, len(nu), step)]
+    parts = sweep.run(_floquet_chunk, chunks, common=(model, engine), label=label)
+    return FloquetResult(
+        multipliers=np.concatenate([p.multipliers for p in parts]),
+        spectral_radius=np.concatenate([p.spectral_radius for p in parts]),
+        steps=np.concatenate([p.steps for p in parts]),
+        error_estimate=max(p.error_estimate for p in parts),
+        liouville_error=np.concatenate([p.liouville_error for p in parts]),
+        period=parts[0].period)
 
 
 # ---------------------------------------------------------------------------------------
@@ -132,12 +176,16 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **e
     """Stability chart over the grid ``gammas x nus`` (one batched Floquet run)."""
     nus = np.asarray(nus, dtype=float)
     gammas = np.asarray(gammas, dtype=float)
-    if nus.ndim != 1 or gammas.ndim != 1 or len(nus) < 1 or len(gammas) < 1:
-        raise InputError("chart: nu and gamma must be non-empty 1-D grids")
-    if len(nus) * len(gammas) > 4_000_000:
-        raise InputError(f"chart: {len(nus)} x {len(gammas)} points is too large (max 4e6)")
+    if nus.ndim != 1 or gammas.ndim != 1 or len(nus) < 2 or len(gammas) < 2:
+        raise InputError("chart: nu and gamma must be 1-D grids of at least 2 points each "
+                         "(for one point use floquet)")
+    if np.any(np.diff(nus) <= 0) or np.any(np.diff(gammas) <= 0):
+        raise InputError("chart: nu and gamma grids must be strictly increasing (A < B)")
+    # results of the sweep: 2n multipliers (complex) and four numbers per point
+    sweep.check_memory(len(nus) * len(gammas) * (32 * model.n_dof + 40),
+                       f"chart: {len(nus)} x {len(gammas)} points of a {model.n_dof}-dof model")
     G, N = np.meshgrid(gammas, nus, indexing="ij")
-    res = floquet(model, N.ravel(), G.ravel(), **engine)
+    res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", **engine)
     shape = G.shape
     out = ChartResult(
         case=model.case, model=model.name, nu=nus, gamma=gammas,
@@ -283,7 +331,7 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
     if not (np.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     nus = np.linspace(nu_lo, nu_hi, n_scan)
-    scan = floquet(model, nus, gamma, **engine)
+    scan = floquet_sweep(model, nus, gamma, label=f"zones {model.name}", **engine)
     tol = unstable_tolerance(scan.error_estimate)
     excess = scan.spectral_radius - 1.0 - tol
 

@@ -103,7 +103,7 @@ def test_chart_writes_files(tmp_path):
 @pytest.mark.parametrize("args,needle", [
     (["zones", "--gamma", "0.001", "--nu", "0.1:0.05"], "--nu"),
     (["zones", "--gamma", "0.001", "--nu", "abc"], "--nu"),
-    (["chart", "--nu", "0.05:0.08:3000", "--gamma", "0:0.001:3000", "--out", "x"], "4e6"),
+    (["chart", "--nu", "0.05:0.08:100000", "--gamma", "0:0.001:100000", "--out", "x"], "memory"),
 ])
 def test_stability_bad_input(args, needle):
     r = ujoint(*args)

@@ -82,8 +82,17 @@ def _integer(name, lo, hi, step=1, why=""):
 
 
 _terms = _integer("terms", 1, 40)
+_workers = _integer("workers", 1, 1024)
+_scan = _integer("scan", 3, 1_000_000)
 _elements = _integer("elements", 2, 512, 2, " (a node at mid-span)")
 _steps = _integer("steps-per-rev", 64, 100_000, 64, " (output is 64 samples per revolution)")
+
+
+def _address(text):
+    if "://" not in text or len(text.split("://", 1)[1]) < 1:
+        raise argparse.ArgumentTypeError(f"scheduler must be an address like tcp://HOST:PORT, "
+                                         f"got {text!r}")
+    return text
 
 
 def _pair(text):
@@ -279,8 +288,9 @@ def cmd_chart(args):
     nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
     if np.any(nus <= 0) or np.any(gammas < 0):
         raise InputError("--nu values must be > 0 and --gamma values >= 0")
-    if len(nus) * len(gammas) > 4_000_000:
-        raise InputError(f"--nu x --gamma is {len(nus) * len(gammas)} points; at most 4e6")
+    from . import sweep
+
+    start = len(sweep.HISTORY)
     ch = chart(model, nus, gammas)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -288,7 +298,8 @@ def cmd_chart(args):
     ch.save(out / f"{stem}.npz")
     save(ch.plot(), out / f"{stem}.png")
     payload = {**ch.to_dict(), "case": case.name, "model": args.model,
-               "files": [f"{stem}.npz", f"{stem}.png"]}
+               "files": [f"{stem}.npz", f"{stem}.png"],
+               "sweep": sweep.summarize(sweep.HISTORY[start:])}
     _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
                           f"unstable fraction {payload['unstable_fraction']:.3f}, "
                           f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
@@ -345,6 +356,19 @@ def build_parser():
         sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
                         help="set bearing dampers for this damping ratio on both rigid modes")
 
+    def sweep_flags(sp):
+        g = sp.add_argument_group("sweeps (also settable in the config file, see README)")
+        g.add_argument("--workers", type=_workers, help="local worker processes (default: "
+                       "every core)")
+        g.add_argument("--scheduler", metavar="tcp://HOST:PORT", type=_address,
+                       help="run sweeps on this Dask distributed scheduler")
+        g.add_argument("--no-cache", action="store_true", help="neither read nor write the "
+                       "result cache")
+        g.add_argument("--cache-dir", help="result cache (default $UJOINT_CACHE_DIR or "
+                       "~/.cache/ujoint)")
+        if not any(a.dest == "quiet" for a in sp._actions):
+            g.add_argument("--quiet", action="store_true", help="no progress bars")
+
     sp = sub.add_parser("cases", help="list the built-in cases")
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_cases)
@@ -359,6 +383,7 @@ def build_parser():
     sp.add_argument("--nu", metavar="A:B:N")
     sp.add_argument("--gamma-max", type=_positive("gamma-max"), default=1.0)
     sp.add_argument("--out", help="directory for flutter.npz and flutter.png")
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_flutter)
 
     sp = sub.add_parser("simulate", help="direct integration (free and forced response)")
@@ -379,13 +404,15 @@ def build_parser():
     sp.add_argument("--steps-per-rev", type=_steps, help="Exudyn models: time steps per "
                     "driving revolution (default 256)")
     sp.add_argument("--out", help="directory for the .npz and the PNG")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_simulate)
 
     sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
     common(sp, ("rigid", "flexible"), "rigid")
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--nu", metavar="A:B", required=True)
-    sp.add_argument("--scan", type=int, default=2001, help="scan points before root finding")
+    sp.add_argument("--scan", type=_scan, default=2001, help="scan points before root finding")
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_zones)
 
     sp = sub.add_parser("chart", help="stability chart over (nu, Gamma) (monodromy)")
@@ -393,13 +420,15 @@ def build_parser():
     sp.add_argument("--nu", metavar="A:B:N", required=True)
     sp.add_argument("--gamma", metavar="A:B:N", required=True)
     sp.add_argument("--out", required=True)
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_chart)
 
     sp = sub.add_parser("reproduce", help="reduced-model reproduction of the paper, with report")
     sp.add_argument("--case", default="lab")
     sp.add_argument("--out", required=True)
     sp.add_argument("--revolutions", type=_positive("revolutions"), default=1500)
-    sp.add_argument("--quiet", action="store_true")
+    sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_reproduce, joint_deg=None, damping_ratio=None)
 
     sp = sub.add_parser("validate", help="cross-validation suite: reduced models against Exudyn")
@@ -409,18 +438,52 @@ def build_parser():
                     "(repeatable): frequencies, kinematics, growth, zone-edge, fig15, forced, flutter")
     sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
     sp.add_argument("--out", required=True)
-    sp.add_argument("--quiet", action="store_true")
+    sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_validate, joint_deg=None, damping_ratio=None)
     return p
 
 
+def _configure_sweeps(args):
+    """Config file, then the command's flags; the CLI caches by default. A named scheduler
+    is contacted now, so an address that does not answer fails before any work."""
+    from . import config, sweep
+
+    settings = {"cache": True, **config.read_config()}
+    if getattr(args, "workers", None):
+        settings["workers"] = args.workers
+    if getattr(args, "scheduler", None):
+        settings["scheduler"] = args.scheduler
+    if getattr(args, "no_cache", False):
+        settings["cache"] = False
+    if getattr(args, "cache_dir", None):
+        settings["cache_dir"] = args.cache_dir
+    if getattr(args, "quiet", False):
+        settings["progress"] = False
+    config.configure(**settings)
+    cfg = config.current()
+    if cfg.scheduler:
+        sweep.dask_client(cfg.scheduler, cfg.connect_timeout)
+    return cfg
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    from . import config
+
+    previous = config.current()
     try:
+        _configure_sweeps(args)
         args.func(args)
     except UjointError as exc:
         sys.stderr.write(f"ujoint: error: {exc}\n")
         return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("ujoint: interrupted; finished chunks are cached, run the same "
+                         "command again to resume\n")
+        return 130
+    finally:
+        config._restore(previous)
     return 0
 
 
