@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ujoint import sweep
-from ujoint.errors import InputError
+from ujoint.errors import InputError, SolverError
 
 from .floquet import FloquetResult, HillSystem, monodromy
 from .flutter import growth_margin
@@ -44,9 +44,12 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
+NU_MAX = 1e3  # a thousand times Omega0: far beyond any shaft, and keeps edges resolvable
+
+
 def _check_points(nu, gamma):
-    if np.any(~np.isfinite(nu)) or np.any(nu <= 0):
-        raise InputError("nu must be finite and > 0 at every point")
+    if np.any(~np.isfinite(nu)) or np.any(nu <= 0) or np.any(nu > NU_MAX):
+        raise InputError(f"nu must be finite and in (0, {NU_MAX:g}] at every point")
     if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
         raise InputError("gamma must be finite and >= 0 at every point")
     return nu, gamma
@@ -326,8 +329,10 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
 
     Intervals narrower than the scan step ``(nu_hi - nu_lo) / (n_scan - 1)`` may be missed.
     """
-    if not (np.isfinite(nu_lo) and np.isfinite(nu_hi) and 0 < nu_lo < nu_hi):
-        raise InputError(f"nu range must satisfy 0 < A < B, got {nu_lo!r}:{nu_hi!r}")
+    if not (np.isfinite(nu_lo) and np.isfinite(nu_hi) and 0 < nu_lo < nu_hi <= NU_MAX):
+        raise InputError(f"nu range must satisfy 0 < A < B <= {NU_MAX:g}, got {nu_lo!r}:{nu_hi!r}")
+    if not (isinstance(n_scan, (int, np.integer)) and n_scan >= 3):
+        raise InputError(f"n_scan must be an integer >= 3, got {n_scan!r}")
     if not (np.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     nus = np.linspace(nu_lo, nu_hi, n_scan)
@@ -344,10 +349,17 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
             return "complex"
         return "+1" if s.real > 0 else "-1"
 
+    def edge(x0, x1):
+        try:
+            return brentq(f, x0, x1, xtol=xtol)
+        except (RuntimeError, ValueError) as exc:
+            raise SolverError(f"zones: the zone edge between nu = {x0:.6g} and {x1:.6g} was "
+                              f"not found ({exc}); use a finer --scan") from None
+
     intervals = []
     for a, b in _run_bounds(excess > 0):
-        lo = nu_lo if a == 0 else brentq(f, nus[a - 1], nus[a], xtol=xtol)
-        hi = nu_hi if b == len(nus) else brentq(f, nus[b - 1], nus[b], xtol=xtol)
+        lo = nu_lo if a == 0 else edge(nus[a - 1], nus[a])
+        hi = nu_hi if b == len(nus) else edge(nus[b - 1], nus[b])
         info = label_interval(model, lo, hi, gamma)
         intervals.append({
             "label": info["label"], "kind": info["kind"], "modes": info["modes"],
