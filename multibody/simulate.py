@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ujoint import progress
+from ujoint.cases import check_nu
 from ujoint.sweep import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
@@ -155,9 +156,9 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
     ``initial``: bearing-end angles (gamma0, beta0), rad. Output sampled
     ``settings.samples_per_rev`` times per driving revolution, in the paper's coordinates.
     """
-    for name, value in (("nu", nu), ("revolutions", revolutions)):
-        if not (np.isfinite(value) and value > 0):
-            raise InputError(f"{name} must be finite and > 0, got {value!r}")
+    check_nu(nu)
+    if not (np.isfinite(revolutions) and revolutions > 0):
+        raise InputError(f"revolutions must be finite and > 0, got {revolutions!r}")
     if not (np.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     g0, b0 = (float(x) for x in initial)

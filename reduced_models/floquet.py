@@ -222,6 +222,14 @@ class FloquetResult:
         return self.growth_per_unit_tau * np.asarray(nu) * omega0
 
 
+def _check_finite(S, idx):
+    bad = ~np.isfinite(S).all(axis=(1, 2))
+    if np.any(bad):
+        raise SolverError(f"Floquet engine: the monodromy matrix of point {int(idx[np.argmax(bad)])}"
+                          " overflowed (growth beyond 1e308 in one period: torque far too high "
+                          "for this model, or a step too large); no result")
+
+
 def step_counts(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32) -> np.ndarray:
     """Steps per period for every point: ``T w / h_omega``, at least ``min_steps``, a
     multiple of 8."""
@@ -263,16 +271,16 @@ def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_che
         for c0 in range(0, len(idx), chunk):
             part = idx[c0:c0 + chunk]
             S[part] = _monodromy_fixed(sys.take(part), top)
+        _check_finite(S[idx], idx)
         if n_check:
             pick = idx[np.unique(np.linspace(0, len(idx) - 1, min(n_check, len(idx))).astype(int))]
             coarse_steps = min(int(8 * np.ceil(0.8 * top / 8)), top - 8)
             Sc = _monodromy_fixed(sys.take(pick), coarse_steps)
+            _check_finite(Sc, pick)
             rf = np.max(np.abs(np.linalg.eigvals(S[pick])), axis=1)
             rc = np.max(np.abs(np.linalg.eigvals(Sc)), axis=1)
             ratio = (top / coarse_steps) ** ORDER - 1.0
             err = max(err, float(np.max(np.abs(rf - rc)) / ratio))
-    if not np.all(np.isfinite(S)):
-        raise SolverError("Floquet engine: non-finite monodromy matrix (step size too large?)")
     mult = np.linalg.eigvals(S)
     order = np.argsort(-np.abs(mult), axis=1)
     mult = np.take_along_axis(mult, order, axis=1)

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ujoint import sweep
+from ujoint.cases import check_nu
 from ujoint.errors import InputError
 
 from .frequencies import _first_order
@@ -28,8 +29,7 @@ TOL = 1e-11
 
 def flutter_eigenvalues(model: LinearModel, nu: float, gamma: float) -> np.ndarray:
     """Eigenvalues of eq 35 (rigid) or eq 36 (flexible), per unit tau."""
-    if not np.isfinite(nu) or nu <= 0:
-        raise InputError(f"nu must be finite and > 0, got {nu!r}")
+    check_nu(nu)
     M, C, K = model.coefficients(nu, gamma).constant()
     return np.linalg.eigvals(_first_order(M, C, K))
 
@@ -93,8 +93,7 @@ def _flutter_chunk(model, gamma_max, nus):
 def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> FlutterResult:
     """Gamma_f at every speed in ``nus``, through the sweep interface (chunks of 8)."""
     nus = np.atleast_1d(np.asarray(nus, dtype=float))
-    if np.any(~np.isfinite(nus)) or np.any(nus <= 0):
-        raise InputError("flutter_boundary: nu must be finite and > 0 at every point")
+    check_nu(nus, "flutter_boundary: nu")
     if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
         raise InputError(f"flutter_boundary: gamma_max must be finite and > 1e-9, got {gamma_max!r}")
     gamma_f = sweep.map(_flutter_chunk, [float(x) for x in nus], common=(model, float(gamma_max)),

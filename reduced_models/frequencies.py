@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ujoint import sweep
-from ujoint.errors import InputError
+from ujoint.cases import check_nu
 from ujoint.results import FrequencyResult
 
 from .system import LinearModel
@@ -31,8 +31,7 @@ def _first_order(M, C, K):
 
 def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0) -> FrequencyResult:
     """Frequencies at speed ratio ``nu`` (>= 0), ascending, with whirl and damping ratio."""
-    if not np.isfinite(nu) or nu < 0:
-        raise InputError(f"nu must be finite and >= 0, got {nu!r}")
+    check_nu(nu, allow_zero=True)
     M, C, K = model.constant_physical(nu, gamma)
     s, vec = np.linalg.eig(_first_order(M, C, K))
     keep = s.imag > 0

@@ -25,6 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ujoint import progress
+from ujoint.cases import check_nu
 from ujoint.sweep import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
@@ -71,9 +72,9 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
     ``method``: ``"auto"`` (period-map for linear models, dop853 otherwise), ``"period-map"``
     or ``"dop853"``.
     """
-    for name, value in (("nu", nu), ("revolutions", revolutions)):
-        if not np.isfinite(value) or value <= 0:
-            raise InputError(f"{name} must be finite and > 0, got {value!r}")
+    check_nu(nu)
+    if not np.isfinite(revolutions) or revolutions <= 0:
+        raise InputError(f"revolutions must be finite and > 0, got {revolutions!r}")
     if not np.isfinite(gamma) or gamma < 0:
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     if not (0 < rtol < 1):

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ujoint import sweep
+from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
 
 from .floquet import FloquetResult, HillSystem, monodromy
@@ -44,12 +45,8 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
-NU_MAX = 1e3  # a thousand times Omega0: far beyond any shaft, and keeps edges resolvable
-
-
 def _check_points(nu, gamma):
-    if np.any(~np.isfinite(nu)) or np.any(nu <= 0) or np.any(nu > NU_MAX):
-        raise InputError(f"nu must be finite and in (0, {NU_MAX:g}] at every point")
+    check_nu(nu)
     if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
         raise InputError("gamma must be finite and >= 0 at every point")
     return nu, gamma
@@ -329,8 +326,9 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
 
     Intervals narrower than the scan step ``(nu_hi - nu_lo) / (n_scan - 1)`` may be missed.
     """
-    if not (np.isfinite(nu_lo) and np.isfinite(nu_hi) and 0 < nu_lo < nu_hi <= NU_MAX):
-        raise InputError(f"nu range must satisfy 0 < A < B <= {NU_MAX:g}, got {nu_lo!r}:{nu_hi!r}")
+    check_nu([nu_lo, nu_hi], "nu range")
+    if not nu_lo < nu_hi:
+        raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")
     if not (isinstance(n_scan, (int, np.integer)) and n_scan >= 3):
         raise InputError(f"n_scan must be an integer >= 3, got {n_scan!r}")
     if not (np.isfinite(gamma) and gamma >= 0):

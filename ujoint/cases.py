@@ -25,9 +25,28 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from .errors import CaseError
+from .errors import CaseError, InputError
 
 BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
+
+# The speed ratio nu = Omega / Omega0 every analysis accepts. Below 1e-6 the paper's
+# coefficients (M ~ nu^2) underflow towards denormals, where eigenvalue solvers crawl or
+# fail; above 1e3 (a thousand times the first critical speed) no shaft exists.
+NU_MIN, NU_MAX = 1e-6, 1e3
+
+
+def check_nu(nu, what="nu", allow_zero=False):
+    """InputError unless every value of ``nu`` lies in [NU_MIN, NU_MAX] (or is 0 when
+    ``allow_zero``)."""
+    import numpy as np
+
+    a = np.asarray(nu, dtype=float)
+    ok = np.isfinite(a) & (((a >= NU_MIN) & (a <= NU_MAX)) | ((a == 0) & allow_zero))
+    if not np.all(ok):
+        bad = a[~ok].ravel()[0]
+        zero = "0 or " if allow_zero else ""
+        raise InputError(f"{what} must be {zero}in [{NU_MIN:g}, {NU_MAX:g}], got {bad!r}")
+    return nu
 
 # section -> {key: required?}
 _SCHEMA: dict[str, dict[str, bool]] = {
