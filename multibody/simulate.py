@@ -25,7 +25,7 @@ import numpy as np
 
 from ujoint import progress
 from ujoint.cases import check_nu
-from ujoint.sweep import check_memory
+from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
 

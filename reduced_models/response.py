@@ -26,7 +26,7 @@ from scipy.integrate import solve_ivp
 
 from ujoint import progress
 from ujoint.cases import check_nu
-from ujoint.sweep import check_memory
+from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import ResponseResult
 

@@ -29,6 +29,7 @@ from scipy.optimize import brentq
 
 from ujoint import sweep
 from ujoint.cases import check_nu
+from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
 
 from .floquet import FloquetResult, HillSystem, monodromy
@@ -182,7 +183,7 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **e
     if np.any(np.diff(nus) <= 0) or np.any(np.diff(gammas) <= 0):
         raise InputError("chart: nu and gamma grids must be strictly increasing (A < B)")
     # results of the sweep: 2n multipliers (complex) and four numbers per point
-    sweep.check_memory(len(nus) * len(gammas) * (32 * model.n_dof + 40),
+    check_memory(len(nus) * len(gammas) * (32 * model.n_dof + 40),
                        f"chart: {len(nus)} x {len(gammas)} points of a {model.n_dof}-dof model")
     G, N = np.meshgrid(gammas, nus, indexing="ij")
     res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", **engine)

@@ -32,6 +32,22 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def memory_bytes() -> int:
+    """Physical memory of this machine (bytes)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 8 << 30
+
+
+def check_memory(nbytes: float, what: str, hint: str = "use a coarser grid or split the range"):
+    """InputError when a result of ``nbytes`` would not fit in half of the memory."""
+    limit = memory_bytes() / 2
+    if nbytes > limit:
+        raise InputError(f"{what} needs about {nbytes / 2**30:.1f} GiB for its results, more "
+                         f"than half of this machine's memory ({2 * limit / 2**30:.0f} GiB); {hint}")
+
+
 @dataclass(frozen=True)
 class SweepConfig:
     workers: int | None = None      # None: every core
@@ -53,10 +69,8 @@ class SweepConfig:
         if not (isinstance(t, (int, float)) and not isinstance(t, bool) and 0 < t <= 600):
             raise InputError(f"{where}: connect_timeout must be a number of seconds in (0, 600],"
                              f" got {t!r}")
-        for name in ("cache",):
-            if not isinstance(getattr(self, name), bool):
-                raise InputError(f"{where}: {name} must be true or false, got "
-                                 f"{getattr(self, name)!r}")
+        if not isinstance(self.cache, bool):
+            raise InputError(f"{where}: cache must be true or false, got {self.cache!r}")
         if self.cache_dir is not None and not isinstance(self.cache_dir, str):
             raise InputError(f"{where}: cache_dir must be a path string, got {self.cache_dir!r}")
         return self

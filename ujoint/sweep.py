@@ -92,24 +92,6 @@ def _execute(fn, common, chunk, key, cache_dir, threads):
     return value
 
 
-def memory_bytes() -> int:
-    """Physical memory of this machine (bytes)."""
-    import os
-
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):
-        return 8 << 30
-
-
-def check_memory(nbytes: float, what: str, hint: str = "use a coarser grid or split the range"):
-    """InputError when a result of ``nbytes`` would not fit in half of the memory."""
-    limit = memory_bytes() / 2
-    if nbytes > limit:
-        raise InputError(f"{what} needs about {nbytes / 2**30:.1f} GiB for its results, more "
-                         f"than half of this machine's memory ({2 * limit / 2**30:.0f} GiB); {hint}")
-
-
 def summarize(stats) -> dict:
     """Totals over several sweeps (e.g. everything one command ran)."""
     stats = list(stats)
