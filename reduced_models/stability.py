@@ -46,7 +46,11 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
-def _check_points(nu, gamma):
+def _points(nu, gamma):
+    """(nu, gamma) broadcast together, flat, and checked."""
+    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
+                                    np.atleast_1d(np.asarray(gamma, dtype=float)))
+    nu, gamma = nu.ravel(), gamma.ravel()
     check_nu(nu)
     if np.any(~np.isfinite(gamma)) or np.any(gamma < 0):
         raise InputError("gamma must be finite and >= 0 at every point")
@@ -55,10 +59,7 @@ def _check_points(nu, gamma):
 
 def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
     """The homogeneous part of ``model`` at the points (nu[p], gamma[p]) as a HillSystem."""
-    nu = np.atleast_1d(np.asarray(nu, dtype=float))
-    gamma = np.atleast_1d(np.asarray(gamma, dtype=float))
-    nu, gamma = np.broadcast_arrays(nu, gamma)
-    nu, gamma = _check_points(nu.ravel(), gamma.ravel())
+    nu, gamma = _points(nu, gamma)
     base, one = model.coefficients(1.0, 0.0), model.coefficients(1.0, 1.0)
     Minv = np.linalg.inv(base.M)
     a0, d0, form = base.alpha0, base.delta0, base.speed_ratio
@@ -112,9 +113,7 @@ def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", **engine) -> F
     the same as one batch except that ``error_estimate`` is the largest of the chunks'."""
     if engine.get("keep_matrices"):
         raise InputError("floquet_sweep does not keep monodromy matrices; use floquet")
-    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
-                                    np.atleast_1d(np.asarray(gamma, dtype=float)))
-    nu, gamma = _check_points(nu.ravel(), gamma.ravel())  # here, not in a worker
+    nu, gamma = _points(nu, gamma)  # bad input fails here, not in a worker
     step = chunk_points(model.n_dof)
     chunks = [(nu[a:a + step].copy(), gamma[a:a + step].copy()) for a in range(0, len(nu), step)]
     parts = sweep.run(_floquet_chunk, chunks, common=(model, engine), label=label)
@@ -184,7 +183,7 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **e
         raise InputError("chart: nu and gamma grids must be strictly increasing (A < B)")
     # results of the sweep: 2n multipliers (complex) and four numbers per point
     check_memory(len(nus) * len(gammas) * (32 * model.n_dof + 40),
-                       f"chart: {len(nus)} x {len(gammas)} points of a {model.n_dof}-dof model")
+                 f"chart: {len(nus)} x {len(gammas)} points of a {model.n_dof}-dof model")
     G, N = np.meshgrid(gammas, nus, indexing="ij")
     res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", **engine)
     shape = G.shape

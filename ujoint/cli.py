@@ -464,7 +464,6 @@ def _configure_sweeps(args):
     cfg = config.current()
     if cfg.scheduler:
         sweep.dask_client(cfg.scheduler, cfg.connect_timeout)
-    return cfg
 
 
 def main(argv=None) -> int:

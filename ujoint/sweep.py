@@ -52,12 +52,6 @@ class SweepStats:
                 "backend": self.backend, "workers": self.workers, "wall_s": round(self.wall, 3)}
 
 
-class Results(list):
-    """The list of chunk results, with :attr:`stats` of the run that produced them."""
-
-    stats: SweepStats
-
-
 HISTORY: list[SweepStats] = []  # every sweep of this process, for reports and the CLI
 
 
@@ -175,8 +169,9 @@ atexit.register(close_clients)
 
 
 # ---- the sweep -----------------------------------------------------------------------------
-def run(fn, chunks, *, common=(), label="sweep") -> Results:
-    """``[fn(*common, c) for c in chunks]``, cached, in parallel, with a progress bar.
+def run(fn, chunks, *, common=(), label="sweep") -> list:
+    """``[fn(*common, c) for c in chunks]``, cached, in parallel, with a progress bar; its
+    :class:`SweepStats` are appended to :data:`HISTORY`.
 
     ``fn`` must be a module-level function and ``common`` and the chunks picklable (they
     travel to worker processes) and describable by :func:`ujoint.cache.fingerprint`
@@ -215,11 +210,9 @@ def run(fn, chunks, *, common=(), label="sweep") -> Results:
             _run_local(fn, common, chunks, keys, todo, out, cache, cfg, bar, label)
         else:
             workers = _run_dask(fn, common, chunks, keys, todo, out, cache, cfg, bar)
-    res = Results(out)
-    res.stats = SweepStats(label, len(chunks), cached, backend, workers or 1,
-                           time.perf_counter() - t0)
-    HISTORY.append(res.stats)
-    return res
+    HISTORY.append(SweepStats(label, len(chunks), cached, backend, workers or 1,
+                              time.perf_counter() - t0))
+    return out
 
 
 def map(fn, items, *, common=(), chunk: int = 1, label="sweep") -> list:
