@@ -6,13 +6,19 @@ in benchmarks/multibody_steps.py chooses (``default_steps``: 640 per revolution 
 Baseline, measured in the same run: the same model with Exudyn's default solver settings
 (dense linear solver, modified Newton with the Jacobian kept across steps, spectral radius
 0.9, a solution file every 0.01 s, step halving on failure), except the Newton absolute
-tolerance, which must be loosened to 1e-7 for the beam to run at all (notes.md). Both runs
-are checked against a reference at 4x the step for equal accuracy. The tuned settings are
-``default_settings``: sparse solver, modified Newton with one Jacobian per step, spectral
-radius 0.8, no solution file; also shown with 2 threads (``threads=2``; off by default so
-that parallel sweeps do not oversubscribe the cores).
+tolerance, which must be loosened to 1e-7 for the beam to run at all (notes.md). The tuned
+settings are ``default_settings``; for the beam: sparse LU, modified Newton with one
+Jacobian per step, spectral radius 0.8, no solution file. Also shown: full Newton (the beam
+default until the rotation-vector cross was replaced, docs/multibody.md) and the tuned
+settings on 2 threads (off by default so that parallel sweeps do not oversubscribe).
 
-Usage: ``python benchmarks/bench_multibody.py [--revolutions R]``.
+This machine's speed drifts by tens of percent from one minute to the next, so the
+variants run in interleaved rounds: the table gives each one's fastest round and the
+median over rounds of its per-round ratio to the baseline. Accuracy: largest deviation
+from a reference at 4x the step with full Newton and rtol 1e-10, for the bearing-end
+displacement (over its peak), the driven spin ratio and the driving torque (over its peak).
+
+Usage: ``python benchmarks/bench_multibody.py [--revolutions R] [--rounds N]``.
 """
 
 from __future__ import annotations
@@ -29,42 +35,58 @@ from ujoint.cases import load_case
 NU, GAMMA = 0.0605, 0.0002
 
 
-def timed(model, revolutions, settings):
-    t = time.perf_counter()
-    r = simulate(model, NU, GAMMA, revolutions, settings=settings)
-    return r, (time.perf_counter() - t) / revolutions
-
-
-def deviation(r, ref):
+def deviations(r, ref):
     scale = max(ref.peak("U@1"), ref.peak("V@1"))
-    return max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
+    uv = max(np.max(np.abs(r.outputs[k] - ref.outputs[k])) for k in ("U@1", "V@1")) / scale
+    spin = np.max(np.abs(r.outputs["spin"] - ref.outputs["spin"]))
+    torque = (np.max(np.abs(r.outputs["torque"] - ref.outputs["torque"]))
+              / np.max(np.abs(ref.outputs["torque"])))
+    return f"{uv:.1e} / {spin:.1e} / {torque:.1e}"
+
+
+def variants(m, beam):
+    tuned = default_settings(m, NU)
+    out = {"baseline": default_settings(m, NU, sparse=False, modified_newton=True,
+                                        jacobian_every_step=False, spectral_radius=0.9,
+                                        solution_file=True, adaptive_step=True,
+                                        newton_atol=1e-7 if beam else 1e-10),
+           "tuned": tuned}
+    if beam:
+        out["full Newton"] = default_settings(m, NU, modified_newton=False)
+    out["tuned, 2 threads"] = default_settings(m, NU, threads=2)
+    return out
 
 
 def main(argv=None):
     p = argparse.ArgumentParser()
     p.add_argument("--revolutions", type=float, default=5.0)
+    p.add_argument("--rounds", type=int, default=5)
     a = p.parse_args(argv)
     case = load_case("lab")
-    print("| model | steps/rev | tuned s/rev | tuned, 2 threads | baseline s/rev | speed-up |"
-          " speed-up, 2 threads | dev tuned | dev 2 threads | dev baseline |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| model | settings | steps/rev | fastest s/rev | speed-up (fastest) |"
+          " speed-up (median per round) | deviation displacement / spin / torque |")
+    print("|---|---|---|---|---|---|---|")
     for name, el in (("exudyn-rigid", None), ("exudyn-beam", 16), ("exudyn-beam", 32)):
         m = make_model(name, case, elements=el)
-        tuned = default_settings(m, NU)
-        base = default_settings(m, NU, sparse=False, modified_newton=True,
-                                jacobian_every_step=False, spectral_radius=0.9,
-                                solution_file=True, adaptive_step=True,
-                                newton_atol=1e-7 if el else 1e-10)
-        threaded = default_settings(m, NU, threads=2)
+        runs = variants(m, el is not None)
+        steps = runs["tuned"].steps_per_rev
         ref = simulate(m, NU, GAMMA, a.revolutions,
-                       settings=default_settings(m, NU, steps_per_rev=4 * tuned.steps_per_rev))
-        rt, st = timed(m, a.revolutions, tuned)
-        rb, sb = timed(m, a.revolutions, base)
-        r2, s2 = timed(m, a.revolutions, threaded)
+                       settings=default_settings(m, NU, steps_per_rev=4 * steps,
+                                                 modified_newton=False, newton_rtol=1e-10))
+        walls = {k: [] for k in runs}
+        last = {}
+        for _ in range(a.rounds):
+            for k, st in runs.items():
+                t = time.perf_counter()
+                last[k] = simulate(m, NU, GAMMA, a.revolutions, settings=st)
+                walls[k].append((time.perf_counter() - t) / a.revolutions)
+        base = np.array(walls["baseline"])
         label = name if el is None else f"{name} {el} el"
-        print(f"| {label} | {tuned.steps_per_rev} | {st:.3f} | {s2:.3f} | {sb:.3f} |"
-              f" {sb / st:.2f}x | {sb / s2:.2f}x | {deviation(rt, ref):.1e} |"
-              f" {deviation(r2, ref):.1e} | {deviation(rb, ref):.1e} |", flush=True)
+        for k, w in walls.items():
+            w = np.array(w)
+            print(f"| {label} | {k} | {runs[k].steps_per_rev} | {w.min():.3f} |"
+                  f" {base.min() / w.min():.2f}x | {np.median(base / w):.2f}x |"
+                  f" {deviations(last[k], ref)} |", flush=True)
 
 
 if __name__ == "__main__":

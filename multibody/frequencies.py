@@ -40,8 +40,8 @@ def _scores_beam(built, v, case):
 
 def _scores_rigid(built, v, case):
     """Rigid shaft: displacement of the bearing end for a small step along the eigenvector,
-    through Exudyn's own output (at rest the shaft's reference rotation vector is zero, so
-    adding to it is a rotation to first order)."""
+    through Exudyn's own output (at rest the shaft's Tait-Bryan angles are zero, so adding to
+    them is a rotation to first order)."""
     import exudyn as exu
 
     mbs = built.mbs

@@ -8,11 +8,12 @@ Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geome
 * driving shaft: a rigid body (Tait-Bryan node) on a revolute joint to ground about K;
   a coordinate constraint on its spin angle prescribes ``Omega t`` (constant speed).
   The constraint's Lagrange multiplier is the driving torque.
-* cardan joint: a cross-piece rigid body (rotation-vector Lie-group node) on two revolute joints,
+* cardan joint: a cross-piece rigid body (Tait-Bryan node, spin last) on two revolute joints,
   about a1 to the driving body and about a2 to the driven shaft, both at O.
   Its inertia is ``cross_inertia`` (default 1 % of the shaft's polar inertia, isotropic).
-* driven shaft: ``"rigid"``, one rigid body (mass m, transverse inertia m l^2/12 about the
-  centre of mass, polar inertia eta J: J = m l^2 / 3 about O as in the case); or ``"beam"``,
+* driven shaft: ``"rigid"``, one rigid body (Tait-Bryan node, spin last; mass m, transverse
+  inertia m l^2/12 about the centre of mass, polar inertia eta J: J = m l^2 / 3 about O as in
+  the case); or ``"beam"``,
   ``elements`` 3D geometrically exact (shear-deformable) beam elements on Lie-group rigid
   nodes with EA, kGA, GJ = G 2I, EI and section inertias (polar Jz/l, bending half of it);
   ``beam_theory`` can remove shear (Rayleigh) and rotary inertia (Euler-Bernoulli).
@@ -40,6 +41,7 @@ bearing-end angles (gamma0, beta0): the user's small lateral perturbation.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,6 +61,14 @@ BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
 _THEORY = {"timoshenko": (1.0, 1.0), "rayleigh": (100.0, 1.0), "euler-bernoulli": (100.0, 1e-3)}
 MODEL_NAMES = ("exudyn-rigid", "exudyn-beam")
 DEFAULT_ELEMENTS = 32  # first bending frequency +0.14 % against the converged mesh
+# Node of the spinning rigid bodies (cross, rigid shaft): Tait-Bryan angles with the spin as
+# the last (body z) angle, which grows without bound while the first two stay within the
+# joint angle plus the tilt (singular only at 90 deg). Not a rotation-vector node: Exudyn
+# lets its rotation vector grow to |theta| = 2 pi, a singularity of the parametrization,
+# and resets it there once every two revolutions. At that step the straight-joint spin,
+# exactly 1, took a 5e-6 kick (full Newton), and modified Newton accepted a step that threw
+# a quiet beam from 4e-8 m to 5e-4 m (docs/multibody.md, "Rotation parametrization").
+SPINNING_NODE_TYPE = "RotationRxyz"
 
 # local beam axis (x) -> shaft axis (z): columns are the node's local x, y, z in shaft axes
 _BEAM_AXES = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
@@ -84,6 +94,9 @@ class Built:
     nodes: tuple
     sensors: dict
     length: float
+    # inputs(mbs, t): sets the driving angle and the load for the step ending at t; the
+    # system's pre-step function calls it (a replacement pre-step function must too)
+    inputs: Callable | None = None
 
     def shaft_output(self, var, where: str = "end", mbs=None):
         """Current ``var`` (an ``exu.OutputVariableType``) of the driven shaft at its
@@ -187,17 +200,15 @@ class ExudynModel:
         m_g = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=n_g, coordinate=0))
         m_spin = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=n_drive, coordinate=5))
         # Rxyz angles with reference R = Rx Ry Rz: the z increment turns about local z = K.
-        drive_cc = mbs.AddObject(eu.CoordinateConstraint(
-            markerNumbers=[m_g, m_spin],
-            offsetUserFunction=lambda mbs_, t, item, off: Omega * t,
-            offsetUserFunction_t=lambda mbs_, t, item, off: Omega))
+        # offset = Omega t, set once per step by Built.inputs (not a user function)
+        drive_cc = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[m_g, m_spin], offset=0.0))
 
         ic = self.cross_inertia
         cross = mbs.CreateRigidBody(
             referencePosition=[0.0, 0.0, 0.0], referenceRotationMatrix=C,
             initialAngularVelocity=list(omega_cross),
             inertia=eu.RigidBodyInertia(mass=0.01 * m, inertiaTensor=ic * np.eye(3)),
-            nodeType=exu.NodeType.RotationRotationVector)
+            nodeType=getattr(exu.NodeType, SPINNING_NODE_TYPE))
         mbs.CreateRevoluteJoint(itemNumbers=[drive, cross], position=[0.0, 0.0, 0.0],
                                 axis=list(a1))
 
@@ -206,11 +217,13 @@ class ExudynModel:
         else:
             parts = self._beam_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
         end_marker, axis_local, shaft_body, nodes = parts
+        load = self._load(mbs, eu, end_marker, axis_local, Omega, T0)
+        inputs = self._inputs(drive_cc, load, axis_local, Omega, T0)
+        mbs.SetPreStepUserFunction(lambda mbs_, t: inputs(mbs_, t) or True)
         built = Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
                       end_marker=end_marker, shaft_body=shaft_body, nodes=nodes, sensors={},
-                      length=c.length)
+                      length=c.length, inputs=inputs)
         self._bearing(mbs, eu, exu, ground, built)
-        self._load(mbs, eu, exu, end_marker, axis_local, Omega, T0)
         built.sensors.update(self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross))
         mbs.Assemble()
         return built
@@ -225,7 +238,7 @@ class ExudynModel:
         body = mbs.CreateRigidBody(
             referencePosition=[0.0, 0.0, 0.0], referenceRotationMatrix=S,
             initialVelocity=[0.0, 0.0, 0.0], initialAngularVelocity=list(omega_shaft),
-            inertia=inertia, nodeType=exu.NodeType.RotationRotationVector)
+            inertia=inertia, nodeType=getattr(exu.NodeType, SPINNING_NODE_TYPE))
         mbs.CreateRevoluteJoint(itemNumbers=[cross, body], position=[0.0, 0.0, 0.0],
                                 axis=list(a2))
         end = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, l]))
@@ -307,22 +320,33 @@ class ExudynModel:
     def _ramp_time(self, Omega):
         return 2.0 * math.pi * self.ramp_revolutions / Omega if Omega > 0 else 0.0
 
-    def _load(self, mbs, eu, exu, end_marker, axis_local, Omega, T0):
+    def _load(self, mbs, eu, end_marker, axis_local, Omega, T0):
+        """The load torque, zero until :meth:`_inputs` sets it (None without load)."""
         if T0 == 0.0:
-            return
-        # Scalar twin of load_torque: Exudyn calls it several times per step.
+            return None
+        return mbs.AddLoad(eu.LoadTorqueVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
+                                               bodyFixed=True))
+
+    def _inputs(self, drive_cc, load, axis_local, Omega, T0):
+        """Time-dependent inputs of a step ending at t: the driving angle Omega t (offset of
+        the spin constraint) and the load torque (scalar twin of :meth:`load_torque`).
+
+        Set once per step from the pre-step function rather than by Exudyn user functions:
+        Exudyn evaluates every load and constraint of a step at its end time, the time the
+        pre-step function receives, so the values are the same, and the ~10 Python calls per
+        step of user functions (measured: 2.8 load, 6.6 offset) become 2."""
         ax, ay, az = (-float(x) for x in axis_local)
         t_r = self._ramp_time(Omega)
         ratio = geo.speed_ratio_function(self.case.alpha0, self.case.delta0)
         power = self.load == "power"
 
-        def torque(mbs_, t, load):
-            s = 1.0 if t >= t_r else 0.5 * (1.0 - math.cos(math.pi * t / t_r))
-            T = T0 * s / ratio(Omega * t) if power else T0 * s
-            return [T * ax, T * ay, T * az]
-
-        mbs.AddLoad(eu.LoadTorqueVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
-                                        bodyFixed=True, loadVectorUserFunction=torque))
+        def inputs(mbs_, t):
+            mbs_.SetObjectParameter(drive_cc, "offset", Omega * t)
+            if load is not None:
+                s = 1.0 if t >= t_r else 0.5 * (1.0 - math.cos(math.pi * t / t_r))
+                T = T0 * s / ratio(Omega * t) if power else T0 * s
+                mbs_.SetLoadParameter(load, "loadVector", [T * ax, T * ay, T * az])
+        return inputs
 
     # ---- sensors -------------------------------------------------------------------------------
     def _sensors(self, mbs, exu, drive_cc, body, nodes, cross):

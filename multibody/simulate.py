@@ -5,7 +5,9 @@ fixed step of ``1 / steps_per_rev`` driving revolution, spectral radius 0.8 (1.0
 with these constraints; 0.8 damps the beam's torsion and axial modes, ~1e4 rad/s, while
 the measured algorithmic damping of the lateral modes at 256 steps per revolution is below
 2e-6, a thousandth of the bearing damping; see docs/multibody.md for the step study).
-Rigid shaft: modified Newton (Jacobian kept across steps); beam: full Newton, sparse LU.
+Rigid shaft: modified Newton (Jacobian kept across steps); beam: modified Newton with one
+Jacobian per step, sparse LU (the same response as full Newton to 1e-7 of the peak, 1.45x
+faster; see docs/multibody.md for why it was once unsafe and is not now).
 
 Failures are loud: a Newton failure, a non-finite state, a driven spin ratio outside the
 kinematically possible band ``[cos(theta), 1 / cos(theta)]`` (theta: the nominal joint
@@ -106,12 +108,13 @@ def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> 
         # 1e-8 N: at nu = 2 the inertial residuals leave 1e-10 out of reach (Newton failed)
         base = StepSettings(steps_per_rev=steps, newton_atol=1e-8)
     else:
-        # Full Newton. Modified Newton accepted bad steps near a quiet state: with the
-        # Jacobian kept across steps an unloaded straight beam drifted 0.2 mm; with it rebuilt
-        # every step the lateral state of a loaded straight beam jumped from 1e-8 to 5e-4 m in
-        # one revolution. 1e-7 N is the tightest residual the beam reaches (1e-8 fails under load).
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, modified_newton=False,
-                            sparse=True)
+        # One Jacobian per step: kept across steps, it fails the contraction test and costs
+        # 6.6 iterations per step; rebuilt every iteration (full Newton), it costs 1.45x more
+        # for the same answer. 1e-7 N is the tightest residual the beam reaches (1e-8 fails
+        # under load). Looser tolerances (1e-5) are faster still but cost 25 % in accuracy at
+        # the bending resonance.
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, modified_newton=True,
+                            jacobian_every_step=True, sparse=True)
     return StepSettings(**{**base.__dict__, **changes})
 
 
@@ -190,7 +193,18 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
 
     bar = progress.Tracker(round(revolutions), f"{model.name} nu={nu:g}", "rev")
 
+    every = st.steps_per_rev // st.samples_per_rev
+    step = [0]
+
+    def beyond(lateral, t):
+        return (f"bearing-end displacement {1e3 * lateral:.4g} mm beyond the sanity bound "
+                f"{1e3 * bound:.4g} mm at t = {t:.6g} s")
+
     def watch(mbs_, t):
+        built.inputs(mbs_, t)
+        step[0] += 1
+        if step[0] % every:  # checked once per output sample: a failure stops within one
+            return True
         bar.to(t / T_rev)
         p = built.shaft_output(ovt.Position, "end", mbs_)
         w = built.shaft_output(ovt.AngularVelocityLocal, "joint", mbs_)
@@ -200,8 +214,7 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
             return False
         lateral = math.hypot(p[0], p[1])
         if lateral > bound:
-            trouble.append(f"bearing-end displacement {1e3 * lateral:.4g} mm beyond the sanity "
-                           f"bound {1e3 * bound:.4g} mm at t = {t_state:.6g} s")
+            trouble.append(beyond(lateral, t_state))
             return False
         ratio = w[axis] / Omega
         if not lo <= ratio <= hi:
@@ -235,6 +248,10 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
 
     raw = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in built.sensors.items()
            if not k.startswith("_")}
+    lateral = np.hypot(raw["end"][:, 1], raw["end"][:, 2])
+    if np.any(lateral > bound):  # the last sample comes after the watch's last look
+        i = int(np.argmax(lateral > bound))
+        raise SolverError(f"{where}: {beyond(lateral[i], raw['end'][i, 0])}; no result")
     return _result(model, built, nu, gamma, raw, st, wall, n_steps, where)
 
 

@@ -65,21 +65,58 @@ def test_straight_unloaded_shaft_stays_on_its_axis(lab, name):
     assert r.outputs["spin"] == pytest.approx(1.0, abs=1e-7)
 
 
+@pytest.mark.parametrize("name", ["exudyn-rigid", "exudyn-beam"])
+def test_straight_loaded_quiet_shaft_keeps_exact_spin(lab, name):
+    """Straight joint under load (Gamma = 0.0008) from a 2e-8 rad start, default settings,
+    every step sampled over 6 revolutions (past the odd revolutions where a rotation-vector
+    node meets its 2 pi singularity). The Hooke ratio of a straight joint is exactly 1.
+    Tolerances: spin within 1e-8 (measured 5e-11 beam, 7e-12 rigid; the rotation-vector
+    cross gave a 5e-6 kick at revolution 3 with full Newton), lateral within 2e-7 m (start
+    9e-9 m; measured below 2e-8 m; the rotation-vector rigid shaft jumped to 5e-4 m at
+    revolution 5, and so did the beam at revolution 3 with modified Newton)."""
+    case = lab.replace(alpha0=0.0, delta0=0.0)
+    m = make_model(name, case, elements=16 if name == "exudyn-beam" else None)
+    steps = default_settings(m, 0.0669).steps_per_rev
+    st = default_settings(m, 0.0669, samples_per_rev=steps)
+    r = simulate(m, 0.0669, 0.0008, 6, initial=(2e-8, 0.0), settings=st)
+    assert np.max(np.abs(r.outputs["spin"] - 1.0)) < 1e-8
+    assert np.max(np.hypot(r.outputs["U@1"], r.outputs["V@1"])) < 2e-7
+
+
+@pytest.mark.parametrize("straight, gamma, start", [(False, 0.0002, 0.0), (True, 0.0008, 2e-8)])
+def test_beam_default_newton_matches_full_newton(lab, straight, gamma, start):
+    """The beam's default (modified Newton, one Jacobian per step) against full Newton:
+    at forced resonance (angled joint) and in a quiet loaded state (straight joint, 2e-8
+    rad start), 3 revolutions, 8 elements. Tolerance 1e-6 of the peak plus 1e-12 m:
+    measured 3e-8 of the peak at resonance and 1e-15 m in the quiet state (the
+    rotation-vector cross made it 5e-4 m)."""
+    case = lab.replace(alpha0=0.0, delta0=0.0) if straight else lab
+    m = make_model("exudyn-beam", case, elements=8)
+    runs = [simulate(m, 0.0605, gamma, 3, initial=(start, 0.0),
+                     settings=default_settings(m, 0.0605, **kw))
+            for kw in ({}, {"modified_newton": False})]
+    assert runs[0].settings["modified_newton"] and runs[0].settings["jacobian_every_step"]
+    for k in ("U@1", "V@1"):
+        a, b = runs[0].outputs[k], runs[1].outputs[k]
+        assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b)) + 1e-12
+
+
 def test_energy_conserved_without_damping_and_torque(lab):
     """Angled joint, 1 and 2 deg perturbation, no dampers, no load: the driving constraint's
-    work equals the change of mechanical energy. Tolerance 1e-4 of the energy content:
-    measured 1.5e-5 at 1024 steps per revolution (generalized-alpha's energy error)."""
+    work equals the change of mechanical energy. Tolerance 1e-5 of the energy content:
+    measured 4.7e-7 at 1024 steps per revolution, 2.4e-5 at 256 (generalized-alpha's energy
+    error, second order); the rotation-vector nodes gave 1.5e-5 at 1024."""
     m = make_model("exudyn-rigid", lab.replace(cx=0.0, cy=0.0))
     st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
     r = simulate(m, 0.0605, 0.0, 10, initial=(0.02, 0.03), settings=st)
     eb = energy_balance(m, r)
     assert eb.dissipated[-1] == 0.0 and eb.load_work[-1] == 0.0
-    assert eb.relative_residual() < 1e-4
+    assert eb.relative_residual() < 1e-5
 
 
 def test_power_balance_with_load_and_damping(lab):
     """W_drive + W_load - D = Delta(KE + PE) at the forced-resonance point. Tolerance 1e-5
-    of the transmitted work (measured 8e-6 at 256 steps, 5e-7 at 1024) and 1 % of the
+    of the transmitted work (measured 4.1e-6 at 256 steps, 2.6e-7 at 1024) and 1 % of the
     dissipated energy, the smallest term."""
     m = make_model("exudyn-rigid", lab)
     st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
@@ -153,8 +190,8 @@ def test_beam_rayleigh_limit_matches_weak_form_reduced_model(lab, automotive):
 def test_exudyn_rigid_follows_reduced_nonlinear_model(lab):
     """Same bearing law (fixed axes), torque applied at once in both: at nu = 0.04 (no
     resonance) the bearing-end angles agree to 2 % of their peak over 15 revolutions.
-    Measured: 0.35 % (gamma) and 0.93 % (beta) at the default 960 steps per revolution;
-    0.29 % and 0.73 % at 4096, the modelling difference (the reduced model takes the spin
+    Measured: 0.36 % (gamma) and 0.91 % (beta) at the default 1024 steps per revolution;
+    0.30 % and 0.73 % at 4096, the modelling difference (the reduced model takes the spin
     and the joint moment from the undeflected joint)."""
     m = make_model("exudyn-rigid", lab, ramp_revolutions=0.0)
     r = simulate(m, 0.04, 0.0002, 15)
@@ -166,7 +203,7 @@ def test_exudyn_rigid_follows_reduced_nonlinear_model(lab):
 
 def test_paper_bearing_law_follows_reduced_paper_law(lab):
     """The paper's bearing law (eqs 9-12) in both models from a 5 / 3 deg start: 3 % of the
-    peak (measured 1.1 % gamma, 0.54 % beta)."""
+    peak (measured 1.2 % gamma, 0.53 % beta)."""
     g0, b0 = math.radians(5.0), math.radians(3.0)
     m = make_model("exudyn-rigid", lab, bearing="paper", ramp_revolutions=0.0)
     r = simulate(m, 0.0605, 0.0002, 8, initial=(g0, b0))
