@@ -228,7 +228,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     Floquet rate: the same points, zone I at Gamma = 0.0002, and the flexible combination
     zone (nu_n1 + nu_n3) / 2 at its fastest point, Gamma = gamma_max. At Gamma = 0.0008 the
     beam has an instability of its own, about 0.4 per revolution, which neither reduced
-    model has (see the README: it needs the torque carried along a flexible shaft)."""
+    model has: a torque flutter of its nearly isotropic first bending pair, with a threshold
+    near Gamma = 0.0005 (README; docs/multibody.md)."""
     sc = _straight(case)
     rigid, flex = RigidLinear(sc), FlexibleLinear(sc, 3)
     points = [(k, nu, GROWTH_GAMMA) for k, nu in _zone_points(sc).items()]
