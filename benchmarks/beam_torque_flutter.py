@@ -11,6 +11,11 @@ one (ky = kx), the script prints:
   Omega0 (the rigid-like bearing modes are at 0.067 and 0.120, the first bending pair at
   1.573 / 1.577; the resolution of the window is 0.006).
 
+Then, for the reduced flexible model (N = 3) at nu = 0.02, the largest Floquet growth per
+second among the multipliers whose eigenvector is dominated by the first Galerkin function
+(the bearing modes) and by the second (the first bending pair), with and without the
+bearing dampers.
+
 docs/multibody.md, "The beam's own instability under torque", quotes the results. Usage:
 ``python benchmarks/beam_torque_flutter.py``.
 """
@@ -24,6 +29,9 @@ import numpy as np
 from comparisons.runs import Failed, Run, simulate_all
 from multibody import make_model
 from multibody.simulate import default_settings
+from reduced_models import FlexibleLinear
+from reduced_models.floquet import monodromy
+from reduced_models.stability import hill_system
 from ujoint.cases import load_case
 
 NU, SECONDS = 0.003, 19.0
@@ -47,6 +55,21 @@ def growth_and_frequency(r, omega0):
     return growth, 2.0 * math.pi * f[1 + np.argmax(a[1:])] / omega0
 
 
+def reduced_growth_by_function(case, nu, gamma, terms=3):
+    """Largest Floquet growth (1/s) per dominant Galerkin function (1-based)."""
+    r = monodromy(hill_system(FlexibleLinear(case, terms), nu, gamma), keep_matrices=True)
+    w, vec = np.linalg.eig(r.monodromy[0])
+    n = 2 * terms
+    best = {}
+    for j in range(len(w)):
+        share = np.abs(vec[:n, j]) ** 2
+        share = share[:terms] + share[terms:]  # x and y planes together
+        k = int(np.argmax(share)) + 1
+        g = math.log(abs(w[j])) / r.period * nu * case.omega0
+        best[k] = max(best.get(k, -math.inf), g)
+    return best
+
+
 def main():
     lab = load_case("lab").replace(alpha0=0.0, delta0=0.0)
     cases = {"laboratory": lab, "isotropic": lab.replace(ky=lab.kx)}
@@ -65,6 +88,13 @@ def main():
             continue
         g, f = growth_and_frequency(r, lab.omega0)
         print(f"| {bearing} | {gamma} | {g:.3f} | {f:.4f} |", flush=True)
+    print("\nReduced flexible N = 3, nu = 0.02: largest growth 1/s by dominant Galerkin function")
+    print("| bearing dampers | Gamma | function 1 (bearing modes) | function 2 (first bending pair) |")
+    print("|---|---|---|---|")
+    for label, case in (("as in the case", lab), ("removed", lab.replace(cx=0.0, cy=0.0))):
+        for gamma in (0.0, 0.0008, 0.0016, 0.004):
+            b = reduced_growth_by_function(case, 0.02, gamma)
+            print(f"| {label} | {gamma} | {b[1]:+.4f} | {b[2]:+.4f} |")
 
 
 if __name__ == "__main__":
