@@ -333,8 +333,8 @@ class ExudynModel:
 
         Set once per step from the pre-step function rather than by Exudyn user functions:
         Exudyn evaluates every load and constraint of a step at its end time, the time the
-        pre-step function receives, so the values are the same, and the ~10 Python calls per
-        step of user functions (measured: 2.8 load, 6.6 offset) become 2."""
+        pre-step function receives, so the values are the same (bit-identical results), and
+        the ~10 user-function calls per step (measured: 2.8 load, 6.6 offset) become one."""
         ax, ay, az = (-float(x) for x in axis_local)
         t_r = self._ramp_time(Omega)
         ratio = geo.speed_ratio_function(self.case.alpha0, self.case.delta0)
