@@ -96,7 +96,7 @@ class Built:
     length: float
     # inputs(mbs, t): sets the driving angle and the load for the step ending at t; the
     # system's pre-step function calls it (a replacement pre-step function must too)
-    inputs: Callable | None = None
+    inputs: Callable
 
     def shaft_output(self, var, where: str = "end", mbs=None):
         """Current ``var`` (an ``exu.OutputVariableType``) of the driven shaft at its
