@@ -20,7 +20,7 @@ from reduced_models.frequencies import campbell, natural_frequencies
 from reduced_models.plotting import plot_response, save
 from ujoint.cases import Case
 
-from . import paper, section6
+from . import paper, section6, torque_study
 from .growth import linear_growth_r2
 from .runs import Run, simulate_all
 
@@ -173,7 +173,11 @@ def campbell_figure(case: Case, out: Path, nu_hi: float):
 def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
     """Run every part for ``case``; returns the results dict (also in results.json)."""
     out.mkdir(parents=True, exist_ok=True)
-    results = {"case": case.name, "groups": case.groups()}
+    results = {"case": case.name, "groups": case.groups(), "gamma_max": case.gamma_max}
+    given = case
+    # The paper's results are reproduced with its own flexible model (eq 31 as printed);
+    # the consistent model's conclusions follow in the torque part, side by side.
+    case = case.replace(torque_form="paper", load="follower")
 
     def done(key, value):
         results[key] = value
@@ -189,7 +193,16 @@ def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
         done("section6", section6.run(case, out))
     if case.name == "laboratory":
         done("responses", response_part(case, out, revolutions))
+    done("torque", torque_study.run(given, out))
     return results
+
+
+class _Limits:
+    """What the torque part's renderer needs of the case, from results.json alone."""
+
+    def __init__(self, results):
+        self.name = results["case"]
+        self.gamma_max = results.get("gamma_max", float("nan"))
 
 
 def render(results) -> str:
@@ -259,6 +272,8 @@ def render(results) -> str:
                 lines += [f"![{label}]({e['figure']})", ""]
     if results.get("section6"):
         lines += section6.render(results["section6"], results["case"])
+    if "torque" in results:
+        lines += torque_study.render(results["torque"], _Limits(results))
     if "campbell" in results:
         lines += ["## Campbell diagram (flexible, N = 3)", "", f"![campbell]({results['campbell']})", ""]
     return "\n".join(lines)

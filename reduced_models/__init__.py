@@ -1,7 +1,8 @@
 """The paper's reduced models and the analyses that run on them.
 
 Models (no analysis imports): :class:`rigid.RigidLinear` (eq 21),
-:class:`rigid.RigidNonlinear` (eqs 19-20), :class:`flexible.FlexibleLinear` (eq 31).
+:class:`rigid.RigidNonlinear` (eqs 19-20), :class:`flexible.FlexibleLinear` (eq 31),
+:class:`fe.FiniteElementShaft` (Hermite finite elements, independent of eq 31).
 Analyses (take any model through :mod:`system`): :mod:`frequencies`, :mod:`flutter`,
 :mod:`response`. Plotting: :mod:`plotting`.
 """
@@ -11,7 +12,7 @@ from .rigid import RigidLinear, RigidNonlinear
 
 __all__ = ["FlexibleLinear", "RigidLinear", "RigidNonlinear", "make_model", "MODEL_NAMES"]
 
-MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "flexible")
+MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "flexible", "fe")
 
 
 def make_model(name: str, case, terms: int = 3, **options):
@@ -24,4 +25,8 @@ def make_model(name: str, case, terms: int = 3, **options):
         return RigidNonlinear(case, **options)
     if name == "flexible":
         return FlexibleLinear(case, terms=terms, **options)
+    if name == "fe":  # the finite-element shaft: a third model, no equations shared
+        from .fe import FiniteElementShaft
+
+        return FiniteElementShaft(case, **options)
     raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")

@@ -15,6 +15,24 @@ of :mod:`galerkin` exactly as eq 31 (torque group Gamma1 = 2 Gamma / 3 with J = 
 
 Both groups are of order eta ~ 1e-5..1e-3 and move the paper's frequencies by < 1e-4.
 
+``torque_form`` and ``load`` (default: the case's ``[torque]`` table, else
+``"consistent"`` and ``"follower"``; derivation in docs/torque.md):
+
+* ``"consistent"``: the span torque enters with the sign that the joint moment of eqs 26-27
+  (and eq 21) requires: the joint drives the shaft with ``+T0`` about z, so the torque
+  carried across a section from the bearing side is ``-T0 p1``. Written in the weak form
+  ``-Gamma1 int Phi_m'' Psi_i'`` (x rows) and ``+Gamma1 int Psi_m'' Phi_i'`` (y rows), plus
+  the end terms of the joint's axial torque ``T0 p1 t(0)`` (eqs 26-27 are components in the
+  axes that tilt with the shaft end) and of the load at Z = 1: ``follower`` (along the
+  deformed tangent), ``semitangential`` (half the follower's lateral part) or ``axial``
+  (none). For the follower load it is eq 31 with the sign of its ``beta`` terms reversed.
+* ``"paper"``: eqs 23-24 / 31 as printed (follower load only), for the reproduction.
+
+Material (Kelvin-Voigt) damping ``shaft.material_damping_ratio = zeta_m`` (bending moment
+``EI (kappa + mu d kappa/dt)`` in the frame spinning with the shaft, ``mu Omega0 = 2 zeta_m``):
+a damping matrix ``2 zeta_m nu X2 int A'' B''`` and the circulatory stiffness
+``2 zeta_m nu p2 X2 [[0, int Phi'' Psi''], [-int Psi'' Phi'', 0]]`` (rotating damping).
+
 Rigid-limit map used in the comparisons: ``beta ~ U(1) = sum F_i``,
 ``gamma ~ -V(1) = -sum G_i`` (normalized functions are 1 at Z = 1).
 """
@@ -23,11 +41,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.cases import Case
+from ujoint.cases import LOAD_TYPES, TORQUE_FORMS, Case
 from ujoint.errors import InputError
 
 from .galerkin import Coefficients, coefficients, mode_shape
 from .kinematics import SPEED_RATIO_FORMS
+from .rigid import LOAD_TANGENT_SHARE
 from .system import LinearModel, PeriodicCoefficients
 
 ROTARY_FORMS = ("paper", "consistent")
@@ -39,13 +58,23 @@ class FlexibleLinear(LinearModel):
     name = "flexible"
 
     def __init__(self, case: Case, terms: int = 3, speed_ratio: str = "exact",
-                 rotary: str = "paper"):
+                 rotary: str = "paper", torque_form: str | None = None, load: str | None = None):
         if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or terms < 1:
             raise InputError(f"terms must be an integer >= 1, got {terms!r}")
         if speed_ratio not in SPEED_RATIO_FORMS:
             raise InputError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
         if rotary not in ROTARY_FORMS:
             raise InputError(f"rotary must be one of {ROTARY_FORMS}, got {rotary!r}")
+        torque_form = case.torque_form if torque_form is None else torque_form
+        load = case.load if load is None else load
+        if torque_form not in TORQUE_FORMS:
+            raise InputError(f"torque_form must be one of {TORQUE_FORMS}, got {torque_form!r}")
+        if load not in LOAD_TYPES:
+            raise InputError(f"load must be one of {LOAD_TYPES}, got {load!r}")
+        if torque_form == "paper" and load != "follower":
+            raise InputError(f"load {load!r} needs torque_form 'consistent': eqs 23-24 as "
+                             "printed are the paper's follower-torque model only")
+        self.torque_form, self.load = torque_form, load
         self.case = case
         self.terms = int(terms)
         self.n_dof = 2 * self.terms
@@ -73,10 +102,13 @@ class FlexibleLinear(LinearModel):
         blk = np.block
         return PeriodicCoefficients(
             M=nu**2 * blk([[k.gamma1 - c.X3 * l1, Z], [Z, k.gamma2 - c.X3 * l2]]),
-            C0=nu * blk([[c.d1 * k.xi1, Z], [Z, c.d2 * k.xi2]]),
+            C0=nu * (blk([[c.d1 * k.xi1, Z], [Z, c.d2 * k.xi2]])
+                     + 2.0 * c.material_damping_ratio * c.X2
+                     * blk([[k.kappa11, Z], [Z, k.kappa22]])),
             Cp=nu**2 * c.X4 * blk([[Z, -l3], [l4, Z]]),
             K0=blk([[c.X2 * k.alpha1, g1 * k.delta3], [-g1 * k.delta2, c.X2 * k.alpha2]]),
-            Kp=g1 * blk([[Z, k.beta1], [-k.beta2, Z]]),
+            Kp=g1 * self._torque_matrix(),
+            Kr=2.0 * c.material_damping_ratio * nu * c.X2 * blk([[Z, k.kappa12], [-k.kappa21, Z]]),
             Ks=g1 * blk([[k.delta1, Z], [Z, -k.delta4]]),
             Kc=g1 * blk([[Z, -k.delta3], [-k.delta2, Z]]),
             f0=0.5 * g1 * np.concatenate([d0 * k.dphi0, a0 * k.dpsi0]),
@@ -86,6 +118,18 @@ class FlexibleLinear(LinearModel):
             delta0=d0,
             speed_ratio=self.speed_ratio,
         )
+
+    def _torque_matrix(self):
+        """The p1-weighted torque stiffness per unit Gamma1 (x rows F, y rows G)."""
+        k, Z = self.coef, np.zeros((self.terms, self.terms))
+        if self.torque_form == "paper":  # eq 31 as printed
+            return np.block([[Z, k.beta1], [-k.beta2, Z]])
+        f = LOAD_TANGENT_SHARE[self.load]
+        # weak form: span -int Phi_m'' V' (x) and +int Psi_m'' U' (y); end terms
+        # -M_y w'(end) / +M_x s'(end) of the joint's T0 p1 t(0) and of the load at Z = 1
+        xg = -k.mu1 - np.outer(k.dphi0, k.dpsi0) + f * np.outer(k.dphi1, k.dpsi1)
+        yf = k.mu2 + np.outer(k.dpsi0, k.dphi0) - f * np.outer(k.dpsi1, k.dphi1)
+        return np.block([[Z, xg], [yf, Z]])
 
     def end_map(self):
         one, zero = np.ones(self.terms), np.zeros(self.terms)

@@ -230,28 +230,30 @@ def _check_finite(S, idx):
                           "for this model, or a step too large); no result")
 
 
-def step_counts(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32) -> np.ndarray:
+def step_counts(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32,
+                max_steps: int = MAX_STEPS) -> np.ndarray:
     """Steps per period for every point: ``T w / h_omega``, at least ``min_steps``, a
     multiple of 8."""
     with np.errstate(over="ignore", invalid="ignore"):
         need = np.maximum(sys.period * sys.frequency_bound() / h_omega, min_steps)
-    bad = ~(need <= MAX_STEPS)  # also catches inf and nan from extreme coefficients
+    bad = ~(need <= max_steps)  # also catches inf and nan from extreme coefficients
     if np.any(bad):
         worst = int(np.argmax(bad))
         many = f"{need[worst]:.3g}" if np.isfinite(need[worst]) else "unboundedly many"
         raise InputError(f"Floquet engine: point {worst} needs {many} steps per "
-                         f"period (at most {MAX_STEPS}); its speed is too low, or its torque "
+                         f"period (at most {max_steps}); its speed is too low, or its torque "
                          "too high, against its natural frequencies")
     return (8 * np.ceil(need / 8)).astype(int)
 
 
 def monodromy(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 32, n_check: int = 16,
-              keep_matrices: bool = False, liouville_tol: float | None = 1e-8) -> FloquetResult:
+              keep_matrices: bool = False, liouville_tol: float | None = 1e-8,
+              max_steps: int = MAX_STEPS) -> FloquetResult:
     """Monodromy matrices, multipliers and spectral radius of every point of ``sys``."""
     if not (0 < h_omega <= 2):
         raise InputError(f"h_omega must lie in (0, 2], got {h_omega!r}")
     P, n = sys.n_points, sys.n_dof
-    steps = step_counts(sys, h_omega, min_steps)
+    steps = step_counts(sys, h_omega, min_steps, max_steps)
     chunk = max(64, int(CHUNK_BYTES / (_NS * n * 2 * n * 8)))
     # groups of similar step counts share one integration (round up within 6 %)
     levels = np.unique(steps)

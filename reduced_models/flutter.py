@@ -5,7 +5,11 @@ so ``Re lambda * 2 pi`` is the growth exponent per driving revolution.
 
 The flutter boundary Gamma_f(nu) is the smallest Gamma > 0 at which the largest real part
 crosses zero, found by a logarithmic scan in Gamma followed by Brent's method (relative
-accuracy 1e-10). A real part counts as positive only above ``tol * max|lambda|`` with
+accuracy 1e-10). :func:`pair_flutter_boundary` gives it per mode pair: the at-rest modes,
+ascending, are taken in consecutive pairs (bearing pair, first bending pair, ...: the x- and
+y-plane modes of one order, which assumes the split within a pair is smaller than the gap to
+the next), and each eigenvalue belongs to the pair of the at-rest mode that carries most of
+its eigenvector's energy. A real part counts as positive only above ``tol * max|lambda|`` with
 ``tol = 1e-11`` (the eigenvalue round-off is ~1e-15 |lambda|), so an undamped conservative
 system at Gamma = 0 is not reported unstable.
 """
@@ -21,7 +25,7 @@ from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.errors import InputError
 
-from .frequencies import _first_order
+from .frequencies import _first_order, dominant_modes, modes_at_rest
 from .system import LinearModel
 
 TOL = 1e-11
@@ -106,3 +110,88 @@ def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> Flutter
         gamma_box=model.case.gamma_max,
         nu_box=model.case.nu_max,
     )
+
+
+def _pair_margins(model: LinearModel, nu: float, gamma: float, rest, n_pairs: int):
+    """Largest Re lambda minus the round-off allowance, per mode pair (-inf: no member)."""
+    M, C, K = model.coefficients(nu, gamma).constant()
+    lam, X = np.linalg.eig(_first_order(M, C, K))
+    idx, _ = dominant_modes(model, X, nu, rest)
+    out = np.full(n_pairs, -np.inf)
+    allowance = TOL * np.max(np.abs(lam))
+    for p in range(n_pairs):
+        sel = (idx // 2) == p
+        if np.any(sel):
+            out[p] = np.max(lam.real[sel]) - allowance
+    return out
+
+
+def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_scan: int = 161,
+                       gamma_min: float = 1e-9, rtol: float = 1e-6) -> np.ndarray:
+    """Gamma_f(nu) of every mode pair (``inf``: no flutter up to gamma_max; ``gamma_min``:
+    already unstable there), by a logarithmic scan and bisection on the pair's sign (the
+    classification can switch between pairs, so no continuity is assumed)."""
+    rest = modes_at_rest(model)
+    n_pairs = (len(rest[0]) + 1) // 2
+    grid = np.geomspace(gamma_min, gamma_max, n_scan)
+    out = np.full(n_pairs, np.inf)
+    prev = None
+    for g in grid:
+        m = _pair_margins(model, nu, g, rest, n_pairs)
+        for p in np.nonzero((m > 0) & ~np.isfinite(out))[0]:
+            if prev is None:
+                out[p] = g
+                continue
+            lo, hi = prev, g
+            while hi - lo > rtol * hi:
+                mid = np.sqrt(lo * hi)
+                if _pair_margins(model, nu, mid, rest, n_pairs)[p] > 0:
+                    hi = mid
+                else:
+                    lo = mid
+            out[p] = hi
+        if np.all(np.isfinite(out)):
+            break
+        prev = g
+    return out
+
+
+@dataclass
+class PairFlutterResult:
+    """Gamma_f per mode pair: ``gamma_f[i, p]`` at ``nu[i]``; pair 0 = the two lowest modes."""
+
+    case: str
+    model: str
+    nu: np.ndarray
+    gamma_f: np.ndarray
+    pair_nu_n: np.ndarray  # (pairs, 2): the at-rest frequencies of each pair
+
+    def to_dict(self):
+        return {"case": self.case, "model": self.model, "nu": [float(x) for x in self.nu],
+                "pair_nu_n": self.pair_nu_n.tolist(),
+                "gamma_f": [[None if not np.isfinite(g) else float(g) for g in row]
+                            for row in self.gamma_f]}
+
+    def threshold(self):
+        """Lowest Gamma_f over the speeds, per pair."""
+        return np.min(self.gamma_f, axis=0)
+
+
+def _pair_chunk(model, gamma_max, nus):
+    return [pair_flutter_gamma(model, nu, gamma_max) for nu in nus]
+
+
+def pair_flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> PairFlutterResult:
+    """:func:`pair_flutter_gamma` at every speed of ``nus`` (a sweep, chunks of 4)."""
+    nus = np.atleast_1d(np.asarray(nus, dtype=float))
+    check_nu(nus, "pair_flutter_boundary: nu")
+    if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
+        raise InputError(f"pair_flutter_boundary: gamma_max must be finite and > 1e-9, "
+                         f"got {gamma_max!r}")
+    rows = sweep.map(_pair_chunk, [float(x) for x in nus], common=(model, float(gamma_max)),
+                     chunk=4, label=f"pair flutter {model.name}")
+    nu_n = modes_at_rest(model)[0]
+    if len(nu_n) % 2:
+        nu_n = np.append(nu_n, np.nan)
+    return PairFlutterResult(case=model.case.name, model=model.name, nu=nus,
+                             gamma_f=np.array(rows, dtype=float), pair_nu_n=nu_n.reshape(-1, 2))

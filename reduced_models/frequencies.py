@@ -29,6 +29,33 @@ def _first_order(M, C, K):
     return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
 
 
+def modes_at_rest(model: LinearModel):
+    """(nu_n ascending, V): the undamped modes of ``model`` at nu = 0, Gamma = 0 (columns of
+    V in the model's coordinates q)."""
+    import scipy.linalg
+
+    M, _, K = model.constant_physical(0.0, 0.0)
+    w2, V = scipy.linalg.eig(K, M)
+    w2 = np.real(w2)
+    order = np.argsort(w2)
+    return np.sqrt(np.maximum(w2[order], 0.0)), np.real(V[:, order])
+
+
+def dominant_modes(model: LinearModel, X, nu: float, rest=None):
+    """Index and energy share of the at-rest mode that dominates each column of ``X``,
+    state vectors ``(q, q')`` with ``'`` = d/dtau at speed ratio ``nu``. The energy of mode k
+    is ``nu_n,k^2 |eta_k|^2 + nu^2 |eta_k'|^2`` (``eta = V^-1 q``, velocities per Omega0 t).
+    ``rest``: a precomputed :func:`modes_at_rest`."""
+    nu_n, V = modes_at_rest(model) if rest is None else rest
+    n = V.shape[0]
+    Vinv = np.linalg.inv(V)
+    eta, deta = Vinv @ X[:n], Vinv @ X[n:]
+    energy = (nu_n[:, None] ** 2) * np.abs(eta) ** 2 + (nu**2) * np.abs(deta) ** 2
+    energy = energy / np.maximum(energy.sum(axis=0, keepdims=True), 1e-300)
+    idx = np.argmax(energy, axis=0)
+    return idx, energy[idx, np.arange(len(idx))]
+
+
 def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0) -> FrequencyResult:
     """Frequencies at speed ratio ``nu`` (>= 0), ascending, with whirl and damping ratio."""
     check_nu(nu, allow_zero=True)

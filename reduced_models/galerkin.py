@@ -96,6 +96,17 @@ class Coefficients:
     lambda4: np.ndarray
     dphi0: np.ndarray  # Phi_m'(0), the forcing vector
     dpsi0: np.ndarray
+    dphi1: np.ndarray  # Phi_m'(1), Psi_m'(1): end slopes at the bearing (torque end terms)
+    dpsi1: np.ndarray
+    # weak-form integrals (not in Appendix A) of the consistent torque and material damping:
+    # mu1[m, i] = int Phi_m'' Psi_i',  mu2[m, i] = int Psi_m'' Phi_i',
+    # kappa11 = int Phi_m'' Phi_i'', kappa12 = int Phi_m'' Psi_i'', kappa21, kappa22 alike
+    mu1: np.ndarray
+    mu2: np.ndarray
+    kappa11: np.ndarray
+    kappa12: np.ndarray
+    kappa21: np.ndarray
+    kappa22: np.ndarray
     # boundary terms A_m(1) B_i'(1) that turn lambda into the weak form -int A_m' B_i'
     bnd1: np.ndarray
     bnd2: np.ndarray
@@ -132,6 +143,12 @@ def _integrals(Hx, Hy, npts):
         "lambda2": inner(S[0], S[2]),
         "lambda3": inner(P[0], S[2]),
         "lambda4": inner(S[0], P[2]),
+        "mu1": inner(P[2], S[1]),
+        "mu2": inner(S[2], P[1]),
+        "kappa11": inner(P[2], P[2]),
+        "kappa12": inner(P[2], S[2]),
+        "kappa21": inner(S[2], P[2]),
+        "kappa22": inner(S[2], S[2]),
     }
 
 
@@ -164,6 +181,8 @@ def coefficients(kappa_x: float, kappa_y: float, n: int) -> Coefficients:
         delta4=0.5 * np.outer(ds0, ds0),
         dphi0=dp0,
         dpsi0=ds0,
+        dphi1=dp1,
+        dpsi1=ds1,
         bnd1=np.outer(p1, dp1),
         bnd2=np.outer(s1, ds1),
         bnd3=np.outer(p1, ds1),

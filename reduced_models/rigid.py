@@ -18,11 +18,14 @@ from __future__ import annotations
 import numpy as np
 
 from ujoint.cases import Case
+from ujoint.errors import InputError
 
 from .kinematics import SPEED_RATIO_FORMS, joint_cosine, joint_moment, speed_ratios
 from .system import LinearModel, PeriodicCoefficients
 
 _G = np.array([[0.0, 1.0], [-1.0, 0.0]])
+# lateral part of the load torque at the bearing end as a multiple of the follower's
+LOAD_TANGENT_SHARE = {"follower": 1.0, "semitangential": 0.5, "axial": 0.0}
 BEARING_LAWS = ("paper", "fixed")
 
 
@@ -41,16 +44,28 @@ def _observe_rigid(case: Case, x, stations):
 
 
 class RigidLinear(LinearModel):
-    """Eq 21. ``speed_ratio`` selects p2 (see :mod:`kinematics`); default exact."""
+    """Eq 21. ``speed_ratio`` selects p2 (see :mod:`kinematics`); default exact.
+
+    ``load`` (default ``case.load``): the load torque at the bearing end. Eq 21 is the
+    ``follower`` load (no lateral moment in the shaft's own axes). A load with the lateral
+    part ``f`` times the follower's (``semitangential`` 1/2, ``axial`` 0; docs/torque.md)
+    adds the moment ``(1 - f) T0 t_perp`` (t_perp = (beta, -gamma), the shaft's tilt), so
+    the circulatory term ``Gamma [[0, 1], [-1, 0]]`` becomes ``(2 f - 1)`` times it: it
+    vanishes for the conservative semitangential load and changes sign for the axial one.
+    """
 
     name = "rigid-linear"
     n_dof = 2
     dof_names = ("gamma", "beta")
 
-    def __init__(self, case: Case, speed_ratio: str = "exact"):
+    def __init__(self, case: Case, speed_ratio: str = "exact", load: str | None = None):
         _check_form(speed_ratio)
+        load = case.load if load is None else load
+        if load not in LOAD_TANGENT_SHARE:
+            raise InputError(f"load must be one of {tuple(LOAD_TANGENT_SHARE)}, got {load!r}")
         self.case = case
         self.speed_ratio = speed_ratio
+        self.load = load
 
     def coefficients(self, nu, gamma):
         c = self.case
@@ -60,7 +75,7 @@ class RigidLinear(LinearModel):
             M=nu**2 * np.eye(2),
             C0=nu * np.diag([c.Cy_t, c.Cx_t]),
             Cp=nu**2 * c.eta * _G,
-            K0=np.diag([c.Ky_t, c.Kx_t]) + G * _G,
+            K0=np.diag([c.Ky_t, c.Kx_t]) + (2.0 * LOAD_TANGENT_SHARE[self.load] - 1.0) * G * _G,
             Kp=np.zeros((2, 2)),
             Ks=G * np.array([[-1.0, 0.0], [0.0, 1.0]]),
             Kc=G * np.array([[0.0, 1.0], [1.0, 0.0]]),
@@ -98,6 +113,9 @@ class RigidNonlinear:
 
     def __init__(self, case: Case, speed_ratio: str = "exact", bearing: str = "paper"):
         _check_form(speed_ratio)
+        if case.load != "follower":
+            raise InputError(f"{case.source}: rigid-nonlinear has the paper's follower load "
+                             f"only (eqs 19-20), not load {case.load!r}")
         if bearing not in BEARING_LAWS:
             raise ValueError(f"bearing must be one of {BEARING_LAWS}, got {bearing!r}")
         self.case = case

@@ -5,7 +5,7 @@ linear in Gamma and scales with nu as M ~ nu^2, C0 ~ nu, Cp ~ nu^2, K ~ 1 (see
 :mod:`system`), so two coefficient evaluations give the :class:`floquet.HillSystem` of a
 whole (nu, Gamma) grid without a Python loop per point:
 
-    q'' + (C0/nu + p2 Cp) q' + (K0 + p1 Kp + sin 2tau Ks + cos 2tau Kc)/nu^2 q = 0
+    q'' + (C0/nu + p2 Cp) q' + (K0 + p1 Kp + sin 2tau Ks + cos 2tau Kc + nu p2 Kr(1))/nu^2 q = 0
 
 (all multiplied by M(1)^-1). The forcing does not enter stability.
 
@@ -69,7 +69,10 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
         return (b[None] + gamma[:, None, None] * g[None]) / (nu**2)[:, None, None]
 
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")])
+        # Kr ~ nu (rotating damping): Kr(nu) / nu^2 = Kr(1) / nu
+        rotating = bool(np.any(base.Kr) or np.any(one.Kr))  # a fifth term only if needed
+        K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")]
+                     + ([k_term("Kr") * nu[:, None, None]] if rotating else []))
         C = np.stack([(Minv @ base.C0)[None] / nu[:, None, None],
                       np.broadcast_to(Minv @ base.Cp, (len(nu),) + base.Cp.shape)])
     bad = ~(np.isfinite(K).all(axis=(0, 2, 3)) & np.isfinite(C).all(axis=(0, 2, 3)))
@@ -80,8 +83,9 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
 
     def fK(t):
         t = np.asarray(t, dtype=float)
-        p1 = speed_ratios(t, a0, d0, form)[0]
-        return np.stack([np.ones_like(t), p1, np.sin(2 * t), np.cos(2 * t)])
+        p1, p2 = speed_ratios(t, a0, d0, form)
+        rows = [np.ones_like(t), p1, np.sin(2 * t), np.cos(2 * t)]
+        return np.stack(rows + [p2] if rotating else rows)
 
     def fC(t):
         t = np.asarray(t, dtype=float)

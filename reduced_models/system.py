@@ -4,10 +4,17 @@ All reduced models are written in the paper's dimensionless time ``tau = Omega t
 driving revolution is ``2 pi``) with primes for d/dtau. A *linear* model returns, for a
 speed ratio ``nu`` and torque group ``Gamma``, a :class:`PeriodicCoefficients`:
 
-    M q'' + (C0 + p2(tau) Cp) q' + (K0 + p1(tau) Kp + sin 2tau Ks + cos 2tau Kc) q
+    M q'' + (C0 + p2(tau) Cp) q' + (K0 + p1(tau) Kp + p2(tau) Kr + sin 2tau Ks + cos 2tau Kc) q
         = f0 + sin 2tau fs + cos 2tau fc
 
-which is eq 21 (rigid) or eq 31 (flexible) term by term. The coefficient period is pi
+which is eq 21 (rigid) or eq 31 (flexible) term by term. ``Kr`` is the circulatory
+stiffness of rotating (material, Kelvin-Voigt) damping, proportional to the spin
+``Omega p2``: it is not in the paper and is zero unless a case sets
+``shaft.material_damping_ratio``.
+
+Scaling with the speed ratio (every model obeys it; the stability charts rely on it):
+M ~ nu^2, C0 ~ nu, Cp ~ nu^2, Kr ~ nu, K0, Kp, Ks, Kc independent of nu, and every
+K matrix affine in Gamma. The coefficient period is pi
 (half a driving revolution) for every speed-ratio form. Analyses need nothing else:
 
 * natural frequencies and flutter use :meth:`PeriodicCoefficients.constant` (eqs 35-37);
@@ -47,6 +54,11 @@ class PeriodicCoefficients:
     alpha0: float
     delta0: float
     speed_ratio: str = "exact"
+    Kr: np.ndarray | None = None  # None: no rotating damping
+
+    def __post_init__(self):
+        if self.Kr is None:
+            object.__setattr__(self, "Kr", np.zeros_like(self.K0))
 
     @property
     def n_dof(self) -> int:
@@ -59,13 +71,13 @@ class PeriodicCoefficients:
         s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
         e = (...,) + (None, None)
         C = self.C0 + p2[e] * self.Cp
-        K = self.K0 + p1[e] * self.Kp + s[e] * self.Ks + c[e] * self.Kc
+        K = self.K0 + p1[e] * self.Kp + p2[e] * self.Kr + s[e] * self.Ks + c[e] * self.Kc
         f = self.f0 + s[..., None] * self.fs + c[..., None] * self.fc
         return C, K, f
 
     def constant(self):
         """(M, C, K) of eqs 35-37: p1 = p2 = 1 and the 2tau terms dropped."""
-        return self.M, self.C0 + self.Cp, self.K0 + self.Kp
+        return self.M, self.C0 + self.Cp, self.K0 + self.Kp + self.Kr
 
     def state_matrix(self, tau):
         """First-order A(tau) for x = (q, q'); shape (..., 2n, 2n)."""
@@ -120,10 +132,10 @@ class LinearModel:
         """(M, C, K) of eqs 35-37 in the time ``Omega0 t`` (eigenvalues in units of Omega0).
 
         Uses the scaling of the paper's form: M ~ nu^2, C0 ~ nu, Cp ~ nu^2 (gyroscopic),
-        K independent of nu, so nu = 0 (no spin) is allowed.
+        Kr ~ nu, K otherwise independent of nu, so nu = 0 (no spin) is allowed.
         """
         pc = self.coefficients(1.0, gamma)
-        return pc.M, pc.C0 + nu * pc.Cp, pc.K0 + pc.Kp
+        return pc.M, pc.C0 + nu * pc.Cp, pc.K0 + pc.Kp + nu * pc.Kr
 
     def rhs(self, nu, gamma, columns: int = 0):
         """f(tau, x) for x' = A(tau) x + g(tau).
@@ -138,7 +150,7 @@ class LinearModel:
         Minv = np.linalg.inv(pc.M)
         a0, d0, form = pc.alpha0, pc.delta0, pc.speed_ratio
         MC0, MCp = Minv @ pc.C0, Minv @ pc.Cp
-        MK0, MKp, MKs, MKc = (Minv @ k for k in (pc.K0, pc.Kp, pc.Ks, pc.Kc))
+        MK0, MKp, MKr, MKs, MKc = (Minv @ k for k in (pc.K0, pc.Kp, pc.Kr, pc.Ks, pc.Kc))
         g0, gs, gc = (Minv @ f for f in (pc.f0, pc.fs, pc.fc))
         shape = (2 * n, columns + 1) if columns else (2 * n,)
 
@@ -147,7 +159,7 @@ class LinearModel:
             p1, p2 = speed_ratios(tau, a0, d0, form)
             s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
             q, qd = x[:n], x[n:]
-            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + s * MKs + c * MKc) @ q
+            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + p2 * MKr + s * MKs + c * MKc) @ q
             force = g0 + s * gs + c * gc
             if columns:
                 acc[:, -1] += force

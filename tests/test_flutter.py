@@ -23,7 +23,8 @@ def test_closed_form_root_equal_stiffness(lab, nu, gamma, damping):
         assert ref.real > 0
 
 
-@pytest.mark.parametrize("model_cls", [RigidLinear, lambda c: FlexibleLinear(c, 3)])
+@pytest.mark.parametrize("model_cls", [RigidLinear, lambda c: FlexibleLinear(c, 3),
+                                       lambda c: FlexibleLinear(c, 3, torque_form="paper")])
 @pytest.mark.parametrize("case_name", ["lab", "automotive"])
 def test_zero_damping_is_unstable_everywhere(model_cls, case_name, request):
     case = request.getfixturevalue(case_name).replace(cx=0.0, cy=0.0)
@@ -41,12 +42,23 @@ def test_conservative_at_zero_torque_is_not_flagged(lab):
     assert growth_margin(model, 0.5, 0.0) < 0
 
 
-@pytest.mark.parametrize("model_cls", [RigidLinear, lambda c: FlexibleLinear(c, 3)])
+@pytest.mark.parametrize("model_cls", [RigidLinear,
+                                       lambda c: FlexibleLinear(c, 3, torque_form="paper")])
 def test_lab_boundary_outside_practical_box(lab, model_cls):
-    """Figs 3-4: the light damping puts flutter outside nu <= 2, Gamma <= 0.0021."""
+    """Figs 3-4: the light damping puts flutter outside nu <= 2, Gamma <= 0.0021 -- for the
+    rigid model and for eq 31 as printed (docs/torque.md)."""
     res = flutter_boundary(model_cls(lab), np.linspace(0.02, 2.0, 12))
     assert res.outside_box()
     assert np.all(res.gamma_f > lab.gamma_max)
+
+
+def test_consistent_flexible_flutters_inside_practical_box(lab):
+    """With the span torque's consistent sign (docs/torque.md) the bending pairs flutter
+    under the follower torque far inside the box: the paper's Fig 4 conclusion does not hold.
+    Fails if the sign is flipped back (then Gamma_f > 0.0021 as above)."""
+    res = flutter_boundary(FlexibleLinear(lab, 3), np.linspace(0.02, 2.0, 12))
+    assert not res.outside_box()
+    assert np.all(res.gamma_f < 0.1 * lab.gamma_max)
 
 
 def test_boundary_is_a_crossing(lab):

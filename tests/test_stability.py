@@ -81,11 +81,14 @@ def test_flexible_tends_to_rigid_for_a_stiff_shaft(lab):
 
 
 def test_rigid_and_flexible_principal_zones_agree(lab):
-    """Figs 5-6: zones I and II agree to 2 % in nu (III, IV differ more: README)."""
+    """Figs 5-6: zones I and II agree to 2 % in nu (III, IV differ more: README). Eq 31 as
+    printed: with the consistent span torque the bending pair flutters at this torque and
+    the whole range is unstable (docs/torque.md)."""
     for lo, hi, name in ((0.06, 0.075, "I"), (0.113, 0.126, "II")):
         er = [iv for iv in zones(RigidLinear(lab), 0.0008, lo, hi, n_scan=201).intervals
               if iv["paper_name"] == name]
-        ef = [iv for iv in zones(FlexibleLinear(lab, 2), 0.0008, lo, hi, n_scan=201).intervals
+        ef = [iv for iv in zones(FlexibleLinear(lab, 2, torque_form="paper"), 0.0008, lo, hi,
+                                 n_scan=201).intervals
               if iv["paper_name"] == name]
         assert len(er) == len(ef) == 1
         assert ef[0]["nu_lo"] == pytest.approx(er[0]["nu_lo"], rel=0.02)

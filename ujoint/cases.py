@@ -59,12 +59,18 @@ _SCHEMA: dict[str, dict[str, bool]] = {
         "area_moment": False,
         "inertia_ratio": False,
         "poisson_ratio": False,
+        "material_damping_ratio": False,
     },
     "bearing": {"kx": True, "ky": True, "cx": True, "cy": True},
     "joint": {"alpha0_deg": True, "delta0_deg": True},
     "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True},
 }
 _TOP = ("name", "description")
+# Optional [torque] table: how the transmitted torque loads the flexible shaft
+# (docs/torque.md). Strings, so they are checked apart from the numeric schema.
+TORQUE_FORMS = ("consistent", "paper")
+LOAD_TYPES = ("follower", "axial", "semitangential")
+_TORQUE_KEYS = {"form": TORQUE_FORMS, "load": LOAD_TYPES}
 
 _POSITIVE = {
     "shaft.length",
@@ -77,7 +83,7 @@ _POSITIVE = {
     "operating_range.gamma_max",
     "operating_range.gamma_yield",
 }
-_NON_NEGATIVE = {"shaft.inner_radius", "bearing.kx", "bearing.ky", "bearing.cx", "bearing.cy"}
+_NON_NEGATIVE = {"shaft.inner_radius", "shaft.material_damping_ratio", "bearing.kx", "bearing.ky", "bearing.cx", "bearing.cy"}
 
 
 @dataclass(frozen=True)
@@ -103,6 +109,9 @@ class Case:
     area_moment_given: float | None = None
     inertia_ratio_given: float | None = None
     poisson_ratio: float = 0.3
+    material_damping_ratio: float = 0.0
+    torque_form: str = "consistent"
+    load: str = "follower"
     source: str = field(default="<memory>", compare=False)
 
     # ---- geometry and inertia -------------------------------------------------------
@@ -168,6 +177,13 @@ class Case:
     def polar_inertia_per_length(self) -> float:
         """Jz / l (kg m), so that a beam has the same polar inertia as the rigid shaft."""
         return self.Jz / self.length
+
+    @property
+    def kelvin_voigt_time(self) -> float:
+        """Kelvin-Voigt retardation time mu (s) of the shaft material, stress
+        ``E (eps + mu d eps/dt)``: ``shaft.material_damping_ratio`` is the damping ratio it
+        gives the pinned-pinned bending mode at Omega0 (``mu = 2 zeta / Omega0``)."""
+        return 2.0 * self.material_damping_ratio / self.omega0
 
     # ---- reference frequency and torque scale ----------------------------------------
     @property
@@ -324,8 +340,16 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         raise CaseError(f"{source}: field '{fieldname}': {why}")
 
     for key in doc:
-        if key not in _TOP and key not in _SCHEMA:
+        if key not in _TOP and key not in _SCHEMA and key != "torque":
             fail(key, "unknown key")
+    torque = doc.get("torque", {})
+    if not isinstance(torque, dict):
+        fail("torque", "must be a table")
+    for key, value in torque.items():
+        if key not in _TORQUE_KEYS:
+            fail(f"torque.{key}", "unknown key")
+        if value not in _TORQUE_KEYS[key]:
+            fail(f"torque.{key}", f"must be one of {', '.join(_TORQUE_KEYS[key])}, got {value!r}")
     for key in _TOP:
         if key not in doc:
             fail(key, "missing")
@@ -383,6 +407,9 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         area_moment_given=values.get("shaft.area_moment"),
         inertia_ratio_given=values.get("shaft.inertia_ratio"),
         poisson_ratio=values.get("shaft.poisson_ratio", 0.3),
+        material_damping_ratio=values.get("shaft.material_damping_ratio", 0.0),
+        torque_form=torque.get("form", "consistent"),
+        load=torque.get("load", "follower"),
         kx=values["bearing.kx"],
         ky=values["bearing.ky"],
         cx=values["bearing.cx"],

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import builtin_names, load_case
+from .cases import LOAD_TYPES, TORQUE_FORMS, builtin_names, load_case
 from .errors import InputError, UjointError
 
 
@@ -85,6 +85,7 @@ _terms = _integer("terms", 1, 40)
 _workers = _integer("workers", 1, 1024)
 _scan = _integer("scan", 3, 1_000_000)
 _elements = _integer("elements", 2, 512, 2, " (a node at mid-span)")
+_modes = _integer("modes", 1, 2000)
 _steps = _integer("steps-per-rev", 64, 100_000, 64, " (output is 64 samples per revolution)")
 
 
@@ -121,10 +122,17 @@ def _case(args):
         case = case.replace(alpha0=math.radians(a), delta0=math.radians(d))
     if getattr(args, "damping_ratio", None) is not None:
         case = case.with_damping_ratio(args.damping_ratio)
+    if getattr(args, "torque_form", None) is not None:
+        case = case.replace(torque_form=args.torque_form)
+    if getattr(args, "load_type", None) is not None:
+        case = case.replace(load=args.load_type)
+    if getattr(args, "material_damping", None) is not None:
+        case = case.replace(material_damping_ratio=args.material_damping)
     return case
 
 
 EXUDYN_MODELS = ("exudyn-rigid", "exudyn-beam")
+LINEAR_MODELS = ("rigid", "flexible", "fe")
 
 
 def _model(args, case, allowed):
@@ -138,9 +146,20 @@ def _model(args, case, allowed):
         return make_multibody(args.model, case, elements=args.elements, **options)
     from reduced_models import make_model
 
-    for flag in ("elements", "beam_theory", "load"):
+    if args.model == "fe":
+        for flag in ("beam_theory", "load"):
+            if getattr(args, flag, None) is not None:
+                raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models only, "
+                                 f"not --model fe")
+        options = {"elements": args.elements} if getattr(args, "elements", None) else {}
+        if getattr(args, "modes", None) is not None:
+            options["modes"] = args.modes
+        return make_model("fe", case, **options)
+    for flag in ("elements", "beam_theory", "load", "modes"):
         if getattr(args, flag, None) is not None:
-            raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models only, "
+            where = "the Exudyn models and fe" if flag == "elements" else (
+                "fe" if flag == "modes" else "the Exudyn models")
+            raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
                              f"not --model {args.model}")
     options = {}
     if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
@@ -161,7 +180,7 @@ def cmd_cases(args):
 
 def cmd_frequencies(args):
     case = _case(args)
-    model = _model(args, case, ("rigid", "flexible") + EXUDYN_MODELS)
+    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
     if args.model in EXUDYN_MODELS:
         from multibody.frequencies import natural_frequencies
     else:
@@ -177,7 +196,7 @@ def cmd_flutter(args):
     from reduced_models.flutter import flutter_boundary
 
     case = _case(args)
-    model = _model(args, case, ("rigid", "flexible"))
+    model = _model(args, case, LINEAR_MODELS)
     nus = parse_range(args.nu, "nu") if args.nu else np.linspace(case.nu_max / 20, case.nu_max, 20)
     if np.any(nus <= 0):
         raise InputError(f"--nu values must be > 0, got {args.nu!r}")
@@ -252,6 +271,25 @@ def _finish_simulate(args, case, r):
                           for k, v in summary.items()])
 
 
+def cmd_floquet(args):
+    from reduced_models.multipliers import multipliers
+
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS)
+    r = multipliers(model, args.nu, args.gamma)
+    d = r.to_dict()
+    payload = {**d, "model": args.model, "load_type": case.load,
+               "torque_form": case.torque_form if args.model != "rigid" else None}
+    form = f"{case.torque_form} torque, " if args.model != "rigid" else ""
+    lines = [f"{case.name}, {args.model} ({form}{case.load} load), "
+             f"nu = {args.nu:g}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
+             f"spectral radius {r.spectral_radius:.8f}"]
+    lines += [f"  |sigma| = {m['modulus']:.8f}  {m['growth_per_revolution']:+.5f} /rev  "
+              f"{m['growth_per_second']:+.5f} /s  mode nu_n = {m['mode_nu_n']:.5f} "
+              f"({100 * m['mode_share']:.0f} %)" for m in d["multipliers"]]
+    _emit(args, payload, lines)
+
+
 def _span(text, name):
     """``A:B`` -> (A, B) with 0 < A < B."""
     parts = text.split(":")
@@ -268,7 +306,7 @@ def cmd_zones(args):
     from reduced_models.stability import zones
 
     case = _case(args)
-    model = _model(args, case, ("rigid", "flexible"))
+    model = _model(args, case, LINEAR_MODELS)
     lo, hi = _span(args.nu, "nu")
     z = zones(model, args.gamma, lo, hi, n_scan=args.scan)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
@@ -284,7 +322,7 @@ def cmd_chart(args):
     from reduced_models.stability import chart
 
     case = _case(args)
-    model = _model(args, case, ("rigid", "flexible"))
+    model = _model(args, case, LINEAR_MODELS)
     nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
     if np.any(nus <= 0) or np.any(gammas < 0):
         raise InputError("--nu values must be > 0 and --gamma values >= 0")
@@ -344,15 +382,27 @@ def build_parser():
         if model_choices:
             sp.add_argument("--model", default=default_model, help=" | ".join(model_choices))
             sp.add_argument("--terms", type=_terms, default=3, help="Galerkin terms per plane")
-            if set(model_choices) & set(EXUDYN_MODELS):
+            if "fe" in model_choices:
+                sp.add_argument("--modes", type=_modes, default=None,
+                                help="fe: keep the m lowest at-rest modes (default: all dofs)")
+            if set(model_choices) & set(EXUDYN_MODELS + ("fe",)):
                 sp.add_argument("--elements", type=_elements, default=None,
-                                help="beam elements of exudyn-beam (even; default 32)")
+                                help="beam elements of exudyn-beam (even; default 32) or fe "
+                                     "(default 16)")
                 sp.add_argument("--beam-theory", choices=("timoshenko", "rayleigh",
                                                           "euler-bernoulli"),
                                 help="exudyn-beam: remove shear (rayleigh) or shear and rotary "
                                      "inertia (euler-bernoulli); default timoshenko")
         sp.add_argument("--joint-deg", type=_pair, metavar="ALPHA0,DELTA0",
                         help="override the case's joint angles (degrees)")
+        sp.add_argument("--torque-form", choices=TORQUE_FORMS,
+                        help="span torque of the flexible models: consistent (default) or "
+                             "paper (eqs 23-24 as printed); docs/torque.md")
+        sp.add_argument("--load-type", choices=LOAD_TYPES,
+                        help="load torque at the bearing end: follower (default), axial, "
+                             "semitangential")
+        sp.add_argument("--material-damping", type=_non_negative("material damping"),
+                        help="shaft material (Kelvin-Voigt) damping ratio at Omega0")
         sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
                         help="set bearing dampers for this damping ratio on both rigid modes")
 
@@ -374,12 +424,12 @@ def build_parser():
     sp.set_defaults(func=cmd_cases)
 
     sp = sub.add_parser("frequencies", help="natural frequencies at Gamma = 0")
-    common(sp, ("rigid", "flexible") + EXUDYN_MODELS, "rigid")
+    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "rigid")
     sp.add_argument("--nu", type=_non_negative("nu"), default=0.0)
     sp.set_defaults(func=cmd_frequencies)
 
     sp = sub.add_parser("flutter", help="flutter boundary Gamma_f(nu), eqs 35-37")
-    common(sp, ("rigid", "flexible"), "rigid")
+    common(sp, LINEAR_MODELS, "rigid")
     sp.add_argument("--nu", metavar="A:B:N")
     sp.add_argument("--gamma-max", type=_positive("gamma-max"), default=1.0)
     sp.add_argument("--out", help="directory for flutter.npz and flutter.png")
@@ -407,8 +457,15 @@ def build_parser():
     sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_simulate)
 
+    sp = sub.add_parser("floquet", help="every Floquet multiplier of one point, with its "
+                        "growth and at-rest mode")
+    common(sp, LINEAR_MODELS, "flexible")
+    sp.add_argument("--nu", type=_positive("nu"), required=True)
+    sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
+    sp.set_defaults(func=cmd_floquet)
+
     sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
-    common(sp, ("rigid", "flexible"), "rigid")
+    common(sp, LINEAR_MODELS, "rigid")
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--nu", metavar="A:B", required=True)
     sp.add_argument("--scan", type=_scan, default=2001, help="scan points before root finding")
@@ -416,7 +473,7 @@ def build_parser():
     sp.set_defaults(func=cmd_zones)
 
     sp = sub.add_parser("chart", help="stability chart over (nu, Gamma) (monodromy)")
-    common(sp, ("rigid", "flexible"), "rigid")
+    common(sp, LINEAR_MODELS, "rigid")
     sp.add_argument("--nu", metavar="A:B:N", required=True)
     sp.add_argument("--gamma", metavar="A:B:N", required=True)
     sp.add_argument("--out", required=True)

@@ -1,0 +1,167 @@
+"""The paper's stability conclusions redone with the consistent span torque (docs/torque.md).
+
+Called by :func:`comparisons.reproduce.run` for any case. Side by side, ``paper`` (eqs 23-24
+and 31 as printed, follower load) and ``consistent`` (each load type):
+
+* the flutter boundary Gamma_f(nu) of every mode pair (eqs 35-37; pair 0 the bearing modes,
+  pair j the j-th bending pair), over the case's speed range, without and with shaft material
+  damping, and the lowest Gamma_f of each pair against the material damping ratio 0..1 %;
+* the first bending pair's torque threshold from the Floquet multipliers (the periodic system,
+  joint angles included), at two low speeds;
+* the case's parametric chart (Figs 6 / 12 for the paper's cases) in both forms, flutter
+  regions included.
+
+Everything here is derived from the case (its speed range nu_max, its torque range
+gamma_max); nothing is specific to the paper's two machines.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from reduced_models import FlexibleLinear
+from reduced_models.flutter import pair_flutter_boundary
+from reduced_models.multipliers import multipliers
+from reduced_models.plotting import save
+from reduced_models.stability import chart
+from ujoint.cases import LOAD_TYPES, Case
+
+TERMS = 4  # bearing pair and three bending pairs
+MATERIAL_DAMPING = (0.0, 0.0025, 0.005, 0.01)
+
+
+def _variants(case: Case):
+    out = {"paper": case.replace(torque_form="paper", load="follower")}
+    for load in LOAD_TYPES:
+        out[f"consistent {load}"] = case.replace(torque_form="consistent", load=load)
+    return out
+
+
+def _speeds(case: Case):
+    return np.geomspace(min(0.003, case.nu_max / 30), case.nu_max, 12)
+
+
+def pair_boundaries(case: Case):
+    """Gamma_f per pair for every variant, with zeta_m = 0 and 0.5 %, and the thresholds
+    (lowest Gamma_f over the speed range) against zeta_m."""
+    nus = _speeds(case)
+    res = {"nu": nus.tolist(), "terms": TERMS, "variants": {}}
+    for name, c in _variants(case).items():
+        entry = {}
+        for zm in MATERIAL_DAMPING:
+            r = pair_flutter_boundary(FlexibleLinear(c.replace(material_damping_ratio=zm), TERMS),
+                                      nus, gamma_max=1.0)
+            # below the first bending critical speed: above it material damping alone
+            # destabilizes the pair (Jeffcott), at zero torque
+            sub = nus < r.pair_nu_n[1, 0] if len(r.pair_nu_n) > 1 else np.ones(len(nus), bool)
+            low = np.min(r.gamma_f[sub], axis=0)
+            entry[f"{zm:g}"] = {"gamma_f": r.to_dict()["gamma_f"],
+                                "threshold": [None if not np.isfinite(g) else float(g)
+                                              for g in low],
+                                "supercritical_unstable_without_torque":
+                                    bool(np.any(r.gamma_f[~sub] <= 1e-8)),
+                                "pair_nu_n": r.pair_nu_n.tolist()}
+        res["variants"][name] = entry
+    return res
+
+
+def _pair_growth(case, nu, gamma, pair):
+    r = multipliers(FlexibleLinear(case, 2), nu, gamma, liouville_tol=None)
+    return max(r.of_mode(2 * pair), r.of_mode(2 * pair + 1))
+
+
+def floquet_threshold(case: Case, nu: float, pair: int = 1, gamma_hi: float = 0.01):
+    """Smallest Gamma at which the pair's Floquet growth turns positive (bisection, 1e-3
+    relative; N = 2 terms: the bearing and the first bending pair). None if stable up to
+    gamma_hi."""
+    if _pair_growth(case, nu, gamma_hi, pair) <= 0:
+        return None
+    lo, hi = 0.0, gamma_hi
+    while hi - lo > 1e-3 * hi:
+        mid = 0.5 * (lo + hi)
+        if _pair_growth(case, nu, mid, pair) > 0:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def thresholds(case: Case):
+    out = {}
+    for name, c in _variants(case).items():
+        out[name] = {}
+        for nu in (0.003, 0.02):
+            if nu > case.nu_max:
+                continue
+            out[name][f"nu={nu:g}"] = {
+                "case joint": floquet_threshold(c, nu),
+                "straight joint": floquet_threshold(c.replace(alpha0=0.0, delta0=0.0), nu)}
+    return out
+
+
+def charts(case: Case, out: Path):
+    """The case's low-speed chart (its bearing modes' zones) in both forms, N = 2."""
+    from reduced_models.frequencies import natural_frequencies
+
+    nu2 = natural_frequencies(FlexibleLinear(case, 2)).nu_n[1]
+    nus = np.linspace(0.2 * nu2, min(1.25 * nu2, case.nu_max), 120)
+    gammas = np.linspace(0.0, case.gamma_max * 0.6, 48)
+    res = {}
+    for name in ("paper", "consistent follower"):
+        c = _variants(case)[name]
+        ch = chart(FlexibleLinear(c, 2), nus, gammas)
+        ax = ch.plot()
+        ax.set_title(f"{case.name}, flexible N = 2, {name} torque", fontsize=9)
+        stem = "chart_" + name.replace(" ", "_")
+        save(ax, out / f"{stem}.png")
+        ch.save(out / f"{stem}.npz")
+        first = ch.gamma[ch.unstable.all(axis=1)]
+        res[name] = {"figure": f"{stem}.png", "unstable_fraction": float(ch.unstable.mean()),
+                     "lowest_gamma_unstable_at_every_speed":
+                         float(first.min()) if first.size else None,
+                     "liouville_max": ch.liouville_max}
+    return res
+
+
+def run(case: Case, out: Path):
+    return {"pair_flutter": pair_boundaries(case), "floquet_threshold": thresholds(case),
+            "charts": charts(case, out)}
+
+
+def _g(x):
+    return "none" if x is None else f"{x:.3g}"
+
+
+def render(t: dict, case: Case) -> list[str]:
+    pf = t["pair_flutter"]
+    L = ["## The torque-loaded flexible shaft: consistent sign against the paper form", "",
+         "docs/torque.md derives the span torque's sign. Lowest flutter torque Gamma_f over "
+         f"nu = {pf['nu'][0]:.3g}..{pf['nu'][-1]:.3g} below the first bending critical speed "
+         f"(eqs 35-37, N = {pf['terms']}), per mode pair; the case's practical torque limit is "
+         f"Gamma = {case.gamma_max:g}. 'none': no flutter up to Gamma = 1.", ""]
+    some = next(iter(pf["variants"].values()))["0"]["pair_nu_n"]
+    head = ["bearing"] + [f"bending {j}" for j in range(1, len(some))]
+    L += ["| form, load | zeta_m | " + " | ".join(
+              f"{h} ({a:.3f}/{b:.3f})" for h, (a, b) in zip(head, some)) + " |",
+          "|---|---|" + "---|" * len(head)]
+    for name, entry in pf["variants"].items():
+        for zm, e in entry.items():
+            cells = [_g(x) + (" **in box**" if x is not None and x <= case.gamma_max else "")
+                     for x in e["threshold"]]
+            note = " (above the critical speed: unstable at zero torque)" if e[
+                "supercritical_unstable_without_torque"] else ""
+            L.append(f"| {name} | {100 * float(zm):g} %{note} | " + " | ".join(cells) + " |")
+    L += ["", "First bending pair, Floquet threshold (Gamma at which its multiplier leaves the "
+          "unit circle, N = 2):", "", "| form, load | speed | case joint | straight joint |",
+          "|---|---|---|---|"]
+    for name, rows in t["floquet_threshold"].items():
+        for speed, v in rows.items():
+            L.append(f"| {name} | {speed} | {_g(v['case joint'])} | {_g(v['straight joint'])} |")
+    L.append("")
+    for name, c in t["charts"].items():
+        L += [f"Chart, {name}: unstable fraction {c['unstable_fraction']:.3f}, unstable at every "
+              f"speed from Gamma = {_g(c['lowest_gamma_unstable_at_every_speed'])}", "",
+              f"![{name}]({c['figure']})", ""]
+    return L

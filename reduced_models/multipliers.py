@@ -1,0 +1,99 @@
+"""Floquet multipliers of one operating point, each named by the at-rest mode it belongs to.
+
+:func:`multipliers` runs the Floquet engine at one point (nu, Gamma) of any linear model and
+returns every multiplier sigma_j of the monodromy matrix with
+
+* ``growth_per_revolution = 2 ln|sigma| `` (the coefficient period is pi, half a driving
+  revolution) and ``growth_per_second = ln|sigma| nu Omega0 / pi``;
+* the at-rest mode (nu = 0, Gamma = 0, undamped) that carries most of the energy of its
+  eigenvector, ``mode_nu_n``, with that share: the eigenvector ``x = (q, q')`` at tau = 0 is
+  written in the modal coordinates ``eta = V^-1 q`` of the at-rest problem, and the energy
+  of mode k is ``nu_n,k^2 |eta_k|^2 + nu^2 |eta_k'|^2`` (velocities per Omega0 t).
+
+So one bending pair's growth can be read off a point without trusting the largest
+multiplier to be that pair's. Works for every model that implements
+:class:`system.LinearModel`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ujoint.cases import check_nu
+
+from .frequencies import dominant_modes, modes_at_rest
+from .stability import floquet
+from .system import LinearModel
+
+
+@dataclass
+class MultiplierResult:
+    """Every multiplier of one point, sorted by modulus (largest first)."""
+
+    case: str
+    model: str
+    nu: float
+    gamma: float
+    multipliers: np.ndarray  # complex (2n,)
+    growth_per_revolution: np.ndarray
+    growth_per_second: np.ndarray
+    mode_nu_n: np.ndarray  # nu_n of the dominant at-rest mode of each eigenvector
+    mode_index: np.ndarray  # its index (0-based, ascending nu_n)
+    mode_share: np.ndarray  # its share of the eigenvector's energy
+    error_estimate: float
+    liouville_error: float
+    settings: dict
+
+    @property
+    def spectral_radius(self) -> float:
+        return float(abs(self.multipliers[0]))
+
+    def of_mode(self, index: int) -> float:
+        """Largest growth per second among the multipliers dominated by at-rest mode
+        ``index`` (-inf if none is)."""
+        sel = self.mode_index == index
+        return float(np.max(self.growth_per_second[sel])) if np.any(sel) else -math.inf
+
+    def to_dict(self) -> dict:
+        rows = [{"re": float(m.real), "im": float(m.imag), "modulus": float(abs(m)),
+                 "growth_per_revolution": float(gr), "growth_per_second": float(gs),
+                 "mode_nu_n": float(f), "mode_index": int(i), "mode_share": float(s)}
+                for m, gr, gs, f, i, s in zip(self.multipliers, self.growth_per_revolution,
+                                              self.growth_per_second, self.mode_nu_n,
+                                              self.mode_index, self.mode_share)]
+        return {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma,
+                "spectral_radius": self.spectral_radius, "error_estimate": self.error_estimate,
+                "liouville_error": self.liouville_error, "settings": self.settings,
+                "multipliers": rows}
+
+
+def multipliers(model: LinearModel, nu: float, gamma: float, **engine) -> MultiplierResult:
+    """Floquet multipliers of ``model`` at (nu, Gamma), each with its dominant at-rest mode.
+    ``engine``: options of :func:`floquet.monodromy`. One point is cheap, so the default
+    step is finer than a chart's (``h_omega`` 0.25: the Liouville check then holds at
+    strongly unstable low-speed points where 0.35 misses it) and up to 400,000 steps per
+    period are allowed."""
+    check_nu(nu)
+    engine = {"h_omega": 0.25, "max_steps": 400_000, **engine}
+    r = floquet(model, [float(nu)], [float(gamma)], keep_matrices=True, **engine)
+    w, X = np.linalg.eig(r.monodromy[0])
+    order = np.argsort(-np.abs(w))
+    w, X = w[order], X[:, order]
+    n = model.n_dof
+    rest = modes_at_rest(model)
+    idx, share = dominant_modes(model, X, nu, rest)
+    nu_n = rest[0]
+    per_tau = np.log(np.abs(w)) / r.period
+    omega0 = model.case.omega0
+    return MultiplierResult(
+        case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma),
+        multipliers=w, growth_per_revolution=2.0 * np.pi * per_tau,
+        growth_per_second=per_tau * nu * omega0, mode_nu_n=nu_n[idx], mode_index=idx,
+        mode_share=share, error_estimate=float(r.error_estimate),
+        liouville_error=float(r.liouville_error[0]),
+        settings={"torque_form": getattr(model, "torque_form", None),
+                  "load": getattr(model, "load", None), "n_dof": n,
+                  "steps_per_period": int(r.steps[0])})
