@@ -1,7 +1,8 @@
 """Energy and power balance of a multibody run (rigid driven shaft).
 
 Over a run, the work of the driving constraint ``W_d = int T_d Omega dt`` and of the load
-``W_L = -int T_L omega dt`` (omega: the shaft's spin about its axis) go into the kinetic
+``W_L = -int T_L omega dt`` (omega: the shaft's spin about the load's axis: its own for the
+follower load, the global z axis for the axial one) go into the kinetic
 energy of the cross and the driven shaft (the driving shaft turns at constant speed), the
 bearing springs ``(kx x^2 + ky y^2) / 2`` and the dampers ``D = int (cx x'^2 + cy y'^2) dt``:
 
@@ -67,7 +68,10 @@ def energy_balance(model, result) -> EnergyBalance:
     pe = 0.5 * (c.kx * p[:, 0] ** 2 + c.ky * p[:, 1] ** 2)
     T0 = c.torque(result.gamma)
     p_drive = result.outputs["torque"] * Omega
-    p_load = -model.load_torque(t, Omega, T0) * w_loc[:, 2]
+    # the load's power is T_L times the spin about the load's own axis: the shaft's axis
+    # (follower, body-fixed) or the global z axis (axial)
+    spin = w_loc[:, 2] if model.load_type == "follower" else raw["omega"][:, 3]
+    p_load = -model.load_torque(t, Omega, T0) * spin
     p_diss = c.cx * v[:, 0] ** 2 + c.cy * v[:, 1] ** 2
     if model.bearing != "fixed":
         raise InputError("the energy balance assumes the fixed-axis bearing (bearing='fixed')")

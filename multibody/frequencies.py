@@ -66,32 +66,47 @@ def _classify(built, vectors, case):
     return kinds
 
 
-def natural_frequencies(model: ExudynModel, nu: float = 0.0, n_modes: int | None = None,
-                        include_axial_torsion: bool = False) -> FrequencyResult:
-    """Lateral natural frequencies at rest, ascending: ``n_modes`` of them (default: all
-    lateral modes up to nu_n = 20, at most 2 for the rigid shaft). The first torsion and
-    axial frequencies go into ``extras``."""
+def at_rest_eigen(model: ExudynModel):
+    """Undamped eigenproblem of ``model`` at rest (nu = 0, Gamma = 0): ``(built, ev, vec,
+    kinds)`` with the eigenvalues ``ev = omega^2`` (ascending), the eigenvectors as columns of
+    ``vec`` in the system's ODE2 coordinates (constraint null space projected back) and the
+    kind of every mode (:func:`_classify`). Used by :func:`natural_frequencies` and
+    :mod:`.modal`."""
     import exudyn as exu
 
-    if not (np.isfinite(nu) and nu == 0.0):
-        raise InputError(f"nu must be 0 for the Exudyn models (frequencies are computed at rest,"
-                         f" the paper's nu_n), got {nu!r}")
     c = model.case
     built = model.build(0.0, 0.0)
     try:
         ev, vec = exu.solver.ComputeODE2Eigenvalues(built.mbs, useSparseSolver=False)
-        evc, _ = exu.solver.ComputeODE2Eigenvalues(built.mbs, computeComplexEigenvalues=True,
-                                                   useAbsoluteValues=False)
     except Exception as exc:  # noqa: BLE001  (Exudyn raises plain exceptions)
         raise SolverError(f"{c.name}, {model.name}: eigenvalue computation failed: {exc}") from None
     ev, vec = np.asarray(ev), np.asarray(vec)
     if np.any(ev < -1e-6 * np.max(np.abs(ev))):
         raise SolverError(f"{c.name}, {model.name}: negative eigenvalue at rest "
                           f"({ev.min():.3e}); the model is unstable or mis-assembled")
+    return built, ev, vec, _classify(built, vec, c)
+
+
+def natural_frequencies(model: ExudynModel, nu: float = 0.0, n_modes: int | None = None,
+                        include_axial_torsion: bool = False) -> FrequencyResult:
+    """Lateral natural frequencies at rest, ascending: ``n_modes`` of them (default: all
+    lateral modes up to nu_n = 20, at most 2 for the rigid shaft). The first torsion and
+    axial frequencies go into ``extras``."""
+    if not (np.isfinite(nu) and nu == 0.0):
+        raise InputError(f"nu must be 0 for the Exudyn models (frequencies are computed at rest,"
+                         f" the paper's nu_n), got {nu!r}")
+    c = model.case
+    built, ev, vec, kinds = at_rest_eigen(model)
+    import exudyn as exu
+
+    try:
+        evc, _ = exu.solver.ComputeODE2Eigenvalues(built.mbs, computeComplexEigenvalues=True,
+                                                   useAbsoluteValues=False)
+    except Exception as exc:  # noqa: BLE001  (Exudyn raises plain exceptions)
+        raise SolverError(f"{c.name}, {model.name}: eigenvalue computation failed: {exc}") from None
     omega = np.sqrt(np.abs(ev))
     nu_all = omega / c.omega0
     limit = 20.0
-    kinds = _classify(built, vec, c)
     lateral = [i for i in range(len(ev)) if kinds[i] in ("x-plane", "y-plane")
                and nu_all[i] <= limit]
     if n_modes is not None:

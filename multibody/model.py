@@ -22,7 +22,7 @@ Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geome
   ``"paper"``, the law of eqs 9-10: forces ``-Kx l sin b i2 + Ky l sin g cos b j2`` and
   ``-Cx l b' cos g i2 + Cy l g' j2`` along the moving axes i2, j2 of the bearing-end chord.
   Both are the same to first order; ``"fixed"`` is the default (a physical bearing).
-* load: a torque about the shaft's own axis at the bearing end, ``-T_L`` with
+* load: a torque at the bearing end, ``-T_L`` with
   ``T_L = T0 s(t) q(t)``: ``s`` a smooth ramp ``(1 - cos(pi t / t_r)) / 2`` over
   ``ramp_revolutions`` driving turns and ``T0 = 2 J Omega0^2 Gamma``.
   ``load="power"`` (default) takes ``q = 1 / p2(Omega t)`` with the nominal speed ratio of
@@ -31,7 +31,12 @@ Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geome
   torque then fluctuates as ``T0 p2``. A load law on the *measured* spin
   (``T0 Omega / omega``) would act as a negative torsional damper of T0 / omega, which for
   the laboratory beam is ten times the critical damping of its torsion mode, so it is not
-  offered.
+  offered. ``load_type`` sets its direction: ``"follower"`` (default), about the shaft's own
+  axis at the bearing end (a body-fixed torque, which turns with the end's slope), or
+  ``"axial"``, about the fixed global z axis, the undeflected shaft axis (not body-fixed).
+  The case's third type, ``"semitangential"``, is the conservative torque that a second
+  Hooke joint passes on; it depends on the slopes of both shaft ends through the joint's
+  moment and cannot be written honestly as a force law on one end, so it is not offered.
 
 Initial state: the steady rotation of the undeflected machine (every body with the rates
 of :func:`.geometry.joint_rates`), optionally with the shaft turned rigidly about O by the
@@ -54,6 +59,7 @@ from . import geometry as geo
 SHAFTS = ("rigid", "beam")
 BEARINGS = ("fixed", "paper")
 LOADS = ("power", "constant")
+LOAD_TYPES = ("follower", "axial")
 BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
 # Limits of the shear-deformable element: (shear stiffness, bending rotary inertia) scales.
 # x 100 shear leaves 1e-4 of the automotive shear shift; x 1e-3 rotary inertia leaves 4e-6.
@@ -120,11 +126,16 @@ class ExudynModel:
     ``beam_theory``: ``"timoshenko"`` (default: the element as it is, shear-deformable with
     rotary inertia), ``"rayleigh"`` (shear removed: the paper's flexible model) or
     ``"euler-bernoulli"`` (shear and bending rotary inertia removed: eq 34).
+    ``load_type``: ``"follower"`` (torque about the shaft's own axis at the bearing end) or
+    ``"axial"`` (about the fixed global z axis); default the case's ``load`` when it is one
+    of these. ``"semitangential"`` raises :class:`InputError` (see the module docstring),
+    also when it comes from the case.
     """
 
     def __init__(self, case: Case, shaft: str = "rigid", elements: int = DEFAULT_ELEMENTS,
                  bearing: str = "fixed", load: str = "power", cross_inertia: float | None = None,
-                 ramp_revolutions: float = 2.0, beam_theory: str = "timoshenko"):
+                 ramp_revolutions: float = 2.0, beam_theory: str = "timoshenko",
+                 load_type: str | None = None):
         if shaft not in SHAFTS:
             raise InputError(f"shaft must be one of {SHAFTS}, got {shaft!r}")
         if bearing not in BEARINGS:
@@ -141,6 +152,24 @@ class ExudynModel:
             raise InputError(f"ramp_revolutions must be finite and >= 0, got {ramp_revolutions!r}")
         if beam_theory not in BEAM_THEORIES:
             raise InputError(f"beam_theory must be one of {BEAM_THEORIES}, got {beam_theory!r}")
+        if load_type == "semitangential":
+            raise InputError("load_type 'semitangential' cannot be built in the multibody model:"
+                             " it is the conservative torque a second Hooke joint passes on,"
+                             " which no force law on the bearing end reproduces honestly;"
+                             f" choose load_type from {LOAD_TYPES}")
+        if load_type is not None and load_type not in LOAD_TYPES:
+            raise InputError(f"load_type must be one of {LOAD_TYPES}, got {load_type!r}")
+        case_load = getattr(case, "load", "follower")
+        if load_type is not None:
+            self.load_type_source = "argument"
+        elif case_load in LOAD_TYPES:
+            load_type, self.load_type_source = case_load, "case"
+        else:  # a silent substitute would compare another machine: refuse
+            raise InputError(f"{case.source}: torque.load {case_load!r} cannot be built in the "
+                             "multibody model (the conservative torque of a second Hooke joint "
+                             "is no force law on one end); pass load_type 'follower' or "
+                             "'axial' explicitly to compare that load instead")
+        self.load_type = load_type
         self.case = case
         self.shaft = shaft
         self.elements = int(elements)
@@ -156,17 +185,23 @@ class ExudynModel:
 
     def describe(self) -> dict:
         d = {"shaft": self.shaft, "bearing": self.bearing, "load": self.load,
+             "load_type": self.load_type, "load_type_source": self.load_type_source,
              "cross_inertia_kg_m2": self.cross_inertia, "ramp_revolutions": self.ramp_revolutions}
         if self.shaft == "beam":
             d.update(elements=self.elements, beam_theory=self.beam_theory)
         return d
 
     # ------------------------------------------------------------------------------------
-    def build(self, nu: float, gamma: float, initial=(0.0, 0.0)) -> Built:
+    def build(self, nu: float, gamma: float, initial=(0.0, 0.0),
+              record_nodes: bool = False) -> Built:
         """Assemble the system at speed ratio ``nu`` (0 = at rest) and torque group ``gamma``.
 
         ``initial``: bearing-end angles (gamma0, beta0) in rad, a rigid turn of the shaft
-        about O (the lateral perturbation)."""
+        about O (the lateral perturbation). ``record_nodes`` (beam only): also a position
+        and a velocity sensor on every beam node, stored internally (``sensors["_nodes_pos"]``,
+        ``sensors["_nodes_vel"]``: lists of sensor numbers, node 0 at the joint)."""
+        if record_nodes and self.shaft != "beam":
+            raise InputError(f"record_nodes applies to exudyn-beam only, not {self.name}")
         exu = _exudyn()
         import exudyn.utilities as eu
 
@@ -225,6 +260,12 @@ class ExudynModel:
                       length=c.length, inputs=inputs)
         self._bearing(mbs, eu, exu, ground, built)
         built.sensors.update(self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross))
+        if record_nodes:
+            ovt = exu.OutputVariableType
+            for key, var in (("_nodes_pos", ovt.Position), ("_nodes_vel", ovt.Velocity)):
+                built.sensors[key] = [mbs.AddSensor(eu.SensorNode(
+                    nodeNumber=n, storeInternal=True, writeToFile=False, outputVariableType=var))
+                    for n in nodes]
         mbs.Assemble()
         return built
 
@@ -325,7 +366,7 @@ class ExudynModel:
         if T0 == 0.0:
             return None
         return mbs.AddLoad(eu.LoadTorqueVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
-                                               bodyFixed=True))
+                                               bodyFixed=self.load_type == "follower"))
 
     def _inputs(self, drive_cc, load, axis_local, Omega, T0):
         """Time-dependent inputs of a step ending at t: the driving angle Omega t (offset of
@@ -335,7 +376,10 @@ class ExudynModel:
         Exudyn evaluates every load and constraint of a step at its end time, the time the
         pre-step function receives, so the values are the same (bit-identical results), and
         the ~10 user-function calls per step (measured: 2.8 load, 6.6 offset) become one."""
-        ax, ay, az = (-float(x) for x in axis_local)
+        # follower: about the end's own axis (node or body frame, the load is body-fixed);
+        # axial: about the global z axis, the undeflected shaft axis (not body-fixed)
+        axis = axis_local if self.load_type == "follower" else (0.0, 0.0, 1.0)
+        ax, ay, az = (-float(x) for x in axis)
         t_r = self._ramp_time(Omega)
         ratio = geo.speed_ratio_function(self.case.alpha0, self.case.delta0)
         power = self.load == "power"

@@ -120,9 +120,20 @@ def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> 
 
 @dataclass
 class MultibodyResult(ResponseResult):
-    """A :class:`ResponseResult` plus the raw sensor histories (SI, global frame)."""
+    """A :class:`ResponseResult` plus the raw sensor histories (SI, global frame).
+
+    With ``record_nodes`` the outputs also hold the (nodes, samples) arrays ``nodes_*``;
+    :meth:`summary` leaves them out (it reports scalar histories)."""
 
     raw: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        full = self.outputs
+        try:
+            self.outputs = {k: v for k, v in full.items() if np.ndim(v) == 1}
+            return super().summary()
+        finally:
+            self.outputs = full
 
 
 def _settings(exu, st: StepSettings, t_end: float, n_steps: int, sample_dt: float):
@@ -153,11 +164,23 @@ def _settings(exu, st: StepSettings, t_end: float, n_steps: int, sample_dt: floa
 
 def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
              initial=(0.0, 0.0), settings: StepSettings | None = None,
-             max_deflection: float | None = None) -> MultibodyResult:
+             max_deflection: float | None = None, record_nodes: bool = False,
+             initial_velocity=None) -> MultibodyResult:
     """Integrate the machine at (nu, Gamma) over ``revolutions`` driving turns.
 
     ``initial``: bearing-end angles (gamma0, beta0), rad. Output sampled
     ``settings.samples_per_rev`` times per driving revolution, in the paper's coordinates.
+
+    ``record_nodes`` (beam only): also record every beam node, at the output rate, into
+    ``outputs["nodes_u"]``, ``["nodes_v"]`` (global x, y position, m) and ``["nodes_du"]``,
+    ``["nodes_dv"]`` (their velocities, m/s), each of shape (nodes, samples), node 0 at the
+    joint; ``outputs["nodes_z"]`` (nodes, samples) is the axial position. Off by default (the
+    default path adds no sensor).
+
+    ``initial_velocity``: an increment of the initial ODE2 velocities, in the coordinate
+    layout of the system (the same for every nu and Gamma of one model: e.g. an at-rest
+    eigenvector scaled by its circular frequency, :meth:`multibody.modal.LateralModes.kick`);
+    it is added to the steady-rotation velocities after assembly.
     """
     check_nu(nu)
     if not (np.isfinite(revolutions) and revolutions > 0):
@@ -169,7 +192,8 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         raise InputError(f"initial angles must be small (|angle| < 0.5 rad), got {initial!r}")
     st = settings or default_settings(model, nu)
     st.check()
-    check_memory(st.samples_per_rev * revolutions * 8 * 64,  # ~ 8 sensors of 8 columns
+    per_sample = 8 * 64 + (8 * 4 * 2 * (model.elements + 1) if record_nodes else 0)
+    check_memory(st.samples_per_rev * revolutions * per_sample,  # ~ 8 sensors of 8 columns
                  f"simulate: {revolutions:g} revolutions of {model.name}", "fewer revolutions")
     c = model.case
     l = c.length
@@ -178,8 +202,16 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         raise InputError(f"max_deflection must be finite and > 0, got {max_deflection!r}")
 
     exu = __import__("exudyn")
-    built = model.build(nu, gamma, initial=(g0, b0))
+    built = model.build(nu, gamma, initial=(g0, b0), record_nodes=record_nodes)
     mbs, Omega = built.mbs, built.Omega
+    if initial_velocity is not None:
+        ini = exu.ConfigurationType.Initial
+        v0 = np.asarray(mbs.systemData.GetODE2Coordinates_t(ini), dtype=float)
+        dv = np.asarray(initial_velocity, dtype=float)
+        if dv.shape != v0.shape or not np.all(np.isfinite(dv)):
+            raise InputError(f"initial_velocity must be a finite vector of the model's "
+                             f"{v0.size} ODE2 velocities, got shape {dv.shape}")
+        mbs.systemData.SetODE2Coordinates_t(list(v0 + dv), ini)
     T_rev = 2.0 * math.pi / Omega
     n_steps = int(round(st.steps_per_rev * revolutions))
     t_end = n_steps * T_rev / st.steps_per_rev
@@ -248,14 +280,35 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
 
     raw = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in built.sensors.items()
            if not k.startswith("_")}
+    nodes = None
+    if record_nodes:
+        nodes = {k: [np.asarray(mbs.GetSensorStoredData(i)) for i in built.sensors[k]]
+                 for k in ("_nodes_pos", "_nodes_vel")}
     lateral = np.hypot(raw["end"][:, 1], raw["end"][:, 2])
     if np.any(lateral > bound):  # the last sample comes after the watch's last look
         i = int(np.argmax(lateral > bound))
         raise SolverError(f"{where}: {beyond(lateral[i], raw['end'][i, 0])}; no result")
-    return _result(model, built, nu, gamma, raw, st, wall, n_steps, where)
+    return _result(model, built, nu, gamma, raw, st, wall, n_steps, where, nodes)
 
 
-def _result(model, built, nu, gamma, raw, st, wall, n_steps, where):
+def _node_outputs(nodes, t, n, where):
+    """(nodes, samples) arrays of the recorded node positions and velocities."""
+    out = {}
+    for key, (a, b) in (("_nodes_pos", ("nodes_u", "nodes_v")),
+                        ("_nodes_vel", ("nodes_du", "nodes_dv"))):
+        data = [d[:n] for d in nodes[key]]
+        if any(len(d) < n or not np.allclose(d[:, 0], t) for d in data):
+            raise SolverError(f"{where}: node sensor histories are not aligned in time; no result")
+        arr = np.stack(data)  # (nodes, samples, 4)
+        if not np.all(np.isfinite(arr)):
+            raise SolverError(f"{where}: non-finite node sensor; no result")
+        out[a], out[b] = arr[:, :, 1], arr[:, :, 2]
+        if key == "_nodes_pos":
+            out["nodes_z"] = arr[:, :, 3]
+    return out
+
+
+def _result(model, built, nu, gamma, raw, st, wall, n_steps, where, nodes=None):
     t = raw["end"][:, 0]
     n = min(len(v) for v in raw.values())
     raw = {k: v[:n] for k, v in raw.items()}
@@ -274,6 +327,9 @@ def _result(model, built, nu, gamma, raw, st, wall, n_steps, where):
     settings = {**model.describe(), **st.__dict__, "steps": n_steps,
                 "wall_seconds": wall, "wall_seconds_per_rev": wall / (built.Omega * t[-1] / 2 / np.pi)}
     x = np.vstack([outputs[k] for k in outputs])
+    if nodes is not None:  # after x: x holds the scalar outputs only
+        outputs.update(_node_outputs(nodes, t, n, where))
+        settings["record_nodes"] = True
     return MultibodyResult(case=model.case.name, model=model.name, nu=float(nu),
                            gamma=float(gamma), tau=built.Omega * t, x=x, outputs=outputs,
                            settings=settings, raw=raw)

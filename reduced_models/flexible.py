@@ -6,12 +6,16 @@ of :mod:`galerkin` exactly as eq 31 (torque group Gamma1 = 2 Gamma / 3 with J = 
 
 ``rotary``:
 
-* ``"paper"`` (default): the rotary-inertia and gyroscopic matrices are the Appendix A
+* ``"paper"`` (the default with ``torque_form="paper"``): the rotary-inertia and
+  gyroscopic matrices are the Appendix A
   integrals ``int A_m B_i''`` of the strong form with the Euler-Bernoulli end conditions.
   For a rigid rotation (``Phi = Z``) these integrals vanish, so the rotary and gyroscopic
   inertia of the shaft's rigid-body motion is lost.
-* ``"consistent"``: the weak form ``-int A_m' B_i'`` of a Rayleigh beam with its own natural
-  end condition; its rigid-body limit has the gyroscopic term ``eta nu^2`` of eq 21.
+* ``"consistent"`` (the default with ``torque_form="consistent"``): the weak form
+  ``-int A_m' B_i'`` of a Rayleigh beam with its own natural end condition; its rigid-body
+  limit has the gyroscopic term ``eta nu^2`` of eq 21, and it is what the Rayleigh Exudyn
+  beam and the finite-element shaft converge to (automotive tube: the printed form puts the
+  first bending pair 0.6 % high and its torque-flutter rate 7 % low).
 
 Both groups are of order eta ~ 1e-5..1e-3 and move the paper's frequencies by < 1e-4.
 
@@ -58,14 +62,17 @@ class FlexibleLinear(LinearModel):
     name = "flexible"
 
     def __init__(self, case: Case, terms: int = 3, speed_ratio: str = "exact",
-                 rotary: str = "paper", torque_form: str | None = None, load: str | None = None):
+                 rotary: str | None = None, torque_form: str | None = None,
+                 load: str | None = None):
         if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or terms < 1:
             raise InputError(f"terms must be an integer >= 1, got {terms!r}")
         if speed_ratio not in SPEED_RATIO_FORMS:
             raise InputError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
+        torque_form = case.torque_form if torque_form is None else torque_form
+        if rotary is None:  # one consistent model, or the paper's as printed
+            rotary = "paper" if torque_form == "paper" else "consistent"
         if rotary not in ROTARY_FORMS:
             raise InputError(f"rotary must be one of {ROTARY_FORMS}, got {rotary!r}")
-        torque_form = case.torque_form if torque_form is None else torque_form
         load = case.load if load is None else load
         if torque_form not in TORQUE_FORMS:
             raise InputError(f"torque_form must be one of {TORQUE_FORMS}, got {torque_form!r}")

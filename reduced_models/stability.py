@@ -204,6 +204,12 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **e
         for lo, hi in _runs(out.unstable[row], nus):
             info = label_interval(model, lo, hi, gammas[row])
             out.labels.append((info["label"], 0.5 * (lo + hi), float(gammas[row])))
+        # a flutter region above the parametric zones (e.g. a bending pair under torque)
+        top = int(np.nonzero(out.unstable.any(axis=1))[0][-1])
+        if top != row and label_gamma is None:
+            for lo, hi in _runs(out.unstable[top], nus):
+                if growth_margin(model, 0.5 * (lo + hi), gammas[top]) > 0:
+                    out.labels.append(("flutter", 0.5 * (lo + hi), float(gammas[top])))
     return out
 
 

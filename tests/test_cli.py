@@ -151,3 +151,42 @@ def test_exudyn_errors_are_one_line_exit_2(args, words):
     assert r.returncode == 2
     assert words in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert "Traceback" not in r.stderr
+
+
+def test_floquet_json_every_multiplier_with_its_mode():
+    """Issue: one pair's growth readable from the CLI; the paper form reproduces the old
+    model, the consistent form the FE model (both numbers from other models/tests)."""
+    base = ["floquet", "--case", "lab", "--nu", "0.02", "--gamma", "0.0008", "--joint-deg", "0,0",
+            "--json"]
+    docs = {}
+    for extra in ([], ["--torque-form", "paper"], ["--model", "fe", "--modes", "8"]):
+        r = ujoint(*base, *extra)
+        assert r.returncode == 0, r.stderr
+        docs[" ".join(extra)] = json.loads(r.stdout)
+    cons = docs[""]
+    assert cons["torque_form"] == "consistent" and cons["load_type"] == "follower"
+    rows = cons["multipliers"]
+    assert len(rows) == 12 and {"growth_per_second", "growth_per_revolution", "mode_nu_n",
+                                "modulus"} <= set(rows[0])
+
+    def pair(doc, lo, hi):
+        return max(m["growth_per_second"] for m in doc["multipliers"] if lo < m["mode_nu_n"] < hi)
+
+    fe = pair(docs["--model fe --modes 8"], 1.5, 1.6)
+    assert pair(cons, 1.5, 1.6) == pytest.approx(fe, rel=0.01)
+    assert pair(docs["--torque-form paper"], 1.5, 1.6) < 0.0  # damped out as printed
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["floquet", "--nu", "0.02", "--gamma", "0.0008", "--torque-form", "sideways"], "--torque-form"),
+    (["floquet", "--nu", "0.02", "--gamma", "0.0008", "--load-type", "twisted"], "--load-type"),
+    (["floquet", "--nu", "0.02", "--gamma", "0.0008", "--torque-form", "paper", "--load-type",
+      "axial"], "consistent"),
+    (["floquet", "--nu", "0.02", "--gamma", "0.0008", "--model", "flexible", "--modes", "4"],
+     "--modes"),
+    (["floquet", "--nu", "0", "--gamma", "0.0008"], "nu"),
+])
+def test_torque_flags_errors_are_one_line(args, needle):
+    r = ujoint(*args)
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr

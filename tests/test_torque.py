@@ -31,7 +31,7 @@ def test_consistent_follower_is_eq31_with_reversed_beta(lab):
     """Weak form (span int Phi'' Psi', joint T0 t(0), follower end) == -(strong form of
     eq 31): the identity of docs/torque.md, to quadrature accuracy."""
     for n in (1, 3, 6):
-        cons = FlexibleLinear(lab, n).coefficients(1.0, 1.0)
+        cons = FlexibleLinear(lab, n, rotary="paper").coefficients(1.0, 1.0)
         paper = FlexibleLinear(lab, n, torque_form="paper").coefficients(1.0, 1.0)
         assert np.max(np.abs(cons.Kp + paper.Kp)) < 1e-10 * np.max(np.abs(paper.Kp))
         for name in ("M", "C0", "Cp", "K0", "Ks", "Kc", "f0", "fs", "fc"):
@@ -196,3 +196,26 @@ def test_jeffcott_rotating_damping(lab):
     # Floquet (exact periodic form, straight joint: constant coefficients) agrees
     r = floquet(model, 1.2 * wn, 0.0)
     assert r.spectral_radius[0] > 1.0
+
+
+@pytest.mark.parametrize("case_name", ["lab", "automotive"])
+@pytest.mark.parametrize("load", ["follower", "axial", "semitangential"])
+@pytest.mark.parametrize("zeta_m", [0.0, 0.005])
+def test_galerkin_and_finite_elements_agree_pair_by_pair(case_name, load, zeta_m, request):
+    """Two discretizations that share no equations (Galerkin eq 31 corrected, weak form with
+    the eq 32 functions; Hermite finite elements reduced to 8 modes): the growth per second of
+    the bearing pair and the first bending pair at nu = 0.02 (case joint) agree to 1 % of the
+    larger rate, for every load type, with and without material damping."""
+    from reduced_models import make_model
+
+    case = request.getfixturevalue(case_name).replace(load=load, material_damping_ratio=zeta_m)
+    gamma = 0.0008 if case_name == "lab" else 0.0002
+    # with material damping the high modes decay by e^-60 and more per period, so det S is
+    # round-off and the engine's relative Liouville check cannot be met (issue 14)
+    tol = None if zeta_m else 1e-8
+    rg = multipliers(FlexibleLinear(case, 4), 0.02, gamma, liouville_tol=tol)
+    rf = multipliers(make_model("fe", case, elements=16, modes=8), 0.02, gamma, liouville_tol=tol)
+    for pair in (0, 1):
+        a = max(rg.of_mode(2 * pair), rg.of_mode(2 * pair + 1))
+        b = max(rf.of_mode(2 * pair), rf.of_mode(2 * pair + 1))
+        assert abs(a - b) <= 0.01 * max(abs(a), abs(b)), (pair, a, b)
