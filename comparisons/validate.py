@@ -216,84 +216,215 @@ def _growth_of(r, names=("U@1", "V@1")):
 
 @check("growth")
 def growth(case: Case, out: Path, quick: bool) -> CheckResult:
-    """Floquet growth rate (e-folds per revolution) against the growth measured on time
-    responses (one-period map fitted by least squares, :mod:`comparisons.growth`), straight
-    joint (no forcing), 1e-5 rad start. Zones I, II, III and two stable points at
-    Gamma = 0.0008 for the reduced linear rigid model and exudyn-rigid, against the rigid
-    Floquet rate. Tolerance 5 % of the rate in a zone; at stable points every model must
-    decay. Measured agreement of the rigid models: 1e-4 to 5e-3 (the same linear physics;
-    generalized-alpha's damping is 2e-6).
+    """Growth rates, mode by mode where the models have several.
 
-    Full suite, exudyn-beam (16 elements) against the flexible (N = 3)
-    Floquet rate: the same points, zone I at Gamma = 0.0002, and the flexible combination
-    zone (nu_n1 + nu_n3) / 2 at its fastest point, Gamma = gamma_max. At Gamma = 0.0008 the
-    beam has an instability of its own, about 0.4 per revolution, which neither reduced
-    model has: a torque flutter of its nearly isotropic first bending pair, with a threshold
-    near Gamma = 0.0005 (README; docs/multibody.md)."""
+    Rigid models (quick and full): Floquet growth rate (e-folds per revolution) against the
+    growth measured on time responses (one-period map fitted by least squares,
+    :mod:`comparisons.growth`), straight joint (no forcing), 1e-5 rad start, for the reduced
+    linear rigid model and exudyn-rigid, in zones I, II, III and at two stable points at
+    Gamma = 0.0008. Tolerance 5 % of the rate in a zone; at stable points every model must
+    decay. Measured agreement: 1e-4 to 5e-3 (the same linear physics; generalized-alpha's
+    damping is 2e-6).
+
+    Flexible shaft (full suite): exudyn-beam (16 elements, 4x the default step so that the
+    second bending pair is resolved, every step sampled) measured per mode pair
+    (:mod:`comparisons.pair_runs`: node histories projected on the at-rest modes) against the
+    consistent flexible model (N = 3, docs/torque.md), pair by pair, in 1/s: at the torque
+    flutter point (straight joint, nu = 0.3 nu_n1, Gamma = 0.0008), in zone I at
+    Gamma = 0.0008 (parametric bearing pair and fluttering bending pairs together) and in zone
+    I at Gamma = 0.0002. Tolerance 5 % of the reduced rate or the window's resolution
+    (0.1 / window: 0.019 /s over 5.3 s, 0.0045 /s over 22 s),
+    whichever is larger; a beam run that fails fails its
+    rows. The paper form of eq 31 is shown beside them: it has no bending-pair flutter, and
+    its disagreement with the beam is the finding of docs/torque.md, not a tolerance."""
+    from reduced_models.multipliers import multipliers
+
+    from .pair_runs import PairRun, measure_all, resolution
+
     sc = _straight(case)
-    rigid, flex = RigidLinear(sc), FlexibleLinear(sc, 3)
+    rigid = RigidLinear(sc)
     points = [(k, nu, GROWTH_GAMMA) for k, nu in _zone_points(sc).items()]
     models = {"rigid-linear": rigid, "exudyn-rigid": make_multibody("exudyn-rigid", sc)}
-    beam_points = []
-    if not quick:
-        beam_points = [k for k, _, _ in points]
-        models["exudyn-beam"] = make_multibody("exudyn-beam", sc, elements=16)
-        nus = np.linspace(0.6, 1.0, 201)
-        gf = floquet(flex, nus, case.gamma_max).growth_per_revolution()
-        zone1 = _zone_one(sc, 0.0002)
-        points += [("zone I, Gamma 0.0002", 0.5 * (zone1["nu_lo"] + zone1["nu_hi"]), 0.0002),
-                   ("flexible zone (nu1+nu3)/2", float(nus[np.argmax(gf)]), case.gamma_max)]
-        beam_points += ["zone I, Gamma 0.0002", "flexible zone (nu1+nu3)/2"]
     metrics, verdicts, runs, plan = {}, {}, {}, []
     for pname, nu, gam in points:
         ref_r = float(floquet(rigid, nu, gam).growth_per_revolution()[0])
-        ref_f = float(floquet(flex, nu, gam).growth_per_revolution()[0])
-        metrics[pname] = {"nu": nu, "gamma": gam, "floquet rigid": ref_r,
-                          "floquet flexible N=3": ref_f}
+        metrics[pname] = {"nu": nu, "gamma": gam, "floquet rigid": ref_r}
         for label, model in models.items():
-            if label == "exudyn-beam" and pname not in beam_points:
-                continue
-            if label != "exudyn-beam" and pname in ("zone I, Gamma 0.0002",
-                                                     "flexible zone (nu1+nu3)/2"):
-                continue
             # about 6 e-folds of the expected growth (the fitted map needs the unstable
             # mode to dominate), within 20..80 revolutions; 40 at stable points
-            ref = ref_f if label == "exudyn-beam" else ref_r
-            revs = int(np.clip(6.0 / ref, 20, 80)) if ref > 0 else 40
-            plan.append((pname, label, ref, _growth_run(label, model, nu, gam, revs)))
+            revs = int(np.clip(6.0 / ref_r, 20, 80)) if ref_r > 0 else 40
+            plan.append((pname, label, ref_r, _growth_run(label, model, nu, gam, revs)))
     done = simulate_all([p[3] for p in plan], label=f"growth {case.name}")
     for (pname, label, ref, _), res in zip(plan, done):
         r, g = _growth_of(res)
         metrics[pname][label] = g.growth_per_revolution
-        if ref > 0:
+        if r is None:  # a run that failed is a failure, never an agreement
+            verdicts[f"{pname} {label}"] = False
+        elif ref > 0:
             verdicts[f"{pname} {label}"] = _rel(g.growth_per_revolution, ref) <= 0.05
         else:
             verdicts[f"{pname} {label}"] = g.growth_per_revolution < 0.0
         if pname == "zone I" and r is not None:
             runs[label] = r
+    pairs = {}
+    if not quick:
+        pairs = _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution)
+        for key, row in pairs.items():
+            if row["pass"] is not None:  # None: not measurable, said in the row
+                verdicts[key] = row["pass"]
     passed = all(verdicts.values())
-    ax = _axes(None)
-    for j, (label, r) in enumerate(runs.items()):
-        rev, env = envelope(r)
-        ax.semilogy(rev, env * 1e3, "-", lw=1.0, color=f"C{j}", label=label)
-    rev, env = envelope(runs["rigid-linear"])
-    g0 = metrics["zone I"]["floquet rigid"]
-    ax.semilogy(rev, env[-2] * 1e3 * np.exp(g0 * (rev - rev[-2])), "k--", lw=0.8,
-                label=f"Floquet rigid {g0:.4f}/rev (slope)")
-    ax.set_xlabel("driving revolutions")
-    ax.set_ylabel("bearing-end displacement (mm)")
-    ax.set_title(f"{case.name}: zone I, nu = {metrics['zone I']['nu']:.4f}, Gamma = "
-                 f"{GROWTH_GAMMA} (Exudyn ramps the torque over 2 revolutions)", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, which="both")
-    fig = f"growth_{case.name}.png"
-    save(ax, out / fig)
+    fig = _growth_figure(case, out, runs, metrics, pairs)
     failed = [k for k, v in verdicts.items() if not v]
     return CheckResult(
-        name="growth", case=case.name, models=["floquet"] + list(models), metrics=metrics,
-        tolerance="5 % of the Floquet rate in zones; decay at stable points", passed=passed,
+        name="growth", case=case.name, models=["floquet"] + list(models)
+        + (["flexible (consistent)", "exudyn-beam"] if pairs else []),
+        metrics={**metrics, **({"beam pairs (1/s)": pairs} if pairs else {})},
+        tolerance="5 % of the Floquet rate in zones; decay at stable points; beam pairs: 5 % "
+                  "or the window's resolution", passed=passed,
         figure=fig, details={"verdicts": verdicts},
         summary=("all models agree" if passed else "disagreements: " + ", ".join(failed)))
+
+
+def _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution) -> dict:
+    """Rows ``"<point>, <pair>"``: reduced (consistent, paper form) and beam rates, verdict.
+
+    Two runs per point. The bending pairs: a velocity kick along their at-rest shapes (no
+    tilt, so the bearing pair stays small), fitted by their modal energy over 5.3 s after the
+    ramp where they grow fast, over 22 s where they are slow (a window of several beat
+    periods of the pair's x / y split, 5.5 s for the first pair). The bearing pair: a rigid
+    tilt (no kick), its one-period map fitted on its filtered modal coordinates over at
+    least 16 coefficient periods. Where the bending pairs, started by the tilt at about 1e-2
+    of it, would outgrow the bearing pair by more than e^9 over that window (the band filter
+    rejects ~1e-4), the bearing pair is not measured and its row says so."""
+    flex = FlexibleLinear(sc, 3)
+    flex_paper = FlexibleLinear(sc, 3, torque_form="paper")
+    nu1 = natural_frequencies(RigidLinear(sc)).nu_n[0]
+    zone = _zone_one(sc, GROWTH_GAMMA)
+    zone02 = _zone_one(sc, 0.0002)
+    pts = [("torque flutter", 0.3 * nu1, GROWTH_GAMMA),
+           ("zone I", 0.5 * (zone["nu_lo"] + zone["nu_hi"]), GROWTH_GAMMA),
+           ("zone I, Gamma 0.0002", 0.5 * (zone02["nu_lo"] + zone02["nu_hi"]), 0.0002)]
+    beam = make_multibody("exudyn-beam", sc, elements=16)
+    ramp = PairRun(beam, 1.0, 0.0).ramp_seconds + 0.5
+
+    def rate(res, order):
+        return max(res.of_mode(2 * order), res.of_mode(2 * order + 1))
+
+    reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
+    plan, skipped = [], {}
+    for pname, nu, g in pts:
+        cons = reduced[pname][0]
+        fastest = max(rate(cons, k) for k in (1, 2))
+        slow = max(abs(rate(cons, k)) for k in (1, 2)) < 0.5
+        plan.append((pname, PairRun(beam, nu, g, seconds=25.0 if slow else 8.0, tilt=0.0,
+                                    kick=1e-8, pairs=(1, 2), split=())))
+        window = max(5.3, 16 * np.pi / (nu * case.omega0))
+        bearing = rate(cons, 0)
+        if (fastest - bearing) * window > 9.0:
+            skipped[pname] = (f"not measurable: the bending pairs ({fastest:.3g} /s) outgrow the "
+                              f"bearing pair ({bearing:.3g} /s) by e^{(fastest - bearing) * window:.0f}"
+                              f" over the {window:.1f} s its period map needs")
+        else:
+            plan.append((pname, PairRun(beam, nu, g, seconds=ramp + window, tilt=1e-6, kick=0.0,
+                                        pairs=(0,), split=(0,))))
+    measured = measure_all([pr for _, pr in plan], label=f"beam pairs {case.name}")
+    rows = {}
+    for (pname, pr), res in zip(plan, measured):
+        cons, paper_form = reduced[pname]
+        for order in pr.pairs:
+            ref = rate(cons, order)
+            row = {"nu": pr.nu, "gamma": pr.gamma, "consistent": ref,
+                   "paper form": rate(paper_form, order),
+                   "method": "period map" if order in pr.split else "modal energy fit"}
+            if isinstance(res, Failed):
+                row.update(beam=None, note=f"beam run failed: {res.message}")
+                meas, off = None, False
+            elif order in pr.split:
+                m = res[(order, "map")]
+                meas, off = m["rate_per_s"], False
+                row.update(beam=meas, fit_residual=m["residual"])
+            else:
+                m = res[order]
+                meas, off = m.rate_per_s, m.roundoff
+                row.update(beam=meas, r2=m.r2, roundoff=off)
+            row["tolerance"], row["pass"] = pair_verdict(ref, meas, resolution(pr), off)
+            rows[f"{pname}, {_pair_name(order)}"] = row
+    for pname, why in skipped.items():
+        cons, paper_form = reduced[pname]
+        rows[f"{pname}, {_pair_name(0)}"] = {
+            "consistent": rate(cons, 0), "paper form": rate(paper_form, 0), "beam": None,
+            "tolerance": None, "note": why, "pass": None}
+    return rows
+
+
+def pair_verdict(reference: float, measured, floor: float, roundoff: bool = False):
+    """(tolerance, passed) of one beam pair against the reduced rate: 5 % of the reference
+    or the measurement's resolution ``floor``, whichever is larger; a measurement that is
+    missing (a failed run), not finite, or never left round-off fails."""
+    tol = max(0.05 * abs(reference), floor)
+    ok = (measured is not None and math.isfinite(measured) and not roundoff
+          and abs(measured - reference) <= tol)
+    return tol, bool(ok)
+
+
+def _pair_name(order):
+    return "bearing pair" if order == 0 else f"bending pair {order}"
+
+
+def _growth_figure(case, out, runs, metrics, pairs):
+    """Zone I envelopes of the rigid models and, when measured, the beam's rates per pair
+    against the consistent and the paper-form reduced model, tolerance bars, pass / fail."""
+    import matplotlib.pyplot as plt
+
+    ncol = 2 if pairs else 1
+    fig, axes = plt.subplots(1, ncol, figsize=(7.0 * ncol, 4.2), squeeze=False)
+    ax = axes[0, 0]
+    for j, (label, r) in enumerate(runs.items()):
+        rev, env = envelope(r)
+        ax.semilogy(rev, env * 1e3, "-" if j == 0 else "--", lw=1.2, color=f"C{j}", label=label)
+    if "rigid-linear" in runs:
+        rev, env = envelope(runs["rigid-linear"])
+        g0 = metrics["zone I"]["floquet rigid"]
+        ax.semilogy(rev, env[-2] * 1e3 * np.exp(g0 * (rev - rev[-2])), "k:", lw=1.0,
+                    label=f"Floquet rigid {g0:.4f}/rev (slope)")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("bearing-end displacement (mm)")
+    ax.set_title(f"{case.name}: rigid models, zone I, Gamma = {GROWTH_GAMMA}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    if pairs:
+        ax = axes[0, 1]
+        keys = list(pairs)
+        x = np.arange(len(keys))
+        ref = np.array([pairs[k]["consistent"] for k in keys])
+        tol = np.array([pairs[k]["tolerance"] or 0.0 for k in keys])
+        ax.errorbar(x - 0.15, ref, yerr=tol, fmt="o", color="C0", ms=5, capsize=3,
+                    label="flexible, consistent (tolerance bar)")
+        ax.plot(x, [pairs[k]["paper form"] for k in keys], "x", color="0.4", ms=7,
+                label="flexible, paper form")
+        for i, k in enumerate(keys):
+            b = pairs[k].get("beam")
+            if b is None:
+                ax.annotate("not measured", (i, ref[i]), fontsize=6, xytext=(4, -9),
+                            textcoords="offset points", color="0.4")
+            else:
+                ok = pairs[k]["pass"]
+                ax.plot(i + 0.15, b, "s", color="C2" if ok else "C3", ms=6, mfc="none", mew=1.6,
+                        label=None)
+                ax.annotate("pass" if ok else "FAIL", (i + 0.15, b), fontsize=6,
+                            xytext=(4, 3), textcoords="offset points")
+        ax.plot([], [], "s", color="C2", mfc="none", label="exudyn-beam (green pass, red fail)")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xticks(x)
+        ax.set_xticklabels([k.replace(", ", "\n") for k in keys], fontsize=6, rotation=0)
+        ax.set_ylabel("growth per second (1/s)")
+        ax.set_title(f"{case.name}: beam pairs against the reduced flexible model", fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    name = f"growth_{case.name}.png"
+    save(axes[0, 0], out / name)
+    return name
 
 
 def _zone_one(case: Case, gamma: float) -> dict:

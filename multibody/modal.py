@@ -9,7 +9,8 @@ gets its own growth rate.
 1. :func:`lateral_modes`: the at-rest modes of Exudyn's ``ComputeODE2Eigenvalues`` (as
    :mod:`.frequencies`, same classification), as lateral node displacements u, v (global x,
    y) scaled to a largest node displacement of 1 m, with nu_n, kind and order (0 = bearing
-   pair, 1 = first bending pair, ...).
+   pair, 1 = first bending pair, ...; with a pinned end, ``bearing="pinned"`` or
+   ``"cross"``, there is no bearing pair and the orders start at 1).
 2. ``simulate(..., record_nodes=True)`` records node positions and velocities at the output
    rate; :meth:`LateralModes.kick` makes an initial-velocity increment that starts chosen
    modes with chosen displacement amplitudes (``simulate(..., initial_velocity=...)``).
@@ -51,7 +52,7 @@ import numpy as np
 from ujoint.errors import InputError
 
 from .frequencies import at_rest_eigen
-from .model import ExudynModel
+from .model import PINNED_ENDS, ExudynModel
 
 LATERAL = ("x-plane", "y-plane")
 DEFAULT_NU_MAX = 20.0  # lab, 16 elements: the bearing pair and four bending pairs
@@ -71,7 +72,7 @@ class LateralModes:
     ``vectors``: (ODE2, modes) the full eigenvectors, same scaling; ``weights``: (nodes,)
     rho A times the node's share of the length (kg); ``modal_mass``: sum of
     ``weights (u^2 + v^2)`` per mode (kg); ``order``: 0 for the bearing (rigid-like) pair,
-    k for the k-th bending pair, counted per plane."""
+    k for the k-th bending pair, counted per plane (no order 0 with a pinned end)."""
 
     nu_n: np.ndarray
     omega: np.ndarray
@@ -125,7 +126,10 @@ def lateral_modes(model: ExudynModel, nu_max: float = DEFAULT_NU_MAX) -> Lateral
     weights = np.full(n_el + 1, c.mass_per_length * c.length / n_el)
     weights[[0, -1]] *= 0.5
     z = np.linspace(0.0, c.length, n_el + 1)
-    us, vs, vecs, order, count = [], [], [], [], {k: 0 for k in LATERAL}
+    # order 0 is the bearing (rigid-like) pair; a pinned end at z = l (bearing "pinned" or
+    # "cross") has none, so there the first bending pair is still order 1
+    first = 1 if getattr(model, "bearing", "fixed") in PINNED_ENDS else 0
+    us, vs, vecs, order, count = [], [], [], [], {k: first for k in LATERAL}
     for i in keep:
         phi = vec[:, i]
         u, v = phi[idx], phi[idx + 1]
@@ -290,3 +294,40 @@ def run_growth(modes: LateralModes, result, model: ExudynModel | None = None, wi
         window = (model._ramp_time(Omega) + settle, t[-1])
     return pair_growth(modes, t, q, qd, window, Omega=Omega, floor=floor, orders=orders,
                        filter=filter)
+
+
+def pair_period_map(modes: LateralModes, result, model: ExudynModel, order: int = 0,
+                    settle: float = 0.5) -> dict:
+    """Floquet multipliers of pair ``order`` identified from a run: the pair's modal
+    coordinates and rates, filtered to the pair's band, sampled once per coefficient period
+    (half a driving revolution, ``pi / Omega``) after the ramp, and the one-period map
+    ``z_{k+1} = A z_k`` fitted by least squares (the method of :mod:`comparisons.growth`
+    applied to modal coordinates instead of bearing-end displacements). Its eigenvalues are
+    the pair's multipliers: ``{"multipliers", "rate_per_s" (the largest), "residual",
+    "periods"}``. Needs the period sampled on the output grid (every step sampled)."""
+    t, q, qd = modal_response(modes, result)
+    Omega = result.nu * modes.omega0
+    idx = modes.pair(order)
+    band = pair_band(modes, order)
+    dt = float(np.mean(np.diff(t)))
+    z = np.vstack([q[idx], qd[idx] / modes.omega[idx][:, None]])
+    t_end = t[-1]
+    if math.pi / dt > 1.25 * band[1]:
+        z = _band_filter(z, dt, band)
+        t_end -= 4.0 * 2.0 * math.pi / (band[0] if band[0] > 0 else band[1])
+    period = math.pi / Omega
+    t0 = model._ramp_time(Omega) + settle
+    samples = np.arange(t0, t_end, period)
+    if len(samples) < 3 * z.shape[0]:
+        raise InputError(f"pair_period_map: {len(samples)} periods in the window; need at "
+                         f"least {3 * z.shape[0]}")
+    Z = np.array([np.interp(samples, t, row) for row in z])
+    Z = Z / np.maximum(np.std(Z, axis=1, keepdims=True), 1e-300)
+    X, Y = Z[:, :-1], Z[:, 1:]
+    A = np.linalg.lstsq(X.T, Y.T, rcond=1e-10)[0].T
+    res = float(np.linalg.norm(Y - A @ X) / np.linalg.norm(Y))
+    mult = np.linalg.eigvals(A)
+    mult = mult[np.argsort(-np.abs(mult))]
+    rates = np.log(np.abs(mult)) / period
+    return {"multipliers": mult, "rates_per_s": rates, "rate_per_s": float(rates[0]),
+            "residual": res, "periods": int(len(samples))}

@@ -22,6 +22,28 @@ Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geome
   ``"paper"``, the law of eqs 9-10: forces ``-Kx l sin b i2 + Ky l sin g cos b j2`` and
   ``-Cx l b' cos g i2 + Cy l g' j2`` along the moving axes i2, j2 of the bearing-end chord.
   Both are the same to first order; ``"fixed"`` is the default (a physical bearing).
+  ``"pinned"``: the beam's end point at z = l is held at (0, 0, l) by a spherical joint to
+  ground (lateral and axial translation fixed, every rotation free); the load torque stays as
+  ``load_type`` says. ``"cross"``: a second cardan cross at z = l built from joints (see
+  below); it pins the end too. With either, the shaft is pinned at both ends: there is no
+  bearing spring, no bearing damper and no bearing (rigid-like) mode pair, and the
+  like-with-like reduced model is the finite-element shaft with ``end="pinned"``
+  (:meth:`ExudynModel.reduced_equivalent`). Both need ``exudyn-beam``: a rigid shaft held at
+  O and at z = l has no lateral freedom left, and its axial position at z = l would be
+  constrained twice.
+* second cardan cross (``bearing="cross"``): a cross-piece rigid body at (0, 0, l)
+  (Tait-Bryan node, spin last; mass 1 % of the shaft's, isotropic inertia
+  ``cross_inertia``, as the first cross) on two revolute joints: about ``b2`` to the driven
+  shaft's end node (b2 = the first cross's shaft-side arm a2, perpendicular to the shaft and
+  fixed in its end frame, so the two yokes of the driven shaft are **in phase**), and about
+  ``b1 = unit(b2 x e_z)`` to a **load shaft**: a rigid body at (0, 0, l) (mass 1 % of the
+  shaft's, isotropic inertia ``load_inertia``, default the shaft's polar inertia Jz) on a
+  revolute joint to ground about the global z axis, so its axis is fixed. The load torque
+  ``-T_L`` acts on the load shaft about that fixed axis. The driven shaft's end then
+  receives the Hooke joint's moment: on average the semitangential (conservative) torque
+  ``-T (z + t_perp / 2)`` of docs/torque.md, plus parts at 2 Omega (for a straight shaft
+  the yoke phase only changes those). The cross pins the shaft's end to the load shaft's
+  axis: the support changes from the bearing springs to a pinned end.
 * load: a torque at the bearing end, ``-T_L`` with
   ``T_L = T0 s(t) q(t)``: ``s`` a smooth ramp ``(1 - cos(pi t / t_r)) / 2`` over
   ``ramp_revolutions`` driving turns and ``T0 = 2 J Omega0^2 Gamma``.
@@ -36,11 +58,28 @@ Bodies and joints (global frame = undeflected driven frame xyz, see :mod:`.geome
   ``"axial"``, about the fixed global z axis, the undeflected shaft axis (not body-fixed).
   The case's third type, ``"semitangential"``, is the conservative torque that a second
   Hooke joint passes on; it depends on the slopes of both shaft ends through the joint's
-  moment and cannot be written honestly as a force law on one end, so it is not offered.
+  moment and cannot be written honestly as a force law on one end, so it is not offered as
+  a force law: ``bearing="cross"`` builds it from joints instead (the load torque then acts
+  on the load shaft about its fixed axis, so ``load_type`` must be unset, ``"axial"`` or
+  ``"semitangential"``; ``"follower"`` is refused).
+* material damping (``shaft.material_damping_ratio`` = zeta_m > 0, beam only): Kelvin-Voigt
+  bending moment ``EI (kappa + mu dkappa/dt)``, ``mu = case.kelvin_voigt_time = 2 zeta_m /
+  Omega0``, with the curvature rate taken in the material (co-rotating) frame. Exudyn 1.13's
+  ``ObjectBeamGeometricallyExact`` ignores ``BeamSection.dampingMatrix`` (it reads back as
+  zeros: the element stores only the stiffness diagonal and the inertia), so the damping is
+  one ``ObjectConnectorRigidBodySpringDamper`` per element between its two nodes, zero
+  stiffness, damping ``EI mu / h`` on the two bending components of the nodes' relative
+  angular velocity in the first node's (material) frame: the rate of the element's
+  curvature ``(relative rotation) / h`` seen by the spinning section, the exact twin of the
+  element's ``EI / h`` on the relative rotation. The spin is common to both nodes and drops
+  out, so the damping is *rotating* damping (it destabilizes above a bending critical speed).
+  Torsion, axial and shear are undamped. No effect on a rigid shaft.
 
 Initial state: the steady rotation of the undeflected machine (every body with the rates
 of :func:`.geometry.joint_rates`), optionally with the shaft turned rigidly about O by the
-bearing-end angles (gamma0, beta0): the user's small lateral perturbation.
+bearing-end angles (gamma0, beta0): the user's small lateral perturbation. A pinned end
+(``"pinned"``, ``"cross"``) admits no rigid turn: perturb it with an initial velocity
+(``simulate(..., initial_velocity=...)``, e.g. :meth:`multibody.modal.LateralModes.kick`).
 """
 
 from __future__ import annotations
@@ -57,7 +96,8 @@ from ujoint.errors import InputError
 from . import geometry as geo
 
 SHAFTS = ("rigid", "beam")
-BEARINGS = ("fixed", "paper")
+BEARINGS = ("fixed", "paper", "pinned", "cross")
+PINNED_ENDS = ("pinned", "cross")  # the end at z = l is held on the axis: no bearing pair
 LOADS = ("power", "constant")
 LOAD_TYPES = ("follower", "axial")
 BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
@@ -103,6 +143,9 @@ class Built:
     # inputs(mbs, t): sets the driving angle and the load for the step ending at t; the
     # system's pre-step function calls it (a replacement pre-step function must too)
     inputs: Callable
+    # bearing="cross": the second cross-piece and the load shaft (rigid bodies), else None
+    load_cross: int | None = None
+    load_shaft: int | None = None
 
     def shaft_output(self, var, where: str = "end", mbs=None):
         """Current ``var`` (an ``exu.OutputVariableType``) of the driven shaft at its
@@ -121,21 +164,29 @@ class ExudynModel:
     """The multibody machine for one case; :meth:`build` assembles it at (nu, Gamma).
 
     ``shaft``: ``"rigid"`` or ``"beam"``; ``elements``: beam elements (even, >= 2);
-    ``bearing``: ``"fixed"`` or ``"paper"``; ``load``: ``"power"`` or ``"constant"``;
-    ``cross_inertia``: kg m^2 (default 1 % of the shaft's polar inertia);
+    ``bearing``: ``"fixed"`` or ``"paper"`` (spring-dampers), ``"pinned"`` (spherical joint
+    at z = l) or ``"cross"`` (a second cardan cross to a load shaft on a fixed axis); the last
+    two pin the end (beam only; see the module docstring and :meth:`reduced_equivalent`);
+    ``load``: ``"power"`` or ``"constant"``;
+    ``cross_inertia``: kg m^2 (default 1 % of the shaft's polar inertia), also the second
+    cross's; ``load_inertia``: the load shaft's (``"cross"`` only; default the shaft's polar
+    inertia Jz);
     ``beam_theory``: ``"timoshenko"`` (default: the element as it is, shear-deformable with
     rotary inertia), ``"rayleigh"`` (shear removed: the paper's flexible model) or
     ``"euler-bernoulli"`` (shear and bending rotary inertia removed: eq 34).
     ``load_type``: ``"follower"`` (torque about the shaft's own axis at the bearing end) or
     ``"axial"`` (about the fixed global z axis); default the case's ``load`` when it is one
     of these. ``"semitangential"`` raises :class:`InputError` (see the module docstring),
-    also when it comes from the case.
+    also when it comes from the case, except with ``bearing="cross"``, which realizes it
+    from joints: there the load acts on the load shaft about its fixed axis (``load_type``
+    None, ``"axial"`` or ``"semitangential"``; ``"follower"`` raises; the case's load is not
+    used and ``describe()`` says so).
     """
 
     def __init__(self, case: Case, shaft: str = "rigid", elements: int = DEFAULT_ELEMENTS,
                  bearing: str = "fixed", load: str = "power", cross_inertia: float | None = None,
                  ramp_revolutions: float = 2.0, beam_theory: str = "timoshenko",
-                 load_type: str | None = None):
+                 load_type: str | None = None, load_inertia: float | None = None):
         if shaft not in SHAFTS:
             raise InputError(f"shaft must be one of {SHAFTS}, got {shaft!r}")
         if bearing not in BEARINGS:
@@ -152,24 +203,50 @@ class ExudynModel:
             raise InputError(f"ramp_revolutions must be finite and >= 0, got {ramp_revolutions!r}")
         if beam_theory not in BEAM_THEORIES:
             raise InputError(f"beam_theory must be one of {BEAM_THEORIES}, got {beam_theory!r}")
-        if load_type == "semitangential":
-            raise InputError("load_type 'semitangential' cannot be built in the multibody model:"
-                             " it is the conservative torque a second Hooke joint passes on,"
-                             " which no force law on the bearing end reproduces honestly;"
-                             f" choose load_type from {LOAD_TYPES}")
-        if load_type is not None and load_type not in LOAD_TYPES:
-            raise InputError(f"load_type must be one of {LOAD_TYPES}, got {load_type!r}")
+        if bearing in PINNED_ENDS and shaft != "beam":
+            raise InputError(f"bearing {bearing!r} needs shaft 'beam' (exudyn-beam): a rigid shaft"
+                             " held at O and at z = l has no lateral freedom left, and its axial"
+                             " position at z = l would be constrained twice")
+        if load_inertia is not None and bearing != "cross":
+            raise InputError(f"load_inertia applies to bearing 'cross' only, not {bearing!r}")
+        if load_inertia is not None and not (math.isfinite(load_inertia) and load_inertia > 0):
+            raise InputError(f"load_inertia must be finite and > 0, got {load_inertia!r}")
         case_load = getattr(case, "load", "follower")
-        if load_type is not None:
-            self.load_type_source = "argument"
-        elif case_load in LOAD_TYPES:
-            load_type, self.load_type_source = case_load, "case"
-        else:  # a silent substitute would compare another machine: refuse
-            raise InputError(f"{case.source}: torque.load {case_load!r} cannot be built in the "
-                             "multibody model (the conservative torque of a second Hooke joint "
-                             "is no force law on one end); pass load_type 'follower' or "
-                             "'axial' explicitly to compare that load instead")
+        if bearing == "cross":
+            # the load shaft's axis is fixed: its torque is axial; what the driven shaft's
+            # end receives through the cross is on average semitangential
+            if load_type not in (None, "axial", "semitangential"):
+                raise InputError(f"load_type {load_type!r} cannot go with bearing 'cross': the "
+                                 "load torque acts on the load shaft about its fixed axis; leave"
+                                 " load_type unset or pass 'axial' (or 'semitangential', what "
+                                 "the shaft's end receives on average)")
+            self.load_type_source = ("argument" if load_type is not None
+                                     else f"cross (case load {case_load!r} not used)")
+            load_type = "axial"
+        else:
+            if load_type == "semitangential":
+                raise InputError("load_type 'semitangential' cannot be built in the multibody "
+                                 "model as a force law: it is the conservative torque a second "
+                                 "Hooke joint passes on, which no force law on the bearing end "
+                                 "reproduces honestly; use bearing='cross' (a second cardan "
+                                 f"cross built from joints) or choose load_type from {LOAD_TYPES}")
+            if load_type is not None and load_type not in LOAD_TYPES:
+                raise InputError(f"load_type must be one of {LOAD_TYPES}, got {load_type!r}")
+            if load_type is not None:
+                self.load_type_source = "argument"
+            elif case_load in LOAD_TYPES:
+                load_type, self.load_type_source = case_load, "case"
+            else:  # a silent substitute would compare another machine: refuse
+                raise InputError(f"{case.source}: torque.load {case_load!r} cannot be built in "
+                                 "the multibody model as a force law (the conservative torque of"
+                                 " a second Hooke joint is no force law on one end); pass "
+                                 "bearing='cross' to build it from joints, or load_type "
+                                 "'follower' or 'axial' explicitly to compare that load instead")
         self.load_type = load_type
+        self.load_inertia = (case.Jz if load_inertia is None else float(load_inertia)) \
+            if bearing == "cross" else None
+        self.material_damping_ratio = float(case.material_damping_ratio) if shaft == "beam" \
+            else 0.0
         self.case = case
         self.shaft = shaft
         self.elements = int(elements)
@@ -189,7 +266,23 @@ class ExudynModel:
              "cross_inertia_kg_m2": self.cross_inertia, "ramp_revolutions": self.ramp_revolutions}
         if self.shaft == "beam":
             d.update(elements=self.elements, beam_theory=self.beam_theory)
+            if self.material_damping_ratio > 0:
+                d.update(material_damping_ratio=self.material_damping_ratio,
+                         kelvin_voigt_time_s=self.case.kelvin_voigt_time)
+        if self.bearing == "cross":
+            d.update(load_inertia_kg_m2=self.load_inertia, end_load="semitangential (mean)")
         return d
+
+    def reduced_equivalent(self) -> dict:
+        """What a like-with-like reduced model needs: ``end`` (``"bearing"`` for the spring
+        bearings, ``"pinned"`` for ``"pinned"`` and ``"cross"``) and ``load`` at z = l
+        (``"follower"`` / ``"axial"`` as ``load_type`` says; ``"semitangential"`` for the
+        cross, whose moment on the shaft's end is that on average, the 2 Omega parts aside),
+        plus ``material_damping_ratio`` (the beam's zeta_m; 0 for the rigid shaft). E.g.
+        ``reduced_models.make_model("fe", case, end=d["end"], load=d["load"])``."""
+        end = "pinned" if self.bearing in PINNED_ENDS else "bearing"
+        load = "semitangential" if self.bearing == "cross" else self.load_type
+        return {"end": end, "load": load, "material_damping_ratio": self.material_damping_ratio}
 
     # ------------------------------------------------------------------------------------
     def build(self, nu: float, gamma: float, initial=(0.0, 0.0),
@@ -202,6 +295,11 @@ class ExudynModel:
         ``sensors["_nodes_vel"]``: lists of sensor numbers, node 0 at the joint)."""
         if record_nodes and self.shaft != "beam":
             raise InputError(f"record_nodes applies to exudyn-beam only, not {self.name}")
+        if self.bearing in PINNED_ENDS and any(float(a) != 0.0 for a in initial):
+            raise InputError(f"initial (a rigid turn of the shaft about O, got {initial!r}) is "
+                             f"not admissible with bearing {self.bearing!r}: the end at z = l is "
+                             "pinned; start a perturbation with an initial velocity instead "
+                             "(simulate(..., initial_velocity=LateralModes.kick(...)))")
         exu = _exudyn()
         import exudyn.utilities as eu
 
@@ -252,14 +350,26 @@ class ExudynModel:
         else:
             parts = self._beam_shaft(mbs, eu, exu, S, omega_shaft, cross, C[:, 1])
         end_marker, axis_local, shaft_body, nodes = parts
-        load = self._load(mbs, eu, end_marker, axis_local, Omega, T0)
+        load_cross = load_shaft = None
+        load_marker = end_marker
+        if self.bearing == "cross":
+            load_cross, load_shaft, load_marker = self._second_cross(
+                mbs, eu, exu, ground, end_marker, C[:, 1], k, w)
+        load = self._load(mbs, eu, load_marker, axis_local, Omega, T0)
         inputs = self._inputs(drive_cc, load, axis_local, Omega, T0)
         mbs.SetPreStepUserFunction(lambda mbs_, t: inputs(mbs_, t) or True)
         built = Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
                       end_marker=end_marker, shaft_body=shaft_body, nodes=nodes, sensors={},
-                      length=c.length, inputs=inputs)
+                      length=c.length, inputs=inputs, load_cross=load_cross,
+                      load_shaft=load_shaft)
         self._bearing(mbs, eu, exu, ground, built)
         built.sensors.update(self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross))
+        if load_shaft is not None:
+            ovt = exu.OutputVariableType
+            for key, body in (("load_omega", load_shaft), ("load_cross_omega", load_cross)):
+                built.sensors[key] = mbs.AddSensor(eu.SensorBody(
+                    bodyNumber=body, storeInternal=True, writeToFile=False,
+                    outputVariableType=ovt.AngularVelocity))
         if record_nodes:
             ovt = exu.OutputVariableType
             for key, var in (("_nodes_pos", ovt.Position), ("_nodes_vel", ovt.Velocity)):
@@ -310,19 +420,69 @@ class ExudynModel:
         for i in range(n):
             mbs.AddObject(eu.ObjectBeamGeometricallyExact(
                 nodeNumbers=[nodes[i], nodes[i + 1]], length=l / n, sectionData=sec))
+        if self.material_damping_ratio > 0:
+            self._material_damping(mbs, eu, nodes, EI * c.kelvin_voigt_time / (l / n))
         root = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0]))
         mbs.CreateRevoluteJoint(itemNumbers=[cross, root], position=[],
                                 axis=list(a2))
         end = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1]))
         return end, np.array([1.0, 0.0, 0.0]), None, tuple(nodes)
 
+    @staticmethod
+    def _material_damping(mbs, eu, nodes, d):
+        """Kelvin-Voigt bending damping of every element (see the module docstring): a
+        damper ``d = EI mu / h`` on the bending components (node-local y, z; local x is the
+        beam axis) of the relative angular velocity of the element's nodes, in the first
+        node's frame; no stiffness, no translational, torsional or axial part."""
+        damping = np.diag([0.0, 0.0, 0.0, 0.0, d, d])
+        markers = [mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nd)) for nd in nodes]
+        for i in range(len(nodes) - 1):
+            mbs.AddObject(eu.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[markers[i], markers[i + 1]], stiffness=np.zeros((6, 6)),
+                damping=damping))
+
+    def _second_cross(self, mbs, eu, exu, ground, end_marker, b2, k, w):
+        """``bearing="cross"``: the second cross-piece and the load shaft at z = l (see the
+        module docstring). ``b2``: the shaft-side arm (the first cross's a2, in phase);
+        ``k``: the shaft axis (e_z: no initial tilt with a pinned end); ``w``: the driven
+        shaft's initial spin rate. Returns (cross body, load shaft body, load marker)."""
+        c = self.case
+        l, m = c.length, c.mass
+        p = [0.0, 0.0, l]
+        b2 = np.asarray(b2, dtype=float)
+        b1 = geo.unit(np.cross(b2, k))  # the load-shaft arm, perpendicular to b2 and the axis
+        C2 = geo.cross_frame(b1, k)  # columns b1, b2, k: spin as the node's last angle
+        cross2 = mbs.CreateRigidBody(
+            referencePosition=p, referenceRotationMatrix=C2,
+            initialVelocity=[0.0, 0.0, 0.0], initialAngularVelocity=list(w * k),
+            inertia=eu.RigidBodyInertia(mass=0.01 * m,
+                                        inertiaTensor=self.cross_inertia * np.eye(3)),
+            nodeType=getattr(exu.NodeType, SPINNING_NODE_TYPE))
+        mbs.CreateRevoluteJoint(itemNumbers=[cross2, end_marker], position=[], axis=list(b2))
+        shaft2 = mbs.CreateRigidBody(
+            referencePosition=p, referenceRotationMatrix=np.eye(3),
+            initialVelocity=[0.0, 0.0, 0.0], initialAngularVelocity=list(w * k),
+            inertia=eu.RigidBodyInertia(mass=0.01 * m,
+                                        inertiaTensor=self.load_inertia * np.eye(3)),
+            nodeType=getattr(exu.NodeType, SPINNING_NODE_TYPE))
+        mbs.CreateRevoluteJoint(itemNumbers=[shaft2, cross2], position=p, axis=list(b1))
+        mbs.CreateRevoluteJoint(itemNumbers=[ground, shaft2], position=p, axis=[0.0, 0.0, 1.0])
+        marker = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=shaft2, localPosition=[0.0, 0.0, 0.0]))
+        return cross2, shaft2, marker
+
     # ---- bearing and load ------------------------------------------------------------------
     def _bearing(self, mbs, eu, exu, ground, built):
         c = self.case
         end_marker = built.end_marker
         l = c.length
+        if self.bearing == "cross":  # the end is held by the second cross (_second_cross)
+            return
         g_marker = mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=ground,
                                                        localPosition=[0.0, 0.0, l]))
+        if self.bearing == "pinned":  # spherical joint: every translation fixed, rotations free
+            mbs.AddObject(eu.ObjectJointSpherical(markerNumbers=[g_marker, end_marker],
+                                                  constrainedAxes=[1, 1, 1]))
+            return
         if self.bearing == "fixed":
             mbs.AddObject(eu.ObjectConnectorCartesianSpringDamper(
                 markerNumbers=[g_marker, end_marker], stiffness=[c.kx, c.ky, 0.0],

@@ -31,7 +31,7 @@ BEARING_LAWS = ("paper", "fixed")
 
 def _check_form(speed_ratio):
     if speed_ratio not in SPEED_RATIO_FORMS:
-        raise ValueError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
+        raise InputError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
 
 
 def _observe_rigid(case: Case, x, stations):
@@ -117,7 +117,7 @@ class RigidNonlinear:
             raise InputError(f"{case.source}: rigid-nonlinear has the paper's follower load "
                              f"only (eqs 19-20), not load {case.load!r}")
         if bearing not in BEARING_LAWS:
-            raise ValueError(f"bearing must be one of {BEARING_LAWS}, got {bearing!r}")
+            raise InputError(f"bearing must be one of {BEARING_LAWS} for the reduced non-linear model, got {bearing!r}")
         self.case = case
         self.speed_ratio = speed_ratio
         self.bearing = bearing

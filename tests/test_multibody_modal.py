@@ -118,3 +118,38 @@ def test_axial_and_follower_torque_differ_only_under_torque(straight, modes8):
     g = run_growth(modes8, r, window=(1.0, r.tau[-1] / (0.02 * straight.omega0)))
     assert all(np.isfinite(p.rate_per_s) for p in g.values())
     assert not g[1].roundoff
+
+
+def test_period_map_recovers_known_multipliers(straight, modes8):
+    """Node histories made from the two bearing shapes, x growing at +0.5 /s and y decaying at
+    -0.2 /s, each at its own frequency: the one-period map fitted on the filtered modal
+    coordinates has the multipliers exp(sigma pi / Omega) (moduli to 1e-4 relative)."""
+    from types import SimpleNamespace
+
+    from multibody.modal import pair_period_map
+
+    m = modes8
+    model = make_model("exudyn-beam", straight, elements=8, ramp_revolutions=0.0)
+    nu = 0.0667
+    Omega = nu * straight.omega0
+    sig = {}
+    for j in m.pair(0):
+        sig[j] = 0.5 if m.kind[j] == "x-plane" else -0.2
+    t = np.arange(0.0, 12.0, 2e-4)
+    u = np.zeros((m.u.shape[1], t.size))
+    v, du, dv = np.zeros_like(u), np.zeros_like(u), np.zeros_like(u)
+    for j, s in sig.items():
+        w = m.omega[j]
+        q = 1e-6 * np.exp(s * t) * np.cos(w * t + 0.3)
+        qd = 1e-6 * np.exp(s * t) * (s * np.cos(w * t + 0.3) - w * np.sin(w * t + 0.3))
+        u += np.outer(m.u[j], q)
+        v += np.outer(m.v[j], q)
+        du += np.outer(m.u[j], qd)
+        dv += np.outer(m.v[j], qd)
+    result = SimpleNamespace(nu=nu, tau=Omega * t, outputs={"nodes_u": u, "nodes_v": v,
+                                                              "nodes_du": du, "nodes_dv": dv})
+    r = pair_period_map(m, result, model, order=0, settle=0.5)
+    T = math.pi / Omega
+    want = sorted([math.exp(0.5 * T)] * 2 + [math.exp(-0.2 * T)] * 2, reverse=True)
+    assert np.sort(np.abs(r["multipliers"]))[::-1] == pytest.approx(want, rel=1e-4)
+    assert r["rate_per_s"] == pytest.approx(0.5, rel=1e-3)

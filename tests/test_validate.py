@@ -90,3 +90,18 @@ def test_cli_unknown_check_is_one_line_exit_2(tmp_path):
 def test_every_check_states_its_tolerance():
     for name, (fn, _) in CHECKS.items():
         assert fn.__doc__ and "olerance" in fn.__doc__, name
+
+
+def test_pair_verdict_fails_where_it_should():
+    """The beam-pair verdict on synthetic numbers: within 5 % passes, 6 % fails, the
+    resolution floor only widens small rates, a failed run or a round-off pair never passes."""
+    from comparisons.validate import pair_verdict
+
+    assert pair_verdict(1.32, 1.36, 0.019) == (pytest.approx(0.066), True)
+    assert pair_verdict(1.32, 1.32 * 1.06, 0.019)[1] is False
+    assert pair_verdict(1.32, 1.32 * 0.94, 0.019)[1] is False
+    assert pair_verdict(0.005, 0.02, 0.019)[1] is True      # inside the resolution
+    assert pair_verdict(0.005, 0.03, 0.019)[1] is False
+    assert pair_verdict(1.32, None, 0.019)[1] is False      # the run failed
+    assert pair_verdict(1.32, float("inf"), 0.019)[1] is False
+    assert pair_verdict(1.32, 1.32, 0.019, roundoff=True)[1] is False

@@ -445,9 +445,11 @@ def build_parser():
                     help="initial bearing-end angles in degrees (default: at rest)")
     sp.add_argument("--stations", type=_non_negative("station"), nargs="+", metavar="Z",
                     help="stations Z = z/l for U, V output (default 0.5 1)")
-    sp.add_argument("--bearing", choices=("paper", "fixed"),
+    sp.add_argument("--bearing", choices=("paper", "fixed", "pinned", "cross"),
                     help="bearing law: eqs 9-12 or fixed-axis springs (default: paper for "
-                         "rigid-nonlinear, fixed for the Exudyn models)")
+                         "rigid-nonlinear, fixed for the Exudyn models); exudyn-beam also: "
+                         "pinned (spherical joint at z = l) or cross (a second cardan cross "
+                         "to a load shaft on a fixed axis)")
     sp.add_argument("--load", choices=("power", "constant"),
                     help="Exudyn load torque: T0/p2 (driving torque T0, default) or T0")
     sp.add_argument("--rtol", type=_positive("rtol"), help="reduced models (default 1e-8)")
