@@ -45,8 +45,11 @@ Measured (one run, 423 s; first bending pair, growth per second, FE / beam):
 | (e) fixed, zeta_m 0.1 % | +0.6365 / +0.6494 | -0.7213 / -0.9118 |
 
 Flutter appears and disappears where the FE says, in every row. At Gamma = 0.0002 with the
-bearing end the rates differ by ~0.2 /s (open: 0.0002 lies near the undamped pair's
-threshold, FE 0.00032, where the rate is sensitive to the pair's small x / y split). The
+bearing end the rates differ by ~0.2 /s. Likely cause (not proven here): the fit window,
+5.3 s, is shorter than two beat periods of the pair's x / y split (2 pi / (0.004 Omega0) =
+5.5 s), and under torque the loaded modes mix the at-rest x and y shapes, so the pair's
+at-rest modal energy beats; the validate growth check fits slow pairs over 22 s and there
+agrees to 0.001 /s (zone I, Gamma = 0.0002, first pair -0.0301 against -0.0290 /s). The
 second bending pair of (d) and (e) decays to round-off before the window (FE -35 and -6 /s):
 its beam "rate" there is leakage, flagged round-off.
 """

@@ -190,3 +190,12 @@ def test_torque_flags_errors_are_one_line(args, needle):
     r = ujoint(*args)
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr
+
+
+def test_case_name_as_printed_and_exudyn_mode_planes():
+    """Outputs call the case 'laboratory', so --case laboratory is accepted; the Exudyn
+    frequencies name each mode's plane in text as in JSON (lowest: the soft y spring)."""
+    r = ujoint("frequencies", "--case", "laboratory", "--model", "exudyn-rigid")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()[1:]
+    assert "y-plane" in lines[0] and "x-plane" in lines[1] and "planar" not in r.stdout

@@ -28,6 +28,8 @@ from pathlib import Path
 from .errors import CaseError, InputError
 
 BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
+# the names the cases give themselves (every output prints these) are accepted too
+ALIASES = {"laboratory": "lab"}
 
 # The speed ratio nu = Omega / Omega0 every analysis accepts. Below 1e-6 the paper's
 # coefficients (M ~ nu^2) underflow towards denormals, where eigenvalue solvers crawl or
@@ -313,7 +315,7 @@ def builtin_names() -> list[str]:
 
 def load_case(spec: str | Path) -> Case:
     """Load a case from a built-in name (``lab``, ``automotive``) or a TOML path."""
-    spec_s = str(spec)
+    spec_s = ALIASES.get(str(spec), str(spec))
     if spec_s in BUILTIN:
         text = resources.files("ujoint.data").joinpath(BUILTIN[spec_s]).read_text()
         return parse_case(text, source=f"built-in case '{spec_s}'")

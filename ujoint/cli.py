@@ -187,9 +187,11 @@ def cmd_frequencies(args):
         from reduced_models.frequencies import natural_frequencies
     r = natural_frequencies(model, args.nu)
     payload = {**r.to_dict(), "model": args.model}
+    # the Exudyn models name each mode's plane (at rest every mode is planar)
+    kinds = r.extras.get("kind") or r.whirl
     _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
         f"  nu_n = {f:.6f}  ({case.rpm(f):8.1f} rpm)  {w:<8}  zeta = {z:.2e}"
-        for f, w, z in zip(r.nu_n, r.whirl, r.damping_ratio)])
+        for f, w, z in zip(r.nu_n, kinds, r.damping_ratio)])
 
 
 def cmd_flutter(args):
