@@ -58,9 +58,13 @@ class MultiplierResult:
         return float(np.max(self.growth_per_second[sel])) if np.any(sel) else -math.inf
 
     def to_dict(self) -> dict:
+        def num(x):  # strict JSON: null where there is no value
+            return float(x) if np.isfinite(x) else None
+
         rows = [{"re": float(m.real), "im": float(m.imag), "modulus": float(abs(m)),
                  "growth_per_revolution": float(gr), "growth_per_second": float(gs),
-                 "mode_nu_n": float(f), "mode_index": int(i), "mode_share": float(s)}
+                 "mode_nu_n": num(f), "mode_index": int(i) if i >= 0 else None,
+                 "mode_share": num(s)}
                 for m, gr, gs, f, i, s in zip(self.multipliers, self.growth_per_revolution,
                                               self.growth_per_second, self.mode_nu_n,
                                               self.mode_index, self.mode_share)]
@@ -72,20 +76,29 @@ class MultiplierResult:
 
 def multipliers(model: LinearModel, nu: float, gamma: float, **engine) -> MultiplierResult:
     """Floquet multipliers of ``model`` at (nu, Gamma), each with its dominant at-rest mode.
-    ``engine``: options of :func:`floquet.monodromy`. One point is cheap, so the default
-    step is finer than a chart's (``h_omega`` 0.25: the Liouville check then holds at
+    ``engine``: options of :func:`stability.floquet` (``method`` default ``"dop853"``, the
+    fixed-step reference engine). One point is cheap, so the default step is finer than a
+    chart's (``h_omega`` 0.25: the Liouville check then holds at
     strongly unstable low-speed points where 0.35 misses it) and up to 400,000 steps per
     period are allowed."""
     check_nu(nu)
-    engine = {"h_omega": 0.25, "max_steps": 400_000, **engine}
-    r = floquet(model, [float(nu)], [float(gamma)], keep_matrices=True, **engine)
-    w, X = np.linalg.eig(r.monodromy[0])
-    order = np.argsort(-np.abs(w))
-    w, X = w[order], X[:, order]
+    # the reference engine: its monodromy matrix (whose eigenvectors name the modes) is
+    # accurate to the step; the decoupled engine keeps the matrix only to ~1e-6
     n = model.n_dof
     rest = modes_at_rest(model)
-    idx, share = dominant_modes(model, X, nu, rest)
-    nu_n = rest[0]
+    if engine.get("method") == "hill":  # exponents only: no eigenvectors at tau = 0
+        r = floquet(model, [float(nu)], [float(gamma)], **engine)
+        w = r.multipliers[0]
+        idx, share = np.full(len(w), -1), np.full(len(w), np.nan)
+        nu_n = np.append(rest[0], np.nan)  # idx -1 -> nan
+    else:
+        engine = {"method": "dop853", "h_omega": 0.25, "max_steps": 400_000, **engine}
+        r = floquet(model, [float(nu)], [float(gamma)], keep_matrices=True, **engine)
+        w, X = np.linalg.eig(r.monodromy[0])
+        order = np.argsort(-np.abs(w))
+        w, X = w[order], X[:, order]
+        idx, share = dominant_modes(model, X, nu, rest)
+        nu_n = rest[0]
     per_tau = np.log(np.abs(w)) / r.period
     omega0 = model.case.omega0
     return MultiplierResult(
@@ -96,4 +109,5 @@ def multipliers(model: LinearModel, nu: float, gamma: float, **engine) -> Multip
         liouville_error=float(r.liouville_error[0]),
         settings={"torque_form": getattr(model, "torque_form", None),
                   "load": getattr(model, "load", None), "n_dof": n,
+                  "method": engine.get("method", "dop853"),
                   "steps_per_period": int(r.steps[0])})

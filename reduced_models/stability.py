@@ -94,10 +94,32 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
     return HillSystem(K, fK, C, fC, PERIOD)
 
 
-def floquet(model: LinearModel, nu, gamma, **engine) -> FloquetResult:
+METHODS = ("monodromy", "hill", "dop853")
+DEFAULT_METHOD = "monodromy"
+
+
+def engine_for(method: str):
+    """The Floquet engine of a method name: ``monodromy`` (periodic block decoupling in the
+    at-rest modal coordinates, :mod:`decoupled`; cost independent of the highest mode),
+    ``hill`` (Hill's method, :mod:`hill`), ``dop853`` (the fixed-step reference,
+    :func:`floquet.monodromy`)."""
+    if method == "monodromy":
+        from .decoupled import monodromy_decoupled
+
+        return monodromy_decoupled
+    if method == "hill":
+        from .hill import hill_floquet
+
+        return hill_floquet
+    if method == "dop853":
+        return monodromy
+    raise InputError(f"unknown Floquet method {method!r}; choose from {', '.join(METHODS)}")
+
+
+def floquet(model: LinearModel, nu, gamma, method: str = DEFAULT_METHOD, **engine) -> FloquetResult:
     """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together), in
-    this process."""
-    return monodromy(hill_system(model, nu, gamma), **engine)
+    this process, by ``method`` (see :func:`engine_for`)."""
+    return engine_for(method)(hill_system(model, nu, gamma), **engine)
 
 
 def chunk_points(n_dof: int) -> int:
@@ -111,13 +133,16 @@ def _floquet_chunk(model, engine, points):
     return r
 
 
-def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", **engine) -> FloquetResult:
+def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", method: str = DEFAULT_METHOD,
+                  **engine) -> FloquetResult:
     """:func:`floquet` through the sweep interface (:mod:`ujoint.sweep`): the points are
     cut into chunks of :func:`chunk_points`, run in parallel and cached; the result is
     the same as one batch except that ``error_estimate`` is the largest of the chunks'."""
     if engine.get("keep_matrices"):
         raise InputError("floquet_sweep does not keep monodromy matrices; use floquet")
     nu, gamma = _points(nu, gamma)  # bad input fails here, not in a worker
+    engine_for(method)  # an unknown method fails here too
+    engine = {"method": method, **engine}
     step = chunk_points(model.n_dof)
     chunks = [(nu[a:a + step].copy(), gamma[a:a + step].copy()) for a in range(0, len(nu), step)]
     parts = sweep.run(_floquet_chunk, chunks, common=(model, engine), label=label)
@@ -176,7 +201,8 @@ class ChartResult:
         return plot_chart(self, ax=ax, **kw)
 
 
-def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **engine) -> ChartResult:
+def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
+          method: str = DEFAULT_METHOD, **engine) -> ChartResult:
     """Stability chart over the grid ``gammas x nus`` (one batched Floquet run)."""
     nus = np.asarray(nus, dtype=float)
     gammas = np.asarray(gammas, dtype=float)
@@ -189,7 +215,8 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None, **e
     check_memory(len(nus) * len(gammas) * (32 * model.n_dof + 40),
                  f"chart: {len(nus)} x {len(gammas)} points of a {model.n_dof}-dof model")
     G, N = np.meshgrid(gammas, nus, indexing="ij")
-    res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", **engine)
+    res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", method=method,
+                        **engine)
     shape = G.shape
     out = ChartResult(
         case=model.case, model=model.name, nu=nus, gamma=gammas,
@@ -331,7 +358,7 @@ class ZonesResult:
 
 
 def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: int = 2001,
-          xtol: float = 1e-7, **engine) -> ZonesResult:
+          xtol: float = 1e-7, method: str = DEFAULT_METHOD, **engine) -> ZonesResult:
     """Unstable intervals in [nu_lo, nu_hi] at ``gamma``, edges refined by root finding.
 
     Intervals narrower than the scan step ``(nu_hi - nu_lo) / (n_scan - 1)`` may be missed.
@@ -344,15 +371,15 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
     if not (np.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     nus = np.linspace(nu_lo, nu_hi, n_scan)
-    scan = floquet_sweep(model, nus, gamma, label=f"zones {model.name}", **engine)
+    scan = floquet_sweep(model, nus, gamma, label=f"zones {model.name}", method=method, **engine)
     tol = unstable_tolerance(scan.error_estimate)
     excess = scan.spectral_radius - 1.0 - tol
 
     def f(nu):
-        return floquet(model, nu, gamma, n_check=0, **engine).spectral_radius[0] - 1.0 - tol
+        return floquet(model, nu, gamma, method, n_check=0, **engine).spectral_radius[0] - 1.0 - tol
 
     def multiplier_type(nu):
-        s = floquet(model, nu, gamma, n_check=0, **engine).multipliers[0, 0]
+        s = floquet(model, nu, gamma, method, n_check=0, **engine).multipliers[0, 0]
         if abs(s.imag) > 1e-3 * abs(s):
             return "complex"
         return "+1" if s.real > 0 else "-1"

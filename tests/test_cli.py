@@ -199,3 +199,25 @@ def test_case_name_as_printed_and_exudyn_mode_planes():
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()[1:]
     assert "y-plane" in lines[0] and "x-plane" in lines[1] and "planar" not in r.stdout
+
+
+def test_methods_agree_from_the_cli():
+    """--method on zones and floquet: Hill's method and the monodromy engines give the same
+    zone I edges (1e-5 in nu) and the same spectral radius (1e-8)."""
+    edges = {}
+    for method in ("monodromy", "hill", "dop853"):
+        r = ujoint("zones", "--case", "lab", "--model", "rigid", "--gamma", "0.0008",
+                   "--nu", "0.06:0.075", "--scan", "61", "--method", method, "--no-cache",
+                   "--json")
+        assert r.returncode == 0, r.stderr
+        iv = [i for i in json.loads(r.stdout)["intervals"] if i["paper_name"] == "I"][0]
+        edges[method] = (iv["nu_lo"], iv["nu_hi"])
+    for method in ("hill", "dop853"):
+        assert edges[method] == pytest.approx(edges["monodromy"], abs=1e-5)
+    rho = {}
+    for method in ("monodromy", "hill"):
+        r = ujoint("floquet", "--nu", "0.02", "--gamma", "0.0008", "--joint-deg", "0,0",
+                   "--method", method, "--json")
+        assert r.returncode == 0, r.stderr
+        rho[method] = json.loads(r.stdout)["spectral_radius"]
+    assert rho["hill"] == pytest.approx(rho["monodromy"], rel=1e-8)

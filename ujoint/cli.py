@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from .cases import LOAD_TYPES, TORQUE_FORMS, builtin_names, load_case
+
+METHODS = ("monodromy", "hill", "dop853")  # reduced_models.stability.METHODS
 from .errors import InputError, UjointError
 
 
@@ -278,7 +280,8 @@ def cmd_floquet(args):
 
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS)
-    r = multipliers(model, args.nu, args.gamma)
+    r = multipliers(model, args.nu, args.gamma,
+                    method="hill" if args.method == "hill" else "dop853")
     d = r.to_dict()
     payload = {**d, "model": args.model, "load_type": case.load,
                "torque_form": case.torque_form if args.model != "rigid" else None}
@@ -287,8 +290,10 @@ def cmd_floquet(args):
              f"nu = {args.nu:g}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"spectral radius {r.spectral_radius:.8f}"]
     lines += [f"  |sigma| = {m['modulus']:.8f}  {m['growth_per_revolution']:+.5f} /rev  "
-              f"{m['growth_per_second']:+.5f} /s  mode nu_n = {m['mode_nu_n']:.5f} "
-              f"({100 * m['mode_share']:.0f} %)" for m in d["multipliers"]]
+              f"{m['growth_per_second']:+.5f} /s  " + (
+                  f"mode nu_n = {m['mode_nu_n']:.5f} ({100 * m['mode_share']:.0f} %)"
+                  if m["mode_nu_n"] is not None else "(Hill: no eigenvectors)")
+              for m in d["multipliers"]]
     _emit(args, payload, lines)
 
 
@@ -310,7 +315,7 @@ def cmd_zones(args):
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS)
     lo, hi = _span(args.nu, "nu")
-    z = zones(model, args.gamma, lo, hi, n_scan=args.scan)
+    z = zones(model, args.gamma, lo, hi, n_scan=args.scan, method=args.method)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
     lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [
@@ -331,7 +336,7 @@ def cmd_chart(args):
     from . import sweep
 
     start = len(sweep.HISTORY)
-    ch = chart(model, nus, gammas)
+    ch = chart(model, nus, gammas, method=args.method)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     stem = f"chart_{case.name}_{args.model}"
@@ -408,6 +413,11 @@ def build_parser():
         sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
                         help="set bearing dampers for this damping ratio on both rigid modes")
 
+    def method_flag(sp, choices=METHODS, text=None):
+        sp.add_argument("--method", choices=choices, default="monodromy",
+                        help=text or "Floquet engine: monodromy (decoupled at-rest modes, "
+                        "default), hill (Hill's method), dop853 (the fixed-step reference)")
+
     def sweep_flags(sp):
         g = sp.add_argument_group("sweeps (also settable in the config file, see README)")
         g.add_argument("--workers", type=_workers, help="local worker processes (default: "
@@ -466,6 +476,8 @@ def build_parser():
     common(sp, LINEAR_MODELS, "flexible")
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
+    method_flag(sp, ("monodromy", "hill"), "monodromy matrix (the fixed-step reference "
+                    "engine: eigenvectors name the modes) or Hill's method (exponents only)")
     sp.set_defaults(func=cmd_floquet)
 
     sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
@@ -473,6 +485,7 @@ def build_parser():
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--nu", metavar="A:B", required=True)
     sp.add_argument("--scan", type=_scan, default=2001, help="scan points before root finding")
+    method_flag(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_zones)
 
@@ -481,6 +494,7 @@ def build_parser():
     sp.add_argument("--nu", metavar="A:B:N", required=True)
     sp.add_argument("--gamma", metavar="A:B:N", required=True)
     sp.add_argument("--out", required=True)
+    method_flag(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_chart)
 
