@@ -219,3 +219,26 @@ def test_galerkin_and_finite_elements_agree_pair_by_pair(case_name, load, zeta_m
         a = max(rg.of_mode(2 * pair), rg.of_mode(2 * pair + 1))
         b = max(rf.of_mode(2 * pair), rf.of_mode(2 * pair + 1))
         assert abs(a - b) <= 0.01 * max(abs(a), abs(b)), (pair, a, b)
+
+
+def test_shaft_between_two_hooke_joints_is_conservative(lab):
+    """Ziegler: a torque passed through Hooke joints at both ends (on average semitangential
+    at each end) is conservative, so the mean torque stiffness is symmetric; a follower or
+    axial load is not. Unlike Greenhill's or Nikolai's problems (invariant under T -> -T),
+    this fails if the span term's sign is flipped against the end moments."""
+    from reduced_models import make_model
+
+    def torque_stiffness(model):
+        K1 = model.coefficients(1.0, 1.0).constant()[2]
+        K0 = model.coefficients(1.0, 0.0).constant()[2]
+        return K1 - K0
+
+    for load, symmetric in (("semitangential", True), ("follower", False), ("axial", False)):
+        case = lab.replace(load=load)
+        for model in (FlexibleLinear(case, 4),
+                      make_model("fe", case, elements=8, root="pinned",
+                                 root_torque="semitangential", end="pinned"),
+                      make_model("fe", case, elements=8)):  # Hooke root, bearing end
+            T = torque_stiffness(model)
+            asym = np.max(np.abs(T - T.T)) / np.max(np.abs(T))
+            assert (asym < 1e-9) == symmetric, (load, model.name, asym)
