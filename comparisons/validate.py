@@ -33,7 +33,7 @@ from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.stability import chart, floquet, zones
 from ujoint import sweep
 from ujoint.cases import Case
-from ujoint.errors import InputError, UjointError
+from ujoint.errors import InputError, SolverError, UjointError
 from ujoint.plotting import _axes, plot_response, save
 
 from . import paper
@@ -450,6 +450,10 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     grid = [edge + d for edge in (lo, hi) for d in offsets]
     done = simulate_all([_growth_run("exudyn-rigid", m, nu, GROWTH_GAMMA, 40) for nu in grid],
                         label=f"zone edge {case.name}")
+    failed = [nu for nu, r in zip(grid, done) if isinstance(r, Failed)]
+    if failed:  # a failed run is a failure of the check, not a growth of +inf
+        raise SolverError(f"zone-edge: exudyn-rigid failed at nu = "
+                          f"{', '.join(f'{x:.5f}' for x in failed)}")
     pts = sorted((nu, _growth_of(r)[1].growth_per_revolution) for nu, r in zip(grid, done))
     nus = np.array([p[0] for p in pts])
     g = np.array([p[1] for p in pts])
@@ -660,9 +664,12 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     rows = []
     for (nu, gam), res in zip(corners, done[1:]):
         fq = float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
-        gm = _growth_of(res)[1]
-        rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": gm.growth_per_revolution,
-                     "agree": (fq < 0) == (gm.growth_per_revolution < 0)})
+        r, gm = _growth_of(res)
+        # a run that failed (e.g. outgrew its sanity bound) is a failure, never "unstable too"
+        rows.append({"nu": nu, "gamma": gam, "floquet": fq,
+                     "exudyn-rigid": gm.growth_per_revolution if r is not None else None,
+                     "agree": r is not None and (fq < 0) == (gm.growth_per_revolution < 0),
+                     **({"note": gm.note} if r is None else {})})
     passed = _rel(meas, ref) <= 0.05 and all(r["agree"] for r in rows)
     ax = _axes(None)
     rev, env = envelope(r0)
@@ -684,8 +691,9 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
         figure=fig, paper="damped: no flutter in the practical box",
         paper_agrees=not unstable,
         summary=(f"undamped growth {meas:.3e} against {ref:.3e} per revolution; corners "
-                 + ", ".join(f"({r['nu']:.3g}, {r['gamma']:g}): {r['exudyn-rigid']:+.2e}"
-                             for r in rows)
+                 + ", ".join(f"({r['nu']:.3g}, {r['gamma']:g}): "
+                             + (f"{r['exudyn-rigid']:+.2e}" if r["exudyn-rigid"] is not None
+                                else "run failed") for r in rows)
                  + ("" if not unstable else "; unstable corners lie in parametric zones")))
 
 
@@ -725,10 +733,30 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print):
         results.append(r)
         progress(f"[validate {i}/{len(plan)}] {n} on {c.name}: "
                  f"{'pass' if r.passed else 'FAIL'} ({r.seconds:.0f} s)")
-        atomic_write(out / "results.json", json.dumps([asdict(x) for x in results], indent=1,
-                                                        default=_jsonable))
+        atomic_write(out / "results.json", json.dumps(_strict([asdict(x) for x in results]),
+                                                        indent=1, allow_nan=False))
         atomic_write(out / "report.md", render(results, quick))
     return results
+
+
+def _strict(x):
+    """The results as strict JSON: numpy scalars and arrays as Python values, a value that
+    is not finite as null (a note or the check's summary says why)."""
+    if isinstance(x, dict):
+        return {str(k): _strict(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_strict(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _strict(x.tolist())
+    if isinstance(x, (np.floating, float)):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, (np.integer, np.bool_)):
+        return x.item()
+    if x is None or isinstance(x, (bool, int, str)):
+        return x
+    if isinstance(x, complex):
+        return {"re": _strict(x.real), "im": _strict(x.imag)}
+    return _jsonable(x)
 
 
 def _jsonable(x):

@@ -134,9 +134,16 @@ def test_key_follows_contents_not_file(lab, tmp_path):
         fingerprint(lambda x: x)
 
 
+def _default_sigint():
+    # a child inherits an ignored SIGINT (nohup, a background CI step) and would then not
+    # see the Ctrl-C this test sends; a terminal user's ujoint has the default handler
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _ujoint(*args, env=None, **kw):
     return subprocess.Popen([sys.executable, "-m", "ujoint", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env, **kw)
+                            stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=_default_sigint, **kw)
 
 
 def _wait_for_entries(cache_dir, n, proc, timeout=120):

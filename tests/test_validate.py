@@ -105,3 +105,14 @@ def test_pair_verdict_fails_where_it_should():
     assert pair_verdict(1.32, None, 0.019)[1] is False      # the run failed
     assert pair_verdict(1.32, float("inf"), 0.019)[1] is False
     assert pair_verdict(1.32, 1.32, 0.019, roundoff=True)[1] is False
+
+
+def test_results_json_is_strict():
+    """results.json must parse with a strict parser: no Infinity or NaN (null instead)."""
+    import numpy as np
+
+    from comparisons.validate import _strict
+
+    doc = json.dumps(_strict({"a": float("inf"), "b": [np.float64("nan"), np.int64(3)],
+                              "c": np.array([1.0, np.inf]), "d": (1, 2.5)}), allow_nan=False)
+    assert json.loads(doc) == {"a": None, "b": [None, 3], "c": [1.0, None], "d": [1, 2.5]}
