@@ -39,7 +39,7 @@ from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from ujoint.errors import InputError, SolverError
 
-from .floquet import FloquetResult, HillSystem
+from .floquet import FloquetResult, HillSystem, sorted_checked
 
 _NS = _dop.N_STAGES
 _A = np.ascontiguousarray(_dop.A[:_NS, :_NS])
@@ -346,14 +346,7 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
     if not np.all(np.isfinite(mult)):
         bad = int(np.argmax(~np.isfinite(mult).all(axis=1)))
         raise SolverError(f"Floquet engine (decoupled): point {bad} overflowed")
-    order = np.argsort(-np.abs(mult), axis=1)
-    mult = np.take_along_axis(mult, order, axis=1)
-    expected = sys.trace_integral()
-    liou = np.abs(np.exp(logdet - expected) - 1.0)
-    if liouville_tol is not None and np.max(liou) > liouville_tol:
-        worst = int(np.argmax(liou))
-        raise SolverError(f"Floquet engine (decoupled): Liouville check failed at point {worst} "
-                          f"(relative error {liou[worst]:.1e} > {liouville_tol:g})")
+    mult, liou = sorted_checked(mult, logdet, sys, liouville_tol, "Floquet engine (decoupled)")
     return FloquetResult(multipliers=mult, spectral_radius=np.abs(mult[:, 0]), steps=steps,
                          error_estimate=float(np.max(err)), liouville_error=liou,
                          period=sys.period, monodromy=S)

@@ -222,6 +222,20 @@ class FloquetResult:
         return self.growth_per_unit_tau * np.asarray(nu) * omega0
 
 
+def sorted_checked(mult, log_det, sys: HillSystem, liouville_tol, who: str):
+    """Multipliers sorted by modulus (descending) and the relative Liouville error
+    ``|exp(log det S - int tr A) - 1|`` per point (``log_det``: (P,) real); a SolverError
+    naming ``who`` and the worst point when it exceeds ``liouville_tol``."""
+    order = np.argsort(-np.abs(mult), axis=1)
+    mult = np.take_along_axis(mult, order, axis=1)
+    liou = np.abs(np.exp(log_det - sys.trace_integral()) - 1.0)
+    if liouville_tol is not None and np.max(liou) > liouville_tol:
+        worst = int(np.argmax(liou))
+        raise SolverError(f"{who}: Liouville check failed at point {worst} "
+                          f"(relative error {liou[worst]:.1e} > {liouville_tol:g})")
+    return mult, liou
+
+
 def _check_finite(S, idx):
     bad = ~np.isfinite(S).all(axis=(1, 2))
     if np.any(bad):

@@ -94,14 +94,19 @@ def _flutter_chunk(model, gamma_max, nus):
     return [flutter_gamma(model, nu, gamma_max) for nu in nus]
 
 
+def _boundary_sweep(chunk_fn, model, nus, gamma_max, who, chunk):
+    """Checked speeds and ``chunk_fn`` over them through the sweep interface."""
+    nus = np.atleast_1d(np.asarray(nus, dtype=float))
+    check_nu(nus, f"{who}: nu")
+    if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
+        raise InputError(f"{who}: gamma_max must be finite and > 1e-9, got {gamma_max!r}")
+    return nus, sweep.map(chunk_fn, [float(x) for x in nus], common=(model, float(gamma_max)),
+                          chunk=chunk, label=f"{who} {model.name}")
+
+
 def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> FlutterResult:
     """Gamma_f at every speed in ``nus``, through the sweep interface (chunks of 8)."""
-    nus = np.atleast_1d(np.asarray(nus, dtype=float))
-    check_nu(nus, "flutter_boundary: nu")
-    if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
-        raise InputError(f"flutter_boundary: gamma_max must be finite and > 1e-9, got {gamma_max!r}")
-    gamma_f = sweep.map(_flutter_chunk, [float(x) for x in nus], common=(model, float(gamma_max)),
-                        chunk=8, label=f"flutter {model.name}")
+    nus, gamma_f = _boundary_sweep(_flutter_chunk, model, nus, gamma_max, "flutter_boundary", 8)
     return FlutterResult(
         case=model.case.name,
         model=model.name,
@@ -183,13 +188,7 @@ def _pair_chunk(model, gamma_max, nus):
 
 def pair_flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> PairFlutterResult:
     """:func:`pair_flutter_gamma` at every speed of ``nus`` (a sweep, chunks of 4)."""
-    nus = np.atleast_1d(np.asarray(nus, dtype=float))
-    check_nu(nus, "pair_flutter_boundary: nu")
-    if not (np.isfinite(gamma_max) and gamma_max > 1e-9):
-        raise InputError(f"pair_flutter_boundary: gamma_max must be finite and > 1e-9, "
-                         f"got {gamma_max!r}")
-    rows = sweep.map(_pair_chunk, [float(x) for x in nus], common=(model, float(gamma_max)),
-                     chunk=4, label=f"pair flutter {model.name}")
+    nus, rows = _boundary_sweep(_pair_chunk, model, nus, gamma_max, "pair_flutter_boundary", 4)
     nu_n = modes_at_rest(model)[0]
     if len(nu_n) % 2:
         nu_n = np.append(nu_n, np.nan)

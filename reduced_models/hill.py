@@ -23,7 +23,7 @@ import numpy as np
 
 from ujoint.errors import InputError, SolverError
 
-from .floquet import FloquetResult, HillSystem
+from .floquet import FloquetResult, HillSystem, sorted_checked
 
 CHUNK_BYTES = 64e6
 
@@ -149,14 +149,8 @@ def hill_floquet(sys: HillSystem, harmonics: int | None = None, tol: float = 1e-
         todo = todo[bad]
         Ncur[todo] = np.minimum(np.ceil(Ncur[todo] * 1.5).astype(int), max_harmonics)
     mult = np.exp(np.pi * mu_out)
-    order = np.argsort(-np.abs(mult), axis=1)
-    mult = np.take_along_axis(mult, order, axis=1)
-    expected = sys.trace_integral()
-    liou = np.abs(np.exp(np.pi * mu_out.sum(axis=1).real - expected) - 1.0)
-    if liouville_tol is not None and np.max(liou) > liouville_tol:
-        worst = int(np.argmax(liou))
-        raise SolverError(f"Hill's method: Liouville check failed at point {worst} "
-                          f"(relative error {liou[worst]:.1e} > {liouville_tol:g})")
+    mult, liou = sorted_checked(mult, np.pi * mu_out.sum(axis=1).real, sys, liouville_tol,
+                                "Hill's method")
     return FloquetResult(multipliers=mult, spectral_radius=np.abs(mult[:, 0]), steps=Ncur,
                          error_estimate=float(np.max(err)), liouville_error=liou,
                          period=sys.period)

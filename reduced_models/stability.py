@@ -234,9 +234,10 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
         # a flutter region above the parametric zones (e.g. a bending pair under torque)
         top = int(np.nonzero(out.unstable.any(axis=1))[0][-1])
         if top != row and label_gamma is None:
+            at = max(row + 1, int(0.75 * top))  # inside the region, clear of the top axis
             for lo, hi in _runs(out.unstable[top], nus):
                 if growth_margin(model, 0.5 * (lo + hi), gammas[top]) > 0:
-                    out.labels.append(("flutter", 0.5 * (lo + hi), float(gammas[top])))
+                    out.labels.append(("flutter", 0.5 * (lo + hi), float(gammas[at])))
     return out
 
 
