@@ -1,4 +1,5 @@
-"""Floquet engine against the baseline a user would write (issue 3, point 6).
+"""The fixed-step Floquet engine (method="dop853", reduced_models/floquet.py) against the
+baseline a user would write (issue 3, point 6); the default engine is timed in bench_engines.py.
 
 Baseline: scipy solve_ivp, DOP853, rtol 1e-10, atol 1e-12, one grid point at a time,
 integrating the 2n x 2n fundamental matrix over one period. Both are checked against a
@@ -98,7 +99,7 @@ def main():
     m = 100 if args.quick else 300
     model = FlexibleLinear(lab, 3)
     t = time.perf_counter()
-    ch = chart(model, np.linspace(0.70, 0.86, m), np.linspace(0.0, 0.0021, m))
+    ch = chart(model, np.linspace(0.70, 0.86, m), np.linspace(0.0, 0.0021, m), method="dop853")
     tc = time.perf_counter() - t
     print(f"chart {m} x {m}, flexible N = 3, Fig 7 range: {tc:.1f} s "
           f"(steps <= {ch.steps_max}, error estimate {ch.error_estimate:.1e}, "
