@@ -116,3 +116,17 @@ def test_results_json_is_strict():
     doc = json.dumps(_strict({"a": float("inf"), "b": [np.float64("nan"), np.int64(3)],
                               "c": np.array([1.0, np.inf]), "d": (1, 2.5)}), allow_nan=False)
     assert json.loads(doc) == {"a": None, "b": [None, 3], "c": [1.0, None], "d": [1, 2.5]}
+
+
+def test_cli_progress_lines_without_a_terminal(tmp_path):
+    """Captured (not a terminal) stdout still gets a start and an end line per check, with
+    the time; --quiet leaves only the summary."""
+    args = [sys.executable, "-m", "ujoint", "validate", "--quick", "--only", "kinematics",
+            "--out", str(tmp_path)]
+    p = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert any("kinematics on laboratory ..." in x for x in lines)
+    assert any("kinematics on laboratory: pass (" in x and " s)" in x for x in lines)
+    q = subprocess.run(args + ["--quiet"], capture_output=True, text=True, timeout=600)
+    assert len(q.stdout.strip().splitlines()) == 1 and "checks passed" in q.stdout

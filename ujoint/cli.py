@@ -350,13 +350,20 @@ def cmd_chart(args):
                           f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
 
 
+def _progress_lines(args):
+    """One line per part or check, start and end, on a terminal or not (CI logs, tee,
+    nohup: a long run must not be silent); ``--quiet`` silences them. Bars stay
+    terminal-only."""
+    if args.quiet:
+        return lambda text: None
+    return lambda text: print(text, flush=True)
+
+
 def cmd_reproduce(args):
     from comparisons.reproduce import run
 
     case = _case(args)
-    quiet = args.quiet or not sys.stdout.isatty()
-    res = run(case, Path(args.out), revolutions=args.revolutions,
-              progress=(lambda s: None) if quiet else print)
+    res = run(case, Path(args.out), revolutions=args.revolutions, progress=_progress_lines(args))
     print(f"wrote {Path(args.out) / 'report.md'} and {Path(args.out) / 'results.json'}"
           f" ({len(res) - 2} parts)")
 
@@ -368,9 +375,8 @@ def cmd_validate(args):
     for n in args.only or []:
         if n not in CHECKS:
             raise InputError(f"--only: unknown check {n!r}; choose from {', '.join(CHECKS)}")
-    quiet = args.quiet or not sys.stdout.isatty()
     res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
-                    progress=(lambda s: None) if quiet else print)
+                    progress=_progress_lines(args))
     failed = [f"{r.name} ({r.case})" for r in res if not r.passed]
     print(f"wrote {Path(args.out) / 'report.md'} and results.json: {len(res) - len(failed)} of "
           f"{len(res)} checks passed" + (f"; failed: {', '.join(failed)}" if failed else ""))
