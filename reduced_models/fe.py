@@ -96,17 +96,16 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import eigh
 
-from ujoint.cases import LOAD_TYPES, Case
+from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, Case
 from ujoint.errors import InputError
 
 from .kinematics import SPEED_RATIO_FORMS
 from .system import LinearModel, PeriodicCoefficients
 
 ROOTS = ("hooke", "pinned", "clamped")
-ROOT_TORQUES = ("axial", "follower", "semitangential")
+ROOT_TORQUES = LOAD_TYPES  # the same torque types, driving at z = 0
 ENDS = ("bearing", "pinned", "free")
 BEAM_THEORIES = ("rayleigh", "euler-bernoulli")
-_FRACTION = {"follower": 1.0, "axial": 0.0, "semitangential": 0.5}  # lateral share of t
 
 _GAUSS = np.polynomial.legendre.leggauss(5)
 
@@ -234,12 +233,12 @@ class FiniteElementShaft(LinearModel):
             C[uL, uL] += c.cx / (rhoA * l * W0)
             C[vL, vL] += c.cy / (rhoA * l * W0)
         # load at z = l: + T f (du' v' - dv' u')
-        fl = _FRACTION[self.load]
+        fl = LOAD_TANGENT_SHARE[self.load]
         Kt[upL, vpL] += fl
         Kt[vpL, upL] -= fl
         # driving moment at z = 0: - T f (du' v' - dv' u'); the Hooke joint's axial part
         # tilted with the end section is a follower root torque (f = 1)
-        f0 = {"hooke": 1.0, "pinned": _FRACTION[self.root_torque], "clamped": 0.0}[self.root]
+        f0 = {"hooke": 1.0, "pinned": LOAD_TANGENT_SHARE[self.root_torque], "clamped": 0.0}[self.root]
         Kt[up0, vp0] -= f0
         Kt[vp0, up0] += f0
         K0j, Ksj, Kcj = (np.zeros((nn, nn)) for _ in range(3))

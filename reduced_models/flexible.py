@@ -45,12 +45,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.cases import LOAD_TYPES, TORQUE_FORMS, Case
+from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, TORQUE_FORMS, Case
 from ujoint.errors import InputError
 
 from .galerkin import Coefficients, coefficients, mode_shape
 from .kinematics import SPEED_RATIO_FORMS
-from .rigid import LOAD_TANGENT_SHARE
 from .system import LinearModel, PeriodicCoefficients
 
 ROTARY_FORMS = ("paper", "consistent")

@@ -17,15 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.cases import Case
+from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, Case
 from ujoint.errors import InputError
 
 from .kinematics import SPEED_RATIO_FORMS, joint_cosine, joint_moment, speed_ratios
 from .system import LinearModel, PeriodicCoefficients
 
 _G = np.array([[0.0, 1.0], [-1.0, 0.0]])
-# lateral part of the load torque at the bearing end as a multiple of the follower's
-LOAD_TANGENT_SHARE = {"follower": 1.0, "semitangential": 0.5, "axial": 0.0}
 BEARING_LAWS = ("paper", "fixed")
 
 
@@ -61,8 +59,8 @@ class RigidLinear(LinearModel):
     def __init__(self, case: Case, speed_ratio: str = "exact", load: str | None = None):
         _check_form(speed_ratio)
         load = case.load if load is None else load
-        if load not in LOAD_TANGENT_SHARE:
-            raise InputError(f"load must be one of {tuple(LOAD_TANGENT_SHARE)}, got {load!r}")
+        if load not in LOAD_TYPES:
+            raise InputError(f"load must be one of {LOAD_TYPES}, got {load!r}")
         self.case = case
         self.speed_ratio = speed_ratio
         self.load = load

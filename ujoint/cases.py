@@ -72,6 +72,9 @@ _TOP = ("name", "description")
 # (docs/torque.md). Strings, so they are checked apart from the numeric schema.
 TORQUE_FORMS = ("consistent", "paper")
 LOAD_TYPES = ("follower", "axial", "semitangential")
+# what defines each type (docs/torque.md): the lateral part of the end torque as a multiple
+# of the follower's ``T t_perp`` (along the deformed tangent; half of it; none)
+LOAD_TANGENT_SHARE = {"follower": 1.0, "semitangential": 0.5, "axial": 0.0}
 _TORQUE_KEYS = {"form": TORQUE_FORMS, "load": LOAD_TYPES}
 
 _POSITIVE = {
