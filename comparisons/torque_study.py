@@ -68,8 +68,7 @@ def pair_boundaries(case: Case):
 
 
 def _pair_growth(case, nu, gamma, pair):
-    r = multipliers(FlexibleLinear(case, 2), nu, gamma, liouville_tol=None)
-    return max(r.of_mode(2 * pair), r.of_mode(2 * pair + 1))
+    return multipliers(FlexibleLinear(case, 2), nu, gamma, liouville_tol=None).of_pair(pair)
 
 
 def floquet_threshold(case: Case, nu: float, pair: int = 1, gamma_hi: float = 0.01):

@@ -30,6 +30,7 @@ from multibody.simulate import simulate as simulate_multibody
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
+from reduced_models.multipliers import multipliers
 from reduced_models.stability import chart, floquet, zones
 from ujoint import sweep
 from ujoint.cases import Case
@@ -38,6 +39,7 @@ from ujoint.plotting import _axes, plot_response, save
 
 from . import paper
 from .growth import MeasuredGrowth, envelope, linear_growth_r2, measured_growth
+from .pair_runs import SETTLE, PairRun, measure_all, resolution
 from .reproduce import atomic_write
 from .runs import Failed, Run, simulate_all
 
@@ -237,10 +239,6 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     whichever is larger; a beam run that fails fails its
     rows. The paper form of eq 31 is shown beside them: it has no bending-pair flutter, and
     its disagreement with the beam is the finding of docs/torque.md, not a tolerance."""
-    from reduced_models.multipliers import multipliers
-
-    from .pair_runs import PairRun, measure_all, resolution
-
     sc = _straight(case)
     rigid = RigidLinear(sc)
     points = [(k, nu, GROWTH_GAMMA) for k, nu in _zone_points(sc).items()]
@@ -268,7 +266,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
             runs[label] = r
     pairs = {}
     if not quick:
-        pairs = _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution)
+        pairs = _beam_pairs(case, sc)
         for key, row in pairs.items():
             if row["pass"] is not None:  # None: not measurable, said in the row
                 verdicts[key] = row["pass"]
@@ -285,7 +283,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         summary=("all models agree" if passed else "disagreements: " + ", ".join(failed)))
 
 
-def _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution) -> dict:
+def _beam_pairs(case: Case, sc: Case) -> dict:
     """Rows ``"<point>, <pair>"``: reduced (consistent, paper form) and beam rates, verdict.
 
     Two runs per point. The bending pairs: a velocity kick along their at-rest shapes (no
@@ -305,21 +303,18 @@ def _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution) -> dict
            ("zone I", 0.5 * (zone["nu_lo"] + zone["nu_hi"]), GROWTH_GAMMA),
            ("zone I, Gamma 0.0002", 0.5 * (zone02["nu_lo"] + zone02["nu_hi"]), 0.0002)]
     beam = make_multibody("exudyn-beam", sc, elements=16)
-    ramp = PairRun(beam, 1.0, 0.0).ramp_seconds + 0.5
-
-    def rate(res, order):
-        return max(res.of_mode(2 * order), res.of_mode(2 * order + 1))
+    ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
     reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
     plan, skipped = [], {}
     for pname, nu, g in pts:
         cons = reduced[pname][0]
-        fastest = max(rate(cons, k) for k in (1, 2))
-        slow = max(abs(rate(cons, k)) for k in (1, 2)) < 0.5
+        fastest = max(cons.of_pair(k) for k in (1, 2))
+        slow = max(abs(cons.of_pair(k)) for k in (1, 2)) < 0.5
         plan.append((pname, PairRun(beam, nu, g, seconds=25.0 if slow else 8.0, tilt=0.0,
                                     kick=1e-8, pairs=(1, 2), split=())))
         window = max(5.3, 16 * np.pi / (nu * case.omega0))
-        bearing = rate(cons, 0)
+        bearing = cons.of_pair(0)
         if (fastest - bearing) * window > 9.0:
             skipped[pname] = (f"not measurable: the bending pairs ({fastest:.3g} /s) outgrow the "
                               f"bearing pair ({bearing:.3g} /s) by e^{(fastest - bearing) * window:.0f}"
@@ -332,9 +327,9 @@ def _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution) -> dict
     for (pname, pr), res in zip(plan, measured):
         cons, paper_form = reduced[pname]
         for order in pr.pairs:
-            ref = rate(cons, order)
+            ref = cons.of_pair(order)
             row = {"nu": pr.nu, "gamma": pr.gamma, "consistent": ref,
-                   "paper form": rate(paper_form, order),
+                   "paper form": paper_form.of_pair(order),
                    "method": "period map" if order in pr.split else "modal energy fit"}
             if isinstance(res, Failed):
                 row.update(beam=None, note=f"beam run failed: {res.message}")
@@ -352,7 +347,7 @@ def _beam_pairs(case, sc, multipliers, PairRun, measure_all, resolution) -> dict
     for pname, why in skipped.items():
         cons, paper_form = reduced[pname]
         rows[f"{pname}, {_pair_name(0)}"] = {
-            "consistent": rate(cons, 0), "paper form": rate(paper_form, 0), "beam": None,
+            "consistent": cons.of_pair(0), "paper form": paper_form.of_pair(0), "beam": None,
             "tolerance": None, "note": why, "pass": None}
     return rows
 

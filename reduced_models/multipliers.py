@@ -57,6 +57,11 @@ class MultiplierResult:
         sel = self.mode_index == index
         return float(np.max(self.growth_per_second[sel])) if np.any(sel) else -math.inf
 
+    def of_pair(self, pair: int) -> float:
+        """Largest growth per second of mode pair ``pair``: at-rest modes 2 pair and
+        2 pair + 1 (the x- and y-plane modes of one order, ascending)."""
+        return max(self.of_mode(2 * pair), self.of_mode(2 * pair + 1))
+
     def to_dict(self) -> dict:
         def num(x):  # strict JSON: null where there is no value
             return float(x) if np.isfinite(x) else None
