@@ -137,9 +137,20 @@ EXUDYN_MODELS = ("exudyn-rigid", "exudyn-beam")
 LINEAR_MODELS = ("rigid", "flexible", "fe")
 
 
+# model flags and the models they apply to (anything else refuses them)
+_MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"),
+                "modes": (("fe",), "fe"),
+                "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
+                "load": (EXUDYN_MODELS, "the Exudyn models")}
+
+
 def _model(args, case, allowed):
     if args.model not in allowed:
         raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
+    for flag, (models, where) in _MODEL_FLAGS.items():
+        if getattr(args, flag, None) is not None and args.model not in models:
+            raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
+                             f"not --model {args.model}")
     if args.model in EXUDYN_MODELS:
         from multibody import make_model as make_multibody
 
@@ -149,20 +160,9 @@ def _model(args, case, allowed):
     from reduced_models import make_model
 
     if args.model == "fe":
-        for flag in ("beam_theory", "load"):
-            if getattr(args, flag, None) is not None:
-                raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models only, "
-                                 f"not --model fe")
-        options = {"elements": args.elements} if getattr(args, "elements", None) else {}
-        if getattr(args, "modes", None) is not None:
-            options["modes"] = args.modes
+        options = {k: getattr(args, k) for k in ("elements", "modes")
+                   if getattr(args, k, None) is not None}
         return make_model("fe", case, **options)
-    for flag in ("elements", "beam_theory", "load", "modes"):
-        if getattr(args, flag, None) is not None:
-            where = "the Exudyn models and fe" if flag == "elements" else (
-                "fe" if flag == "modes" else "the Exudyn models")
-            raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
-                             f"not --model {args.model}")
     options = {}
     if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
         options["bearing"] = args.bearing
@@ -283,10 +283,9 @@ def cmd_floquet(args):
     r = multipliers(model, args.nu, args.gamma,
                     method="hill" if args.method == "hill" else "dop853")
     d = r.to_dict()
-    payload = {**d, "model": args.model, "load_type": case.load,
-               "torque_form": case.torque_form if args.model != "rigid" else None}
-    form = f"{case.torque_form} torque, " if args.model != "rigid" else ""
-    lines = [f"{case.name}, {args.model} ({form}{case.load} load), "
+    form = None if args.model == "rigid" else case.torque_form  # the rigid span has none
+    payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form}
+    lines = [f"{case.name}, {args.model} ({f'{form} torque, ' if form else ''}{case.load} load), "
              f"nu = {args.nu:g}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"spectral radius {r.spectral_radius:.8f}"]
     lines += [f"  |sigma| = {m['modulus']:.8f}  {m['growth_per_revolution']:+.5f} /rev  "
