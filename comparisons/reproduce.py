@@ -197,14 +197,6 @@ def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
     return results
 
 
-class _Limits:
-    """What the torque part's renderer needs of the case, from results.json alone."""
-
-    def __init__(self, results):
-        self.name = results["case"]
-        self.gamma_max = results.get("gamma_max", float("nan"))
-
-
 def render(results) -> str:
     """report.md from the results dict (tables in the README are copied from here)."""
     lines = [f"# Reduced-model reproduction: {results['case']}", ""]
@@ -273,7 +265,7 @@ def render(results) -> str:
     if results.get("section6"):
         lines += section6.render(results["section6"], results["case"])
     if "torque" in results:
-        lines += torque_study.render(results["torque"], _Limits(results))
+        lines += torque_study.render(results["torque"], results["gamma_max"])
     if "campbell" in results:
         lines += ["## Campbell diagram (flexible, N = 3)", "", f"![campbell]({results['campbell']})", ""]
     return "\n".join(lines)

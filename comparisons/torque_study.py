@@ -133,13 +133,14 @@ def _g(x):
     return "none" if x is None else f"{x:.3g}"
 
 
-def render(t: dict, case: Case) -> list[str]:
+def render(t: dict, gamma_max: float) -> list[str]:
+    """Markdown lines; ``gamma_max``: the case's practical torque limit (the box)."""
     pf = t["pair_flutter"]
     L = ["## The torque-loaded flexible shaft: consistent sign against the paper form", "",
          "docs/torque.md derives the span torque's sign. Lowest flutter torque Gamma_f over "
          f"nu = {pf['nu'][0]:.3g}..{pf['nu'][-1]:.3g} below the first bending critical speed "
          f"(eqs 35-37, N = {pf['terms']}), per mode pair; the case's practical torque limit is "
-         f"Gamma = {case.gamma_max:g}. 'none': no flutter up to Gamma = 1.", ""]
+         f"Gamma = {gamma_max:g}. 'none': no flutter up to Gamma = 1.", ""]
     some = next(iter(pf["variants"].values()))["0"]["pair_nu_n"]
     head = ["bearing"] + [f"bending {j}" for j in range(1, len(some))]
     L += ["| form, load | zeta_m | " + " | ".join(
@@ -147,7 +148,7 @@ def render(t: dict, case: Case) -> list[str]:
           "|---|---|" + "---|" * len(head)]
     for name, entry in pf["variants"].items():
         for zm, e in entry.items():
-            cells = [_g(x) + (" **in box**" if x is not None and x <= case.gamma_max else "")
+            cells = [_g(x) + (" **in box**" if x is not None and x <= gamma_max else "")
                      for x in e["threshold"]]
             note = " (above the critical speed: unstable at zero torque)" if e[
                 "supercritical_unstable_without_torque"] else ""
