@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -19,17 +18,17 @@ from reduced_models.flutter import flutter_boundary, flutter_eigenvalues, growth
 from reduced_models.frequencies import campbell, natural_frequencies
 from reduced_models.plotting import plot_response, save
 from ujoint.cases import Case
+from ujoint.errors import InputError
+# the project's one atomic writer; re-exported here because comparisons.validate imports it
+from ujoint.paths import atomic_write  # noqa: F401
 
 from . import paper, section6, torque_study
 from .growth import linear_growth_r2
 from .runs import Run, simulate_all
 
 
-def atomic_write(path: Path, text: str):
-    """Write via a temporary file and rename, so a killed run never leaves half a file."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+# the parts of a report, in the order run() makes them
+_PARTS = ("frequencies", "campbell", "flutter", "section6", "responses", "torque")
 
 
 def _pct(ours, theirs):
@@ -42,7 +41,7 @@ def frequency_table(case: Case, terms=(1, 2, 3, 4, 5, 6)):
     rows = {"rigid": natural_frequencies(RigidLinear(case)).nu_n[:2].tolist()}
     for n in terms:
         rows[f"flexible N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
-    return {"paper": list(paper.NATURAL_FREQUENCIES.get(case.name, ())), "models": rows}
+    return {"paper": list(paper.NATURAL_FREQUENCIES.get(paper.machine(case), ())), "models": rows}
 
 
 def flutter_part(case: Case, out: Path, nu_hi: float):
@@ -173,7 +172,8 @@ def campbell_figure(case: Case, out: Path, nu_hi: float):
 def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
     """Run every part for ``case``; returns the results dict (also in results.json)."""
     out.mkdir(parents=True, exist_ok=True)
-    results = {"case": case.name, "groups": case.groups(), "gamma_max": case.gamma_max}
+    results = {"case": case.name, "groups": case.groups(), "gamma_max": case.gamma_max,
+               "paper_machine": paper.machine(case)}
     given = case
     # The paper's results are reproduced with its own flexible model (eq 31 as printed);
     # the consistent model's conclusions follow in the torque part, side by side.
@@ -181,17 +181,25 @@ def run(case: Case, out: Path, revolutions: int = 1500, progress=print):
 
     def done(key, value):
         results[key] = value
-        atomic_write(out / "results.json", json.dumps(results, indent=1, default=float))
-        atomic_write(out / "report.md", render(results))
+        try:
+            atomic_write(out / "results.json", json.dumps(results, indent=1, default=float))
+            atomic_write(out / "report.md", render(results))
+        except InputError as exc:  # the disk failed after the work: say what is where
+            earlier = [k for k in results if k in _PARTS and k != key]
+            raise InputError(f"reproduce: part '{key}' was computed but not saved ({exc}); "
+                             + (f"{out} holds the parts before it ({', '.join(earlier)})"
+                                if earlier else "nothing was saved")) from None
         progress(f"[reproduce] {case.name}: {key} done")
 
-    nu_hi = 2.0 if case.name == "laboratory" else 1.0
+    # the speed range of the flutter and Campbell figures: the case's, and at least up to the
+    # first bending critical speed (nu = 1)
+    nu_hi = max(case.nu_max, 1.0)
     done("frequencies", frequency_table(case))
     done("campbell", campbell_figure(case, out, nu_hi))
     done("flutter", flutter_part(case, out, nu_hi))
-    if case.name in ("laboratory", "automotive"):
+    if paper.machine(case):  # the paper's section 6 and 7-8 points, for the paper's machines
         done("section6", section6.run(case, out))
-    if case.name == "laboratory":
+    if paper.machine(case) == "laboratory":
         done("responses", response_part(case, out, revolutions))
     done("torque", torque_study.run(given, out))
     return results
@@ -263,7 +271,7 @@ def render(results) -> str:
             if isinstance(e, dict) and "figure" in e:
                 lines += [f"![{label}]({e['figure']})", ""]
     if results.get("section6"):
-        lines += section6.render(results["section6"], results["case"])
+        lines += section6.render(results["section6"], results["paper_machine"])
     if "torque" in results:
         lines += torque_study.render(results["torque"], results["gamma_max"])
     if "campbell" in results:

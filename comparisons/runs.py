@@ -26,7 +26,9 @@ class Run:
     bearing-end angles (gamma0, beta0) of a multibody model; None starts at rest.
     ``settings``: the multibody step settings (None: the model's defaults).
     ``allow_failure``: a :class:`SolverError` (e.g. a response that outgrew the model's
-    sanity bound) becomes a :class:`Failed` result instead of stopping the batch."""
+    sanity bound) becomes a :class:`Failed` result instead of stopping the batch.
+    ``max_deflection``: the multibody run's sanity bound on the bearing-end displacement
+    (m; None: the model's default, l / 2)."""
 
     model: object
     nu: float
@@ -35,6 +37,7 @@ class Run:
     start: tuple | None = None
     settings: StepSettings | None = None
     allow_failure: bool = False
+    max_deflection: float | None = None
 
 
 @dataclass(frozen=True)
@@ -48,7 +51,8 @@ def simulate_run(run: Run):
     try:
         if isinstance(run.model, ExudynModel):
             return simulate_multibody(run.model, run.nu, run.gamma, run.revolutions,
-                                      initial=run.start or (0.0, 0.0), settings=run.settings)
+                                      initial=run.start or (0.0, 0.0), settings=run.settings,
+                                      max_deflection=run.max_deflection)
         x0 = None if run.start is None else np.asarray(run.start, dtype=float)
         return simulate_reduced(run.model, run.nu, run.gamma, run.revolutions, x0)
     except SolverError as exc:

@@ -14,10 +14,18 @@ from scipy.optimize import brentq
 from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.flutter import flutter_gamma
 from reduced_models.plotting import save
-from reduced_models.stability import chart, floquet, zones
+from reduced_models.stability import chart, floquet
+from reduced_models.stability import zones as _unnamed_zones
 from ujoint.cases import Case
 
 from . import paper
+
+
+def zones(model, *args, **kw):
+    """``reduced_models.stability.zones`` with the paper's zone names on the intervals."""
+    z = _unnamed_zones(model, *args, **kw)
+    z.intervals = paper.name_zones(model.case, z.intervals)
+    return z
 
 
 def _zone_rows(z):
@@ -30,7 +38,7 @@ def _by_name(z):
 
 
 def _chart(model, out: Path, name, nu, gamma, title_extra=""):
-    ch = chart(model, np.linspace(*nu), np.linspace(*gamma))
+    ch = paper.name_chart(model.case, chart(model, np.linspace(*nu), np.linspace(*gamma)))
     ax = ch.plot()
     if title_extra:
         ax.set_title(ax.get_title() + title_extra, fontsize=9)
@@ -118,14 +126,15 @@ def automotive(case: Case, out: Path):
 
 
 def run(case: Case, out: Path):
-    if case.name == "laboratory":
+    machine = paper.machine(case)
+    if machine == "laboratory":
         return laboratory(case, out)
-    if case.name == "automotive":
+    if machine == "automotive":
         return automotive(case, out)
     return None
 
 
-def render(s6: dict, case_name: str) -> list[str]:
+def render(s6: dict, machine: str) -> list[str]:
     """Markdown lines for the report."""
     L = ["## Section 6: parametric zones by the monodromy matrix", ""]
 
@@ -137,7 +146,7 @@ def render(s6: dict, case_name: str) -> list[str]:
             out.append("| (none) | | | | |")
         return out + [""]
 
-    if case_name == "laboratory":
+    if machine == "laboratory":
         g = s6["gamma_0.0008"]
         L += [f"Paper widths at Gamma = 0.0008 (rpm): {g['paper_width_rpm']}", ""]
         L += zone_table(g["rigid"], "Rigid, Gamma = 0.0008")

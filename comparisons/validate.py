@@ -1,24 +1,28 @@
 """The cross-validation suite: named checks that run independent models side by side.
 
 Each check runs two or more models (reduced: ``reduced_models``; multibody:
-``multibody``), computes one metric per model, compares the models with a stated
-tolerance and with the paper where the paper has a number, and draws a figure. A check's
-``passed`` is the cross-model verdict at its tolerance; its agreement with the paper is
-reported separately (``paper_agrees``) because several of the paper's numbers are known to
-be off for reasons documented in the README (the E I item, eq 6, Fig 15). ``quick`` runs a
-CI-sized subset (rigid models only where the beam is slow).
+``multibody``) at points derived from the case it is given (:mod:`comparisons.points`: its
+own natural frequencies, zones and operating range), computes one metric per model and
+decides by :class:`comparisons.verdicts.Verdict` objects: metric, value, reference,
+comparison and tolerance as data. A check passes when every verdict that counts passes;
+comparisons with the paper (only for a case that declares ``reference = ...``) are
+verdicts that do not count: several of the paper's numbers are known to be off for reasons
+documented in the README (the E I item, eq 6, Fig 15). A check that cannot apply to a case
+says why (status ``not applicable``); a run that fails is a model failure, never an
+agreement. ``quick`` runs a CI-sized subset (rigid models only where the beam is slow).
 
 ``ujoint validate [--quick] [--case C ...] [--only NAME ...] --out DIR`` runs
-:func:`run_suite`; results are written after every check (atomically), so a killed run
-keeps what it had finished.
+:func:`run_suite`; report.md and results.json (schema :data:`SCHEMA`, docs/validate.md) are
+written atomically after every check, so a killed run keeps what it had finished.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import threading
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -34,64 +38,133 @@ from reduced_models.multipliers import multipliers
 from reduced_models.stability import chart, floquet, zones
 from ujoint import sweep
 from ujoint.cases import Case
-from ujoint.errors import InputError, SolverError, UjointError
-from ujoint.plotting import _axes, plot_response, save
+from ujoint.errors import InputError, UjointError
+from ujoint.plotting import _axes, save
 
-from . import paper
+from . import paper, points
+from . import verdicts as V
 from .growth import MeasuredGrowth, envelope, linear_growth_r2, measured_growth
 from .pair_runs import SETTLE, PairRun, measure_all, resolution
+from .points import NotApplicable, straight
 from .reproduce import atomic_write
 from .runs import Failed, Run, simulate_all
+
+SCHEMA = "ujoint.validate/2"
+PASS_COLOUR, FAIL_COLOUR = "C2", "C3"
 
 
 @dataclass
 class CheckResult:
+    """One check on one case. ``status``: pass, fail (a verdict failed), not applicable
+    (``reason`` says why) or error (the check could not run; ``reason``)."""
+
     name: str
     case: str
     models: list
-    metrics: dict  # model label -> value (or dict of values)
+    metrics: dict  # model label -> value (or dict of values), for the record
     tolerance: str
-    passed: bool
-    paper: object = None
-    paper_agrees: bool | None = None
+    verdicts: list = field(default_factory=list)  # of comparisons.verdicts.Verdict
+    status: str = ""
+    reason: str = ""
     figure: str | None = None
     summary: str = ""
     details: dict = field(default_factory=dict)
     seconds: float = 0.0
     work: dict = field(default_factory=dict)  # the check's sweeps: chunks, from cache, backend
+    reference: str | None = None  # the case's ``reference`` (one of the paper's machines)
+
+    def __post_init__(self):
+        if not self.status:
+            counted = [v for v in self.verdicts if v.counts]
+            self.status = "pass" if counted and all(v.passed for v in counted) else "fail"
+            if not counted and not self.reason:
+                self.reason = "no verdict was made"
+
+    @property
+    def passed(self) -> bool:
+        return self.status == "pass"
+
+    @property
+    def failed(self) -> bool:
+        return self.status in ("fail", "error")
+
+    @property
+    def paper_verdicts(self) -> list:
+        return [v for v in self.verdicts if not v.counts]
+
+    @property
+    def paper_agrees(self):
+        pv = self.paper_verdicts
+        return None if not pv else all(v.passed for v in pv)
+
+    def key_figure(self) -> str:
+        w = V.worst(self.verdicts)
+        return self.reason if w is None else w.describe()
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "case": self.case, "reference": self.reference,
+                "status": self.status,
+                "reason": self.reason, "models": self.models, "tolerance": self.tolerance,
+                "verdicts": [v.to_dict() for v in self.verdicts if v.counts],
+                "paper": [v.to_dict() for v in self.paper_verdicts],
+                "paper_agrees": self.paper_agrees, "key_figure": self.key_figure(),
+                "metrics": self.metrics, "details": self.details, "figure": self.figure,
+                "summary": self.summary, "seconds": self.seconds, "work": self.work}
+
+
+@dataclass(frozen=True)
+class Check:
+    name: str
+    run: object  # (case, out, quick) -> CheckResult
+    applies: object = None  # (case) -> None, raises NotApplicable(reason) when it cannot apply
+
+    @property
+    def doc(self) -> str:
+        return self.run.__doc__ or ""
 
 
 CHECKS: dict = {}
+# former names still accepted by --only
+ALIASES = {"fig15": "nonlinear"}
 
 
-def check(name, cases=("laboratory",)):
-    """Register a check for the named cases (``None``: any case)."""
+def check(name, applies=None):
+    """Register a check; ``applies(case)`` raises NotApplicable when it cannot apply."""
     def deco(fn):
-        CHECKS[name] = (fn, cases)
+        CHECKS[name] = Check(name, fn, applies)
         return fn
     return deco
 
 
-def _rel(a, b):
-    return abs(a - b) / abs(b)
+def _failure(res):
+    return res.message if isinstance(res, Failed) else None
 
 
-def _straight(case: Case) -> Case:
-    return case.replace(alpha0=0.0, delta0=0.0)
+def _mark(ax, passed: bool, text: str = ""):
+    """PASS / FAIL in the corner of a figure."""
+    ax.text(0.995, 0.99, ("PASS" if passed else "FAIL") + (f" {text}" if text else ""),
+            transform=ax.transAxes, ha="right", va="top", fontsize=9, fontweight="bold",
+            color=PASS_COLOUR if passed else FAIL_COLOUR,
+            bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.85})
+
+
+def _colour(ok):
+    return PASS_COLOUR if ok else FAIL_COLOUR
 
 
 # ---- 1. natural frequencies ---------------------------------------------------------------
-@check("frequencies", cases=("laboratory", "automotive"))
+@check("frequencies")
 def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
     """nu_n at rest: reduced rigid, reduced flexible N = 1..4, exudyn-rigid, exudyn-beam
-    (64 elements, +0.035 % mesh error) against each other and the paper. Tolerance 1 %.
+    (64 elements, +0.035 % mesh error) against each other. Tolerance 1 %.
 
-    Pairs compared: rigid-like modes of reduced rigid and exudyn-rigid (same physics;
-    measured <= 1e-4), of reduced flexible N = 4 and the beam; bending modes of flexible
-    N = 4 and the beam in its Rayleigh limit (the reduced model is a Rayleigh beam; its
-    printed rotary form is 0.6 % above the weak form for the automotive tube, inside 1 %).
-    The shear-deformable (Timoshenko) beam is reported but not compared: shear, absent from
-    the paper's models, lowers the automotive bending pair a further 1.2 %."""
+    Pairs compared: the two rigid-like modes of exudyn-rigid against the reduced rigid model
+    (same physics; measured <= 1e-4); the four lowest modes of the beam in its Rayleigh
+    limit against flexible N = 4 (the reduced model is a Rayleigh beam; its printed rotary
+    form is 0.6 % above the weak form for the automotive tube, inside 1 %). The
+    shear-deformable (Timoshenko) beam is reported but not compared: shear, absent from the
+    paper's models, lowers the automotive bending pair a further 1.2 %. For the paper's
+    machines the paper's four values are set beside (1 %, not counted)."""
     m = {"rigid": natural_frequencies(RigidLinear(case)).nu_n[:2].tolist()}
     for n in (1, 2, 3, 4):
         m[f"flexible N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
@@ -100,49 +173,60 @@ def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
         r = multibody_frequencies(make_multibody("exudyn-beam", case, elements=64,
                                                  beam_theory=theory), n_modes=4)
         m[f"exudyn-beam {theory}"] = r.nu_n.tolist()
-    pairs = [("rigid", "exudyn-rigid", 2), ("flexible N=4", "exudyn-beam rayleigh", 4)]
-    dev = {f"{a} vs {b}": max(_rel(m[b][i], m[a][i]) for i in range(k)) for a, b, k in pairs}
-    passed = all(d <= 0.01 for d in dev.values())
-    ref = paper.NATURAL_FREQUENCIES.get(case.name)
-    paper_dev = None
+    verdicts = [V.rel(f"nu_n{i + 1}: exudyn-rigid", m["exudyn-rigid"][i], m["rigid"][i], 0.01,
+                      "rigid-linear") for i in range(2)]
+    verdicts += [V.rel(f"nu_n{i + 1}: exudyn-beam (Rayleigh, 64 el)", m["exudyn-beam rayleigh"][i],
+                       m["flexible N=4"][i], 0.01, "flexible N=4") for i in range(4)]
+    ref = paper.NATURAL_FREQUENCIES.get(paper.machine(case))
     if ref:
-        paper_dev = {k: [100 * (v[i] / ref[i] - 1) for i in range(len(v))] for k, v in m.items()}
-    ax = _axes(None, figsize=(7.5, 3.8))
-    for j, (k, v) in enumerate(m.items()):
-        base = ref if ref else m["flexible N=4"]
-        ax.plot(range(1, len(v) + 1), [100 * (x / base[i] - 1) for i, x in enumerate(v)], "o-",
-                ms=4, lw=0.8, label=k, color=f"C{j % 10}")
-    ax.axhspan(-1, 1, color="0.9", zorder=0)
+        verdicts += [V.rel(f"nu_n{i + 1}: {k}", m[k][i], ref[i], 0.01, "paper", counts=False)
+                     for k, n in (("exudyn-rigid", 2), ("flexible N=4", 4)) for i in range(n)]
+    res = CheckResult(name="frequencies", case=case.name, models=list(m), metrics=m,
+                      tolerance="1 % between models (rigid-like and bending modes)",
+                      verdicts=verdicts)
+    ax = _axes(None, figsize=(9.5, 3.8))
+    series = {}
+    for v in verdicts:
+        series.setdefault((v.metric.split(": ", 1)[1], v.reference_name, v.counts), []).append(v)
+    for j, ((label, refname, counts), vs) in enumerate(series.items()):
+        x = np.array([int(v.metric.split(":")[0][4:]) for v in vs]) + 0.12 * (j - 1)
+        y = [100 * (v.value / v.reference - 1) for v in vs]
+        if counts:
+            ax.scatter(x, y, c=[_colour(v.passed) for v in vs], marker="os"[j % 2], s=30,
+                       zorder=3, label=f"{label} vs {refname}")
+        else:
+            ax.scatter(x, y, facecolors="none", edgecolors="0.35", marker="^v"[j % 2], s=30,
+                       zorder=2, label=f"{label} vs the paper (not counted)")
+    ax.axhspan(-1, 1, color="0.9", zorder=0, label="tolerance 1 %")
+    ax.axhline(0, color="k", lw=0.5)
     ax.set_xticks([1, 2, 3, 4])
-    ax.set_xlabel("mode")
-    ax.set_ylabel("deviation from the paper (%)" if ref else "deviation from flexible N=4 (%)")
-    ax.set_title(f"{case.name}: natural frequencies at rest (band: 1 %)", fontsize=9)
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(alpha=0.3)
-    fig = f"frequencies_{case.name}.png"
-    save(ax, out / fig)
-    agrees = None if not ref else all(abs(x) <= 1.0 for x in paper_dev["exudyn-rigid"] + paper_dev["flexible N=4"])
-    return CheckResult(
-        name="frequencies", case=case.name, models=list(m), metrics=m, tolerance="1 % between "
-        "models (rigid-like and bending pairs)", passed=passed, paper=list(ref) if ref else None,
-        paper_agrees=agrees, figure=fig, details={"deviation": dev, "paper_deviation_pct": paper_dev},
-        summary=(f"largest model-model deviation {100 * max(dev.values()):.3f} %. "
-                 + ("Against the paper: " + ", ".join(f"{k} {max(abs(x) for x in v):.2f} %"
-                                                      for k, v in paper_dev.items()) + "." if ref else "")))
+    ax.set_xlabel("mode (markers side by side; green pass, red fail)")
+    ax.set_ylabel("deviation from the reference (%)")
+    ax.set_title(f"{case.name}: natural frequencies at rest, each model against its reference",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: hides nothing
+    ax.grid(alpha=0.3, axis="y")
+    _mark(ax, res.passed)
+    res.figure = f"frequencies_{case.name}.png"
+    save(ax, out / res.figure)
+    w = V.worst(verdicts)
+    res.summary = f"largest model-model deviation {100 * w.deviation:.3f} % ({w.metric})" \
+        if w.deviation is not None else w.describe()
+    return res
 
 
 # ---- 2. cardan kinematics -------------------------------------------------------------------
-@check("kinematics")
+@check("kinematics", applies=points.kinematics_applies)
 def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     """Exudyn driven spin (unloaded, 1024 steps per revolution, tight Newton) against the
     exact Hooke ratio (tolerance 2e-6: the generalized-alpha velocity error is 4.6e-7).
-    Laboratory only: the automotive tube's polar inertia (eta = 4.6e-3, 100x the rod's)
-    needs a torque to follow the spin fluctuation, which tilts the shaft on its soft
-    bearing and moves the spin 2.9e-5 off the ratio of the undeflected joint (physics, not
-    error). The check also compares
-    against the corrected second-order ratio (its truncation, O(angle^4), must match the
-    closed-form difference to 2e-6) and against eq 6 as printed (reported: its error is the
-    constant (alpha0^2 + delta0^2)/2, the erratum)."""
+    Not applicable when the polar inertia ratio eta exceeds 1e-3 (the automotive tube's is
+    4.6e-3): following the spin fluctuation then takes a torque that tilts the shaft on its
+    soft bearing and moves the spin off the ratio of the undeflected joint (2.9e-5 for the
+    automotive tube; physics, not error). The check also compares against the corrected
+    second-order ratio (its truncation, O(angle^4), must match the closed-form difference
+    to 2e-6) and reports eq 6 as printed (not counted: its error is the constant
+    (alpha0^2 + delta0^2)/2, the erratum)."""
     m = make_multibody("exudyn-rigid", case)
     st = default_settings(m, steps_per_rev=1024, newton_rtol=1e-10, newton_atol=1e-12)
     r = simulate_multibody(m, 0.067, 0.0, 2, settings=st)
@@ -151,7 +235,20 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     e_so = float(np.max(np.abs(spin - p2_second_order(tau, a0, d0))))
     trunc = float(np.max(np.abs(p2_exact(tau, a0, d0) - p2_second_order(tau, a0, d0))))
     e6 = float(np.max(np.abs(spin - p2_paper(tau, a0, d0))))
-    passed = e_exact <= 2e-6 and abs(e_so - trunc) <= 2e-6
+    offset = 0.5 * (a0**2 + d0**2)
+    verdicts = [V.at_most("exudyn spin vs the exact Hooke ratio (max error)", e_exact, 2e-6),
+                V.absolute("exudyn spin vs the second-order ratio (max error)", e_so, trunc,
+                           2e-6, "its closed-form truncation"),
+                V.absolute("exudyn spin vs eq 6 as printed (max error)", e6, offset, 2e-6,
+                           "the erratum's offset (alpha0^2+delta0^2)/2", counts=False)]
+    res = CheckResult(
+        name="kinematics", case=case.name, models=["exudyn-rigid", "closed forms"],
+        metrics={"exudyn vs exact": e_exact, "exudyn vs second order": e_so,
+                 "second-order truncation (closed form)": trunc, "exudyn vs eq 6 printed": e6,
+                 "eq 6 mean offset (alpha0^2 + delta0^2)/2": offset},
+        tolerance="2e-6 (exact); truncation matched to 2e-6", verdicts=verdicts,
+        summary=(f"spin error against the exact ratio {e_exact:.1e}; against eq 6 as printed "
+                 f"{e6:.2e}, equal to its mean offset {offset:.2e} (erratum)."))
     ax = _axes(None)
     rev = r.revolutions
     ax.plot(rev, spin, "k-", lw=2.0, alpha=0.4, label="exudyn-rigid")
@@ -160,46 +257,23 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     ax.set_xlabel("driving revolutions")
     ax.set_ylabel("driven spin / driving speed")
     ax.set_title(f"{case.name}: driven spin, joint {math.degrees(a0):g}/{math.degrees(d0):g} deg"
-                 f" (errors: exact {e_exact:.1e}, eq 6 {e6:.1e})", fontsize=9)
-    ax.legend(fontsize=8)
+                 f" (max error: exact {e_exact:.1e} of 2e-6 allowed; eq 6 {e6:.1e})", fontsize=9)
+    ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
-    fig = f"kinematics_{case.name}.png"
-    save(ax, out / fig)
-    metrics = {"exudyn vs exact": e_exact, "exudyn vs second order": e_so,
-               "second-order truncation (closed form)": trunc, "exudyn vs eq 6 printed": e6,
-               "eq 6 mean offset (alpha0^2 + delta0^2)/2": 0.5 * (a0**2 + d0**2)}
-    return CheckResult(
-        name="kinematics", case=case.name, models=["exudyn-rigid", "closed forms"], metrics=metrics,
-        tolerance="2e-6 (exact); truncation matched to 2e-6", passed=passed, figure=fig,
-        summary=(f"spin error against the exact ratio {e_exact:.1e}; against eq 6 as printed "
-                 f"{e6:.2e}, equal to its mean offset {0.5 * (a0**2 + d0**2):.2e} (erratum)."))
+    _mark(ax, res.passed)
+    res.figure = f"kinematics_{case.name}.png"
+    save(ax, out / res.figure)
+    return res
 
 
 # ---- 3. growth rates in parametric zones ----------------------------------------------------
-GROWTH_GAMMA = 0.0008
 PERTURBATION = 1e-5  # rad: small-amplitude regime (growth factors <= 1e4 keep it < 0.1 rad)
 
 
-def _zone_points(case: Case):
-    """Centres of zones I, II, III of the straight-joint rigid model at GROWTH_GAMMA, and
-    two stable points between them."""
-    z = zones(RigidLinear(case), GROWTH_GAMMA, 0.015, 0.15)
-    pts = {}
-    for iv in z.intervals:
-        if iv["paper_name"] in ("I", "II", "III"):
-            pts[f"zone {iv['paper_name']}"] = 0.5 * (iv["nu_lo"] + iv["nu_hi"])
-    byname = {iv["paper_name"]: iv for iv in z.intervals}
-    if "I" in byname and "III" in byname:
-        pts["stable I-III"] = 0.5 * (byname["I"]["nu_hi"] + byname["III"]["nu_lo"])
-    if "III" in byname and "II" in byname:
-        pts["stable III-II"] = 0.5 * (byname["III"]["nu_hi"] + byname["II"]["nu_lo"])
-    return pts
-
-
-def _growth_run(label, model, nu, gamma, revolutions) -> Run:
-    """A run from the small 1e-5 rad start; multibody runs that outgrow their sanity bound
+def _growth_run(label, model, nu, gamma, revolutions, amplitude=PERTURBATION) -> Run:
+    """A run from a small start (1e-5 rad); multibody runs that outgrow their sanity bound
     are reported, not fatal."""
-    a = PERTURBATION
+    a = amplitude
     if label == "rigid-linear":
         return Run(model, nu, gamma, revolutions, (a, a, 0.0, 0.0))
     if label.startswith("flexible"):
@@ -209,81 +283,91 @@ def _growth_run(label, model, nu, gamma, revolutions) -> Run:
     return Run(model, nu, gamma, revolutions, (a, a), allow_failure=True)
 
 
-def _growth_of(r, names=("U@1", "V@1")):
+def growth_revolutions(rate: float) -> int:
+    """Length of a growth run for the expected rate (per revolution): about 6 e-folds (the
+    fitted map needs the unstable mode to dominate: with 2.8 e-folds a sum zone's rate came
+    out 8.6 % low), within 20..240 revolutions; 40 where the point is stable."""
+    return int(np.clip(6.0 / rate, 20, 240)) if rate > 0 else 40
+
+
+def _growth_of(r, names=("U@1", "V@1"), start_rev=3.0):
     """(response or None, measured growth) of a finished run."""
     if isinstance(r, Failed):  # grew out of the model's sanity bounds: report, go on
-        return None, MeasuredGrowth(math.inf, math.inf, 0, math.nan, note=r.message)
-    return r, measured_growth(r, names)
+        return None, MeasuredGrowth(math.nan, math.nan, 0, math.nan, note=r.message)
+    return r, measured_growth(r, names, start_rev=start_rev)
 
 
-@check("growth")
+def _growth_applies(case):
+    points.growth_points(case, points.growth_gamma(case))
+
+
+@check("growth", applies=_growth_applies)
 def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     """Growth rates, mode by mode where the models have several.
 
     Rigid models (quick and full): Floquet growth rate (e-folds per revolution) against the
     growth measured on time responses (one-period map fitted by least squares,
     :mod:`comparisons.growth`), straight joint (no forcing), 1e-5 rad start, for the reduced
-    linear rigid model and exudyn-rigid, in zones I, II, III and at two stable points at
-    Gamma = 0.0008. Tolerance 5 % of the rate in a zone; at stable points every model must
-    decay. Measured agreement: 1e-4 to 5e-3 (the same linear physics; generalized-alpha's
-    damping is 2e-6).
+    linear rigid model and exudyn-rigid, at the centres of the case's open first-order
+    zones (principal nu1, sum, principal nu2) and at the stable midpoints between them, at
+    Gamma = 0.4 gamma_max (the paper's section 6 torque for its machines). Tolerance 5 % of
+    the rate in a zone; at stable points every model must decay. Measured agreement: 1e-4 to
+    5e-3 (the same linear physics; generalized-alpha's damping is 2e-6).
 
     Flexible shaft (full suite): exudyn-beam (16 elements, 4x the default step so that the
     second bending pair is resolved, every step sampled) measured per mode pair
     (:mod:`comparisons.pair_runs`: node histories projected on the at-rest modes) against the
     consistent flexible model (N = 3, docs/torque.md), pair by pair, in 1/s: at the torque
-    flutter point (straight joint, nu = 0.3 nu_n1, Gamma = 0.0008), in zone I at
-    Gamma = 0.0008 (parametric bearing pair and fluttering bending pairs together) and in zone
-    I at Gamma = 0.0002. Tolerance 5 % of the reduced rate or the window's resolution
-    (0.1 / window: 0.019 /s over 5.3 s, 0.0045 /s over 22 s),
-    whichever is larger; a beam run that fails fails its
-    rows. The paper form of eq 31 is shown beside them: it has no bending-pair flutter, and
-    its disagreement with the beam is the finding of docs/torque.md, not a tolerance."""
-    sc = _straight(case)
+    flutter point (straight joint, nu = 0.3 nu_n1), in the principal nu1 zone at the growth
+    torque (parametric bearing pair and fluttering bending pairs together) and at a quarter
+    of it. Tolerance 5 % of the reduced rate or the window's resolution (0.1 / window:
+    0.019 /s over 5.3 s, 0.0045 /s over 22 s), whichever is larger; a beam run that fails
+    fails its rows. The paper form of eq 31 is shown beside them: it has no bending-pair
+    flutter, and its disagreement with the beam is the finding of docs/torque.md."""
+    sc = straight(case)
+    gamma = points.growth_gamma(case)
     rigid = RigidLinear(sc)
-    points = [(k, nu, GROWTH_GAMMA) for k, nu in _zone_points(sc).items()]
+    pts = points.growth_points(case, gamma)
     models = {"rigid-linear": rigid, "exudyn-rigid": make_multibody("exudyn-rigid", sc)}
-    metrics, verdicts, runs, plan = {}, {}, {}, []
-    for pname, nu, gam in points:
-        ref_r = float(floquet(rigid, nu, gam).growth_per_revolution()[0])
-        metrics[pname] = {"nu": nu, "gamma": gam, "floquet rigid": ref_r}
+    metrics, plan, verdicts = {}, [], []
+    for pname, nu in pts.items():
+        ref_r = float(floquet(rigid, nu, gamma).growth_per_revolution()[0])
+        metrics[pname] = {"nu": nu, "gamma": gamma, "floquet rigid": ref_r}
         for label, model in models.items():
-            # about 6 e-folds of the expected growth (the fitted map needs the unstable
-            # mode to dominate), within 20..80 revolutions; 40 at stable points
-            revs = int(np.clip(6.0 / ref_r, 20, 80)) if ref_r > 0 else 40
-            plan.append((pname, label, ref_r, _growth_run(label, model, nu, gam, revs)))
+            plan.append((pname, label, ref_r, _growth_run(label, model, nu, gamma,
+                                                          growth_revolutions(ref_r))))
     done = simulate_all([p[3] for p in plan], label=f"growth {case.name}")
     for (pname, label, ref, _), res in zip(plan, done):
         r, g = _growth_of(res)
-        metrics[pname][label] = g.growth_per_revolution
-        if r is None:  # a run that failed is a failure, never an agreement
-            verdicts[f"{pname} {label}"] = False
-        elif ref > 0:
-            verdicts[f"{pname} {label}"] = _rel(g.growth_per_revolution, ref) <= 0.05
+        metrics[pname][label] = g.growth_per_revolution if r is not None else None
+        metric = f"{pname}, nu = {metrics[pname]['nu']:.5g}: {label}"
+        if ref > 0:
+            verdicts.append(V.rel(metric, g.growth_per_revolution, ref, 0.05, "Floquet rigid",
+                                  unit="/rev", failure=_failure(res)))
         else:
-            verdicts[f"{pname} {label}"] = g.growth_per_revolution < 0.0
-        if pname == "zone I" and r is not None:
-            runs[label] = r
+            verdicts.append(V.at_most(metric + " (must decay)", g.growth_per_revolution, 0.0,
+                                      unit="/rev", failure=_failure(res)))
     pairs = {}
     if not quick:
-        pairs = _beam_pairs(case, sc)
+        pairs = _beam_pairs(case, sc, gamma)
         for key, row in pairs.items():
-            if row["pass"] is not None:  # None: not measurable, said in the row
-                verdicts[key] = row["pass"]
-    passed = all(verdicts.values())
-    fig = _growth_figure(case, out, runs, metrics, pairs)
-    failed = [k for k, v in verdicts.items() if not v]
-    return CheckResult(
+            if row.get("verdict") is not None:
+                verdicts.append(row.pop("verdict"))
+    res = CheckResult(
         name="growth", case=case.name, models=["floquet"] + list(models)
         + (["flexible (consistent)", "exudyn-beam"] if pairs else []),
         metrics={**metrics, **({"beam pairs (1/s)": pairs} if pairs else {})},
         tolerance="5 % of the Floquet rate in zones; decay at stable points; beam pairs: 5 % "
-                  "or the window's resolution", passed=passed,
-        figure=fig, details={"verdicts": verdicts},
-        summary=("all models agree" if passed else "disagreements: " + ", ".join(failed)))
+                  "or the window's resolution", verdicts=verdicts,
+        details={"gamma": gamma})
+    failed = [v.metric for v in verdicts if not v.passed]
+    res.summary = "all models agree" if res.passed else "disagreements: " + "; ".join(failed)
+    res.figure = _growth_figure(case, out, gamma, [v for v in verdicts if v.unit == "/rev"],
+                                pairs, res.passed)
+    return res
 
 
-def _beam_pairs(case: Case, sc: Case) -> dict:
+def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
     """Rows ``"<point>, <pair>"``: reduced (consistent, paper form) and beam rates, verdict.
 
     Two runs per point. The bending pairs: a velocity kick along their at-rest shapes (no
@@ -296,12 +380,14 @@ def _beam_pairs(case: Case, sc: Case) -> dict:
     rejects ~1e-4), the bearing pair is not measured and its row says so."""
     flex = FlexibleLinear(sc, 3)
     flex_paper = FlexibleLinear(sc, 3, torque_form="paper")
-    nu1 = natural_frequencies(RigidLinear(sc)).nu_n[0]
-    zone = _zone_one(sc, GROWTH_GAMMA)
-    zone02 = _zone_one(sc, 0.0002)
-    pts = [("torque flutter", 0.3 * nu1, GROWTH_GAMMA),
-           ("zone I", 0.5 * (zone["nu_lo"] + zone["nu_hi"]), GROWTH_GAMMA),
-           ("zone I, Gamma 0.0002", 0.5 * (zone02["nu_lo"] + zone02["nu_hi"]), 0.0002)]
+    nu1 = points.rest_frequencies(sc)[0]
+    pts = [("torque flutter", 0.3 * nu1, gamma)]
+    for g, tag in ((gamma, "principal nu1"), (0.25 * gamma, f"principal nu1, Gamma {0.25 * gamma:.3g}")):
+        try:
+            z = points.zone(case, g)
+        except NotApplicable:
+            continue
+        pts.append((tag, 0.5 * (z["nu_lo"] + z["nu_hi"]), g))
     beam = make_multibody("exudyn-beam", sc, elements=16)
     ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
@@ -331,8 +417,10 @@ def _beam_pairs(case: Case, sc: Case) -> dict:
             row = {"nu": pr.nu, "gamma": pr.gamma, "consistent": ref,
                    "paper form": paper_form.of_pair(order),
                    "method": "period map" if order in pr.split else "modal energy fit"}
+            failure = None
             if isinstance(res, Failed):
-                row.update(beam=None, note=f"beam run failed: {res.message}")
+                failure = f"beam run failed: {res.message}"
+                row.update(beam=None, note=failure)
                 meas, off = None, False
             elif order in pr.split:
                 m = res[(order, "map")]
@@ -342,8 +430,14 @@ def _beam_pairs(case: Case, sc: Case) -> dict:
                 m = res[order]
                 meas, off = m.rate_per_s, m.roundoff
                 row.update(beam=meas, r2=m.r2, roundoff=off)
-            row["tolerance"], row["pass"] = pair_verdict(ref, meas, resolution(pr), off)
-            rows[f"{pname}, {_pair_name(order)}"] = row
+                if off:
+                    failure = "the pair never left round-off"
+            tol, ok = pair_verdict(ref, meas, resolution(pr), off)
+            key = f"{pname}, {_pair_name(order)}"
+            row["tolerance"], row["pass"] = tol, ok
+            row["verdict"] = V.absolute(f"{key}: exudyn-beam", meas, ref, tol,
+                                        "flexible (consistent)", unit="/s", failure=failure)
+            rows[key] = row
     for pname, why in skipped.items():
         cons, paper_form = reduced[pname]
         rows[f"{pname}, {_pair_name(0)}"] = {
@@ -366,156 +460,282 @@ def _pair_name(order):
     return "bearing pair" if order == 0 else f"bending pair {order}"
 
 
-def _growth_figure(case, out, runs, metrics, pairs):
-    """Zone I envelopes of the rigid models and, when measured, the beam's rates per pair
-    against the consistent and the paper-form reduced model, tolerance bars, pass / fail."""
+def _tick(metric: str) -> str:
+    """A short two-line tick label from a verdict's metric ``"<point>, nu = x: <model>"``."""
+    point, _, model = metric.rpartition(": ")
+    point = point.split(", nu =")[0].split(" (")[0]
+    point = point.replace("stable between ", "stable ").replace(" and zone ", "-").replace(
+        " and ", "-").replace("bending pair ", "bending ").replace(", ", "\n")
+    return f"{point}\n{model.replace(' (must decay)', '')}"
+
+
+def _verdict_panel(ax, verdicts, ylabel, title):
+    """Categorical panel: one column per verdict, the reference with its tolerance bar, the
+    model's value as a marker (green pass, red fail, 'failed' where the model failed)."""
+    x = np.arange(len(verdicts))
+    for i, v in enumerate(verdicts):
+        if v.comparison in ("rel", "abs"):
+            tol = v.tolerance * (abs(v.reference) if v.comparison == "rel" else 1.0)
+            ax.errorbar(i - 0.12, v.reference, yerr=tol, fmt="o", color="C0", ms=4, capsize=3,
+                        label="reference (tolerance bar)" if i == 0 else None)
+        else:
+            ax.plot([i - 0.3, i + 0.3], [v.tolerance] * 2, "-", color="C0", lw=1.5,
+                    label="bound (must stay below)" if i == 0 else None)
+        if v.model_failure:
+            ax.annotate("model\nfailed", (i, 0), fontsize=6, ha="center", color=FAIL_COLOUR)
+        else:
+            ax.plot(i + 0.12, v.value, "s", color=_colour(v.passed), mfc="none", mew=1.6, ms=6)
+    ax.axhline(0.0, color="k", lw=0.5)
+    # symlog: the decay at stable points (1e-3 /rev) is visible beside zone growth (0.3 /rev)
+    vals = [abs(v.value) for v in verdicts if not v.model_failure and v.value != 0]
+    if vals:
+        ax.set_yscale("symlog", linthresh=max(1e-4, min(vals)))
+    ax.set_xticks(x)
+    ax.set_xticklabels([_tick(v.metric) for v in verdicts], fontsize=6, rotation=35, ha="right")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.plot([], [], "s", color=PASS_COLOUR, mfc="none", label="model (green pass, red fail)")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3, axis="y")
+
+
+def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
+    """Every verdict of the check: the rigid models' rates against Floquet per point, and
+    (full suite) the beam's rates per pair against the consistent model, with the paper
+    form's and the unmeasured rows marked."""
     import matplotlib.pyplot as plt
 
+    beam = [r["verdict"] for r in pairs.values() if r.get("verdict") is not None] if pairs else []
     ncol = 2 if pairs else 1
-    fig, axes = plt.subplots(1, ncol, figsize=(7.0 * ncol, 4.2), squeeze=False)
-    ax = axes[0, 0]
-    for j, (label, r) in enumerate(runs.items()):
-        rev, env = envelope(r)
-        ax.semilogy(rev, env * 1e3, "-" if j == 0 else "--", lw=1.2, color=f"C{j}", label=label)
-    if "rigid-linear" in runs:
-        rev, env = envelope(runs["rigid-linear"])
-        g0 = metrics["zone I"]["floquet rigid"]
-        ax.semilogy(rev, env[-2] * 1e3 * np.exp(g0 * (rev - rev[-2])), "k:", lw=1.0,
-                    label=f"Floquet rigid {g0:.4f}/rev (slope)")
-    ax.set_xlabel("driving revolutions")
-    ax.set_ylabel("bearing-end displacement (mm)")
-    ax.set_title(f"{case.name}: rigid models, zone I, Gamma = {GROWTH_GAMMA}", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, which="both")
+    fig, axes = plt.subplots(1, ncol, figsize=(7.5 * ncol, 4.4), squeeze=False)
+    _verdict_panel(axes[0, 0], rigid_verdicts, "growth per revolution",
+                   f"{case.name}: rigid models against Floquet, Gamma = {gamma:.3g}")
     if pairs:
         ax = axes[0, 1]
         keys = list(pairs)
-        x = np.arange(len(keys))
-        ref = np.array([pairs[k]["consistent"] for k in keys])
-        tol = np.array([pairs[k]["tolerance"] or 0.0 for k in keys])
-        ax.errorbar(x - 0.15, ref, yerr=tol, fmt="o", color="C0", ms=5, capsize=3,
-                    label="flexible, consistent (tolerance bar)")
-        ax.plot(x, [pairs[k]["paper form"] for k in keys], "x", color="0.4", ms=7,
-                label="flexible, paper form")
-        for i, k in enumerate(keys):
-            b = pairs[k].get("beam")
-            if b is None:
-                ax.annotate("not measured", (i, ref[i]), fontsize=6, xytext=(4, -9),
-                            textcoords="offset points", color="0.4")
-            else:
-                ok = pairs[k]["pass"]
-                ax.plot(i + 0.15, b, "s", color="C2" if ok else "C3", ms=6, mfc="none", mew=1.6,
-                        label=None)
-                ax.annotate("pass" if ok else "FAIL", (i + 0.15, b), fontsize=6,
-                            xytext=(4, 3), textcoords="offset points")
-        ax.plot([], [], "s", color="C2", mfc="none", label="exudyn-beam (green pass, red fail)")
-        ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_xticks(x)
-        ax.set_xticklabels([k.replace(", ", "\n") for k in keys], fontsize=6, rotation=0)
-        ax.set_ylabel("growth per second (1/s)")
-        ax.set_title(f"{case.name}: beam pairs against the reduced flexible model", fontsize=9)
+        _verdict_panel(ax, [pairs[k]["verdict"] for k in keys if pairs[k].get("verdict")],
+                       "growth per second (1/s)",
+                       f"{case.name}: beam pairs against the consistent flexible model")
+        measured = [k for k in keys if pairs[k].get("verdict")]
+        ax.plot(range(len(measured)), [pairs[k]["paper form"] for k in measured], "x",
+                color="0.4", ms=7, label="flexible, paper form (not a reference)")
+        skipped = [k for k in keys if not pairs[k].get("verdict")]
+        if skipped:
+            ax.text(0.01, 0.02, "not measured: " + "; ".join(skipped), transform=ax.transAxes,
+                    fontsize=6, color="0.35")
         ax.legend(fontsize=7)
-        ax.grid(alpha=0.3, axis="y")
+    _mark(axes[0, -1], passed)
     fig.tight_layout()
     name = f"growth_{case.name}.png"
     save(axes[0, 0], out / name)
     return name
 
 
-def _zone_one(case: Case, gamma: float) -> dict:
-    """Zone I of the rigid model at ``gamma`` (its interval from :func:`zones`)."""
-    z = zones(RigidLinear(case), gamma, 0.05, 0.08)
-    return next(i for i in z.intervals if i["paper_name"] == "I")
-
-
 # ---- 4. a zone edge from simulation ---------------------------------------------------------
-@check("zone-edge")
+EDGE_XTOL = 1e-4     # bisection stops when the bracket is this narrow (in nu)
+EDGE_TOLERANCE = 2e-4  # the verdict: simulated edge against the monodromy edge, in nu
+EDGE_REVOLUTIONS = 40
+
+
+def _edge_applies(case):
+    points.edge_brackets(case, points.growth_gamma(case))
+
+
+def bisect_edges(growth_at, inner, lower, upper, xtol=EDGE_XTOL, per_round=3):
+    """Both edges of an unstable interval around ``inner`` by bracketing on the sign of a
+    measured growth: ``growth_at(list of nu) -> list of growth or None (a failed run)``.
+
+    ``lower`` and ``upper``: start candidates below and above ``inner``, nearest first. The
+    first batch runs ``inner`` and every candidate; each side starts from its nearest
+    candidate with growth < 0 (``inner`` must grow). Each round then evaluates
+    ``per_round`` interior points of both brackets together (one batch, so the runs share
+    the cores) and keeps the sub-bracket where the sign changes (the one nearest the stable
+    side if it changes more than once). Returns ``(edges, samples, failure)``:
+    ``edges = {"lower": nu, "upper": nu}`` interpolated linearly in the final brackets,
+    every sample (nu, growth), and a message instead of the edges when ``inner`` does not
+    grow, no candidate of a side decays, or a run failed."""
+    first = [inner, *lower, *upper]
+    got = growth_at(first)
+    samples = list(zip(first, got))
+    if any(g is None for g in got):
+        return None, samples, "a run at a start point failed"
+    g_in = got[0]
+    if not g_in > 0:
+        return None, samples, f"no growth at the inner start nu = {inner:.5g} ({g_in:+.3g} /rev)"
+    br = {}
+    for side, cands, gs in (("lower", lower, got[1:1 + len(lower)]),
+                            ("upper", upper, got[1 + len(lower):])):
+        stable = [(nu, g) for nu, g in zip(cands, gs) if g < 0]
+        if not stable:
+            return None, samples, (f"no {side} start point decays (" + ", ".join(
+                f"{g:+.2g} at {nu:.4g}" for nu, g in zip(cands, gs)) + ")")
+        out = stable[0]
+        br[side] = [out, (inner, g_in)] if side == "lower" else [(inner, g_in), out]
+    while any(b[1][0] - b[0][0] > xtol for b in br.values()):
+        ask = {k: [b[0][0] + (b[1][0] - b[0][0]) * j / (per_round + 1)
+                   for j in range(1, per_round + 1)]
+               for k, b in br.items() if b[1][0] - b[0][0] > xtol}
+        flat = [nu for v in ask.values() for nu in v]
+        got = iter(growth_at(flat))
+        for k, nus in ask.items():
+            gs = [next(got) for _ in nus]
+            samples += list(zip(nus, gs))
+            if any(g is None for g in gs):
+                return None, samples, f"a run failed while bisecting the {k} edge"
+            seq = [br[k][0]] + list(zip(nus, gs)) + [br[k][1]]
+            changes = [i for i in range(len(seq) - 1) if (seq[i][1] > 0) != (seq[i + 1][1] > 0)]
+            i = changes[0] if k == "lower" else changes[-1]
+            br[k] = [seq[i], seq[i + 1]]
+    edges = {k: float(a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1])) for k, (a, b) in br.items()}
+    return edges, samples, None
+
+
+@check("zone-edge", applies=_edge_applies)
 def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
-    """Zone I at Gamma = 0.0008 (straight joint): exudyn-rigid growth measured at points
-    across each edge; the simulated edge is the zero of the measured growth, interpolated
-    linearly between the two points around it, against the monodromy edge. Tolerance
-    0.002 in nu (the issue's; measured growth agrees with Floquet to 1e-4, so the simulated
-    edge is limited by the interpolation between points 0.001 apart)."""
-    sc = _straight(case)
-    iv = _zone_one(sc, GROWTH_GAMMA)
-    lo, hi = iv["nu_lo"], iv["nu_hi"]
+    """Both edges of the principal nu1 zone (straight joint, the growth check's torque)
+    found on exudyn-rigid alone: bracketing and bisection on the sign of its measured growth
+    (40 revolutions per point, 1e-5 rad start), starting from the rest frequency nu_n1
+    (inside) and, per side, the nearest of nu_n1 (1 -+ 0.04, 0.08, 0.15, 0.25) at which
+    exudyn-rigid decays (outside): placed without the reference; each round runs three
+    points per edge; the
+    bracket is narrowed to 1e-4 and the edge interpolated in it. Reference: the monodromy
+    edges of the reduced rigid model (root finding, 1e-7). Tolerance 2e-4 in nu. A run that
+    fails, or a start point of the wrong sign, fails the check as a model failure."""
+    sc = straight(case)
+    gamma = points.growth_gamma(case)
+    inner, lower, upper = points.edge_brackets(case, gamma)
+    iv = points.zone(case, gamma)
+    ref = {"lower": iv["nu_lo"], "upper": iv["nu_hi"]}
     m = make_multibody("exudyn-rigid", sc)
-    offsets = (-0.0015, -0.0005, 0.0005, 0.0015) if quick else (-0.003, -0.0015, -0.0005,
-                                                                0.0005, 0.0015, 0.003)
-    grid = [edge + d for edge in (lo, hi) for d in offsets]
-    done = simulate_all([_growth_run("exudyn-rigid", m, nu, GROWTH_GAMMA, 40) for nu in grid],
-                        label=f"zone edge {case.name}")
-    failed = [nu for nu, r in zip(grid, done) if isinstance(r, Failed)]
-    if failed:  # a failed run is a failure of the check, not a growth of +inf
-        raise SolverError(f"zone-edge: exudyn-rigid failed at nu = "
-                          f"{', '.join(f'{x:.5f}' for x in failed)}")
-    pts = sorted((nu, _growth_of(r)[1].growth_per_revolution) for nu, r in zip(grid, done))
-    nus = np.array([p[0] for p in pts])
-    g = np.array([p[1] for p in pts])
-    edges = []
-    for i in range(len(nus) - 1):
-        if (g[i] < 0) != (g[i + 1] < 0):
-            edges.append(float(nus[i] - g[i] * (nus[i + 1] - nus[i]) / (g[i + 1] - g[i])))
-    sim = {"lower": min(edges, key=lambda e: abs(e - lo)) if edges else None,
-           "upper": min(edges, key=lambda e: abs(e - hi)) if edges else None}
-    dev = {k: (abs(sim[k] - ref) if sim[k] is not None else math.inf)
-           for k, ref in (("lower", lo), ("upper", hi))}
-    passed = all(d <= 0.002 for d in dev.values())
-    ch = chart(RigidLinear(sc), np.linspace(0.055, 0.08, 126), np.linspace(0.0, 0.0012, 61))
-    ax = ch.plot(points=[(nu, GROWTH_GAMMA, gg > 0) for nu, gg in pts])
-    ax.axhline(GROWTH_GAMMA, color="k", lw=0.5, ls=":")
-    fig = f"zone_edge_{case.name}.png"
-    save(ax, out / fig)
-    return CheckResult(
+
+    def growth_at(nus):
+        done = simulate_all([_growth_run("exudyn-rigid", m, nu, gamma, EDGE_REVOLUTIONS)
+                             for nu in nus], label=f"zone edge {case.name}")
+        return [None if isinstance(r, Failed) else _growth_of(r)[1].growth_per_revolution
+                for r in done]
+
+    edges, samples, failure = bisect_edges(growth_at, inner, lower, upper)
+    verdicts = [V.absolute(f"{k} edge: exudyn-rigid (bisection)",
+                           None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
+                           "rigid monodromy", failure=failure) for k in ("lower", "upper")]
+    res = CheckResult(
         name="zone-edge", case=case.name, models=["rigid monodromy", "exudyn-rigid"],
-        metrics={"monodromy": {"lower": lo, "upper": hi}, "exudyn-rigid": sim},
-        tolerance="0.002 in nu", passed=passed, figure=fig,
-        details={"points": [{"nu": float(a), "growth_per_revolution": float(b)} for a, b in pts],
-                 "deviation": dev},
-        summary=f"edge deviations: lower {dev['lower']:.2e}, upper {dev['upper']:.2e} in nu")
+        metrics={"monodromy": ref, "exudyn-rigid": edges}, tolerance=f"{EDGE_TOLERANCE:g} in nu",
+        verdicts=verdicts,
+        details={"gamma": gamma, "start": {"inner": inner, "lower": lower, "upper": upper},
+                 "runs": len(samples),
+                 "samples": [{"nu": a, "growth_per_revolution": b} for a, b in sorted(samples)]},
+        summary=("; ".join(v.describe() for v in verdicts)))
+    width = iv["nu_hi"] - iv["nu_lo"]
+    ch = chart(RigidLinear(sc), np.linspace(iv["nu_lo"] - 0.6 * width, iv["nu_hi"] + 0.6 * width,
+                                            126), np.linspace(0.0, 1.5 * gamma, 61))
+    good = [(a, gamma, b > 0) for a, b in samples if b is not None]
+    ax = ch.plot(points=good)
+    ax.axhline(gamma, color="k", lw=0.5, ls=":")
+    for k, v in zip(("lower", "upper"), verdicts):
+        ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if k == "lower" else None)
+        if edges is not None:
+            ax.axvline(edges[k], color=_colour(v.passed), lw=1.2,
+                       label="exudyn-rigid edge (bisection)" if k == "lower" else None)
+        ax.axvspan(ref[k] - EDGE_TOLERANCE, ref[k] + EDGE_TOLERANCE, color="C0", alpha=0.15,
+                   label=f"tolerance +-{EDGE_TOLERANCE:g}" if k == "lower" else None)
+    ax.legend(fontsize=7, loc="upper left")
+    _mark(ax, res.passed)
+    res.figure = f"zone_edge_{case.name}.png"
+    save(ax, out / res.figure)
+    return res
 
 
-# ---- 5. non-linear response (Fig 15) --------------------------------------------------------
-@check("fig15")
-def fig15(case: Case, out: Path, quick: bool) -> CheckResult:
-    """Fig 15: Gamma = 0.0002, nu = 0.067, straight joint, 1 deg start (as the
-    reproduction), paper's bearing law (eqs 9-12) in both non-linear models. Reduced
-    linear: unbounded (growth factor reported); reduced non-linear and exudyn-rigid:
-    bounded, peak |gamma| within a tolerance of 10 % of each other (they differ only in the spin and joint
-    moment taken from the actual rather than the undeflected joint, 1 % in small-amplitude
-    runs); paper: about 43 deg."""
-    sc = _straight(case)
-    nu, g = paper.FIG15["nu"], paper.FIG15["gamma"]
+# ---- 5. non-linear response -----------------------------------------------------------------
+# "bounded": below 80 deg; the multibody run's sanity bound is set to the same angle so that
+# it judges a large bounded response (35 deg) by the verdict, not by its default l / 2
+BOUNDED_DEG = 80.0
+BOUNDED = math.sin(math.radians(BOUNDED_DEG))
+
+
+def _nonlinear_applies(case):
+    points.nonlinear_point(case)
+
+
+@check("nonlinear", applies=_nonlinear_applies)
+def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
+    """A parametric resonance limited by the bearing's non-linearity: straight joint, 1 deg
+    start, the paper's bearing law (eqs 9-12) in both non-linear models, in the principal
+    nu1 zone at a quarter of the growth torque (the paper's laboratory: Fig 15's point,
+    Gamma = 0.0002, nu = 0.067). Reduced linear: unbounded (its per-revolution peak grows
+    by a factor at least 100 from its smallest to its last); reduced non-linear and exudyn-rigid: bounded (below 80 deg), peak |gamma|
+    within a tolerance of 10 % of each other (they differ only in the spin and joint moment
+    taken from the actual rather than the undeflected joint, 1 % in small-amplitude runs).
+    The paper's Fig 15 (about 43 deg) is set beside for its laboratory (not counted)."""
+    sc = straight(case)
+    nu, g = points.nonlinear_point(case)
+    rate = float(floquet(RigidLinear(sc), nu, g).growth_per_revolution()[0])
+    if rate <= 0:
+        raise NotApplicable(f"the rigid model is stable at nu = {nu:.5g}, Gamma = {g:.3g}: no "
+                            "parametric resonance to limit")
+    # long enough for the unstable mode to outgrow the decay of the rest of the 1 deg start
+    # by 1e3 (ln 1e3 = 6.9 e-folds, 30 % margin); Fig 15's 150 revolutions for the paper's
+    lin_revs = 150 if paper.machine(case) == "laboratory" else int(np.clip(9.0 / rate, 150, 3000))
     revs = 300 if quick else 600
+    if paper.machine(case) != "laboratory":  # saturation takes a few e-folds of the growth
+        revs = int(np.clip(15.0 / rate, revs, 1200))
     x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
     lin, nl, mb = simulate_all([
-        Run(RigidLinear(sc), nu, g, 150, x0),
+        Run(RigidLinear(sc), nu, g, lin_revs, x0),
         Run(RigidNonlinear(sc, bearing="paper"), nu, g, revs, x0),
         Run(make_multibody("exudyn-rigid", sc, bearing="paper", ramp_revolutions=0.0), nu, g,
-            revs, x0[:2])], label=f"fig15 {case.name}")
+            revs, x0[:2], allow_failure=True, max_deflection=BOUNDED * case.length)],
+        label=f"nonlinear {case.name}")
     peaks = {"rigid-nonlinear": math.degrees(nl.peak("gamma")),
-             "exudyn-rigid": math.degrees(mb.peak("gamma"))}
-    growth_lin = lin.peak("gamma", 0.1) / math.radians(1.0)
-    passed = (_rel(peaks["exudyn-rigid"], peaks["rigid-nonlinear"]) <= 0.10 and growth_lin > 100
-              and max(peaks.values()) < 80)
-    ax = plot_response(nl, ["gamma"], label="reduced non-linear")
-    ax.lines[-1].set_color("0.75")
+             "exudyn-rigid": None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
+    # unbounded: the final per-revolution peak over the smallest one (the start's stable
+    # part decays first, so the peak over the start's 1 deg would understate it)
+    _, env_lin = envelope(lin, ("gamma",))
+    growth_lin = float(env_lin[-1] / env_lin.min())
+    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks["exudyn-rigid"], peaks["rigid-nonlinear"],
+                      0.10, "rigid-nonlinear", unit="deg", failure=_failure(mb)),
+                V.at_least(f"rigid-linear growth factor over {lin_revs} rev", growth_lin, 100.0),
+                *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
+                            failure=_failure(mb) if k == "exudyn-rigid" else None)
+                  for k, v in peaks.items()]]
+    if paper.machine(case) == "laboratory":
+        verdicts += [V.rel(f"peak |gamma|: {k}", v, paper.FIG15["amplitude_deg"], 0.10,
+                           "the paper's Fig 15", unit="deg", counts=False,
+                           failure=_failure(mb) if k == "exudyn-rigid" else None)
+                     for k, v in peaks.items()]
+    res = CheckResult(
+        name="nonlinear", case=case.name, models=["rigid-linear", "rigid-nonlinear", "exudyn-rigid"],
+        metrics={f"rigid-linear growth factor ({lin_revs} rev)": growth_lin,
+                 **{f"{k} peak gamma deg": v for k, v in peaks.items()}},
+        tolerance="10 % between the non-linear models", verdicts=verdicts,
+        details={"nu": nu, "gamma": g, "revolutions": revs, "floquet_rate_per_rev": rate},
+        summary=(f"nu = {nu:.5g}, Gamma = {g:.3g}: linear x{growth_lin:.3g} in {lin_revs} "
+                 "revolutions; non-linear peaks " + ", ".join(
+                     f"{k} {v:.2f} deg" if v is not None else f"{k} failed"
+                     for k, v in peaks.items())
+                 + (" (paper 43)" if paper.machine(case) == "laboratory" else "")))
+    ax = _axes(None)
     for r, style, tag in ((nl, "C0-", "reduced non-linear"), (mb, "C1--", "exudyn-rigid")):
+        if isinstance(r, Failed):
+            continue
         rev, env = envelope(r, ("gamma",))
         ax.plot(rev, np.degrees(env), style, lw=1.4, label=f"{tag}: peak |gamma| per revolution")
-    ax.legend(fontsize=8, loc="lower right")
-    fig = f"fig15_{case.name}.png"
-    save(ax, out / fig)
-    return CheckResult(
-        name="fig15", case=case.name, models=["rigid-linear", "rigid-nonlinear", "exudyn-rigid"],
-        metrics={"rigid-linear growth factor (150 rev)": growth_lin, **{f"{k} peak gamma deg": v
-                                                                        for k, v in peaks.items()}},
-        tolerance="10 % between the non-linear models", passed=passed,
-        paper=paper.FIG15["amplitude_deg"],
-        paper_agrees=all(_rel(v, paper.FIG15["amplitude_deg"]) <= 0.10 for v in peaks.values()),
-        figure=fig, summary=(f"linear x{growth_lin:.3g} in 150 revolutions; non-linear peaks "
-                             f"{peaks['rigid-nonlinear']:.2f} and {peaks['exudyn-rigid']:.2f} deg"
-                             f" (paper 43)"))
+    p0 = peaks["rigid-nonlinear"]
+    ax.axhspan(0.9 * p0, 1.1 * p0, color="C0", alpha=0.12,
+               label="tolerance: +-10 % of the reduced non-linear peak")
+    if paper.machine(case) == "laboratory":
+        ax.axhline(paper.FIG15["amplitude_deg"], color="0.4", ls=":", lw=1,
+                   label="the paper's Fig 15 (not counted)")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("|gamma| (deg)")
+    ax.set_title(f"{case.name}: bounded parametric resonance, nu = {nu:.4g}, Gamma = {g:.3g}",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+    _mark(ax, res.passed)
+    res.figure = f"nonlinear_{case.name}.png"
+    save(ax, out / res.figure)
+    return res
 
 
 # ---- 6. forced resonance at nu_n / 2 ---------------------------------------------------------
@@ -549,23 +769,31 @@ def _forced_models(case, quick):
     return m
 
 
-@check("forced")
-def forced(case: Case, out: Path, quick: bool) -> CheckResult:
-    """Section 8, Gamma = 0.0002: resonance curves (largest bearing-end displacement over 60
-    revolutions from rest) around nu_n2 / 2 from the reduced linear and non-linear rigid
-    models and exudyn-rigid (full suite: also the flexible model and exudyn-beam, 16
-    elements), and around nu_n3 / 2 (full suite) from the flexible model and the beam.
+def _forced_applies(case):
+    points.forced_points(case)
 
-    The forcing is proportional to the joint angles. With the case's 10/10 deg joint the
-    response at resonance reaches 20-30 deg and the non-linear curves soften: their peak
-    moves several per cent below the linear one, so peak locations are compared within a
-    class. Verdict (tolerance 1 % in nu, the issue's; rigid and flexible nu_n2 differ by
-    0.45 %): at a 1/1 deg joint (linear regime) every model's peak against the linear rigid
-    model's; at the case's joint the two non-linear models (same fixed-axis bearing law)
-    against each other. Also reported: the small response at nu = 0.04, the early linear
-    growth at nu = 0.0605 (R^2 of a straight line through the per-revolution peaks, first
-    20 revolutions), and mid-span amplitudes (paper 0.70 flexible, 0.23 rigid, 0.53 static)."""
-    g, revs = paper.FORCED["gamma"], 60
+
+@check("forced", applies=_forced_applies)
+def forced(case: Case, out: Path, quick: bool) -> CheckResult:
+    """Section 8: resonance curves (largest bearing-end displacement over 60 revolutions
+    from rest) around nu_n2 / 2 from the reduced linear and non-linear rigid models and
+    exudyn-rigid (full suite: also the flexible model and exudyn-beam, 16 elements), and
+    around nu_n3 / 2 (full suite) from the flexible model and the beam, at a quarter of the
+    growth torque (the paper's laboratory: its Gamma = 0.0002). Not applicable to a
+    straight joint (nothing forces the shaft).
+
+    The forcing is proportional to the joint angles. With a 10/10 deg joint the response at
+    resonance reaches 20-30 deg and the non-linear curves soften: their peak moves several
+    per cent below the linear one, so peak locations are compared within a class. Verdict
+    (tolerance 1 % in nu; rigid and flexible nu_n2 differ by 0.45 % on the laboratory): at a
+    1/1 deg joint (linear regime) every model's peak against the linear rigid model's; at
+    the case's joint the two non-linear models (same fixed-axis bearing law) against each
+    other. Peaks are located by a parabola through the largest sample and its neighbours.
+    Also reported: the small response at 0.66 nu_n2 / 2, the early linear growth at
+    nu_n2 / 2 (R^2 of a straight line through the per-revolution peaks, first 20
+    revolutions) and mid-span amplitudes (paper 0.70 flexible, 0.23 rigid, 0.53 static)."""
+    g, nu_off, nu_c = points.forced_points(case)
+    revs = 60
     nu2 = natural_frequencies(RigidLinear(case)).nu_n[1]
     small = case.replace(alpha0=math.radians(1.0), delta0=math.radians(1.0))
     grid = nu2 / 2 * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
@@ -574,22 +802,25 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     grid_nl = nu2 / 2 * (1 + np.linspace(-0.09, 0.01, 6 if quick else 11))
     nl_models = {k: v for k, v in _forced_models(case, True).items() if k != "rigid-linear"}
     c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
-    dev = {f"1 deg joint: {k}": _rel(v, p_small["rigid-linear"]) for k, v in p_small.items()}
-    dev["10 deg joint: exudyn-rigid vs rigid-nonlinear"] = _rel(p_nl["exudyn-rigid"],
-                                                                 p_nl["rigid-nonlinear"])
-    details = {"grid_1deg": grid.tolist(), "curves_1deg_mm": c_small, "peaks_1deg": p_small,
-               "grid_case_joint": grid_nl.tolist(), "curves_case_joint_mm": c_nl,
-               "peaks_case_joint": p_nl}
+    verdicts = [V.rel(f"peak nu, 1 deg joint: {k}", v, p_small["rigid-linear"], 0.01,
+                      "rigid-linear") for k, v in p_small.items() if k != "rigid-linear"]
+    verdicts.append(V.rel("peak nu, case's joint: exudyn-rigid", p_nl["exudyn-rigid"],
+                          p_nl["rigid-nonlinear"], 0.01, "rigid-nonlinear"))
+    details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": c_small,
+               "peaks_1deg": p_small, "grid_case_joint": grid_nl.tolist(),
+               "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
     if not quick:
         nu3 = natural_frequencies(FlexibleLinear(case, 3)).nu_n[2]
         grid3 = nu3 / 2 * (1 + np.linspace(-0.012, 0.012, 5))
         c3, p3 = _curves({"flexible": FlexibleLinear(small, 3),
                           "exudyn-beam": make_multibody("exudyn-beam", small, elements=16)},
                          grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
-        dev["bending, 1 deg joint: exudyn-beam vs flexible"] = _rel(p3["exudyn-beam"], p3["flexible"])
+        verdicts.append(V.rel("peak nu, bending, 1 deg joint: exudyn-beam", p3["exudyn-beam"],
+                              p3["flexible"], 0.01, "flexible"))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
-    passed = all(d <= 0.01 for d in dev.values())
-    nu_off, nu_c = paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
+    if paper.machine(case) == "laboratory":
+        verdicts.append(V.rel("peak nu, 1 deg joint: rigid-linear", p_small["rigid-linear"], nu_c,
+                              0.01, "the paper's candidate nu_n2/2", counts=False))
     mb = make_multibody("exudyn-rigid", case)
     at = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
           "exudyn-rigid": mb, "flexible": FlexibleLinear(case, 3)}
@@ -598,145 +829,281 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
                         label=f"forced points {case.name}")
     off = {k: r for (w, k), r in zip(pairs, done) if w == "off"}
     cand = {k: r for (w, k), r in zip(pairs, done) if w == "cand"}
-    details["nu_0.04_peak_beta_deg"] = {k: math.degrees(r.peak("beta")) for k, r in off.items()}
-    details["early_linear_growth_R2_at_0.0605"] = {k: linear_growth_r2(r, revolutions=20)[0]
-                                                   for k, r in cand.items()}
-    details["midspan_amplitude_mm_at_0.0605"] = {k: 1e3 * r.amplitude("U@0.5")
-                                                 for k, r in cand.items()}
-    ax = _axes(None, figsize=(7.5, 4.0))
+    details["nu_off"], details["nu_candidate"] = nu_off, nu_c
+    details["off_peak_beta_deg"] = {k: math.degrees(r.peak("beta")) for k, r in off.items()}
+    details["early_linear_growth_R2_at_candidate"] = {k: linear_growth_r2(r, revolutions=20)[0]
+                                                      for k, r in cand.items()}
+    details["midspan_amplitude_mm_at_candidate"] = {k: 1e3 * r.amplitude("U@0.5")
+                                                    for k, r in cand.items()}
+    res = CheckResult(
+        name="forced", case=case.name, models=list(c_small),
+        metrics={"peak_nu_1deg": p_small, "peak_nu_case_joint": p_nl},
+        tolerance="1 % in nu within a class", verdicts=verdicts, details=details,
+        summary=("1 deg joint peaks " + ", ".join(f"{k} {v:.5f}" for k, v in p_small.items())
+                 + "; case's joint non-linear peaks " + ", ".join(f"{k} {v:.5f}"
+                                                                 for k, v in p_nl.items())))
+    ax = _axes(None, figsize=(7.5, 4.2))
     for j, (k, v) in enumerate(c_small.items()):
         ax.plot(grid, np.array(v) * 10, "o-", ms=3, lw=1, color=f"C{j}",
-                label=f"1 deg joint x 10: {k} ({p_small[k]:.5f})")
+                label=f"1 deg joint x 10: {k} (peak {p_small[k]:.5f})")
     for j, (k, v) in enumerate(c_nl.items()):
         ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
-                label=f"10 deg joint: {k} ({p_nl[k]:.5f})")
-    ax.axvline(nu_c, color="k", ls=":", lw=0.8, label="paper candidate 0.0605")
-    ax.set_xlabel("speed ratio nu")
+                label=f"case's joint: {k} (peak {p_nl[k]:.5f})")
+    for ref, what in ((p_small["rigid-linear"], "1 deg"), (p_nl["rigid-nonlinear"], "case's joint")):
+        ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
+    ax.plot([], [], "s", color="0.85", label="tolerance: +-1 % around each reference peak")
+    for v in verdicts:
+        if v.counts and v.unit == "" and "bending" not in v.metric:
+            ax.axvline(v.value, color=_colour(v.passed), lw=0.8, ls=":")
+    if paper.machine(case) == "laboratory":
+        ax.axvline(nu_c, color="k", ls="-.", lw=0.8, label=f"paper candidate {nu_c}")
+    ax.set_xlabel("speed ratio nu (dotted: the compared peaks, green pass, red fail)")
     ax.set_ylabel("largest bearing-end displacement, 60 rev (mm)")
-    ax.set_title(f"{case.name}: forced resonance near nu_n2 / 2, Gamma = {g}", fontsize=9)
-    ax.legend(fontsize=6.5)
+    ax.set_title(f"{case.name}: forced resonance near nu_n2 / 2, Gamma = {g:.3g}", fontsize=9)
+    ax.legend(fontsize=6.5, loc="upper left")
     ax.grid(alpha=0.3)
-    fig = f"forced_{case.name}.png"
-    save(ax, out / fig)
-    return CheckResult(
-        name="forced", case=case.name, models=list(c_small), metrics={"peak_nu_1deg": p_small,
-                                                                      "peak_nu_case_joint": p_nl},
-        tolerance="1 % in nu within a class", passed=passed, paper=nu_c,
-        paper_agrees=_rel(p_small["rigid-linear"], nu_c) <= 0.01, figure=fig,
-        details={**details, "deviation": dev},
-        summary=("1 deg joint peaks " + ", ".join(f"{k} {v:.5f}" for k, v in p_small.items())
-                 + "; 10 deg joint non-linear peaks " + ", ".join(f"{k} {v:.5f}"
-                                                                 for k, v in p_nl.items())
-                 + f"; largest deviation {100 * max(dev.values()):.2f} %"))
-
-
-# ---- 7. flutter ------------------------------------------------------------------------------
-@check("flutter", cases=("laboratory", "automotive"))
-def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
-    """With C = 0 (straight joint) the rigid system flutters at every point; exudyn-rigid
-    must grow at the Floquet rate at a sample point (nu = 0.2, Gamma = 0.5 gamma_max),
-    tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps per revolution keep the
-    integrator's damping below 1 % of it). With the case's damping, at the four corners of
-    the practical box (the low-speed side taken at nu = 0.2 nu_n1) exudyn-rigid must decay
-    exactly where the Floquet engine says so (sign agreement)."""
-    sc = _straight(case)
-    und = sc.replace(cx=0.0, cy=0.0)
-    nu_s, g_s = 0.2, 0.5 * case.gamma_max
-    ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
-    m0 = make_multibody("exudyn-rigid", und)
-    nu_lo = 0.2 * natural_frequencies(RigidLinear(case)).nu_n[0]
-    corners = [(nu_lo, 0.0), (nu_lo, case.gamma_max), (case.nu_max, 0.0),
-               (case.nu_max, case.gamma_max)]
-    m = make_multibody("exudyn-rigid", sc)
-    # low speed: a few revolutions already span the zone-IV growth (0.4 per revolution)
-    done = simulate_all(
-        [Run(m0, nu_s, g_s, 200, (PERTURBATION, PERTURBATION),
-             default_settings(m0, steps_per_rev=1024))]
-        + [_growth_run("exudyn-rigid", m, nu, gam, 15 if nu < 0.05 else 60)
-           for nu, gam in corners], label=f"flutter {case.name}")
-    r0 = done[0]
-    meas = measured_growth(r0).growth_per_revolution
-    rows = []
-    for (nu, gam), res in zip(corners, done[1:]):
-        fq = float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
-        r, gm = _growth_of(res)
-        # a run that failed (e.g. outgrew its sanity bound) is a failure, never "unstable too"
-        rows.append({"nu": nu, "gamma": gam, "floquet": fq,
-                     "exudyn-rigid": gm.growth_per_revolution if r is not None else None,
-                     "agree": r is not None and (fq < 0) == (gm.growth_per_revolution < 0),
-                     **({"note": gm.note} if r is None else {})})
-    passed = _rel(meas, ref) <= 0.05 and all(r["agree"] for r in rows)
-    ax = _axes(None)
-    rev, env = envelope(r0)
-    ax.semilogy(rev, 1e3 * env, "C0-", lw=1, label=f"exudyn-rigid, C = 0: {meas:.3e}/rev")
-    ax.semilogy(rev, 1e3 * env[-2] * np.exp(ref * (rev - rev[-2])), "k--", lw=0.8,
-                label=f"Floquet {ref:.3e}/rev (slope)")
-    ax.set_xlabel("driving revolutions")
-    ax.set_ylabel("bearing-end displacement (mm)")
-    ax.set_title(f"{case.name}: undamped flutter at nu = {nu_s}, Gamma = {g_s:g}", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, which="both")
-    fig = f"flutter_{case.name}.png"
-    save(ax, out / fig)
-    unstable = [r for r in rows if r["floquet"] > 0]
-    return CheckResult(
-        name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
-        metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
-        tolerance="5 % of the undamped rate; sign agreement at the corners", passed=passed,
-        figure=fig, paper="damped: no flutter in the practical box",
-        paper_agrees=not unstable,
-        summary=(f"undamped growth {meas:.3e} against {ref:.3e} per revolution; corners "
-                 + ", ".join(f"({r['nu']:.3g}, {r['gamma']:g}): "
-                             + (f"{r['exudyn-rigid']:+.2e}" if r["exudyn-rigid"] is not None
-                                else "run failed") for r in rows)
-                 + ("" if not unstable else "; unstable corners lie in parametric zones")))
-
-
-# ---- the runner -------------------------------------------------------------------------------
-def applicable(name: str, case: Case) -> bool:
-    cases = CHECKS[name][1]
-    return cases is None or case.name in cases
-
-
-def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
-    if name not in CHECKS:
-        raise InputError(f"unknown check {name!r}; choose from {', '.join(CHECKS)}")
-    out.mkdir(parents=True, exist_ok=True)
-    t, start = time.perf_counter(), len(sweep.HISTORY)
-    res = CHECKS[name][0](case, out, quick)
-    res.seconds = time.perf_counter() - t
-    res.work = sweep.summarize(sweep.HISTORY[start:])
+    _mark(ax, res.passed)
+    res.figure = f"forced_{case.name}.png"
+    save(ax, out / res.figure)
     return res
 
 
-def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print):
+# ---- 7. flutter ------------------------------------------------------------------------------
+@check("flutter")
+def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
+    """With C = 0 (straight joint) the rigid system flutters at every point; exudyn-rigid
+    must grow at the Floquet rate at a sample point (nu = 3 nu_n1, Gamma = 0.5 gamma_max),
+    tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps per revolution keep the
+    integrator's damping below 1 % of it). With the case's damping, at the four corners of
+    the practical box (the low-speed side taken at nu = 0.2 nu_n1) exudyn-rigid must decay
+    exactly where the Floquet engine says so (sign agreement); a run that fails is a model
+    failure, never "unstable too"."""
+    sc = straight(case)
+    und = sc.replace(cx=0.0, cy=0.0)
+    nu1 = points.rest_frequencies(case)[0]
+    nu_s, g_s = 3.0 * nu1, 0.5 * case.gamma_max
+    ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
+    m0 = make_multibody("exudyn-rigid", und)
+    corners = [(0.2 * nu1, 0.0), (0.2 * nu1, case.gamma_max), (case.nu_max, 0.0),
+               (case.nu_max, case.gamma_max)]
+    m = make_multibody("exudyn-rigid", sc)
+    floquet_corners = [float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
+                       for nu, gam in corners]
+    done = simulate_all(
+        [Run(m0, nu_s, g_s, 200, (PERTURBATION, PERTURBATION),
+             default_settings(m0, steps_per_rev=1024), allow_failure=True)]
+        + [_growth_run("exudyn-rigid", m, nu, gam, *_corner_run(fq))
+           for (nu, gam), fq in zip(corners, floquet_corners)], label=f"flutter {case.name}")
+    r0 = done[0]
+    meas = None if isinstance(r0, Failed) else measured_growth(r0).growth_per_revolution
+    verdicts = [V.rel(f"undamped growth, nu = {nu_s:.4g}, Gamma = {g_s:.3g}: exudyn-rigid", meas,
+                      ref, 0.05, "Floquet rigid", unit="/rev", failure=_failure(r0))]
+    rows = []
+    for (nu, gam), res, fq in zip(corners, done[1:], floquet_corners):
+        r, gm = _growth_of(res, start_rev=CORNER_START_REV)
+        value = gm.growth_per_revolution if r is not None else None
+        verdicts.append(V.same_sign(f"corner nu = {nu:.4g}, Gamma = {gam:.3g}: exudyn-rigid growth",
+                                    value, fq, "Floquet rigid", unit="/rev", failure=_failure(res)))
+        rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": value,
+                     **({"note": gm.note} if r is None else {})})
+    unstable = [r for r in rows if r["floquet"] > 0]
+    if paper.machine(case):
+        verdicts.append(V.at_most("largest Floquet growth at the damped corners (paper: no "
+                                  "flutter in the practical box)",
+                                  max(r["floquet"] for r in rows), 0.0, unit="/rev", counts=False))
+    res = CheckResult(
+        name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
+        metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
+        tolerance="5 % of the undamped rate; sign agreement at the corners", verdicts=verdicts,
+        summary=(f"undamped growth {meas if meas is None else f'{meas:.3e}'} against {ref:.3e} "
+                 "per revolution; corners " + ", ".join(
+                     f"({r['nu']:.3g}, {r['gamma']:g}): "
+                     + (f"{r['exudyn-rigid']:+.2e}" if r["exudyn-rigid"] is not None
+                        else "run failed") for r in rows)
+                 + ("" if not unstable else "; unstable corners lie in parametric zones")))
+    import matplotlib.pyplot as plt
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [3, 2]})
+    if meas is not None:
+        rev, env = envelope(r0)
+        ax.semilogy(rev, 1e3 * env, "-", color=_colour(verdicts[0].passed), lw=1,
+                    label=f"exudyn-rigid, C = 0: {meas:.3e}/rev")
+        ax.semilogy(rev, 1e3 * env[-2] * np.exp(ref * (rev - rev[-2])), "k--", lw=0.8,
+                    label=f"Floquet {ref:.3e}/rev +-5 % (slope)")
+    ax.set_xlabel("driving revolutions")
+    ax.set_ylabel("bearing-end displacement (mm)")
+    ax.set_title(f"{case.name}: undamped flutter at nu = {nu_s:.4g}, Gamma = {g_s:.3g}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    _verdict_corners(ax2, rows, verdicts[1:5])
+    _mark(ax2, res.passed)
+    fig.tight_layout()
+    res.figure = f"flutter_{case.name}.png"
+    save(ax, out / res.figure)
+    return res
+
+
+CORNER_START_REV = 1.0  # the fit of a corner run opens after one revolution
+
+
+def _corner_run(rate: float):
+    """(revolutions, start amplitude) of a corner run: long enough to show its sign, short
+    and small enough not to outgrow the sanity bound. Where Floquet says it decays: 60
+    revolutions from 1e-5 rad. Where it grows: 8 e-folds, at least the 6 revolutions the
+    fit needs (10 periods after the first revolution, 7), at most 60; a growth too fast for
+    that (a light shaft's low-speed corner: 2.3 per revolution) starts smaller, so that it
+    ends near 1e-5 e^8 = 3e-2 rad (floor 1e-8 rad, where Newton's tolerance is still 1 %
+    of the forces)."""
+    if not rate > 0:
+        return 60, PERTURBATION
+    revs = int(np.clip(8.0 / rate, 7, 60))
+    return revs, max(1e-8, PERTURBATION * math.exp(-max(0.0, rate * revs - 8.0)))
+
+
+def _verdict_corners(ax, rows, verdicts):
+    """The corners: Floquet and exudyn-rigid growth side by side (same sign required)."""
+    x = np.arange(len(rows))
+    ax.bar(x - 0.18, [r["floquet"] for r in rows], width=0.35, color="C0", label="Floquet rigid")
+    ax.bar(x + 0.18, [r["exudyn-rigid"] or 0.0 for r in rows], width=0.35,
+           color=[_colour(v.passed) for v in verdicts], label="exudyn-rigid (green: same sign)")
+    for i, v in enumerate(verdicts):
+        if v.model_failure:
+            ax.annotate("failed", (i + 0.18, 0), fontsize=7, ha="center", color=FAIL_COLOUR)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_yscale("symlog", linthresh=1e-4)
+    ax.set_xticks(x)
+    ax.set_xticklabels([f"nu {r['nu']:.3g}\nGamma {r['gamma']:.2g}" for r in rows], fontsize=7)
+    ax.set_ylabel("growth per revolution")
+    ax.set_title("damped corners of the practical box", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3, axis="y")
+
+
+# ---- the runner -------------------------------------------------------------------------------
+def resolve(name: str) -> str:
+    name = ALIASES.get(name, name)
+    if name not in CHECKS:
+        raise InputError(f"--only: unknown check {name!r}; choose from {', '.join(CHECKS)}")
+    return name
+
+
+def applicability(name: str, case: Case) -> str | None:
+    """None when the check applies to the case, else the reason it cannot."""
+    chk = CHECKS[resolve(name)]
+    if chk.applies is None:
+        return None
+    try:
+        chk.applies(case)
+    except NotApplicable as exc:
+        return str(exc)
+    return None
+
+
+def not_applicable(name: str, case: Case, reason: str) -> CheckResult:
+    return CheckResult(name=name, case=case.name, models=[], metrics={}, tolerance="-",
+                       status="not applicable", reason=reason)
+
+
+def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
+    name = resolve(name)
+    why = applicability(name, case)
+    if why is not None:
+        return not_applicable(name, case, why)
+    out.mkdir(parents=True, exist_ok=True)
+    t, start = time.perf_counter(), len(sweep.HISTORY)
+    try:
+        res = CHECKS[name].run(case, out, quick)
+    except NotApplicable as exc:  # found out only once the check had its numbers
+        res = not_applicable(name, case, str(exc))
+    res.seconds = time.perf_counter() - t
+    res.work = sweep.summarize(sweep.HISTORY[start:])
+    res.reference = case.reference
+    return res
+
+
+def plan(cases, only=None):
+    """[(name, case, reason or None)] for every selected check on every case; InputError
+    when nothing would run (an empty plan is never a pass)."""
+    names = [resolve(n) for n in only] if only else list(CHECKS)
+    items = [(n, c, applicability(n, c)) for c in cases for n in names]
+    if not any(why is None for _, _, why in items):
+        reasons = "; ".join(f"{n} on {c.name}: {why}" for n, c, why in items)
+        raise InputError(f"validate: no check applies ({reasons or 'nothing selected'})")
+    return items
+
+
+class _Heartbeat:
+    """A line every ``every`` seconds while a check runs (a CI log must not go silent)."""
+
+    def __init__(self, progress, text, every=30.0):
+        self.progress, self.text, self.every = progress, text, every
+        self.stop = threading.Event()
+        self.t0 = time.perf_counter()
+        self.thread = threading.Thread(target=self._beat, daemon=True)
+
+    def _beat(self):
+        while not self.stop.wait(self.every):
+            self.progress(f"{self.text} still running ({time.perf_counter() - self.t0:.0f} s)")
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.thread.join()
+        return False
+
+
+def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
+              heartbeat: float = 30.0):
     """Run the checks on every case; writes report.md and results.json after each."""
-    only = list(only) if only else list(CHECKS)
-    for n in only:
-        if n not in CHECKS:
-            raise InputError(f"--only: unknown check {n!r}; choose from {', '.join(CHECKS)}")
+    items = plan(cases, only)
     out.mkdir(parents=True, exist_ok=True)
     results = []
-    plan = [(n, c) for c in cases for n in only if applicable(n, c)]
-    for i, (n, c) in enumerate(plan, 1):
-        progress(f"[validate {i}/{len(plan)}] {n} on {c.name} ...")
-        try:
-            r = run_check(n, c, out, quick)
-        except UjointError as exc:  # a solver that fails fails the check, loudly
-            r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
-                            passed=False, summary=f"the check could not run: {exc}")
+    runnable = [(n, c) for n, c, why in items if why is None]
+    k = 0
+    for n, c, why in items:
+        if why is not None:
+            r = not_applicable(n, c, why)
+            progress(f"[validate] {n} on {c.name}: not applicable ({why})")
+        else:
+            k += 1
+            tag = f"[validate {k}/{len(runnable)}] {n} on {c.name}"
+            progress(f"{tag} ...")
+            try:
+                with _Heartbeat(progress, tag, heartbeat):
+                    r = run_check(n, c, out, quick)
+            except UjointError as exc:  # a solver that fails fails the check, loudly
+                r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
+                                status="error", reason=f"the check could not run: {exc}")
+            progress(f"{tag}: {r.status if not r.failed else r.status.upper()} "
+                     f"({r.seconds:.0f} s)")
         results.append(r)
-        progress(f"[validate {i}/{len(plan)}] {n} on {c.name}: "
-                 f"{'pass' if r.passed else 'FAIL'} ({r.seconds:.0f} s)")
-        atomic_write(out / "results.json", json.dumps(_strict([asdict(x) for x in results]),
-                                                        indent=1, allow_nan=False))
-        atomic_write(out / "report.md", render(results, quick))
+        write_results(out, results, quick)
     return results
+
+
+def write_results(out: Path, results, quick):
+    doc = {"schema": SCHEMA, "quick": quick,
+           "summary": {s: sum(r.status == s for r in results)
+                       for s in ("pass", "fail", "error", "not applicable")},
+           "checks": [r.to_dict() for r in results]}
+    atomic_write(out / "results.json", json.dumps(_strict(doc), indent=1, allow_nan=False))
+    atomic_write(out / "report.md", render(results, quick))
+
+
+def load_results(path) -> dict:
+    """results.json back as a dict (schema checked)."""
+    doc = json.loads(Path(path).read_text())
+    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
+        raise InputError(f"{path}: not a ujoint validate results file of schema {SCHEMA}")
+    return doc
 
 
 def _strict(x):
     """The results as strict JSON: numpy scalars and arrays as Python values, a value that
-    is not finite as null (a note or the check's summary says why)."""
+    is not finite as null (a note, a verdict's failure or the check's summary says why)."""
     if isinstance(x, dict):
         return {str(k): _strict(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
@@ -751,44 +1118,74 @@ def _strict(x):
         return x
     if isinstance(x, complex):
         return {"re": _strict(x.real), "im": _strict(x.imag)}
-    return _jsonable(x)
-
-
-def _jsonable(x):
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.bool_):
-        return bool(x)
-    if isinstance(x, np.ndarray):
-        return x.tolist()
+    if isinstance(x, V.Verdict):
+        return _strict(x.to_dict())
     return str(x)
 
 
-def _fmt(v):
-    if isinstance(v, dict):
-        return "; ".join(f"{k}: {_fmt(x)}" for k, x in v.items())
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_fmt(x) for x in v) + "]"
-    if isinstance(v, (float, np.floating)):
-        return f"{v:.5g}"
-    return str(v)
+def _verdict_text(r: CheckResult) -> str:
+    if r.status == "pass":
+        return "pass"
+    if r.status == "not applicable":
+        return "n/a"
+    return f"**{r.status.upper()}**"
+
+
+def _paper_cell(v) -> str:
+    if v.model_failure:
+        return f"{v.metric}: model failure"
+    ref = f" (paper {float(v.reference):.4g})" if v.reference is not None else ""
+    return f"{v.metric} {float(v.value):.4g}{ref}"
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "/").replace("\n", " ")
 
 
 def render(results, quick) -> str:
-    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "",
-             "| check | case | models | metric per model | paper | tolerance | verdict | paper agrees | figure |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    """report.md: the one-screen summary first, then each check with its verdicts and figure."""
+    n = {s: sum(r.status == s for r in results) for s in ("pass", "fail", "error", "not applicable")}
+    head = (f"{n['pass']} passed, {n['fail']} failed, {n['error']} could not run, "
+            f"{n['not applicable']} not applicable")
+    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "", f"**{head}.**", "",
+             "| check | case | verdict | key figure (the verdict closest to failing, or why not run) | the paper |",
+             "|---|---|---|---|---|"]
     for r in results:
-        lines.append(f"| {r.name} | {r.case} | {', '.join(r.models)} | {_fmt(r.metrics)} | "
-                     f"{_fmt(r.paper) if r.paper is not None else '-'} | {r.tolerance} | "
-                     f"{'pass' if r.passed else '**FAIL**'} | "
-                     f"{'-' if r.paper_agrees is None else ('yes' if r.paper_agrees else 'no')} | "
-                     f"![]({r.figure}) |")
+        # the paper's column only for the paper's machines; another case's comparisons with
+        # the paper's formulas (eq 6) are in its details
+        pv = r.paper_verdicts if r.reference else []
+        ptxt = "-" if not pv else ("agrees" if r.paper_agrees else "differs") + ": " + "; ".join(
+            _paper_cell(v) for v in ([x for x in pv if not x.passed] or pv)[:2])
+        lines.append(f"| {r.name} | {r.case} | {_verdict_text(r)} | {_cell(r.key_figure())} | "
+                     f"{_cell(ptxt)} |")
     lines.append("")
     for r in results:
-        doc = CHECKS[r.name][0].__doc__ or ""
-        lines += [f"## {r.name} ({r.case}): {'pass' if r.passed else 'FAIL'}", "",
-                  " ".join(doc.split()), "", f"Result: {r.summary}", ""]
+        doc = CHECKS[r.name].doc if r.name in CHECKS else ""
+        lines += [f"## {r.name} ({r.case}): {_verdict_text(r)}", "", " ".join(doc.split()), ""]
+        if r.reason:
+            lines += [f"**{'Not applicable' if r.status == 'not applicable' else 'Reason'}:** "
+                      f"{r.reason}", ""]
+        if r.verdicts:
+            lines += ["| metric | value | reference | tolerance | deviation | verdict |",
+                      "|---|---|---|---|---|---|"]
+            for v in r.verdicts:
+                val = "model failure: " + (v.failure or "no value") if v.model_failure \
+                    else f"{float(v.value):.6g} {v.unit}"
+                refv = f"{v.reference_name} {float(v.reference):.6g}" if v.reference is not None \
+                    and math.isfinite(v.reference) else v.reference_name or "-"
+                tol = {"rel": lambda t: f"{100 * t:.3g} %", "abs": lambda t: f"{t:.3g} {v.unit}",
+                       "at_most": lambda t: f"<= {t:.3g}", "at_least": lambda t: f">= {t:.3g}",
+                       "same_sign": lambda t: "same sign"}[v.comparison](v.tolerance)
+                dev = "-" if v.deviation is None or v.comparison not in ("rel", "abs") else (
+                    f"{100 * v.deviation:.3g} %" if v.comparison == "rel" else f"{v.deviation:.3g}")
+                word = "pass" if v.passed else "**FAIL**"
+                if not v.counts:
+                    word = ("agrees" if v.passed else "differs") + " (paper, not counted)"
+                lines.append(f"| {_cell(v.metric)} | {_cell(val)} | {_cell(refv)} | {tol} | {dev} | "
+                             f"{word} |")
+            lines.append("")
+        if r.summary:
+            lines += [f"Result: {r.summary}", ""]
         if r.work.get("chunks"):
             w = r.work
             lines += [f"Work: {w['chunks']} chunks in {w['sweeps']} sweeps, {w['cached']} from "

@@ -87,8 +87,8 @@ def at_rest_eigen(model: ExudynModel):
     return built, ev, vec, _classify(built, vec, c)
 
 
-def natural_frequencies(model: ExudynModel, nu: float = 0.0, n_modes: int | None = None,
-                        include_axial_torsion: bool = False) -> FrequencyResult:
+def natural_frequencies(model: ExudynModel, nu: float = 0.0,
+                        n_modes: int | None = None) -> FrequencyResult:
     """Lateral natural frequencies at rest, ascending: ``n_modes`` of them (default: all
     lateral modes up to nu_n = 20, at most 2 for the rigid shaft). The first torsion and
     axial frequencies go into ``extras``."""

@@ -11,7 +11,8 @@ faster; see docs/multibody.md for why it was once unsafe and is not now).
 
 Failures are loud: a Newton failure, a non-finite state, a driven spin ratio outside the
 kinematically possible band ``[cos(theta), 1 / cos(theta)]`` (theta: the nominal joint
-angle plus the sanity bound on the shaft's own angle), or a bearing-end lateral
+angle plus the sanity bound on the shaft's own angle; widened by the lateral angular rates
+times sin(theta), which the tilted axis picks up), or a bearing-end lateral
 displacement beyond ``max_deflection`` (default l / 2, i.e. 30 deg) stops the run and
 raises :class:`ujoint.errors.SolverError` naming the case, the model and the simulated
 time. No partial result is returned as success.
@@ -100,22 +101,76 @@ def default_steps(model: ExudynModel, nu: float) -> int:
     return int(64 * math.ceil(max(256.0, per_rev) / 64.0))
 
 
+LAB_FORCE_SCALE = 803.6  # N, J Omega0^2 / l of the built-in laboratory case
+
+
 def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> StepSettings:
     """Settings chosen by the step and mesh study (docs/multibody.md); ``nu`` sets the step
     (:func:`default_steps`; 256 per revolution without it)."""
     steps = 256 if nu is None else default_steps(model, nu)
+    # The Newton tolerances below are in newtons, set on the laboratory shaft. A lighter
+    # machine has proportionally smaller forces (a 0.6 mm aluminium rod: 1/300 of the
+    # laboratory's force scale J Omega0^2 / l), where 1e-8 N is 10 % of its spring forces
+    # at the 1e-5 rad of a growth run and its measured flutter rate came out 10x low; so
+    # they shrink with the force scale (never grow: the heavier automotive tube was
+    # validated at them).
+    light = min(1.0, model.case.force_scale / LAB_FORCE_SCALE)
     if model.shaft == "rigid":
         # 1e-8 N: at nu = 2 the inertial residuals leave 1e-10 out of reach (Newton failed)
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-8)
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-8 * light)
     else:
         # One Jacobian per step: kept across steps, it fails the contraction test and costs
         # 6.6 iterations per step; rebuilt every iteration (full Newton), it costs 1.45x more
         # for the same answer. 1e-7 N is the tightest residual the beam reaches (1e-8 fails
         # under load). Looser tolerances (1e-5) are faster still but cost 25 % in accuracy at
         # the bending resonance.
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7, modified_newton=True,
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7 * light, modified_newton=True,
                             jacobian_every_step=True, sparse=True)
     return StepSettings(**{**base.__dict__, **changes})
+
+
+# Longest run (time steps) that :func:`check_run_length` lets through. The step is fixed
+# per revolution and :func:`default_steps` grows as 1 / nu, so a slow speed (nu = 1e-6)
+# asks for ~1e8 steps per revolution: days of computing that no-one meant. The limits
+# are generous, about 1.5-2 h of the beam at 32 elements and 10-20 min of the rigid shaft
+# (:data:`SECONDS_PER_STEP`). The CLI applies them; library callers (the validation suite,
+# the benchmarks) call :func:`simulate` directly and choose their own runs.
+MAX_STEPS = {"beam": 5_000_000, "rigid": 20_000_000}
+# Measured wall time per step (one core, lab case, default settings, Exudyn 1.13): rigid
+# 3e-5 s (nu = 1e-4) to 6e-5 s (nu = 0.05); beam a + b * elements with a = 1.7e-4 s,
+# b = 3.6e-5 s (2 200 steps/s at 8 elements, 750 at 32). Only for the estimate in messages.
+SECONDS_PER_STEP = {"rigid": (5e-5, 0.0), "beam": (1.7e-4, 3.6e-5)}
+
+
+def estimate_seconds(model: ExudynModel, steps: float) -> float:
+    """Rough wall time of ``steps`` time steps of ``model`` on one core."""
+    a, b = SECONDS_PER_STEP[model.shaft]
+    return steps * (a + b * (getattr(model, "elements", 0) if model.shaft == "beam" else 0))
+
+
+def check_run_length(model: ExudynModel, settings: StepSettings, revolutions: float,
+                     hint: str = "raise nu, run fewer revolutions or fewer steps_per_rev"
+                     ) -> int:
+    """Number of time steps of the run; :class:`InputError` (one line: the estimate, the
+    limit, ``hint``) when it exceeds :data:`MAX_STEPS`, before anything is built.
+
+    Called by the CLI, so that ``simulate --nu 1e-6`` refuses in a second instead of
+    running for days; library callers (the validation suite) choose their own runs."""
+    steps = int(round(settings.steps_per_rev * revolutions))
+    limit = MAX_STEPS[model.shaft]
+    if steps > limit:
+        raise InputError(f"{model.name}: {revolutions:g} revolutions at {settings.steps_per_rev}"
+                         f" steps per revolution is {steps:.3g} time steps (about "
+                         f"{_duration(estimate_seconds(model, steps))}), more than the limit "
+                         f"{limit:.0e}; {hint}")
+    return steps
+
+
+def _duration(seconds: float) -> str:
+    for unit, size in (("days", 86400.0), ("h", 3600.0), ("min", 60.0)):
+        if seconds >= size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds:.3g} s"
 
 
 @dataclass
@@ -219,6 +274,7 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
 
     theta = geo.joint_angle(c.alpha0, c.delta0) + math.asin(min(1.0, bound / l))
     lo, hi = math.cos(min(theta, 1.4)), 1.0 / math.cos(min(theta, 1.4))
+    s_theta = math.sin(min(theta, 1.4))
     trouble: list[str] = []  # the band applies to the joint end (for the beam: node 0)
     ovt = exu.OutputVariableType
     axis = built.sensors["_spin_axis"]
@@ -249,9 +305,14 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
             trouble.append(beyond(lateral, t_state))
             return False
         ratio = w[axis] / Omega
-        if not lo <= ratio <= hi:
+        # the joint end's own-axis rate is the Hooke ratio of its tilt plus the lateral
+        # rates projected on the tilted axis (at most |w_lateral| sin(theta)): a large,
+        # fast bounded response (30 deg at nu_n1) is not a failure
+        # (capped: a run that spins 10 % off the band is broken, whatever its wobble)
+        slack = min(0.1, math.hypot(*(w[i] for i in range(3) if i != axis)) / Omega * s_theta)
+        if not lo - slack <= ratio <= hi + slack:
             trouble.append(f"driven spin ratio {ratio:.6g} outside the kinematically possible "
-                           f"band [{lo:.4f}, {hi:.4f}] at t = {t_state:.6g} s")
+                           f"band [{lo - slack:.4f}, {hi + slack:.4f}] at t = {t_state:.6g} s")
             return False
         return True
 

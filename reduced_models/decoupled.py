@@ -35,16 +35,15 @@ that would exceed ``max_steps`` is named before any integration.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from ujoint.errors import InputError, SolverError
 
 from .floquet import FloquetResult, HillSystem, sorted_checked
 
-_NS = _dop.N_STAGES
-_A = np.ascontiguousarray(_dop.A[:_NS, :_NS])
-_B = np.ascontiguousarray(_dop.B)
-_C = np.ascontiguousarray(_dop.C[:_NS])
+from ._tableau import A as _A
+from ._tableau import B as _B
+from ._tableau import C as _C
+from ._tableau import N_STAGES as _NS
 ORDER = 8
 EPS_GAP = 0.05  # largest coupling / divisor allowed between clusters
 MAX_PASSES = 12

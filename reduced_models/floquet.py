@@ -36,14 +36,13 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from ujoint.errors import InputError, SolverError
 
-_NS = _dop.N_STAGES
-_A = np.ascontiguousarray(_dop.A[:_NS, :_NS])
-_B = np.ascontiguousarray(_dop.B)
-_C = np.ascontiguousarray(_dop.C[:_NS])
+from ._tableau import A as _A
+from ._tableau import B as _B
+from ._tableau import C as _C
+from ._tableau import N_STAGES as _NS
 ORDER = 8
 MAX_STEPS = 50_000  # per period; beyond this the point is too slow (nu far below the modes)
 CHUNK_BYTES = 16e6  # size of the stored stage accelerations per batch (fits the caches)

@@ -17,7 +17,9 @@ Labels (eqs 39-40): an interval whose centre is unstable already for the constan
 coefficient system (eqs 35-37) is ``flutter``; otherwise it is named after the lowest-order
 emanation point inside it, computed from the natural frequencies at Gamma = 0 and the
 interval's centre speed: principal ``nu_i / j``, sum ``(nu_i + nu_j) / 2k`` or difference
-``(nu_j - nu_i) / 2k`` (the nearest one if none lies inside). For the paper's two cases the paper's Roman numerals are added.
+``(nu_j - nu_i) / 2k`` (the nearest one if none lies inside). The paper's Roman numerals
+are not known here: ``comparisons.paper`` puts them on for a case that declares it is one of
+the paper's machines.
 """
 
 from __future__ import annotations
@@ -170,6 +172,7 @@ class ChartResult:
     liouville_max: float
     steps_max: int
     labels: list = field(default_factory=list)  # (label, nu_centre, gamma) for the plot
+    label_zones: list = field(default_factory=list)  # per label: its zone (kind, modes, ...) or None
 
     @property
     def tolerance(self) -> float:
@@ -231,6 +234,7 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
         for lo, hi in _runs(out.unstable[row], nus):
             info = label_interval(model, lo, hi, gammas[row])
             out.labels.append((info["label"], 0.5 * (lo + hi), float(gammas[row])))
+            out.label_zones.append(info)
         # a flutter region above the parametric zones (e.g. a bending pair under torque)
         top = int(np.nonzero(out.unstable.any(axis=1))[0][-1])
         if top != row and label_gamma is None:
@@ -238,6 +242,7 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
             for lo, hi in _runs(out.unstable[top], nus):
                 if growth_margin(model, 0.5 * (lo + hi), gammas[top]) > 0:
                     out.labels.append(("flutter", 0.5 * (lo + hi), float(gammas[at])))
+                    out.label_zones.append({"kind": "flutter", "modes": [], "order": 0})
     return out
 
 
@@ -265,10 +270,6 @@ def _runs(mask, nus):
 
 
 # ---------------------------------------------------------------------------------------
-ROMAN = {1: "I", 2: "II", 3: "III", 4: "IV", 5: "V", 6: "VI", 7: "VII", 8: "VIII", 9: "IX",
-         10: "X", 11: "XI"}
-
-
 def _candidates(nu_n, max_order=4):
     """Emanation points of eqs 39-40: (nu, kind, modes, order)."""
     out = []
@@ -282,34 +283,6 @@ def _candidates(nu_n, max_order=4):
                 out.append(((nu_n[i] + nu_n[k]) / (2 * o), "sum", (i + 1, k + 1), o))
                 out.append(((nu_n[k] - nu_n[i]) / (2 * o), "difference", (i + 1, k + 1), o))
     return out
-
-
-def paper_name(case_name: str, kind: str, modes, order: int):
-    """The paper's Roman numeral for a zone of the laboratory or automotive case, or None."""
-    if kind == "flutter":
-        return "XI" if case_name == "automotive" else None
-    if order != 1:
-        return None
-    table = {
-        ("principal", (1,)): 1, ("principal", (2,)): 2, ("sum", (1, 2)): 3,
-        ("difference", (1, 2)): 4,
-    }
-    # Rigid-flexible combinations come in close pairs (nu3 ~ nu4); the paper names a pair
-    # once. Laboratory: V, VI difference with nu2, nu1 (the lower two in nu), VII, VIII sum
-    # with nu1, nu2; IX, X principal of nu3, nu4. Automotive: V (nu3+nu1)/2, VI (nu4+nu2)/2.
-    if case_name == "laboratory":
-        table.update({("difference", (2, 3)): 5, ("difference", (2, 4)): 5,
-                      ("difference", (1, 3)): 6, ("difference", (1, 4)): 6,
-                      ("sum", (1, 3)): 7, ("sum", (1, 4)): 7,
-                      ("sum", (2, 3)): 8, ("sum", (2, 4)): 8,
-                      ("principal", (3,)): 9, ("principal", (4,)): 10})
-    elif case_name == "automotive":
-        table.update({("sum", (1, 3)): 5, ("sum", (1, 4)): 5, ("sum", (2, 3)): 6,
-                      ("sum", (2, 4)): 6})
-    else:
-        return None
-    n = table.get((kind, tuple(modes)))
-    return ROMAN[n] if n else None
 
 
 def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> dict:
@@ -331,16 +304,12 @@ def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> di
         sign = "+" if kind == "sum" else "-"
         text = f"(nu{modes[1]}{sign}nu{modes[0]})/{2 * order}" if kind == "difference" else \
             f"(nu{modes[0]}{sign}nu{modes[1]})/{2 * order}"
-    name = paper_name(model.case.name, kind, modes, order)
-    if kind != "flutter":
-        # overlapping zones (e.g. IX and X around nu3 ~ nu4) are named together
-        names = sorted({n for c in inside if c[3] == order
-                        for n in [paper_name(model.case.name, c[1], c[2], c[3])] if n},
-                       key=lambda n: list(ROMAN.values()).index(n))
-        if len(names) > 1:
-            name = "+".join(names)
-    return {"label": f"{name}: {text}" if name else text, "paper_name": name, "kind": kind,
-            "modes": list(modes), "order": order, "emanation_nu": float(nu_c)}
+    # the other emanation points of the same order inside (e.g. nu3/1 and nu4/1 when the two
+    # zones overlap), so that whoever names zones can name them together
+    coincident = [] if kind == "flutter" else [[c[1], list(c[2]), c[3]] for c in inside
+                                               if c[3] == order]
+    return {"label": text, "kind": kind, "modes": list(modes), "order": order,
+            "emanation_nu": float(nu_c), "coincident": coincident}
 
 
 @dataclass
@@ -399,7 +368,8 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         info = label_interval(model, lo, hi, gamma)
         intervals.append({
             "label": info["label"], "kind": info["kind"], "modes": info["modes"],
-            "paper_name": info["paper_name"], "nu_lo": float(lo), "nu_hi": float(hi),
+            "order": info["order"], "coincident": info["coincident"],
+            "nu_lo": float(lo), "nu_hi": float(hi),
             "width_rpm": float(model.case.rpm(hi - lo)),
             "emanation_nu": info["emanation_nu"],
             "crossing": multiplier_type(0.5 * (lo + hi)),

@@ -221,3 +221,13 @@ def test_methods_agree_from_the_cli():
         assert r.returncode == 0, r.stderr
         rho[method] = json.loads(r.stdout)["spectral_radius"]
     assert rho["hill"] == pytest.approx(rho["monodromy"], rel=1e-8)
+
+
+def test_cli_choices_are_the_model_packages_own():
+    """The CLI's engine and Exudyn model names are the packages' constants."""
+    from multibody.model import MODEL_NAMES
+    from reduced_models.stability import METHODS as ENGINE_METHODS
+    from ujoint import cli
+
+    assert cli.METHODS == ENGINE_METHODS
+    assert cli.EXUDYN_MODELS == MODEL_NAMES

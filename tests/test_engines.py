@@ -144,3 +144,15 @@ def test_zone_edges_hill_vs_monodromy(lab, automotive):
 def test_unknown_method(lab):
     with pytest.raises(InputError, match="unknown Floquet method"):
         floquet(RigidLinear(lab), 0.1, 0.0, method="magic")
+
+
+def test_the_dop853_tableau_satisfies_the_order_conditions():
+    """SciPy's private table, read in one place: a moved or changed table fails here (and
+    at import) rather than giving wrong multipliers."""
+    from reduced_models._tableau import N_STAGES, order_defects
+
+    assert N_STAGES == 12
+    assert max(order_defects().values()) < 1e-13
+    from reduced_models._tableau import A, B, C
+
+    assert max(order_defects(A, B * (1 + 1e-6), C).values()) > 1e-7  # the check can fail

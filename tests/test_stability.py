@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+
+from comparisons.paper import name_zones
 from scipy.optimize import brentq
 
 from reduced_models import FlexibleLinear, RigidLinear
@@ -45,11 +47,22 @@ def lab_zones_rigid(request):
     return zones(RigidLinear(load_case("lab")), 0.0008, 0.015, 0.15, n_scan=1201)
 
 
-def test_lab_zones_are_the_papers_four(lab_zones_rigid):
-    named = [iv["paper_name"] for iv in lab_zones_rigid.intervals if iv["paper_name"]]
+def test_lab_zones_are_the_papers_four(lab_zones_rigid, lab):
+    intervals = name_zones(lab, lab_zones_rigid.intervals)
+    named = [iv["paper_name"] for iv in intervals if iv["paper_name"]]
     assert named == ["IV", "I", "III", "II"]
-    kinds = {iv["paper_name"]: iv["kind"] for iv in lab_zones_rigid.intervals}
+    kinds = {iv["paper_name"]: iv["kind"] for iv in intervals}
     assert kinds == {"IV": "difference", "I": "principal", "III": "sum", "II": "principal", None: "sum"}
+
+
+def test_paper_names_only_for_a_case_that_declares_it(lab_zones_rigid, lab):
+    """The analysis knows no Roman numerals; a copy of the laboratory shaft that keeps the
+    name "laboratory" but does not declare ``reference`` gets none."""
+    assert all("paper_name" not in iv for iv in lab_zones_rigid.intervals)
+    assert not any(iv["label"].startswith(("I", "V")) for iv in lab_zones_rigid.intervals)
+    copy = lab.replace(reference=None)
+    assert copy.name == "laboratory"
+    assert all(iv["paper_name"] is None for iv in name_zones(copy, lab_zones_rigid.intervals))
 
 
 def test_zone_edges_are_roots(lab):
@@ -85,10 +98,11 @@ def test_rigid_and_flexible_principal_zones_agree(lab):
     printed: with the consistent span torque the bending pair flutters at this torque and
     the whole range is unstable (docs/torque.md)."""
     for lo, hi, name in ((0.06, 0.075, "I"), (0.113, 0.126, "II")):
-        er = [iv for iv in zones(RigidLinear(lab), 0.0008, lo, hi, n_scan=201).intervals
+        er = [iv for iv in name_zones(lab, zones(RigidLinear(lab), 0.0008, lo, hi,
+                                                 n_scan=201).intervals)
               if iv["paper_name"] == name]
-        ef = [iv for iv in zones(FlexibleLinear(lab, 2, torque_form="paper"), 0.0008, lo, hi,
-                                 n_scan=201).intervals
+        ef = [iv for iv in name_zones(lab, zones(FlexibleLinear(lab, 2, torque_form="paper"),
+                                                 0.0008, lo, hi, n_scan=201).intervals)
               if iv["paper_name"] == name]
         assert len(er) == len(ef) == 1
         assert ef[0]["nu_lo"] == pytest.approx(er[0]["nu_lo"], rel=0.02)
@@ -111,4 +125,6 @@ def test_chart_small_grid(lab):
     assert not ch.unstable[0].any()  # no torque, damped: stable
     assert ch.unstable[-1].any()  # zone I at Gamma = 0.001
     assert ch.liouville_max < 1e-8
-    assert any(lbl.startswith("I:") for lbl, _, _ in ch.labels)
+    assert any(lbl == "nu1/1" for lbl, _, _ in ch.labels)
+    from comparisons.paper import name_chart
+    assert any(lbl.startswith("I: nu1/1") for lbl, _, _ in name_chart(lab, ch).labels)

@@ -19,11 +19,22 @@ def out(tmp_path_factory):
     return tmp_path_factory.mktemp("validate")
 
 
+def _by_metric(r, text):
+    """The counted verdict whose metric is ``text`` (else the one that starts with it)."""
+    counted = [v for v in r.verdicts if v.counts]
+    (v,) = [v for v in counted if v.metric == text] or [
+        v for v in counted if v.metric.startswith(text)]
+    return v
+
+
 @pytest.mark.parametrize("case_name", ["lab", "automotive"])
 def test_frequencies_check(case_name, request, out):
     r = run_check("frequencies", request.getfixturevalue(case_name), out, quick=True)
-    assert r.passed, r.details["deviation"]
-    assert max(r.details["deviation"].values()) < 0.01
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert len([v for v in r.verdicts if v.counts]) == 6
+    assert {v.tolerance for v in r.verdicts if v.counts} == {0.01}  # not loosened
+    assert all(v.deviation < 0.01 for v in r.verdicts if v.counts)
+    assert r.paper_verdicts  # both are the paper's machines (reference = ...)
     assert (out / r.figure).stat().st_size > 0
 
 
@@ -36,32 +47,55 @@ def test_kinematics_check(lab, out):
         r.metrics["eq 6 mean offset (alpha0^2 + delta0^2)/2"], rel=0.05)
 
 
+def test_kinematics_not_applicable_with_a_large_polar_inertia(automotive, out):
+    r = run_check("kinematics", automotive, out, quick=True)
+    assert r.status == "not applicable" and "eta" in r.reason and not r.failed
+
+
 def test_growth_check(lab, out):
     r = run_check("growth", lab, out, quick=True)
-    assert r.passed, r.details["verdicts"]
-    zone1 = r.metrics["zone I"]
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert {(v.comparison, v.tolerance) for v in r.verdicts} == {("rel", 0.05), ("at_most", 0.0)}
+    zone1 = r.metrics["zone I (principal nu1)"]
     assert zone1["exudyn-rigid"] == pytest.approx(zone1["floquet rigid"], rel=0.01)
 
 
 def test_zone_edge_check(lab, out):
+    """Bisection on exudyn-rigid's growth sign finds the monodromy edges to 1e-4 (measured
+    1.2e-5 and 8e-6), from start points that do not know them."""
     r = run_check("zone-edge", lab, out, quick=True)
-    assert r.passed, r.details["deviation"]
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert all(v.deviation < 1e-4 for v in r.verdicts)
+    assert {v.tolerance for v in r.verdicts} == {2e-4}
+    nus = [s["nu"] for s in r.details["samples"]]
+    assert min(abs(x - v.reference) for x in nus for v in r.verdicts) > 0  # not placed on it
 
 
-def test_fig15_check(lab, out):
-    r = run_check("fig15", lab, out, quick=True)
-    assert r.passed
+def test_nonlinear_check(lab, out):
+    r = run_check("fig15", lab, out, quick=True)  # the former name still works
+    assert r.name == "nonlinear" and r.passed
+    assert _by_metric(r, "peak |gamma|: exudyn-rigid").tolerance == 0.10
+    assert _by_metric(r, "rigid-linear growth factor").tolerance == 100.0
     assert r.metrics["rigid-linear growth factor (150 rev)"] > 100
+    assert r.paper_verdicts and r.paper_agrees is False  # Fig 15's 43 deg: README
 
 
 def test_forced_check(lab, out):
     r = run_check("forced", lab, out, quick=True)
-    assert r.passed, r.details["deviation"]
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert {v.tolerance for v in r.verdicts if v.counts} == {0.01}
 
 
 def test_flutter_check(lab, out):
     r = run_check("flutter", lab, out, quick=True)
-    assert r.passed, r.metrics
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert r.verdicts[0].tolerance == 0.05
+    assert [v.comparison for v in r.verdicts[1:5]] == ["same_sign"] * 4
+
+
+def test_forced_not_applicable_to_a_straight_joint(lab, out):
+    r = run_check("forced", lab.replace(alpha0=0.0, delta0=0.0), out, quick=True)
+    assert r.status == "not applicable" and "straight" in r.reason
 
 
 def test_cli_writes_report_and_json(tmp_path):
@@ -71,13 +105,19 @@ def test_cli_writes_report_and_json(tmp_path):
                        timeout=600)
     assert p.returncode == 0, p.stderr
     doc = json.loads((tmp_path / "results.json").read_text())
-    # kinematics applies to the laboratory case only (see its docstring)
-    assert [(d["name"], d["case"]) for d in doc] == [
-        ("kinematics", "laboratory"), ("frequencies", "laboratory"), ("frequencies", "automotive")]
-    for d in doc:
-        assert {"name", "case", "passed", "metrics", "tolerance", "paper"} <= set(d)
+    assert doc["schema"] == "ujoint.validate/2"
+    assert [(d["name"], d["case"], d["status"]) for d in doc["checks"]] == [
+        ("kinematics", "laboratory", "pass"), ("frequencies", "laboratory", "pass"),
+        ("kinematics", "automotive", "not applicable"), ("frequencies", "automotive", "pass")]
+    assert doc["summary"] == {"pass": 3, "fail": 0, "error": 0, "not applicable": 1}
+    for d in doc["checks"]:
+        assert {"name", "case", "status", "verdicts", "paper", "key_figure", "metrics"} <= set(d)
     text = (tmp_path / "report.md").read_text()
-    assert "| kinematics | laboratory |" in text and "![kinematics]" in text
+    first = text.split("\n## ")[0]  # the summary screen: every check, its verdict
+    assert "| kinematics | laboratory | pass |" in first
+    assert "| kinematics | automotive | n/a |" in first and "eta" in first
+    assert "![kinematics]" in text
+    assert "3 of 3 checks passed (1 not applicable)" in p.stdout
 
 
 def test_cli_unknown_check_is_one_line_exit_2(tmp_path):
@@ -88,8 +128,8 @@ def test_cli_unknown_check_is_one_line_exit_2(tmp_path):
 
 
 def test_every_check_states_its_tolerance():
-    for name, (fn, _) in CHECKS.items():
-        assert fn.__doc__ and "olerance" in fn.__doc__, name
+    for name, chk in CHECKS.items():
+        assert chk.doc and "olerance" in chk.doc, name
 
 
 def test_pair_verdict_fails_where_it_should():

@@ -5,8 +5,10 @@ function's qualified name, the case contents (every field but the file it came f
 model's configuration, the settings and points of the task, the package version and a
 hash of the package's source files (so an edited solver never reuses an old answer).
 
-Entries are written atomically (a temporary file in the same directory, then
-``os.replace``), so a run killed at any moment leaves either a whole entry or none. Each
+Entries are written atomically (:func:`ujoint.paths.atomic_write`: a temporary file in
+the same directory, then ``os.replace``), so a run killed at any moment leaves either a
+whole entry or none. An entry that cannot be written (disk full) is reported once and the
+run goes on uncached: the cache saves time, it never decides a result. Each
 file carries a magic header and the SHA-256 of its payload; an entry that fails either
 check, or does not unpickle to the key it was stored under, is reported, deleted and
 recomputed, never trusted. Entries are pickles: the cache directory must be private to
@@ -21,12 +23,14 @@ import json
 import math
 import os
 import pickle
-import tempfile
 import warnings
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+
+from .errors import CacheWarning, InputError
+from .paths import atomic_write, check_writable_dir
 
 MAGIC = b"UJCACHE1"
 _DIGEST = 32
@@ -34,10 +38,28 @@ _DIGEST = 32
 
 def default_dir() -> Path:
     """``$UJOINT_CACHE_DIR``, else ``$XDG_CACHE_HOME/ujoint``, else ``~/.cache/ujoint``."""
+    return _default()[0]
+
+
+def _default():
+    """(folder, what names it in an error)."""
     if os.environ.get("UJOINT_CACHE_DIR"):
-        return Path(os.environ["UJOINT_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "ujoint"
+        return Path(os.environ["UJOINT_CACHE_DIR"]), "UJOINT_CACHE_DIR"
+    if os.environ.get("XDG_CACHE_HOME"):
+        return (Path(os.environ["XDG_CACHE_HOME"]) / "ujoint",
+                "cache folder ($XDG_CACHE_HOME/ujoint)")
+    return Path.home() / ".cache" / "ujoint", "cache folder (~/.cache/ujoint)"
+
+
+def resolve_dir(directory=None, what: str = "cache_dir") -> Path:
+    """The cache folder to use: ``directory`` (named ``what`` in errors, e.g.
+    ``--cache-dir``), else :func:`default_dir`; checked writable now
+    (:func:`ujoint.paths.check_writable_dir`), so that a bad ``$UJOINT_CACHE_DIR`` fails
+    in one line before a sweep rather than as an OSError after its first chunk."""
+    if directory:
+        return check_writable_dir(directory, what)
+    path, what = _default()
+    return check_writable_dir(path, what)
 
 
 @lru_cache(maxsize=1)
@@ -98,6 +120,9 @@ def task_key(fn, *parts) -> str:
     return hashlib.sha256(json.dumps(doc, separators=(",", ":")).encode()).hexdigest()
 
 
+_UNWRITABLE: set[str] = set()  # cache folders already warned about
+
+
 class Cache:
     """A directory of entries ``<key[:2]>/<key>.pkl``."""
 
@@ -116,7 +141,7 @@ class Cache:
         except FileNotFoundError:
             return False, None
         except OSError as exc:
-            warnings.warn(f"cache entry {p} unreadable ({exc}); recomputing", RuntimeWarning)
+            warnings.warn(f"cache entry {p} unreadable ({exc}); recomputing", CacheWarning)
             return False, None
         head = len(MAGIC) + _DIGEST
         ok = (len(blob) > head and blob[:len(MAGIC)] == MAGIC
@@ -128,26 +153,29 @@ class Cache:
             except Exception:  # a payload that passed the digest but does not load
                 ok = False
         if not ok:
-            warnings.warn(f"cache entry {p} is corrupt; deleted and recomputed", RuntimeWarning)
+            warnings.warn(f"cache entry {p} is corrupt; deleted and recomputed", CacheWarning)
             p.unlink(missing_ok=True)
             return False, None
         return True, value
 
-    def put(self, key: str, value) -> None:
+    def put(self, key: str, value) -> bool:
+        """Store ``value`` under ``key``; False (and one warning) when it cannot be written."""
         payload = pickle.dumps((key, value), protocol=pickle.HIGHEST_PROTOCOL)
         blob = MAGIC + hashlib.sha256(payload).digest() + payload
         p = self.path(key)
-        p.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=p.parent)
         try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(blob)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, p)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+            p.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
+            atomic_write(p, blob, mode=0o600)
+        except (OSError, InputError) as exc:
+            # the value is still returned to the caller: warn (once per folder), go on
+            if str(self.dir) not in _UNWRITABLE:
+                _UNWRITABLE.add(str(self.dir))
+                why = (str(exc) if isinstance(exc, InputError)
+                       else f"{p.parent}: {exc.strerror or exc}")
+                warnings.warn(f"cache {self.dir}: results are not being stored ({why}); "
+                              f"the run goes on without caching", CacheWarning)
+            return False
+        return True
 
     def count(self) -> int:
         """Number of entries on disk."""

@@ -21,11 +21,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from .errors import CaseError, InputError
+from .errors import CaseError, CaseWarning, InputError
 
 BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
 # the names the cases give themselves (every output prints these) are accepted too
@@ -68,6 +69,10 @@ _SCHEMA: dict[str, dict[str, bool]] = {
     "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True},
 }
 _TOP = ("name", "description")
+# A case may declare that it is one of the paper's machines (``reference = "..."``); only
+# such a case is compared with the paper's printed numbers (comparisons/paper.py holds them).
+# Its ``name`` is free text and never decides that.
+REFERENCES = ("mazzei1999-laboratory", "mazzei1999-automotive")
 # Optional [torque] table: how the transmitted torque loads the flexible shaft
 # (docs/torque.md). Strings, so they are checked apart from the numeric schema.
 TORQUE_FORMS = ("consistent", "paper")
@@ -89,6 +94,29 @@ _POSITIVE = {
     "operating_range.gamma_yield",
 }
 _NON_NEGATIVE = {"shaft.inner_radius", "shaft.material_damping_ratio", "bearing.kx", "bearing.ky", "bearing.cx", "bearing.cy"}
+
+# Plausible ranges (SI) that catch unit slips before any work: field -> (low, high, unit,
+# [(factor, unit the slip was probably in), ...]). A length of 1e-5 m makes the derived
+# groups overflow (Omega0 ~ 1/l^2); 207 "Pa" is 207 GPa; 7.83 "kg/m^3" is g/cm^3.
+# Bounds: 1 mm .. 1 km for a shaft; E from stiff polymers (1e8 Pa) past diamond (1.2e12);
+# density from foams (100 kg/m^3) past osmium (22 600).
+PLAUSIBLE = {
+    "shaft.length": (1e-3, 1e3, "m", "lengths are in metres (460 mm is 0.46)",
+                     [(1e-3, "mm"), (1e-2, "cm")]),
+    "shaft.youngs_modulus": (1e8, 1e13, "Pa", "the unit is Pa, not GPa (207 GPa is 2.07e11)",
+                             [(1e9, "GPa"), (1e6, "MPa")]),
+    "shaft.density": (100.0, 30000.0, "kg/m^3", "the unit is kg/m^3, not g/cm^3 (7.83 g/cm^3 "
+                      "is 7830)", [(1e3, "g/cm^3")]),
+}  # field -> (low, high, unit, the rule with an example, [(factor, slipped unit), ...])
+# A stated area_moment or inertia_ratio may differ from its geometric value (the paper's
+# laboratory values are 3 % off, on purpose: notes.md item 3): beyond CONSISTENCY it is
+# worth a warning, beyond a factor SLIP_FACTOR it is a unit slip (mm^4 for m^4 is 1e12).
+CONSISTENCY = 0.05
+SLIP_FACTOR = 10.0
+# outer_radius >= length * MAX_RADIUS_PER_LENGTH is a disc, not a shaft: radius in mm typed
+# as m. A length over MAX_SLENDERNESS outer radii is a wire: length in mm typed as m.
+MAX_RADIUS_PER_LENGTH = 0.5
+MAX_SLENDERNESS = 1e4
 
 
 @dataclass(frozen=True)
@@ -117,6 +145,7 @@ class Case:
     material_damping_ratio: float = 0.0
     torque_form: str = "consistent"
     load: str = "follower"
+    reference: str | None = None  # one of REFERENCES: this case is that machine of the paper
     source: str = field(default="<memory>", compare=False)
 
     # ---- geometry and inertia -------------------------------------------------------
@@ -209,6 +238,12 @@ class Case:
 
     def gamma_from_torque(self, torque):
         return torque / (2.0 * self.J * self.omega0**2)
+
+    @property
+    def force_scale(self) -> float:
+        """J Omega0^2 / l (N): the force unit of the rigid problem (a spring force at unit
+        angle is Kx~ of it); solver tolerances in newtons scale with it."""
+        return self.J * self.omega0**2 / self.length
 
     # ---- rigid groups (eqs 19-21) ----------------------------------------------------
     @property
@@ -335,7 +370,12 @@ def load_case(spec: str | Path) -> Case:
 
 
 def parse_case(text: str, source: str = "<string>") -> Case:
-    """Parse and validate TOML text; every error names ``source`` and the field."""
+    """Parse and validate TOML text; every error names ``source`` and the field.
+
+    Beyond types and signs, unit slips are caught before any work (:data:`PLAUSIBLE`,
+    :func:`_check_proportions`, :func:`_check_stated`): they are errors when the value
+    cannot be meant, and a :class:`CaseWarning` when a stated value merely disagrees with
+    the geometry."""
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -345,7 +385,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         raise CaseError(f"{source}: field '{fieldname}': {why}")
 
     for key in doc:
-        if key not in _TOP and key not in _SCHEMA and key != "torque":
+        if key not in _TOP and key not in _SCHEMA and key not in ("torque", "reference"):
             fail(key, "unknown key")
     torque = doc.get("torque", {})
     if not isinstance(torque, dict):
@@ -360,6 +400,12 @@ def parse_case(text: str, source: str = "<string>") -> Case:
             fail(key, "missing")
         if not isinstance(doc[key], str):
             fail(key, "must be a string")
+    if not doc["name"].strip():
+        fail("name", "must not be empty (every report and figure is named by it)")
+    reference = doc.get("reference")
+    if reference is not None and reference not in REFERENCES:
+        fail("reference", f"must be one of {', '.join(REFERENCES)} (or absent for a case that "
+             f"is not one of the paper's machines), got {reference!r}")
 
     values: dict[str, float] = {}
     for section, keys in _SCHEMA.items():
@@ -387,12 +433,16 @@ def parse_case(text: str, source: str = "<string>") -> Case:
                 fail(dotted, f"must be > 0, got {value!r}")
             if dotted in _NON_NEGATIVE and value < 0:
                 fail(dotted, f"must be >= 0, got {value!r}")
+            if dotted in PLAUSIBLE:
+                _check_plausible(dotted, value, fail)
             values[dotted] = value
 
     if not 0.0 <= values.get("shaft.poisson_ratio", 0.3) < 0.5:
         fail("shaft.poisson_ratio", f"must lie in [0, 0.5), got {values['shaft.poisson_ratio']!r}")
     if values["shaft.inner_radius"] >= values["shaft.outer_radius"]:
         fail("shaft.inner_radius", "must be smaller than shaft.outer_radius")
+    _check_proportions(values, fail)
+    stated_warnings = _check_stated(values, fail)
     for dotted in ("joint.alpha0_deg", "joint.delta0_deg"):
         if abs(values[dotted]) >= 45.0:
             fail(dotted, f"must lie in (-45, 45) degrees, got {values[dotted]!r}")
@@ -401,7 +451,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
             # A free end has a zero-frequency rigid mode that the eq 32-34 functions miss.
             fail(dotted, "must be > 0 (the shaft must rest on the bearing spring)")
 
-    return Case(
+    case = Case(
         name=doc["name"],
         description=doc["description"],
         length=values["shaft.length"],
@@ -415,6 +465,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         material_damping_ratio=values.get("shaft.material_damping_ratio", 0.0),
         torque_form=torque.get("form", "consistent"),
         load=torque.get("load", "follower"),
+        reference=reference,
         kx=values["bearing.kx"],
         ky=values["bearing.ky"],
         cx=values["bearing.cx"],
@@ -426,3 +477,85 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         gamma_yield=values["operating_range.gamma_yield"],
         source=source,
     )
+    _check_groups(case, source)
+    # warnings last: a case that is refused gets its one error line, nothing more
+    for fieldname, why in stated_warnings:
+        warnings.warn(f"{source}: field '{fieldname}': {why}", CaseWarning, stacklevel=2)
+    return case
+
+
+def _check_plausible(dotted, value, fail):
+    """Refuse a value outside :data:`PLAUSIBLE`, naming the unit and, when a common
+    slip (GPa for Pa, mm for m, g/cm^3 for kg/m^3) lands in range, what was meant."""
+    lo, hi, unit, rule, slips = PLAUSIBLE[dotted]
+    if lo <= value <= hi:
+        return
+    for factor, other in slips:
+        if lo <= value * factor <= hi:  # name the likely slip instead of the example
+            rule = f"{rule.split(' (')[0]}: if {value:g} is in {other}, write {value * factor:.6g}"
+            break
+    fail(dotted, f"{value:g} {unit} is outside the plausible range {lo:g} .. {hi:g} {unit}; "
+                 f"{rule}")
+
+
+def _check_proportions(values, fail):
+    """A shaft is long and thin: refuse a radius of half the length or more (radius in mm
+    typed as metres) and a length of more than MAX_SLENDERNESS radii (length in mm)."""
+    length, ro = values["shaft.length"], values["shaft.outer_radius"]
+    if ro >= MAX_RADIUS_PER_LENGTH * length:
+        hint = (f"; if {ro:g} is in mm, write {ro * 1e-3:.6g}"
+                if ro * 1e-3 < MAX_RADIUS_PER_LENGTH * length else "")
+        fail("shaft.outer_radius", f"{ro:g} m is not less than half of shaft.length "
+             f"({length:g} m): that is a disc, not a shaft (radii are in metres){hint}")
+    if length > MAX_SLENDERNESS * ro:
+        hint = (f"; if {length:g} is in mm, write {length * 1e-3:.6g}"
+                if length * 1e-3 >= PLAUSIBLE["shaft.length"][0] else "")
+        fail("shaft.length", f"{length:g} m is more than {MAX_SLENDERNESS:g} times "
+             f"shaft.outer_radius ({ro:g} m): that is a wire, not a shaft (lengths are in "
+             f"metres){hint}")
+
+
+def _geometric(values):
+    """The geometric area moment pi/4 (Ro^4 - Ri^4) and inertia ratio
+    3 (Ro^2 + Ri^2) / (2 l^2) of the case's radii (what Case uses when none is stated)."""
+    ro, ri, length = (values[f"shaft.{k}"] for k in ("outer_radius", "inner_radius", "length"))
+    return {"shaft.area_moment": (math.pi / 4.0 * (ro**4 - ri**4), "m^4",
+                                  "pi/4 (Ro^4 - Ri^4)",
+                                  "area_moment is in m^4 (1 mm^4 is 1e-12 m^4)"),
+            "shaft.inertia_ratio": (1.5 * (ro**2 + ri**2) / length**2, "",
+                                    "3 (Ro^2 + Ri^2) / (2 l^2)",
+                                    "inertia_ratio is Jz / J, dimensionless")}
+
+
+def _check_stated(values, fail):
+    """Compare a stated area_moment / inertia_ratio with the radii: off by more than a
+    factor SLIP_FACTOR is refused (a unit slip), by more than CONSISTENCY it is returned as
+    a warning (field, why) for the caller to issue once the case is known to be valid."""
+    found = []
+    for dotted, (geo, unit, formula, rule) in _geometric(values).items():
+        if dotted not in values:
+            continue
+        ratio = values[dotted] / geo
+        said = f"{values[dotted]:.4g}{' ' + unit if unit else ''}"
+        if not 1.0 / SLIP_FACTOR <= ratio <= SLIP_FACTOR:
+            fail(dotted, f"{said} is {ratio:.3g} times the {formula} = {geo:.4g} of the "
+                 f"radii: a unit slip? {rule}")
+        if abs(ratio - 1.0) > CONSISTENCY:
+            found.append((dotted, f"{said} differs by {100 * (ratio - 1):+.1f} % from "
+                          f"{formula} = {geo:.4g} of the radii (more than "
+                          f"{100 * CONSISTENCY:g} %); the stated value is used"))
+    return found
+
+
+def _check_groups(case: Case, source: str):
+    """Last line of defence: every derived group finite, so that no analysis starts from
+    (or overflows on) a case whose numbers are out of floating-point range."""
+    try:
+        groups = case.groups()
+    except (OverflowError, ZeroDivisionError, ValueError) as exc:
+        raise CaseError(f"{source}: the derived groups cannot be computed ({exc}); check the "
+                        f"units of the [shaft] and [bearing] fields (SI)") from None
+    bad = [k for k, v in groups.items() if not math.isfinite(v)]
+    if bad:
+        raise CaseError(f"{source}: derived group '{bad[0]}' is {groups[bad[0]]!r}; check the "
+                        f"units of the [shaft] and [bearing] fields (SI)")

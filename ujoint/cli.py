@@ -10,13 +10,16 @@ import argparse
 import json
 import math
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .cases import LOAD_TYPES, TORQUE_FORMS, builtin_names, load_case
 
-METHODS = ("monodromy", "hill", "dop853")  # reduced_models.stability.METHODS
+# reduced_models.stability.METHODS, spelled out so that a command does not pay the engines'
+# import (1.2 s) before parsing; tests/test_cli.py pins the two equal
+METHODS = ("monodromy", "hill", "dop853")
 from .errors import InputError, UjointError
 
 
@@ -133,7 +136,7 @@ def _case(args):
     return case
 
 
-EXUDYN_MODELS = ("exudyn-rigid", "exudyn-beam")
+from multibody.model import MODEL_NAMES as EXUDYN_MODELS  # noqa: E402 (cheap: no Exudyn yet)
 LINEAR_MODELS = ("rigid", "flexible", "fe")
 
 
@@ -213,16 +216,17 @@ def cmd_flutter(args):
         f"  nu = {nu:8.4f}  Gamma_f = " + (f"{g:.6f} ({case.torque(g):.4g} N m)" if np.isfinite(g) else "none")
         for nu, g in zip(r.nu, r.gamma_f)] + [f"  outside practical box: {r.outside_box()}"]
     if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        r.save(out / "flutter.npz")
-        from reduced_models.plotting import save
-        save(r.plot(), out / "flutter.png")
+        from .paths import npz_bytes, write_outputs
+        from .plotting import figure_bytes
+
+        write_outputs(args.out, {"flutter.npz": npz_bytes(r.save),
+                                 "flutter.png": figure_bytes(r.plot())},
+                      f"the flutter boundary of {case.name}, {args.model}")
     _emit(args, payload, lines)
 
 
 def _simulate_multibody(args, model):
-    from multibody.simulate import default_settings, simulate
+    from multibody.simulate import check_run_length, default_settings, simulate
 
     if args.stations:
         raise InputError("--stations is not available for the Exudyn models "
@@ -232,8 +236,12 @@ def _simulate_multibody(args, model):
                          "--steps-per-rev")
     changes = {"steps_per_rev": args.steps_per_rev} if args.steps_per_rev else {}
     initial = np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)
+    settings = default_settings(model, args.nu, **changes)
+    # refuse a run of days (steps per revolution grow as 1 / nu) before building anything
+    check_run_length(model, settings, args.revolutions,
+                     "raise --nu, lower --revolutions or set a smaller --steps-per-rev")
     return simulate(model, args.nu, args.gamma, args.revolutions, initial=tuple(initial),
-                    settings=default_settings(model, args.nu, **changes))
+                    settings=settings)
 
 
 def cmd_simulate(args):
@@ -261,15 +269,17 @@ def cmd_simulate(args):
 
 
 def _finish_simulate(args, case, r):
-    from .plotting import save
+    from .paths import npz_bytes, write_outputs
+    from .plotting import figure_bytes
 
     summary = r.summary()
     if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         stem = f"{case.name}_{args.model}_nu{args.nu:g}_G{args.gamma:g}"
-        r.save(out / f"{stem}.npz")
-        save(r.plot(), out / f"{stem}.png")
+        # a long run: if --out fails now, the files are rescued in the temp folder
+        write_outputs(args.out, {f"{stem}.npz": npz_bytes(r.save),
+                                 f"{stem}.png": figure_bytes(r.plot())},
+                      f"the {args.revolutions:g}-revolution run of {case.name}, {args.model} "
+                      f"at nu = {args.nu:g}, Gamma = {args.gamma:g}")
         summary["files"] = [f"{stem}.npz", f"{stem}.png"]
     _emit(args, summary, [f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}"
                           for k, v in summary.items()])
@@ -314,7 +324,10 @@ def cmd_zones(args):
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS)
     lo, hi = _span(args.nu, "nu")
+    from comparisons.paper import name_zones
+
     z = zones(model, args.gamma, lo, hi, n_scan=args.scan, method=args.method)
+    z.intervals = name_zones(case, z.intervals)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
     lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [
@@ -324,8 +337,10 @@ def cmd_zones(args):
 
 
 def cmd_chart(args):
-    from reduced_models.plotting import save
     from reduced_models.stability import chart
+
+    from .paths import npz_bytes, write_outputs
+    from .plotting import figure_bytes
 
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS)
@@ -335,12 +350,14 @@ def cmd_chart(args):
     from . import sweep
 
     start = len(sweep.HISTORY)
-    ch = chart(model, nus, gammas, method=args.method)
+    from comparisons.paper import name_chart
+
+    ch = name_chart(case, chart(model, nus, gammas, method=args.method))
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     stem = f"chart_{case.name}_{args.model}"
-    ch.save(out / f"{stem}.npz")
-    save(ch.plot(), out / f"{stem}.png")
+    # a sweep's worth of work: if --out fails now, the files are rescued in the temp folder
+    write_outputs(out, {f"{stem}.npz": npz_bytes(ch.save), f"{stem}.png": figure_bytes(ch.plot())},
+                  f"the {len(nus)} x {len(gammas)} chart of {case.name}, {args.model}")
     payload = {**ch.to_dict(), "case": case.name, "model": args.model,
                "files": [f"{stem}.npz", f"{stem}.png"],
                "sweep": sweep.summarize(sweep.HISTORY[start:])}
@@ -368,17 +385,18 @@ def cmd_reproduce(args):
 
 
 def cmd_validate(args):
-    from comparisons.validate import CHECKS, run_suite
+    from comparisons.validate import plan, run_suite
 
     cases = [load_case(c) for c in (args.case or ["lab"])]
-    for n in args.only or []:
-        if n not in CHECKS:
-            raise InputError(f"--only: unknown check {n!r}; choose from {', '.join(CHECKS)}")
+    plan(cases, args.only)  # unknown names and an empty plan fail before any work
     res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
                     progress=_progress_lines(args))
-    failed = [f"{r.name} ({r.case})" for r in res if not r.passed]
-    print(f"wrote {Path(args.out) / 'report.md'} and results.json: {len(res) - len(failed)} of "
-          f"{len(res)} checks passed" + (f"; failed: {', '.join(failed)}" if failed else ""))
+    failed = [f"{r.name} ({r.case})" for r in res if r.failed]
+    ran = [r for r in res if r.status != "not applicable"]
+    na = len(res) - len(ran)
+    print(f"wrote {Path(args.out) / 'report.md'} and results.json: {len(ran) - len(failed)} of "
+          f"{len(ran)} checks passed" + (f" ({na} not applicable)" if na else "")
+          + (f"; failed: {', '.join(failed)}" if failed else ""))
     if failed:
         raise SystemExit(1)
 
@@ -526,10 +544,12 @@ def build_parser():
 
 def _configure_sweeps(args):
     """Config file, then the command's flags; the CLI caches by default. A named scheduler
-    is contacted now, so an address that does not answer fails before any work."""
+    is contacted now, and the cache folder checked writable, so that an address that does
+    not answer or a bad folder fails before any work."""
     from . import config, sweep
 
-    settings = {"cache": True, **config.read_config()}
+    from_file = config.read_config()
+    settings = {"cache": True, **from_file}
     if getattr(args, "workers", None):
         settings["workers"] = args.workers
     if getattr(args, "scheduler", None):
@@ -542,6 +562,14 @@ def _configure_sweeps(args):
         settings["progress"] = False
     config.configure(**settings)
     cfg = config.current()
+    if cfg.cache and hasattr(args, "cache_dir"):  # a command that sweeps: its cache folder
+        from .cache import resolve_dir
+
+        # named as the user set it: the flag, the config file, else $UJOINT_CACHE_DIR
+        what = ("--cache-dir" if getattr(args, "cache_dir", None) else
+                f"cache_dir in {config.config_path()}" if from_file.get("cache_dir") else
+                "cache_dir setting")
+        resolve_dir(cfg.cache_dir, what)
     if cfg.scheduler:
         sweep.dask_client(cfg.scheduler, cfg.connect_timeout)
 
@@ -551,19 +579,56 @@ def main(argv=None) -> int:
     from . import config
 
     previous = config.current()
-    try:
-        _configure_sweeps(args)
-        args.func(args)
-    except UjointError as exc:
-        sys.stderr.write(f"ujoint: error: {exc}\n")
-        return 2
-    except KeyboardInterrupt:
-        sys.stderr.write("ujoint: interrupted; finished chunks are cached, run the same "
-                         "command again to resume\n")
-        return 130
-    finally:
-        config._restore(previous)
+    with warnings.catch_warnings():
+        _one_line_warnings()
+        try:
+            _check_output_dirs(args)
+            _configure_sweeps(args)
+            args.func(args)
+        except UjointError as exc:
+            sys.stderr.write(f"ujoint: error: {exc}\n")
+            return 2
+        except KeyboardInterrupt:
+            sys.stderr.write("ujoint: interrupted; finished chunks are cached, run the same "
+                             "command again to resume\n")
+            return 130
+        finally:
+            config._restore(previous)
     return 0
+
+
+# argparse dests of folders a command writes into, and how errors name them
+_OUTPUT_DIRS = {"out": "--out"}
+
+
+def _check_output_dirs(args):
+    """Every folder the command will write (``--out``) must be, or be creatable as, a
+    writable folder: checked before any work, so that a typo costs a second, not a sweep.
+    (The cache folder is checked in :func:`_configure_sweeps`, where it is known.)"""
+    from .paths import check_writable_dir
+
+    for dest, flag in _OUTPUT_DIRS.items():
+        if getattr(args, dest, None) is not None:
+            check_writable_dir(getattr(args, dest), flag)
+
+
+def _one_line_warnings():
+    """Inside ``catch_warnings``: warnings meant for the user (a suspicious case, a cache
+    that cannot be written) print as ``ujoint: warning: ...``, one line, no file and line
+    of the code; every other warning keeps Python's format."""
+    from .errors import USER_WARNINGS
+
+    default = warnings.showwarning
+    for category in USER_WARNINGS:
+        warnings.simplefilter("default", category)
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, USER_WARNINGS):
+            text = " ".join(str(message).split())
+            (file or sys.stderr).write(f"ujoint: warning: {text}\n")
+        else:
+            default(message, category, filename, lineno, file, line)
+    warnings.showwarning = show
 
 
 if __name__ == "__main__":  # pragma: no cover

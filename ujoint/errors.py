@@ -20,3 +20,18 @@ class InputError(UjointError, ValueError):
 
 class SolverError(UjointError, RuntimeError):
     """A numerical solver failed; the message says which and where."""
+
+
+class CaseWarning(UserWarning):
+    """A case that loads but looks wrong (a stated value that disagrees with the geometry);
+    the message names the source and the field. The CLI prints it as one line,
+    ``ujoint: warning: ...``, before any work."""
+
+
+class CacheWarning(RuntimeWarning):
+    """A cache entry that is corrupt, unreadable or cannot be stored; the run goes on
+    (recomputing, or without caching). A RuntimeWarning, as these always were."""
+
+
+# warnings meant for the user, not the developer: the CLI prints them as one line each
+USER_WARNINGS = (CaseWarning, CacheWarning)

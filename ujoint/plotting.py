@@ -47,9 +47,26 @@ def plot_response(result, names=None, ax=None, label=None):
     return ax
 
 
-def save(ax, path):
-    ax.figure.savefig(path, dpi=120)
+def figure_bytes(ax, fmt="png") -> bytes:
+    """The figure of ``ax`` rendered to bytes (and closed), for
+    :func:`ujoint.paths.atomic_write`."""
+    import io
+
     import matplotlib.pyplot as plt
 
-    plt.close(ax.figure)
+    buf = io.BytesIO()
+    try:
+        ax.figure.savefig(buf, format=fmt, dpi=120)
+    finally:
+        plt.close(ax.figure)
+    return buf.getvalue()
+
+
+def save(ax, path):
+    """Save the figure atomically (a killed run never leaves half a PNG; a failed write is
+    one line naming the file); the format follows the suffix."""
+    from .paths import atomic_write
+
+    atomic_write(path, figure_bytes(ax, (str(path).rsplit(".", 1)[-1] if "." in str(path)
+                                         else "png")))
     return path

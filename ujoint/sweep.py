@@ -34,7 +34,7 @@ import time
 from dataclasses import dataclass
 
 from . import config, progress
-from .cache import Cache, default_dir, task_key
+from .cache import Cache, resolve_dir, task_key
 from .errors import InputError, SolverError
 
 
@@ -180,7 +180,9 @@ def run(fn, chunks, *, common=(), label="sweep") -> list:
     t0 = time.perf_counter()
     cfg = config.current()
     chunks = list(chunks)
-    cache = Cache(cfg.cache_dir or default_dir()) if cfg.cache else None
+    # checked here too (the CLI checks first, naming its flag): a library call with a bad
+    # $UJOINT_CACHE_DIR fails in one line before the first chunk
+    cache = Cache(resolve_dir(cfg.cache_dir, "cache_dir setting")) if cfg.cache else None
     keys = [task_key(fn, list(common), c) for c in chunks] if cache is not None else [None] * len(chunks)
     out: list = [None] * len(chunks)
     todo = []

@@ -1,0 +1,190 @@
+"""Where the checks look: operating points derived from the case itself.
+
+Every check of :mod:`comparisons.validate` takes its points from the case's own analysis:
+its natural frequencies at rest (the rigid model), its parametric zones (the rigid model's
+monodromy matrix, classified by kind and modes, never by the paper's numerals) at torques
+taken from its operating range, and its practical box (``nu_max``, ``gamma_max``). A case
+that declares it is one of the paper's machines (``reference = ...``, :mod:`comparisons.paper`)
+is looked at where the paper looked (its section 6 torque, Fig 15, section 8), so that its
+results can be set beside the paper's; no other case ever sees a paper number.
+
+Each function returns its points or raises :class:`NotApplicable` with the reason, which
+the report prints in place of the check.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+from reduced_models import RigidLinear
+from reduced_models.frequencies import natural_frequencies
+from reduced_models.stability import zones
+from ujoint.cases import Case
+
+from . import paper
+
+
+class NotApplicable(Exception):
+    """The check has nothing to compare on this case; the message says why."""
+
+
+# 0.4 gamma_max: the laboratory's 0.00084 (paper: 0.0008), the automotive's 0.0002 (the paper's)
+GROWTH_SHARE = 0.4
+# a quarter of that for the non-linear and forced responses (the paper: 0.0002 on the
+# laboratory, where it looks at Fig 15 and section 8)
+RESPONSE_SHARE = 0.25
+
+
+def straight(case: Case) -> Case:
+    return case.replace(alpha0=0.0, delta0=0.0)
+
+
+def rest_frequencies(case: Case):
+    """nu_n1, nu_n2 of the rigid model at rest (the case's two rigid-like modes)."""
+    return tuple(float(x) for x in natural_frequencies(RigidLinear(case)).nu_n[:2])
+
+
+def growth_gamma(case: Case) -> float:
+    """The torque of the growth and zone-edge checks: the paper's section 6 torque for its
+    machines, else GROWTH_SHARE of the case's gamma_max."""
+    m = paper.machine(case)
+    return paper.SECTION6_GAMMA[m] if m else GROWTH_SHARE * case.gamma_max
+
+
+def response_gamma(case: Case) -> float:
+    m = paper.machine(case)
+    if m == "laboratory":
+        return paper.FORCED["gamma"]
+    return RESPONSE_SHARE * growth_gamma(case)
+
+
+def emanation_points(case: Case):
+    """First-order emanation points of the rigid model at rest (eqs 39-40), sorted:
+    ``{(kind, modes): nu}``."""
+    n1, n2 = rest_frequencies(case)
+    return {("difference", (1, 2)): 0.5 * (n2 - n1), ("principal", (1,)): n1,
+            ("sum", (1, 2)): 0.5 * (n1 + n2), ("principal", (2,)): n2}
+
+
+def zone_title(case: Case, kind: str, modes) -> str:
+    """``principal nu1`` etc., with the paper's numeral for its machines (``zone I``)."""
+    modes = tuple(modes)
+    text = {("principal", (1,)): "principal nu1", ("principal", (2,)): "principal nu2",
+            ("sum", (1, 2)): "sum (nu1+nu2)/2",
+            ("difference", (1, 2)): "difference (nu2-nu1)/2"}.get((kind, modes), f"{kind} {modes}")
+    name = paper.zone_name(paper.machine(case), kind, modes, 1)
+    return f"zone {name} ({text})" if name else text
+
+
+@lru_cache(maxsize=32)
+def _rigid_zones(case: Case, gamma: float):
+    n1, n2 = rest_frequencies(case)
+    return zones(RigidLinear(case), gamma, 0.5 * n1, 1.15 * n2, n_scan=2001).intervals
+
+
+def rigid_zones(case: Case, gamma: float) -> dict:
+    """The straight-joint rigid model's first-order zones at ``gamma`` between 0.5 nu_n1
+    and 1.15 nu_n2: ``{(kind, modes): interval}`` (principal 1, sum 1+2, principal 2, as
+    far as they are open at this torque)."""
+    out = {}
+    for iv in _rigid_zones(straight(case), float(gamma)):
+        key = (iv["kind"], tuple(iv["modes"]))
+        if iv["order"] == 1 and key in emanation_points(case) and key not in out:
+            out[key] = iv
+    return out
+
+
+def zone(case: Case, gamma: float, kind="principal", modes=(1,)) -> dict:
+    z = rigid_zones(case, gamma).get((kind, tuple(modes)))
+    if z is None:
+        nu_e = emanation_points(case)[(kind, tuple(modes))]
+        around = [iv for iv in _rigid_zones(straight(case), float(gamma))
+                  if iv["nu_lo"] <= nu_e <= iv["nu_hi"]]
+        why = (f"it has merged with its neighbours into one band nu = {around[0]['nu_lo']:.4g}.."
+               f"{around[0]['nu_hi']:.4g}" if around else "damping keeps it closed at this torque")
+        raise NotApplicable(f"the rigid model has no separate {zone_title(case, kind, modes)} "
+                            f"zone at Gamma = {gamma:.3g}: {why}")
+    return z
+
+
+def growth_points(case: Case, gamma: float) -> dict:
+    """Centres of the open zones (principal nu1, sum, principal nu2) and the stable
+    midpoints between neighbours that do not touch: ``{label: nu}``."""
+    z = rigid_zones(case, gamma)
+    order = [("principal", (1,)), ("sum", (1, 2)), ("principal", (2,))]
+    open_ = [k for k in order if k in z]
+    if not open_:
+        raise NotApplicable(f"no parametric zone of the rigid model is open at Gamma = "
+                            f"{gamma:.3g}")
+    pts = {zone_title(case, *k): 0.5 * (z[k]["nu_lo"] + z[k]["nu_hi"]) for k in open_}
+    for a, b in zip(open_, open_[1:]):
+        if z[a]["nu_hi"] < z[b]["nu_lo"]:
+            pts[f"stable between {zone_title(case, *a).split(' (')[0]} and "
+                f"{zone_title(case, *b).split(' (')[0]}"] = 0.5 * (z[a]["nu_hi"] + z[b]["nu_lo"])
+    return pts
+
+
+EDGE_START_FRACTIONS = (0.04, 0.08, 0.15, 0.25)
+
+
+def edge_brackets(case: Case, gamma: float):
+    """Start of the zone-edge search of the principal nu1 zone, placed from the rest
+    frequency alone, never from the reference edges: ``(inner, lower candidates, upper
+    candidates)`` with inner = nu_n1 and candidates nu_n1 (1 -+ f) for f in
+    EDGE_START_FRACTIONS, nearest first (the search starts from the nearest one the model
+    under test finds stable). Not applicable when the rigid model's zone is not open or
+    reaches past the outermost candidates (it merges with its neighbours at this torque)."""
+    n1 = rest_frequencies(case)[0]
+    z = zone(case, gamma)
+    f = EDGE_START_FRACTIONS
+    if not (z["nu_lo"] > n1 * (1 - f[-1]) and z["nu_hi"] < n1 * (1 + f[-1])):
+        raise NotApplicable(f"the principal nu1 zone at Gamma = {gamma:.3g} "
+                            f"({z['nu_lo']:.4g}..{z['nu_hi']:.4g}) reaches past nu_n1 +-"
+                            f"{100 * f[-1]:.0f} %: its edges cannot be bracketed apart from "
+                            "the neighbouring zones")
+    if not z["nu_lo"] < n1 < z["nu_hi"]:
+        raise NotApplicable(f"nu_n1 = {n1:.4g} lies outside the principal nu1 zone "
+                            f"({z['nu_lo']:.4g}..{z['nu_hi']:.4g}) at Gamma = {gamma:.3g}")
+    return n1, [n1 * (1 - x) for x in f], [n1 * (1 + x) for x in f]
+
+
+def nonlinear_point(case: Case):
+    """(nu, Gamma) of the non-linear response check: Fig 15's point for the paper's
+    laboratory; otherwise the centre of the principal nu1 zone at the response torque."""
+    if paper.machine(case) == "laboratory":
+        return paper.FIG15["nu"], paper.FIG15["gamma"]
+    g = response_gamma(case)
+    z = zone(case, g)
+    return 0.5 * (z["nu_lo"] + z["nu_hi"]), g
+
+
+def forced_points(case: Case):
+    """(Gamma, nu_off, nu_candidate) of the forced-response check: section 8's for the
+    paper's laboratory; otherwise nu_n2 / 2 (the rigid model at rest) and 0.66 of it."""
+    if case.alpha0 == 0.0 and case.delta0 == 0.0:
+        raise NotApplicable("the joint is straight (alpha0 = delta0 = 0): nothing forces the "
+                            "shaft (the forcing is proportional to the joint angles)")
+    if paper.machine(case) == "laboratory":
+        return paper.FORCED["gamma"], paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
+    nu_c = 0.5 * rest_frequencies(case)[1]
+    return response_gamma(case), 0.66 * nu_c, nu_c
+
+
+# the kinematics check compares the driven spin with the ratio of the undeflected joint;
+# above this polar inertia ratio the shaft needs a torque to follow the spin fluctuation,
+# tilts on its bearing and the spin moves off that ratio by more than the tolerance
+KINEMATICS_ETA_MAX = 1e-3
+
+
+def kinematics_applies(case: Case):
+    if case.eta > KINEMATICS_ETA_MAX:
+        raise NotApplicable(
+            f"polar inertia ratio eta = {case.eta:.3g} > {KINEMATICS_ETA_MAX:g}: following the "
+            "spin fluctuation takes a torque that tilts the shaft on its bearing, so the "
+            "driven spin is not the undeflected joint's ratio (2.9e-5 off for the automotive "
+            "tube, 15x the 2e-6 tolerance): physics, not error")
+
+
+def fmt_nu(nu: float) -> str:
+    return f"{nu:.5g}" if math.isfinite(nu) else str(nu)

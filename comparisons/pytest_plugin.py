@@ -1,0 +1,51 @@
+"""pytest plugin (entry point ``ujoint``): run cross-model tests on your own case files.
+
+Options: ``--ujoint-case PATH`` (repeatable; a TOML file or a built-in name), or the ini
+setting ``ujoint_cases`` (a list, paths relative to the ini file's folder). The fixture
+``ujoint_case`` is parametrized over them (one test per case, its id the case's name); with
+neither given it is the built-in laboratory case. See :mod:`comparisons.testing`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def pytest_addoption(parser):
+    group = parser.getgroup("ujoint", "cross-model checks on your own cases")
+    group.addoption("--ujoint-case", action="append", default=[], metavar="PATH",
+                    help="case file (TOML) or built-in name for the ujoint_case fixture "
+                         "(repeatable)")
+    parser.addini("ujoint_cases", "case files for the ujoint_case fixture", type="linelist",
+                  default=[])
+
+
+def _specs(config):
+    given = list(config.getoption("ujoint_case") or [])
+    if given:
+        return given
+    root = Path(str(config.inipath)).parent if config.inipath else Path.cwd()
+    ini = [str(root / p) if not Path(p).is_absolute() and (root / p).exists() else p
+           for p in config.getini("ujoint_cases")]
+    return ini or ["lab"]
+
+
+def pytest_generate_tests(metafunc):
+    if "ujoint_case" not in metafunc.fixturenames:
+        return
+    from ujoint.cases import load_case
+    from ujoint.errors import UjointError
+
+    cases = []
+    for spec in _specs(metafunc.config):
+        try:
+            cases.append(load_case(spec))
+        except UjointError as exc:  # a bad case file is a usage error, named once
+            raise _usage(exc) from None
+    metafunc.parametrize("ujoint_case", cases, ids=[c.name for c in cases], scope="session")
+
+
+def _usage(exc):
+    import pytest
+
+    return pytest.UsageError(f"--ujoint-case: {exc}")

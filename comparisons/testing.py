@@ -1,0 +1,146 @@
+"""Cross-model assertions for a user's own pytest suite.
+
+Each helper takes a case (a :class:`ujoint.cases.Case`, a built-in name or a TOML path) and
+raises ``AssertionError`` with the numbers (metric, value, reference, deviation, tolerance)
+when the models disagree. The named checks of ``ujoint validate`` are available one by one
+(:func:`assert_check`: ``frequencies``, ``kinematics``, ``growth``, ``zone-edge``,
+``nonlinear``, ``forced``, ``flutter``), with the same points (derived from the case) and
+tolerances as the suite; the finer helpers compare two models at a point you choose.
+
+A check that does not apply to the case (e.g. ``forced`` on a straight joint) skips the
+test with the reason when run under pytest (``skip_not_applicable=True``), else fails.
+
+The pytest plugin (:mod:`comparisons.pytest_plugin`, installed with the package) adds
+``--ujoint-case PATH`` (repeatable) and the ``ujoint_case`` fixture, parametrized over the
+given cases, so that one test file runs on every driveline you pass::
+
+    from comparisons.testing import assert_check, assert_frequencies
+
+    def test_rigid_models_agree(ujoint_case):
+        assert_frequencies(ujoint_case, "exudyn-rigid", "rigid-linear", modes=2)
+
+    def test_zone_edges(ujoint_case, tmp_path):
+        assert_check("zone-edge", ujoint_case, out=tmp_path)
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from multibody import make_model as make_multibody
+from multibody.frequencies import natural_frequencies as multibody_frequencies
+from reduced_models import FlexibleLinear, RigidLinear
+from reduced_models.frequencies import natural_frequencies
+from reduced_models.stability import floquet
+from ujoint.cases import Case, load_case
+from ujoint.errors import InputError
+
+from . import verdicts as V
+from .validate import CHECKS, _growth_of, _growth_run, growth_revolutions, resolve, run_check
+from .runs import simulate_all
+
+REDUCED = ("rigid-linear", "flexible")
+MULTIBODY = ("exudyn-rigid", "exudyn-beam")
+
+
+def _case(case) -> Case:
+    return case if isinstance(case, Case) else load_case(case)
+
+
+def _fail_unless(verdicts, what):
+    bad = [v for v in verdicts if v.counts and not v.passed]
+    if bad:
+        raise AssertionError(f"{what}: " + "; ".join(v.describe() for v in bad))
+
+
+def assert_check(name: str, case, quick: bool = True, out=None, skip_not_applicable=True):
+    """Run the named check of ``ujoint validate`` on ``case``; AssertionError listing every
+    failed verdict. Returns the :class:`comparisons.validate.CheckResult`."""
+    case = _case(case)
+    name = resolve(name)
+    out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix=f"ujoint-{name}-"))
+    r = run_check(name, case, out, quick=quick)
+    if r.status == "not applicable":
+        if skip_not_applicable:
+            import pytest
+
+            pytest.skip(f"{name} on {case.name}: {r.reason}")
+        raise AssertionError(f"{name} on {case.name}: not applicable: {r.reason}")
+    if r.status == "error":
+        raise AssertionError(f"{name} on {case.name}: {r.reason}")
+    _fail_unless(r.verdicts, f"{name} on {case.name}")
+    return r
+
+
+def _frequencies(case, label, modes, terms=4, elements=64):
+    if label == "rigid-linear":
+        return natural_frequencies(RigidLinear(case)).nu_n[:modes]
+    if label == "flexible":
+        return natural_frequencies(FlexibleLinear(case, terms)).nu_n[:modes]
+    if label == "exudyn-rigid":
+        return multibody_frequencies(make_multibody(label, case)).nu_n[:modes]
+    if label == "exudyn-beam":
+        return multibody_frequencies(make_multibody(label, case, elements=elements,
+                                                    beam_theory="rayleigh"), n_modes=modes).nu_n
+    raise InputError(f"model must be one of {', '.join(REDUCED + MULTIBODY)}, got {label!r}")
+
+
+def assert_frequencies(case, model: str, reference: str, modes: int = 2, rtol: float = 0.01):
+    """Natural frequencies at rest of ``model`` against ``reference``, mode by mode (the
+    lowest ``modes``), relative tolerance ``rtol``. Returns the verdicts."""
+    case = _case(case)
+    a, b = _frequencies(case, model, modes), _frequencies(case, reference, modes)
+    if len(a) < modes or len(b) < modes:
+        raise AssertionError(f"{model} / {reference}: fewer than {modes} modes")
+    vs = [V.rel(f"nu_n{i + 1}: {model}", float(a[i]), float(b[i]), rtol, reference)
+          for i in range(modes)]
+    _fail_unless(vs, f"frequencies on {case.name}")
+    return vs
+
+
+def assert_growth(case, nu: float, gamma: float, model: str = "exudyn-rigid",
+                  rtol: float = 0.05, revolutions: float | None = None, straight: bool = True):
+    """Growth per revolution measured on a time response of ``model`` (exudyn-rigid or
+    rigid-linear, 1e-5 rad start) against the rigid model's Floquet rate at (nu, gamma);
+    where Floquet says stable the response must decay. ``straight``: the joint angles set
+    to zero (no forcing, as the validate growth check). Returns the verdict."""
+    case = _case(case)
+    if straight:
+        case = case.replace(alpha0=0.0, delta0=0.0)
+    ref = float(floquet(RigidLinear(case), nu, gamma).growth_per_revolution()[0])
+    if revolutions is None:
+        revolutions = growth_revolutions(ref)
+    m = RigidLinear(case) if model == "rigid-linear" else make_multibody(model, case)
+    (res,) = simulate_all([_growth_run(model, m, nu, gamma, revolutions)], label="assert_growth")
+    r, g = _growth_of(res)
+    fail = None if r is not None else g.note
+    metric = f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model}"
+    v = (V.rel(metric, g.growth_per_revolution, ref, rtol, "Floquet rigid", unit="/rev",
+               failure=fail) if ref > 0 else
+         V.at_most(metric + " (must decay)", g.growth_per_revolution, 0.0, unit="/rev",
+                   failure=fail))
+    _fail_unless([v], f"growth on {case.name}")
+    return v
+
+
+def assert_zone_edges(case, out=None):
+    """Edges of the principal nu1 zone by bisection on exudyn-rigid against the monodromy
+    edges (the validate zone-edge check)."""
+    return assert_check("zone-edge", case, out=out)
+
+
+def assert_forced_resonance(case, quick: bool = True, out=None):
+    return assert_check("forced", case, quick=quick, out=out)
+
+
+def assert_nonlinear_amplitude(case, quick: bool = True, out=None):
+    return assert_check("nonlinear", case, quick=quick, out=out)
+
+
+def assert_flutter(case, out=None):
+    return assert_check("flutter", case, out=out)
+
+
+__all__ = ["assert_check", "assert_frequencies", "assert_growth", "assert_zone_edges",
+           "assert_forced_resonance", "assert_nonlinear_amplitude", "assert_flutter", "CHECKS"]

@@ -1,0 +1,51 @@
+"""Docs that cannot drift: the README's headline numbers against a reviewed golden file.
+
+``tests/golden/headline.json`` holds each number and the text the README prints for it
+(written by ``tests/golden/regenerate.py``). This test recomputes every number: it fails
+when one moves beyond its printed precision (half a unit of its last printed digit, or
+1e-9 relative, whichever is larger) and when the README no longer prints the file's text.
+"""
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "golden"))
+
+GOLDEN = json.loads((ROOT / "tests" / "golden" / "headline.json").read_text())
+
+
+def _half_unit(printed: str) -> float:
+    """Half a unit of the last digit of the first number in ``printed``."""
+    m = re.search(r"-?\d+\.(\d+)", printed)
+    return 0.5 * 10.0 ** -len(m.group(1)) if m else 0.5
+
+
+@pytest.fixture(scope="module")
+def fresh():
+    from headline import compute
+
+    return compute()
+
+
+def test_the_golden_file_covers_what_compute_gives(fresh):
+    assert set(fresh) == set(GOLDEN)
+
+
+@pytest.mark.parametrize("key", sorted(GOLDEN))
+def test_headline_number_has_not_moved(key, fresh):
+    value, printed = fresh[key]
+    want = GOLDEN[key]
+    tol = max(_half_unit(want["printed"]), 1e-9 * abs(want["value"]))
+    assert value == pytest.approx(want["value"], abs=tol), (key, value, want)
+    assert printed == want["printed"], (key, printed, want["printed"])
+
+
+@pytest.mark.parametrize("key", sorted(GOLDEN))
+def test_readme_prints_the_golden_number(key):
+    readme = (ROOT / "README.md").read_text()
+    assert GOLDEN[key]["printed"] in readme, (key, GOLDEN[key]["printed"])
