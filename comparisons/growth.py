@@ -56,6 +56,13 @@ def measured_growth(result, names=RIGID_LIKE, start_rev: float = 3.0) -> Measure
     Z = z[:, idx]
     Z = Z / np.maximum(np.std(Z, axis=1, keepdims=True), 1e-300)
     X, Y = Z[:, :-1], Z[:, 1:]
+    # every period weighs the same (the map is linear, so scaling a pair (x_k, x_k+1) leaves
+    # it unchanged): unweighted, a response grown 150x is fitted by its last periods alone,
+    # where one mode dominates and the other directions hold only the multibody model's
+    # 1e-6 noise; their multipliers were then arbitrary (0.094 against 0.038 per revolution
+    # for a principal zone whose envelope grows at 0.038)
+    w = 1.0 / np.maximum(np.linalg.norm(X, axis=0), 1e-300)
+    X, Y = X * w, Y * w
     M, *_ = np.linalg.lstsq(X.T, Y.T, rcond=1e-10)
     M = M.T
     res = float(np.linalg.norm(Y - M @ X) / np.linalg.norm(Y))

@@ -159,6 +159,20 @@ def nonlinear_point(case: Case):
     return 0.5 * (z["nu_lo"] + z["nu_hi"]), g
 
 
+def resonance_speed(model, mode: int) -> float:
+    """The speed nu at which the joint's 2 nu excitation meets mode ``mode`` (0-based) of
+    ``model`` at that speed: 2 nu = nu_n(nu), by fixed-point iteration from the rest
+    frequency (the gyroscopic shift with speed is small: 1.5 % for the automotive tube,
+    1e-4 for the laboratory rod, so a few iterations converge to 1e-10)."""
+    nu = 0.5 * float(natural_frequencies(model).nu_n[mode])
+    for _ in range(50):
+        new = 0.5 * float(natural_frequencies(model, nu).nu_n[mode])
+        if abs(new - nu) <= 1e-12 * nu:
+            return new
+        nu = new
+    return nu
+
+
 def forced_points(case: Case):
     """(Gamma, nu_off, nu_candidate) of the forced-response check: section 8's for the
     paper's laboratory; otherwise nu_n2 / 2 (the rigid model at rest) and 0.66 of it."""
@@ -166,9 +180,38 @@ def forced_points(case: Case):
         raise NotApplicable("the joint is straight (alpha0 = delta0 = 0): nothing forces the "
                             "shaft (the forcing is proportional to the joint angles)")
     if paper.machine(case) == "laboratory":
-        return paper.FORCED["gamma"], paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
-    nu_c = 0.5 * rest_frequencies(case)[1]
-    return response_gamma(case), 0.66 * nu_c, nu_c
+        pts = paper.FORCED["gamma"], paper.FORCED["nu_off"], paper.FORCED["nu_candidate"]
+    else:
+        nu_c = 0.5 * rest_frequencies(case)[1]
+        pts = response_gamma(case), 0.66 * nu_c, nu_c
+    _forced_is_stable(case, pts[0])
+    return pts
+
+
+# the speeds the forced check sweeps, as fractions of the resonance speed (validate.forced)
+FORCED_SPAN = (-0.09, 0.015)
+
+
+def _forced_is_stable(case: Case, gamma: float):
+    """The resonance curves measure the largest response over 60 revolutions from rest; where
+    the rigid model is parametrically unstable inside the swept speeds, that measures the
+    growth, not the forced resonance (the automotive tube: its principal nu1 zone, opened by
+    the 10 / 10 deg joint, lies at 0.0362..0.0366, inside the sweep around nu_n2 / 2 =
+    0.0371), so the check does not apply."""
+    import numpy as np
+
+    from reduced_models.stability import floquet
+
+    centre = resonance_speed(RigidLinear(case), 1)
+    nus = centre * (1 + np.linspace(FORCED_SPAN[0], FORCED_SPAN[1], 41))
+    g = floquet(RigidLinear(case), nus, gamma).growth_per_revolution()
+    if np.any(g > 0):
+        bad = nus[g > 0]
+        raise NotApplicable(
+            f"the rigid model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
+            f"(growth up to {g.max():.3g} per revolution at Gamma = {gamma:.3g}), inside the "
+            f"speeds swept around the resonance nu = {centre:.4g}: the largest response over "
+            "60 revolutions would measure that growth, not the forced resonance")
 
 
 # the kinematics check compares the driven spin with the ratio of the undeflected joint;

@@ -32,10 +32,11 @@ from multibody.frequencies import natural_frequencies as multibody_frequencies
 from multibody.simulate import default_settings
 from multibody.simulate import simulate as simulate_multibody
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
+from reduced_models.flutter import growth_margin
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.multipliers import multipliers
-from reduced_models.stability import chart, floquet, zones
+from reduced_models.stability import chart, floquet
 from ujoint import sweep
 from ujoint.cases import Case
 from ujoint.errors import InputError, UjointError
@@ -148,6 +149,13 @@ def _mark(ax, passed: bool, text: str = ""):
             bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.85})
 
 
+def _finish(ax, res, out: Path, stem: str):
+    """PASS / FAIL on the figure, and save it as ``<stem>_<case>.png`` into the result."""
+    _mark(ax, res.passed)
+    res.figure = f"{stem}_{res.case}.png"
+    save(ax, out / res.figure)
+
+
 def _colour(ok):
     return PASS_COLOUR if ok else FAIL_COLOUR
 
@@ -206,9 +214,7 @@ def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: hides nothing
     ax.grid(alpha=0.3, axis="y")
-    _mark(ax, res.passed)
-    res.figure = f"frequencies_{case.name}.png"
-    save(ax, out / res.figure)
+    _finish(ax, res, out, "frequencies")
     w = V.worst(verdicts)
     res.summary = f"largest model-model deviation {100 * w.deviation:.3f} % ({w.metric})" \
         if w.deviation is not None else w.describe()
@@ -260,9 +266,7 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
                  f" (max error: exact {e_exact:.1e} of 2e-6 allowed; eq 6 {e6:.1e})", fontsize=9)
     ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
-    _mark(ax, res.passed)
-    res.figure = f"kinematics_{case.name}.png"
-    save(ax, out / res.figure)
+    _finish(ax, res, out, "kinematics")
     return res
 
 
@@ -350,9 +354,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     pairs = {}
     if not quick:
         pairs = _beam_pairs(case, sc, gamma)
-        for key, row in pairs.items():
-            if row.get("verdict") is not None:
-                verdicts.append(row.pop("verdict"))
+        verdicts += [row["verdict"] for row in pairs.values() if row.get("verdict") is not None]
     res = CheckResult(
         name="growth", case=case.name, models=["floquet"] + list(models)
         + (["flexible (consistent)", "exudyn-beam"] if pairs else []),
@@ -364,6 +366,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     res.summary = "all models agree" if res.passed else "disagreements: " + "; ".join(failed)
     res.figure = _growth_figure(case, out, gamma, [v for v in verdicts if v.unit == "/rev"],
                                 pairs, res.passed)
+    for row in pairs.values():  # the verdicts are in res.verdicts; the rows keep the numbers
+        row.pop("verdict", None)
     return res
 
 
@@ -505,13 +509,12 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
     form's and the unmeasured rows marked."""
     import matplotlib.pyplot as plt
 
-    beam = [r["verdict"] for r in pairs.values() if r.get("verdict") is not None] if pairs else []
-    ncol = 2 if pairs else 1
-    fig, axes = plt.subplots(1, ncol, figsize=(7.5 * ncol, 4.4), squeeze=False)
+    nrow = 2 if pairs else 1
+    fig, axes = plt.subplots(nrow, 1, figsize=(10.0, 4.6 * nrow), squeeze=False)
     _verdict_panel(axes[0, 0], rigid_verdicts, "growth per revolution",
                    f"{case.name}: rigid models against Floquet, Gamma = {gamma:.3g}")
     if pairs:
-        ax = axes[0, 1]
+        ax = axes[1, 0]
         keys = list(pairs)
         _verdict_panel(ax, [pairs[k]["verdict"] for k in keys if pairs[k].get("verdict")],
                        "growth per second (1/s)",
@@ -521,10 +524,10 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
                 color="0.4", ms=7, label="flexible, paper form (not a reference)")
         skipped = [k for k in keys if not pairs[k].get("verdict")]
         if skipped:
-            ax.text(0.01, 0.02, "not measured: " + "; ".join(skipped), transform=ax.transAxes,
-                    fontsize=6, color="0.35")
+            ax.text(0.01, 0.02, "not measured (see the report): " + "; ".join(skipped),
+                    transform=ax.transAxes, fontsize=6.5, color="0.35", wrap=True)
         ax.legend(fontsize=7)
-    _mark(axes[0, -1], passed)
+    _mark(axes[0, 0], passed)
     fig.tight_layout()
     name = f"growth_{case.name}.png"
     save(axes[0, 0], out / name)
@@ -627,11 +630,12 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
                  "samples": [{"nu": a, "growth_per_revolution": b} for a, b in sorted(samples)]},
         summary=("; ".join(v.describe() for v in verdicts)))
     width = iv["nu_hi"] - iv["nu_lo"]
-    ch = chart(RigidLinear(sc), np.linspace(iv["nu_lo"] - 0.6 * width, iv["nu_hi"] + 0.6 * width,
-                                            126), np.linspace(0.0, 1.5 * gamma, 61))
+    ch = paper.name_chart(case, chart(RigidLinear(sc), np.linspace(
+        iv["nu_lo"] - 0.6 * width, iv["nu_hi"] + 0.6 * width, 126), np.linspace(0.0, 1.5 * gamma, 61)))
     good = [(a, gamma, b > 0) for a, b in samples if b is not None]
     ax = ch.plot(points=good)
     ax.axhline(gamma, color="k", lw=0.5, ls=":")
+    ax.plot([], [], "ko", ms=4, label=f"exudyn-rigid runs ({len(good)}): dots grew, open squares decayed")
     for k, v in zip(("lower", "upper"), verdicts):
         ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if k == "lower" else None)
         if edges is not None:
@@ -640,9 +644,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
         ax.axvspan(ref[k] - EDGE_TOLERANCE, ref[k] + EDGE_TOLERANCE, color="C0", alpha=0.15,
                    label=f"tolerance +-{EDGE_TOLERANCE:g}" if k == "lower" else None)
     ax.legend(fontsize=7, loc="upper left")
-    _mark(ax, res.passed)
-    res.figure = f"zone_edge_{case.name}.png"
-    save(ax, out / res.figure)
+    _finish(ax, res, out, "zone_edge")
     return res
 
 
@@ -732,21 +734,29 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
                  fontsize=9)
     ax.legend(fontsize=7, loc="lower right")
     ax.grid(alpha=0.3)
-    _mark(ax, res.passed)
-    res.figure = f"nonlinear_{case.name}.png"
-    save(ax, out / res.figure)
+    _finish(ax, res, out, "nonlinear")
     return res
 
 
 # ---- 6. forced resonance at nu_n / 2 ---------------------------------------------------------
 def _peak_location(nus, amps):
-    """Parabola through the largest sample and its neighbours."""
+    """Parabola through the largest sample and its neighbours; None when the largest
+    sample is at an end of the grid (the peak is not bracketed: no location to compare)."""
     i = int(np.argmax(amps))
     if 0 < i < len(nus) - 1:
         c = np.polyfit(nus[i - 1:i + 2], amps[i - 1:i + 2], 2)
         if c[0] < 0:
             return float(-c[1] / (2 * c[0]))
-    return float(nus[i])
+    return None
+
+
+def _peak_verdict(metric, peaks, model, reference, reference_name=None):
+    """Relative 1 % verdict of one model's peak location against another's; a peak that
+    the grid does not bracket is a failure that says so."""
+    why = [f"{k}'s peak is at the edge of the grid (not bracketed)" for k in (model, reference)
+           if peaks[k] is None]
+    return V.rel(metric, peaks[model], peaks[reference], 0.01, reference_name or reference,
+                 failure="; ".join(why) or None)
 
 
 def _curves(models, grid, g, revs, name="U@1", label="resonance"):
@@ -757,6 +767,10 @@ def _curves(models, grid, g, revs, name="U@1", label="resonance"):
                              label=label))
     curves = {k: [1e3 * next(done).peak(name) for _ in grid] for k in keys}
     return curves, {k: _peak_location(grid, np.array(v)) for k, v in curves.items()}
+
+
+def _nu(v):
+    return "not bracketed" if v is None else f"{v:.5f}"
 
 
 def _forced_models(case, quick):
@@ -776,7 +790,8 @@ def _forced_applies(case):
 @check("forced", applies=_forced_applies)
 def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     """Section 8: resonance curves (largest bearing-end displacement over 60 revolutions
-    from rest) around nu_n2 / 2 from the reduced linear and non-linear rigid models and
+    from rest) around the resonance 2 nu = nu_n2(nu) (nu_n2 at that speed, so the gyroscopic
+    shift is in) from the reduced linear and non-linear rigid models and
     exudyn-rigid (full suite: also the flexible model and exudyn-beam, 16 elements), and
     around nu_n3 / 2 (full suite) from the flexible model and the beam, at a quarter of the
     growth torque (the paper's laboratory: its Gamma = 0.0002). Not applicable to a
@@ -788,39 +803,43 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     (tolerance 1 % in nu; rigid and flexible nu_n2 differ by 0.45 % on the laboratory): at a
     1/1 deg joint (linear regime) every model's peak against the linear rigid model's; at
     the case's joint the two non-linear models (same fixed-axis bearing law) against each
-    other. Peaks are located by a parabola through the largest sample and its neighbours.
+    other. Peaks are located by a parabola through the largest sample and its neighbours; a
+    peak at an end of the grid is not bracketed and fails its verdict.
     Also reported: the small response at 0.66 nu_n2 / 2, the early linear growth at
     nu_n2 / 2 (R^2 of a straight line through the per-revolution peaks, first 20
     revolutions) and mid-span amplitudes (paper 0.70 flexible, 0.23 rigid, 0.53 static)."""
     g, nu_off, nu_c = points.forced_points(case)
     revs = 60
-    nu2 = natural_frequencies(RigidLinear(case)).nu_n[1]
     small = case.replace(alpha0=math.radians(1.0), delta0=math.radians(1.0))
-    grid = nu2 / 2 * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
+    # the resonance where 2 nu meets nu_n2 at that speed (gyroscopic shift included: -1.5 %
+    # for the automotive tube, whose peak fell off a grid centred on nu_n2 / 2 at rest)
+    centre = points.resonance_speed(RigidLinear(case), 1)
+    grid = centre * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
     c_small, p_small = _curves(_forced_models(small, quick), grid, g, revs,
                                label=f"resonance 1 deg {case.name}")
-    grid_nl = nu2 / 2 * (1 + np.linspace(-0.09, 0.01, 6 if quick else 11))
+    grid_nl = centre * (1 + np.linspace(points.FORCED_SPAN[0], 0.01, 6 if quick else 11))
     nl_models = {k: v for k, v in _forced_models(case, True).items() if k != "rigid-linear"}
     c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
-    verdicts = [V.rel(f"peak nu, 1 deg joint: {k}", v, p_small["rigid-linear"], 0.01,
-                      "rigid-linear") for k, v in p_small.items() if k != "rigid-linear"]
-    verdicts.append(V.rel("peak nu, case's joint: exudyn-rigid", p_nl["exudyn-rigid"],
-                          p_nl["rigid-nonlinear"], 0.01, "rigid-nonlinear"))
+    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", p_small, k, "rigid-linear")
+                for k in p_small if k != "rigid-linear"]
+    verdicts.append(_peak_verdict("peak nu, case's joint: exudyn-rigid", p_nl, "exudyn-rigid",
+                                  "rigid-nonlinear"))
     details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": c_small,
                "peaks_1deg": p_small, "grid_case_joint": grid_nl.tolist(),
                "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
     if not quick:
-        nu3 = natural_frequencies(FlexibleLinear(case, 3)).nu_n[2]
-        grid3 = nu3 / 2 * (1 + np.linspace(-0.012, 0.012, 5))
+        grid3 = points.resonance_speed(FlexibleLinear(case, 3), 2) * (
+            1 + np.linspace(-0.012, 0.012, 5))
         c3, p3 = _curves({"flexible": FlexibleLinear(small, 3),
                           "exudyn-beam": make_multibody("exudyn-beam", small, elements=16)},
                          grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
-        verdicts.append(V.rel("peak nu, bending, 1 deg joint: exudyn-beam", p3["exudyn-beam"],
-                              p3["flexible"], 0.01, "flexible"))
+        verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
+                                      "exudyn-beam", "flexible"))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
     if paper.machine(case) == "laboratory":
         verdicts.append(V.rel("peak nu, 1 deg joint: rigid-linear", p_small["rigid-linear"], nu_c,
-                              0.01, "the paper's candidate nu_n2/2", counts=False))
+                              0.01, "the paper's candidate nu_n2/2", counts=False,
+                              failure=None if p_small["rigid-linear"] else "not bracketed"))
     mb = make_multibody("exudyn-rigid", case)
     at = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
           "exudyn-rigid": mb, "flexible": FlexibleLinear(case, 3)}
@@ -839,21 +858,22 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
         name="forced", case=case.name, models=list(c_small),
         metrics={"peak_nu_1deg": p_small, "peak_nu_case_joint": p_nl},
         tolerance="1 % in nu within a class", verdicts=verdicts, details=details,
-        summary=("1 deg joint peaks " + ", ".join(f"{k} {v:.5f}" for k, v in p_small.items())
-                 + "; case's joint non-linear peaks " + ", ".join(f"{k} {v:.5f}"
+        summary=("1 deg joint peaks " + ", ".join(f"{k} {_nu(v)}" for k, v in p_small.items())
+                 + "; case's joint non-linear peaks " + ", ".join(f"{k} {_nu(v)}"
                                                                  for k, v in p_nl.items())))
     ax = _axes(None, figsize=(7.5, 4.2))
     for j, (k, v) in enumerate(c_small.items()):
         ax.plot(grid, np.array(v) * 10, "o-", ms=3, lw=1, color=f"C{j}",
-                label=f"1 deg joint x 10: {k} (peak {p_small[k]:.5f})")
+                label=f"1 deg joint x 10: {k} (peak {_nu(p_small[k])})")
     for j, (k, v) in enumerate(c_nl.items()):
         ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
-                label=f"case's joint: {k} (peak {p_nl[k]:.5f})")
-    for ref, what in ((p_small["rigid-linear"], "1 deg"), (p_nl["rigid-nonlinear"], "case's joint")):
-        ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
+                label=f"case's joint: {k} (peak {_nu(p_nl[k])})")
+    for ref in (p_small["rigid-linear"], p_nl["rigid-nonlinear"]):
+        if ref is not None:
+            ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
     ax.plot([], [], "s", color="0.85", label="tolerance: +-1 % around each reference peak")
     for v in verdicts:
-        if v.counts and v.unit == "" and "bending" not in v.metric:
+        if v.counts and "bending" not in v.metric and not v.model_failure:
             ax.axvline(v.value, color=_colour(v.passed), lw=0.8, ls=":")
     if paper.machine(case) == "laboratory":
         ax.axvline(nu_c, color="k", ls="-.", lw=0.8, label=f"paper candidate {nu_c}")
@@ -862,9 +882,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     ax.set_title(f"{case.name}: forced resonance near nu_n2 / 2, Gamma = {g:.3g}", fontsize=9)
     ax.legend(fontsize=6.5, loc="upper left")
     ax.grid(alpha=0.3)
-    _mark(ax, res.passed)
-    res.figure = f"forced_{case.name}.png"
-    save(ax, out / res.figure)
+    _finish(ax, res, out, "forced")
     return res
 
 
@@ -907,10 +925,11 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
         rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": value,
                      **({"note": gm.note} if r is None else {})})
     unstable = [r for r in rows if r["floquet"] > 0]
-    if paper.machine(case):
-        verdicts.append(V.at_most("largest Floquet growth at the damped corners (paper: no "
-                                  "flutter in the practical box)",
-                                  max(r["floquet"] for r in rows), 0.0, unit="/rev", counts=False))
+    if paper.machine(case):  # the paper's claim is about flutter (eqs 35-37), not zones
+        margin = max(growth_margin(RigidLinear(sc), nu, gam) for nu, gam in corners)
+        verdicts.append(V.at_most("largest flutter margin (eqs 35-37) at the damped corners "
+                                  "(paper: no flutter in the practical box)", margin, 0.0,
+                                  counts=False))
     res = CheckResult(
         name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
         metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
@@ -1134,12 +1153,12 @@ def _verdict_text(r: CheckResult) -> str:
 def _paper_cell(v) -> str:
     if v.model_failure:
         return f"{v.metric}: model failure"
-    ref = f" (paper {float(v.reference):.4g})" if v.reference is not None else ""
+    ref = f" ({v.reference_name} {float(v.reference):.4g})" if v.reference is not None else ""
     return f"{v.metric} {float(v.value):.4g}{ref}"
 
 
 def _cell(text: str) -> str:
-    return text.replace("|", "/").replace("\n", " ")
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 def render(results, quick) -> str:

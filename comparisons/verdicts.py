@@ -152,5 +152,7 @@ def worst(verdicts):
     failed = [v for v in counted if not v.passed]
     if failed:
         return failed[0]
-    rated = [v for v in counted if v.ratio is not None]
+    # model against model first (the point of a check), bounds after
+    rated = ([v for v in counted if v.ratio is not None and v.comparison in ("rel", "abs")]
+             or [v for v in counted if v.ratio is not None])
     return max(rated, key=lambda v: v.ratio) if rated else counted[0]

@@ -1,9 +1,7 @@
 """Property-based: whatever case file or range a user writes, the command either gives a
 result or one line naming the problem with exit status 2, never a traceback."""
 
-import contextlib
 import copy
-import io
 import json
 import math
 import os
@@ -14,7 +12,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ujoint.cli import main
+from cli_inprocess import run_cli
 
 LAB_TEXT = (Path(__file__).parents[1] / "ujoint" / "data" / "lab.toml").read_text()
 LAB = tomllib.loads(LAB_TEXT)
@@ -95,14 +93,7 @@ def case_texts(draw):
     return text, must_fail
 
 
-def _cli(*args):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(list(args))
-        except SystemExit as exc:  # argparse
-            code = exc.code
-    return code, out.getvalue(), err.getvalue()
+_cli = run_cli
 
 
 def _is_one_line_error(code, err):

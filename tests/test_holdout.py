@@ -8,7 +8,6 @@ Derandomized, so that CI sees the same cases every run; two cases (about 1.5 min
 
 import math
 
-import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 

@@ -76,7 +76,6 @@ def test_imports_only_go_down():
 def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
     """The rule can fail: a core module that imports the models, and a model package that
     imports the other, are both reported."""
-    global ROOT
     for pkg in PACKAGES:
         (tmp_path / pkg).mkdir()
         (tmp_path / pkg / "__init__.py").write_text("")

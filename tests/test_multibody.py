@@ -275,3 +275,17 @@ def test_result_saves_and_plots(lab, tmp_path):
     assert set(data.files) >= {"tau", "out_gamma", "out_U@0.5", "out_spin", "out_torque"}
     save(r.plot(["U@0.5", "V@0.5"]), tmp_path / "run.png")
     assert (tmp_path / "run.png").stat().st_size > 1000
+
+
+def test_newton_tolerance_scales_with_a_light_machine(lab):
+    """1e-8 N is the laboratory's; a shaft with 1/300 of its force scale J Omega0^2 / l gets
+    1/300 of it (at 1e-8 N its flutter rate came out 10x low), a heavier one keeps it."""
+    from multibody.simulate import LAB_FORCE_SCALE
+
+    light = lab.replace(length=0.3, youngs_modulus=7e10, density=2700.0, outer_radius=6e-4,
+                        area_moment_given=None, inertia_ratio_given=None, kx=0.0536, ky=0.0214)
+    assert light.force_scale < LAB_FORCE_SCALE / 100
+    for name, base in (("exudyn-rigid", 1e-8), ("exudyn-beam", 1e-7)):
+        st = default_settings(make_model(name, light))
+        assert st.newton_atol == pytest.approx(base * light.force_scale / LAB_FORCE_SCALE)
+        assert default_settings(make_model(name, lab)).newton_atol == pytest.approx(base)

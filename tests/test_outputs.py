@@ -1,8 +1,6 @@
 """Output and cache folders are checked before any work; files are written atomically by
 one writer; a write that fails after the work says what was computed and where it went."""
 
-import contextlib
-import io
 import os
 import re
 import stat
@@ -16,7 +14,7 @@ import pytest
 
 from ujoint import paths
 from ujoint.cache import Cache
-from ujoint.cli import main
+from cli_inprocess import run_cli
 from ujoint.errors import CacheWarning, InputError
 
 ROOT = Path(__file__).parents[1]
@@ -27,14 +25,7 @@ SIMULATE = ["simulate", "--model", "rigid-linear", "--nu", "0.0605", "--gamma", 
 IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
 
 
-def _cli(*args):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(list(args))
-        except SystemExit as exc:  # argparse
-            code = exc.code
-    return code, out.getvalue(), err.getvalue()
+_cli = run_cli
 
 
 @pytest.fixture
