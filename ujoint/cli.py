@@ -533,7 +533,8 @@ def build_parser():
     sp.add_argument("--case", action="append", help="built-in name or TOML path (repeatable; "
                     "default lab)")
     sp.add_argument("--only", action="append", metavar="NAME", help="run only this check "
-                    "(repeatable): frequencies, kinematics, growth, zone-edge, fig15, forced, flutter")
+                    "(repeatable): frequencies, kinematics, growth, zone-edge, nonlinear (or fig15), "
+                    "forced, flutter")
     sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
     sp.add_argument("--out", required=True)
     sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
