@@ -231,3 +231,24 @@ def test_cli_choices_are_the_model_packages_own():
 
     assert cli.METHODS == ENGINE_METHODS
     assert cli.EXUDYN_MODELS == MODEL_NAMES
+
+
+def test_a_diverging_solve_is_one_line_without_warnings():
+    """simulate at a torque of 1e9: numpy's and the models' RuntimeWarnings (overflow,
+    invalid value) are not printed before the one-line error."""
+    r = ujoint("simulate", "--model", "rigid-linear", "--nu", "0.06", "--gamma", "1e9",
+               "--revolutions", "1")
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and "RuntimeWarning" not in r.stderr
+
+
+def test_a_range_starting_below_zero_is_a_value_not_a_flag(tmp_path):
+    r = ujoint("chart", "--model", "rigid", "--nu", "0.05:0.08:3", "--gamma", "-1:0.002:5",
+               "--out", str(tmp_path))
+    assert r.returncode == 2 and "--gamma values >= 0" in r.stderr
+    assert "expected one argument" not in r.stderr
+
+
+def test_messages_carry_no_numpy_reprs():
+    r = ujoint("zones", "--model", "rigid", "--gamma", "0.0008", "--nu", "0.05:1e9")
+    assert r.returncode == 2 and "1000000000.0" in r.stderr and "np." not in r.stderr

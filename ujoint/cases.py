@@ -46,7 +46,7 @@ def check_nu(nu, what="nu", allow_zero=False):
     a = np.asarray(nu, dtype=float)
     ok = np.isfinite(a) & (((a >= NU_MIN) & (a <= NU_MAX)) | ((a == 0) & allow_zero))
     if not np.all(ok):
-        bad = a[~ok].ravel()[0]
+        bad = float(a[~ok].ravel()[0])  # a Python float: no np.float64(...) in the message
         zero = "0 or " if allow_zero else ""
         raise InputError(f"{what} must be {zero}in [{NU_MIN:g}, {NU_MAX:g}], got {bad!r}")
     return nu

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -24,6 +25,12 @@ from .errors import InputError, UjointError
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # a value like -1:0.002:5 (a range from a negative number) is a value, not a flag:
+        # it then gets the range's own error instead of "expected one argument"
+        self._negative_number_matcher = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.eE+-]*[:,]")
+
     def error(self, message):  # one line, exit 2, no usage dump
         sys.stderr.write(f"ujoint: error: {message}\n")
         raise SystemExit(2)
@@ -620,6 +627,11 @@ def _one_line_warnings():
     from .errors import USER_WARNINGS
 
     default = warnings.showwarning
+    # numerical warnings (overflow, invalid value) of numpy, scipy and the models come from
+    # a solve that our own checks then refuse in one line, or from one they accept; printed,
+    # they would only put a traceback-like line before the one-line error
+    warnings.filterwarnings("ignore", category=RuntimeWarning,
+                            module=r"(numpy|scipy|reduced_models|multibody)(\.|$)")
     for category in USER_WARNINGS:
         warnings.simplefilter("default", category)
 
