@@ -14,7 +14,6 @@ the report prints in place of the check.
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 from reduced_models import RigidLinear
@@ -184,7 +183,9 @@ def forced_points(case: Case):
     else:
         nu_c = 0.5 * rest_frequencies(case)[1]
         pts = response_gamma(case), 0.66 * nu_c, nu_c
-    _forced_is_stable(case, pts[0])
+    why = _forced_instability(case, pts[0])
+    if why:
+        raise NotApplicable(why)
     return pts
 
 
@@ -192,12 +193,14 @@ def forced_points(case: Case):
 FORCED_SPAN = (-0.09, 0.015)
 
 
-def _forced_is_stable(case: Case, gamma: float):
-    """The resonance curves measure the largest response over 60 revolutions from rest; where
-    the rigid model is parametrically unstable inside the swept speeds, that measures the
-    growth, not the forced resonance (the automotive tube: its principal nu1 zone, opened by
-    the 10 / 10 deg joint, lies at 0.0362..0.0366, inside the sweep around nu_n2 / 2 =
-    0.0371), so the check does not apply."""
+@lru_cache(maxsize=32)
+def _forced_instability(case: Case, gamma: float) -> str | None:
+    """Why the forced check does not apply, or None (cached: the plan, the run and the
+    check all ask). The resonance curves measure the largest response over 60 revolutions
+    from rest; where the rigid model is parametrically unstable inside the swept speeds,
+    that measures the growth, not the forced resonance (the automotive tube: its principal
+    nu1 zone, opened by the 10 / 10 deg joint, lies at 0.0358..0.0363, inside the sweep
+    around nu_n2 / 2 = 0.0371)."""
     import numpy as np
 
     from reduced_models.stability import floquet
@@ -205,10 +208,10 @@ def _forced_is_stable(case: Case, gamma: float):
     centre = resonance_speed(RigidLinear(case), 1)
     nus = centre * (1 + np.linspace(FORCED_SPAN[0], FORCED_SPAN[1], 41))
     g = floquet(RigidLinear(case), nus, gamma).growth_per_revolution()
-    if np.any(g > 0):
-        bad = nus[g > 0]
-        raise NotApplicable(
-            f"the rigid model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
+    if not np.any(g > 0):
+        return None
+    bad = nus[g > 0]
+    return (f"the rigid model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
             f"(growth up to {g.max():.3g} per revolution at Gamma = {gamma:.3g}), inside the "
             f"speeds swept around the resonance nu = {centre:.4g}: the largest response over "
             "60 revolutions would measure that growth, not the forced resonance")
@@ -228,6 +231,3 @@ def kinematics_applies(case: Case):
             "driven spin is not the undeflected joint's ratio (2.9e-5 off for the automotive "
             "tube, 15x the 2e-6 tolerance): physics, not error")
 
-
-def fmt_nu(nu: float) -> str:
-    return f"{nu:.5g}" if math.isfinite(nu) else str(nu)

@@ -19,8 +19,7 @@ from reduced_models.frequencies import campbell, natural_frequencies
 from reduced_models.plotting import plot_response, save
 from ujoint.cases import Case
 from ujoint.errors import InputError
-# the project's one atomic writer; re-exported here because comparisons.validate imports it
-from ujoint.paths import atomic_write  # noqa: F401
+from ujoint.paths import atomic_write
 
 from . import paper, section6, torque_study
 from .growth import linear_growth_r2

@@ -37,7 +37,8 @@ from ujoint.cases import Case, load_case
 from ujoint.errors import InputError
 
 from . import verdicts as V
-from .validate import CHECKS, _growth_of, _growth_run, growth_revolutions, resolve, run_check
+from .validate import (CHECKS, _growth_of, _growth_run, growth_revolutions, growth_verdict,
+                       resolve, run_check)
 from .runs import simulate_all
 
 REDUCED = ("rigid-linear", "flexible")
@@ -114,12 +115,8 @@ def assert_growth(case, nu: float, gamma: float, model: str = "exudyn-rigid",
     m = RigidLinear(case) if model == "rigid-linear" else make_multibody(model, case)
     (res,) = simulate_all([_growth_run(model, m, nu, gamma, revolutions)], label="assert_growth")
     r, g = _growth_of(res)
-    fail = None if r is not None else g.note
-    metric = f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model}"
-    v = (V.rel(metric, g.growth_per_revolution, ref, rtol, "Floquet rigid", unit="/rev",
-               failure=fail) if ref > 0 else
-         V.at_most(metric + " (must decay)", g.growth_per_revolution, 0.0, unit="/rev",
-                   failure=fail))
+    v = growth_verdict(f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model}",
+                       g.growth_per_revolution, ref, rtol, None if r is not None else g.note)
     _fail_unless([v], f"growth on {case.name}")
     return v
 

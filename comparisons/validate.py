@@ -40,6 +40,7 @@ from reduced_models.stability import chart, floquet
 from ujoint import sweep
 from ujoint.cases import Case
 from ujoint.errors import InputError, UjointError
+from ujoint.paths import atomic_write
 from ujoint.plotting import _axes, save
 
 from . import paper, points
@@ -47,7 +48,6 @@ from . import verdicts as V
 from .growth import MeasuredGrowth, envelope, linear_growth_r2, measured_growth
 from .pair_runs import SETTLE, PairRun, measure_all, resolution
 from .points import NotApplicable, straight
-from .reproduce import atomic_write
 from .runs import Failed, Run, simulate_all
 
 SCHEMA = "ujoint.validate/2"
@@ -294,6 +294,15 @@ def growth_revolutions(rate: float) -> int:
     return int(np.clip(6.0 / rate, 20, 240)) if rate > 0 else 40
 
 
+def growth_verdict(metric, measured, floquet_rate, rtol, failure=None) -> V.Verdict:
+    """A measured growth against the rigid Floquet rate: within ``rtol`` where Floquet says
+    unstable; where it says stable, the response must decay."""
+    if floquet_rate > 0:
+        return V.rel(metric, measured, floquet_rate, rtol, "Floquet rigid", unit="/rev",
+                     failure=failure)
+    return V.at_most(metric + " (must decay)", measured, 0.0, unit="/rev", failure=failure)
+
+
 def _growth_of(r, names=("U@1", "V@1"), start_rev=3.0):
     """(response or None, measured growth) of a finished run."""
     if isinstance(r, Failed):  # grew out of the model's sanity bounds: report, go on
@@ -345,12 +354,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         r, g = _growth_of(res)
         metrics[pname][label] = g.growth_per_revolution if r is not None else None
         metric = f"{pname}, nu = {metrics[pname]['nu']:.5g}: {label}"
-        if ref > 0:
-            verdicts.append(V.rel(metric, g.growth_per_revolution, ref, 0.05, "Floquet rigid",
-                                  unit="/rev", failure=_failure(res)))
-        else:
-            verdicts.append(V.at_most(metric + " (must decay)", g.growth_per_revolution, 0.0,
-                                      unit="/rev", failure=_failure(res)))
+        verdicts.append(growth_verdict(metric, g.growth_per_revolution, ref, 0.05,
+                                       _failure(res)))
     pairs = {}
     if not quick:
         pairs = _beam_pairs(case, sc, gamma)
@@ -1137,8 +1142,6 @@ def _strict(x):
         return x
     if isinstance(x, complex):
         return {"re": _strict(x.real), "im": _strict(x.imag)}
-    if isinstance(x, V.Verdict):
-        return _strict(x.to_dict())
     return str(x)
 
 

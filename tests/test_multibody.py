@@ -284,6 +284,7 @@ def test_newton_tolerance_scales_with_a_light_machine(lab):
 
     light = lab.replace(length=0.3, youngs_modulus=7e10, density=2700.0, outer_radius=6e-4,
                         area_moment_given=None, inertia_ratio_given=None, kx=0.0536, ky=0.0214)
+    assert LAB_FORCE_SCALE == pytest.approx(lab.force_scale, rel=1e-4)  # the lab's, stated
     assert light.force_scale < LAB_FORCE_SCALE / 100
     for name, base in (("exudyn-rigid", 1e-8), ("exudyn-beam", 1e-7)):
         st = default_settings(make_model(name, light))
