@@ -255,7 +255,7 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
         tolerance="2e-6 (exact); truncation matched to 2e-6", verdicts=verdicts,
         summary=(f"spin error against the exact ratio {e_exact:.1e}; against eq 6 as printed "
                  f"{e6:.2e}, equal to its mean offset {offset:.2e} (erratum)."))
-    ax = _axes(None)
+    ax = _axes(None, figsize=(9.0, 3.6))
     rev = r.revolutions
     ax.plot(rev, spin, "k-", lw=2.0, alpha=0.4, label="exudyn-rigid")
     ax.plot(rev, p2_exact(tau, a0, d0), "C0--", lw=1, label="exact Hooke ratio")
@@ -264,7 +264,7 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     ax.set_ylabel("driven spin / driving speed")
     ax.set_title(f"{case.name}: driven spin, joint {math.degrees(a0):g}/{math.degrees(d0):g} deg"
                  f" (max error: exact {e_exact:.1e} of 2e-6 allowed; eq 6 {e6:.1e})", fontsize=9)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside the curves
     ax.grid(alpha=0.3)
     _finish(ax, res, out, "kinematics")
     return res
