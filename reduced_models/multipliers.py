@@ -17,66 +17,15 @@ multiplier to be that pair's. Works for every model that implements
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from ujoint.cases import check_nu
+from ujoint.results import MultiplierResult  # noqa: F401  (re-exported)
 
 from .frequencies import dominant_modes, modes_at_rest
 from .stability import floquet
 from .system import LinearModel
-
-
-@dataclass
-class MultiplierResult:
-    """Every multiplier of one point, sorted by modulus (largest first)."""
-
-    case: str
-    model: str
-    nu: float
-    gamma: float
-    multipliers: np.ndarray  # complex (2n,)
-    growth_per_revolution: np.ndarray
-    growth_per_second: np.ndarray
-    mode_nu_n: np.ndarray  # nu_n of the dominant at-rest mode of each eigenvector
-    mode_index: np.ndarray  # its index (0-based, ascending nu_n)
-    mode_share: np.ndarray  # its share of the eigenvector's energy
-    error_estimate: float
-    liouville_error: float
-    settings: dict
-
-    @property
-    def spectral_radius(self) -> float:
-        return float(abs(self.multipliers[0]))
-
-    def of_mode(self, index: int) -> float:
-        """Largest growth per second among the multipliers dominated by at-rest mode
-        ``index`` (-inf if none is)."""
-        sel = self.mode_index == index
-        return float(np.max(self.growth_per_second[sel])) if np.any(sel) else -math.inf
-
-    def of_pair(self, pair: int) -> float:
-        """Largest growth per second of mode pair ``pair``: at-rest modes 2 pair and
-        2 pair + 1 (the x- and y-plane modes of one order, ascending)."""
-        return max(self.of_mode(2 * pair), self.of_mode(2 * pair + 1))
-
-    def to_dict(self) -> dict:
-        def num(x):  # strict JSON: null where there is no value
-            return float(x) if np.isfinite(x) else None
-
-        rows = [{"re": float(m.real), "im": float(m.imag), "modulus": float(abs(m)),
-                 "growth_per_revolution": float(gr), "growth_per_second": float(gs),
-                 "mode_nu_n": num(f), "mode_index": int(i) if i >= 0 else None,
-                 "mode_share": num(s)}
-                for m, gr, gs, f, i, s in zip(self.multipliers, self.growth_per_revolution,
-                                              self.growth_per_second, self.mode_nu_n,
-                                              self.mode_index, self.mode_share)]
-        return {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma,
-                "spectral_radius": self.spectral_radius, "error_estimate": self.error_estimate,
-                "liouville_error": self.liouville_error, "settings": self.settings,
-                "multipliers": rows}
 
 
 def multipliers(model: LinearModel, nu: float, gamma: float, **engine) -> MultiplierResult:
