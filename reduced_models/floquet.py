@@ -38,6 +38,7 @@ from typing import Callable
 import numpy as np
 
 from ujoint.errors import InputError, SolverError
+from ujoint.results import Result
 
 from ._tableau import A as _A
 from ._tableau import B as _B
@@ -198,7 +199,10 @@ def _monodromy_numpy(sys: HillSystem, steps: int) -> np.ndarray:
 
 
 @dataclass
-class FloquetResult:
+class FloquetResult(Result):
+    """The engine's batch result: P points of one :class:`HillSystem` (no plot: the points
+    are whatever the caller chose)."""
+
     multipliers: np.ndarray  # (P, 2n) complex, sorted by modulus, descending
     spectral_radius: np.ndarray  # (P,)
     steps: np.ndarray  # (P,) steps per period used
@@ -206,6 +210,11 @@ class FloquetResult:
     liouville_error: np.ndarray  # (P,) relative error of det S against Liouville's formula
     period: float
     monodromy: np.ndarray | None = None
+
+    def _view(self):
+        rho = self.spectral_radius
+        return {"points": int(len(rho)), "max_spectral_radius": float(np.max(rho)) if len(rho)
+                else None, "error_estimate": self.error_estimate, "period": self.period}
 
     @property
     def growth_per_unit_tau(self) -> np.ndarray:

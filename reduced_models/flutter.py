@@ -24,6 +24,7 @@ from scipy.optimize import brentq
 from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.errors import InputError
+from ujoint.results import Result
 
 from .frequencies import _first_order, dominant_modes, modes_at_rest
 from .system import LinearModel
@@ -60,7 +61,10 @@ def flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_scan:
 
 
 @dataclass
-class FlutterResult:
+class FlutterResult(Result):
+    """Gamma_f at every speed of ``nu`` (``inf``: no flutter up to the scan's gamma_max);
+    ``nu_box``, ``gamma_box``: the case's practical range."""
+
     case: str
     model: str
     nu: np.ndarray
@@ -68,7 +72,7 @@ class FlutterResult:
     gamma_box: float
     nu_box: float
 
-    def to_dict(self):
+    def _view(self):
         return {
             "case": self.case,
             "model": self.model,
@@ -85,9 +89,6 @@ class FlutterResult:
         from .plotting import plot_flutter
 
         return plot_flutter(self, ax=ax, label=label)
-
-    def save(self, path):
-        np.savez(path, nu=self.nu, gamma_f=self.gamma_f, case=self.case, model=self.model)
 
 
 def _flutter_chunk(model, gamma_max, nus):
@@ -162,7 +163,7 @@ def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_
 
 
 @dataclass
-class PairFlutterResult:
+class PairFlutterResult(Result):
     """Gamma_f per mode pair: ``gamma_f[i, p]`` at ``nu[i]``; pair 0 = the two lowest modes."""
 
     case: str
@@ -171,15 +172,20 @@ class PairFlutterResult:
     gamma_f: np.ndarray
     pair_nu_n: np.ndarray  # (pairs, 2): the at-rest frequencies of each pair
 
-    def to_dict(self):
+    def _view(self):
         return {"case": self.case, "model": self.model, "nu": [float(x) for x in self.nu],
-                "pair_nu_n": self.pair_nu_n.tolist(),
+                "pair_nu_n": self.pair_nu_n.tolist(),  # null: no second mode in the pair
                 "gamma_f": [[None if not np.isfinite(g) else float(g) for g in row]
                             for row in self.gamma_f]}
 
     def threshold(self):
         """Lowest Gamma_f over the speeds, per pair."""
         return np.min(self.gamma_f, axis=0)
+
+    def plot(self, ax=None):
+        from .plotting import plot_pair_flutter
+
+        return plot_pair_flutter(self, ax=ax)
 
 
 def _pair_chunk(model, gamma_max, nus):

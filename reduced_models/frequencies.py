@@ -18,7 +18,7 @@ import numpy as np
 
 from ujoint import sweep
 from ujoint.cases import check_nu
-from ujoint.results import FrequencyResult
+from ujoint.results import FrequencyResult, Result
 
 from .system import LinearModel
 
@@ -81,7 +81,7 @@ def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0)
 
 
 @dataclass
-class CampbellResult:
+class CampbellResult(Result):
     """Natural frequencies against nu (a Campbell diagram in the paper's units)."""
 
     case: str
@@ -95,9 +95,8 @@ class CampbellResult:
 
         return plot_campbell(self, ax=ax, n_modes=n_modes)
 
-    def save(self, path):
-        np.savez(path, nu=self.nu, nu_n=self.nu_n, forward=self.forward,
-                 case=self.case, model=self.model)
+    def _view(self):
+        return {"case": self.case, "model": self.model}
 
 
 def _frequencies_chunk(model, nus):

@@ -10,8 +10,9 @@ with this phase convention eqs 14-16 are the first-order expansion of the exact 
 
 Exact results used here:
 
-* driven angle ``psi = atan2(b, a)`` with ``(a, b, c) = R0^T a1``, hence the speed ratio
-  ``p2 = d psi / d tau = cos(alpha0) cos(delta0) / (a^2 + b^2)``;
+* driven angle ``psi = atan2(b, a)`` with ``(a, b, c) = R0^T a1`` (:func:`driven_angle`,
+  public, checked against a yoke-arm vector construction in tests/test_kinematics.py),
+  hence the speed ratio ``p2 = d psi / d tau = cos(alpha0) cos(delta0) / (a^2 + b^2)``;
 * power through a massless joint: ``p1 = T / T0 = 1 / p2`` (also ``e_n.k / e_n.K``).
 
 Erratum found (not in notes.md): eq 6 as printed has mean ``1 - (alpha0^2 + delta0^2)/2``,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.plotting import _axes, plot_response, save  # noqa: F401  (shared with multibody)
+from ujoint.plotting import _axes, plot_response, plot_zones, save  # noqa: F401  (shared)
 
 
 def plot_campbell(result, ax=None, n_modes=None):
@@ -66,7 +66,6 @@ def plot_chart(result, ax=None, box=True, points=None):
     ``points``: optional iterable of (nu, gamma, unstable: bool) to mark (e.g. simulations).
     """
     ax = _axes(ax, figsize=(7.5, 4.6))
-    case = result.case
     unstable = result.unstable.astype(float)
     ax.contourf(result.nu, result.gamma, unstable, levels=[0.5, 1.5], colors="none",
                 hatches=["////"])
@@ -75,7 +74,7 @@ def plot_chart(result, ax=None, box=True, points=None):
     if box:
         from matplotlib.patches import Rectangle
 
-        ax.add_patch(Rectangle((0, 0), case.nu_max, case.gamma_max, fill=False, ls="--",
+        ax.add_patch(Rectangle((0, 0), result.nu_box, result.gamma_box, fill=False, ls="--",
                                color="k", lw=1.0))
     for label, nu_c, g in result.labels:
         ax.annotate(label.split(":")[0], (nu_c, g), xytext=(0, 4), textcoords="offset points",
@@ -88,9 +87,32 @@ def plot_chart(result, ax=None, box=True, points=None):
     ax.set_ylim(result.gamma[0], result.gamma[-1])
     ax.set_xlabel("speed ratio nu")
     ax.set_ylabel("torque group Gamma")
-    top = ax.secondary_xaxis("top", functions=(case.rpm, case.nu_from_rpm))
+    rpm, torque = result.rpm_per_nu, result.torque_per_gamma
+    top = ax.secondary_xaxis("top", functions=(lambda nu: nu * rpm, lambda n: n / rpm))
     top.set_xlabel("driving speed (rpm)")
-    right = ax.secondary_yaxis("right", functions=(case.torque, case.gamma_from_torque))
+    right = ax.secondary_yaxis("right", functions=(lambda g: g * torque, lambda t: t / torque))
     right.set_ylabel("driving torque T0 (N m)")
-    ax.set_title(f"{case.name}, {result.model}: unstable hatched (rho > 1)", fontsize=9)
+    ax.set_title(f"{result.case}, {result.model}: unstable hatched (rho > 1)", fontsize=9)
+    return ax
+
+
+def plot_pair_flutter(result, ax=None):
+    """Gamma_f(nu) of every mode pair (none drawn where a pair does not flutter up to the
+    scan's limit)."""
+    ax = _axes(ax)
+    drawn = False
+    for p in range(result.gamma_f.shape[1]):
+        g = np.where(np.isfinite(result.gamma_f[:, p]), result.gamma_f[:, p], np.nan)
+        if np.any(np.isfinite(g)):
+            lo, hi = result.pair_nu_n[p]
+            ax.plot(result.nu, g, "o-", ms=3, lw=1.2,
+                    label=f"pair {p} (nu_n {lo:.4g}, {hi:.4g})")
+            drawn = True
+    if drawn:
+        ax.set_yscale("log")
+        ax.legend(fontsize=8, loc="best")
+    ax.set_xlabel("speed ratio nu")
+    ax.set_ylabel("flutter onset Gamma_f")
+    ax.set_title(f"Flutter onset per mode pair, {result.case}, {result.model}", fontsize=9)
+    ax.grid(alpha=0.3)
     return ax

@@ -33,6 +33,7 @@ from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
+from ujoint.results import Result, ZonesResult  # noqa: F401  (ZonesResult re-exported)
 
 from .floquet import FloquetResult, HillSystem, monodromy
 from .flutter import growth_margin
@@ -159,10 +160,14 @@ def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", method: str = 
 
 # ---------------------------------------------------------------------------------------
 @dataclass
-class ChartResult:
-    """Spectral radius and growth on a (Gamma, nu) grid; arrays are (len(gamma), len(nu))."""
+class ChartResult(Result):
+    """Spectral radius and growth on a (Gamma, nu) grid; arrays are (len(gamma), len(nu)).
 
-    case: object
+    ``nu_box``, ``gamma_box``: the case's practical range (``nu_max``, ``gamma_max``);
+    ``rpm_per_nu`` (rpm) and ``torque_per_gamma`` (N m): the case's scales of speed and
+    torque, for the plot's secondary axes."""
+
+    case: str
     model: str
     nu: np.ndarray
     gamma: np.ndarray
@@ -171,6 +176,10 @@ class ChartResult:
     error_estimate: float
     liouville_max: float
     steps_max: int
+    nu_box: float
+    gamma_box: float
+    rpm_per_nu: float
+    torque_per_gamma: float
     labels: list = field(default_factory=list)  # (label, nu_centre, gamma) for the plot
     label_zones: list = field(default_factory=list)  # per label: its zone (kind, modes, ...) or None
 
@@ -182,14 +191,8 @@ class ChartResult:
     def unstable(self) -> np.ndarray:
         return self.spectral_radius > 1.0 + self.tolerance
 
-    def save(self, path):
-        np.savez(path, nu=self.nu, gamma=self.gamma, spectral_radius=self.spectral_radius,
-                 growth_per_revolution=self.growth_per_revolution,
-                 error_estimate=self.error_estimate, liouville_max=self.liouville_max,
-                 case=self.case.name, model=self.model)
-
-    def to_dict(self):
-        return {"case": self.case.name, "model": self.model,
+    def _view(self):
+        return {"case": self.case, "model": self.model,
                 "nu": [float(self.nu[0]), float(self.nu[-1]), len(self.nu)],
                 "gamma": [float(self.gamma[0]), float(self.gamma[-1]), len(self.gamma)],
                 "unstable_fraction": float(self.unstable.mean()),
@@ -221,12 +224,14 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
     res = floquet_sweep(model, N.ravel(), G.ravel(), label=f"chart {model.name}", method=method,
                         **engine)
     shape = G.shape
+    c = model.case
     out = ChartResult(
-        case=model.case, model=model.name, nu=nus, gamma=gammas,
+        case=c.name, model=model.name, nu=nus, gamma=gammas,
         spectral_radius=res.spectral_radius.reshape(shape),
         growth_per_revolution=res.growth_per_revolution().reshape(shape),
         error_estimate=res.error_estimate, liouville_max=float(res.liouville_error.max()),
-        steps_max=int(res.steps.max()),
+        steps_max=int(res.steps.max()), nu_box=float(c.nu_max), gamma_box=float(c.gamma_max),
+        rpm_per_nu=float(c.rpm(1.0)), torque_per_gamma=float(c.torque(1.0)),
     )
     # labels on the row nearest label_gamma (default: the top row with unstable points)
     row = _label_row(out, label_gamma)
@@ -310,21 +315,6 @@ def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> di
                                                if c[3] == order]
     return {"label": text, "kind": kind, "modes": list(modes), "order": order,
             "emanation_nu": float(nu_c), "coincident": coincident}
-
-
-@dataclass
-class ZonesResult:
-    case: str
-    model: str
-    gamma: float
-    nu_range: tuple
-    scan_step: float
-    intervals: list
-
-    def to_dict(self):
-        return {"case": self.case, "model": self.model, "gamma": self.gamma,
-                "nu_range": list(self.nu_range), "scan_step": self.scan_step,
-                "intervals": self.intervals}
 
 
 def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: int = 2001,

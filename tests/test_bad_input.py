@@ -137,7 +137,8 @@ def ranges(draw):
 @PROFILE
 @given(ranges(), ranges(), st.sampled_from(["rigid", "flexible"]))
 def test_any_chart_range_gives_a_result_or_one_line(tmp_path, nu, gamma, model):
-    code, out, err = _cli("chart", "--model", model, "--terms", "2", "--nu", nu, "--gamma",
+    terms = ["--terms", "2"] if model == "flexible" else []  # rigid refuses --terms
+    code, out, err = _cli("chart", "--model", model, *terms, "--nu", nu, "--gamma",
                           gamma, "--out", str(tmp_path), "--json", "--no-cache")
     if code == 0:
         doc = json.loads(out)

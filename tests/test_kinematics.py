@@ -36,6 +36,18 @@ def test_exact_ratio_is_derivative_of_driven_angle():
     assert psi[-1] - psi[0] == pytest.approx(2 * np.pi, abs=1e-12)  # one turn per turn
 
 
+@pytest.mark.parametrize("a0, d0", [(25, -15), (10, 10), (0, 30), (40, 0)])
+def test_driven_angle_is_the_vector_construction(a0, d0):
+    """The public closed form psi = atan2(b, a) of the driven angle (whose derivative
+    p2_exact is) against the yoke-arm vectors, over two turns, unwrapped; scalars too."""
+    a0, d0 = np.radians(a0), np.radians(d0)
+    tau = np.linspace(0.0, 4 * np.pi, 2001)
+    assert np.max(np.abs(k.driven_angle(tau, a0, d0) - _driven_angle_by_vectors(tau, a0, d0))) < 1e-12
+    assert np.shape(k.driven_angle(0.3, a0, d0)) == ()
+    assert float(k.driven_angle(0.3, a0, d0)) == pytest.approx(
+        _driven_angle_by_vectors(np.array([0.3]), a0, d0)[0], abs=1e-14)
+
+
 def test_single_angle_classic_formula():
     # Textbook: omega2/omega1 = cos(b) / (1 - sin^2(b) cos^2(tau)) for a joint angle b.
     b = np.radians(20)

@@ -47,6 +47,58 @@ def plot_response(result, names=None, ax=None, label=None):
     return ax
 
 
+_WHIRL_COLOURS = {"forward": "C0", "backward": "C3"}
+
+
+def plot_frequencies(result, ax=None):
+    """The natural frequencies nu_n of one speed against their mode number (ascending),
+    coloured by whirl (forward, backward, planar), on a log scale when all are positive."""
+    ax = _axes(ax)
+    n = np.arange(1, len(result.nu_n) + 1)
+    whirl = list(result.whirl) + ["planar"] * (len(n) - len(result.whirl))
+    for kind in dict.fromkeys(whirl):
+        sel = np.array([w == kind for w in whirl], dtype=bool)
+        ax.plot(n[sel], np.asarray(result.nu_n)[sel], "o", color=_WHIRL_COLOURS.get(kind, "k"),
+                label=kind)
+    finite = np.asarray(result.nu_n)[np.isfinite(result.nu_n)]
+    if finite.size and np.all(finite > 0):
+        ax.set_yscale("log")
+    ax.set_xticks(n)
+    ax.set_xlabel("mode (ascending)")
+    ax.set_ylabel("natural frequency nu_n")
+    ax.set_title(f"{result.case}, {result.model}: natural frequencies at nu = {result.nu:g}",
+                 fontsize=9)
+    if len(n):
+        ax.legend(fontsize=8, loc="best")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def plot_multipliers(result, ax=None):
+    """The Floquet multipliers of one point in the complex plane with the unit circle
+    (outside it: growth); filled where the multiplier lies outside."""
+    ax = _axes(ax, figsize=(4.6, 4.4))
+    m = np.asarray(result.multipliers)
+    t = np.linspace(0.0, 2.0 * np.pi, 361)
+    ax.plot(np.cos(t), np.sin(t), "k-", lw=0.8, label="|sigma| = 1")
+    outside = np.abs(m) > 1.0
+    ax.plot(m.real[~outside], m.imag[~outside], "o", mfc="w", mec="C0", label="|sigma| <= 1")
+    ax.plot(m.real[outside], m.imag[outside], "o", color="C3", label="|sigma| > 1 (grows)")
+    r = max(1.1, 1.05 * float(np.max(np.abs(m)))) if m.size else 1.1
+    ax.set_xlim(-r, r)
+    ax.set_ylim(-r, r)
+    ax.set_aspect("equal")
+    ax.axhline(0.0, color="0.7", lw=0.5)
+    ax.axvline(0.0, color="0.7", lw=0.5)
+    ax.set_xlabel("Re sigma")
+    ax.set_ylabel("Im sigma")
+    radius = f"\nspectral radius {result.spectral_radius:.6g}" if m.size else ""
+    ax.set_title(f"{result.case}, {result.model}: nu = {result.nu:g}, Gamma = {result.gamma:g}"
+                 f"{radius}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
+
+
 def figure_bytes(ax, fmt="png") -> bytes:
     """The figure of ``ax`` rendered to bytes (and closed), for
     :func:`ujoint.paths.atomic_write`."""
@@ -70,3 +122,26 @@ def save(ax, path):
     atomic_write(path, figure_bytes(ax, (str(path).rsplit(".", 1)[-1] if "." in str(path)
                                          else "png")))
     return path
+
+
+def plot_zones(result, ax=None):
+    """The unstable intervals of one Gamma as bars on the nu axis of the scanned range,
+    each with its label; an interval open at the end of the range is drawn hatched (its
+    edge there is the range's, not a found one)."""
+    ax = _axes(ax, figsize=(7.0, 2.4))
+    for k, iv in enumerate(result.intervals):
+        open_end = iv.get("open_lo") or iv.get("open_hi")
+        ax.barh(0.0, iv["nu_hi"] - iv["nu_lo"], left=iv["nu_lo"], height=0.5, color="C3",
+                alpha=0.35, hatch="//" if open_end else None, edgecolor="C3")
+        ax.annotate(iv["label"], (0.5 * (iv["nu_lo"] + iv["nu_hi"]), 0.25 + 0.25 * (k % 2)),
+                    xytext=(0, 3), textcoords="offset points", ha="center", va="bottom",
+                    fontsize=8)
+    ax.set_xlim(*result.nu_range)
+    ax.set_ylim(-0.5, 1.0)
+    ax.set_yticks([])
+    ax.set_xlabel("speed ratio nu")
+    ax.set_title(f"{result.case}, {result.model}: unstable intervals at Gamma = "
+                 f"{result.gamma:g} ({len(result.intervals)}; scan step {result.scan_step:.2e})",
+                 fontsize=9)
+    ax.grid(alpha=0.3, axis="x")
+    return ax

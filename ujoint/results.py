@@ -1,4 +1,6 @@
-"""Result objects shared by every model family (reduced and multibody).
+"""Result objects shared by every model family (reduced and multibody), and the one
+protocol every analysis result implements (:class:`Result`: ``to_dict``, ``save``,
+``load``, ``from_dict``; :func:`load` reads any result file).
 
 Outputs are kept in SI (angles in rad, displacements in m, torques in N m, speed ratios
 dimensionless); :func:`display_unit` gives the scale and unit used in reports and plots.
@@ -6,10 +8,16 @@ dimensionless); :func:`display_unit` gives the scale and unit used in reports an
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
+
+from .errors import InputError
 
 # output name (or name before '@') -> (display scale, display unit)
 _UNITS = {"gamma": (np.degrees(1.0), "deg"), "beta": (np.degrees(1.0), "deg"),
@@ -22,8 +30,364 @@ def display_unit(name: str):
     return _UNITS.get(name.split("@")[0], (1.0, "SI"))
 
 
+# ---------------------------------------------------------------------------------------
+# The result protocol
+SCHEMA = "ujoint.result/1"
+NPZ_META = "__result__"  # the .npz entry that holds the JSON document
+_RESERVED = ("type", "schema", "module", "fields")
+_MARKERS = ("__float__", "__complex__", "__ndarray__", "__tuple__", "__dict__", "__npz__")
+_REGISTRY: dict[str, type] = {}
+
+
+class Result:
+    """Base of every analysis result (a dataclass subclass); subclassing registers the class
+    for :func:`load` by its name.
+
+    ``to_dict()`` is a strict JSON document (``json.dumps(d, allow_nan=False)`` works)::
+
+        {"type": class name, "schema": "ujoint.result/1", "module": defining module,
+         ...summary keys (the CLI's --json keys; a value that is not finite is null),
+         "fields": {every dataclass field, losslessly encoded}}
+
+    Only ``type``, ``schema`` and ``fields`` are read back (:meth:`from_dict`). In
+    ``fields`` JSON values stand for themselves and everything else is a one-key object:
+
+    * a float that is not finite: ``{"__float__": "nan" | "inf" | "-inf"}``;
+    * a complex number: ``{"__complex__": [re, im]}`` (each part a float as above);
+    * a numpy array: ``{"__ndarray__": {"dtype": "<f8", "shape": [...], "data": [...]}}``,
+      ``data`` flat in C order, elements encoded as above; a complex array has the real
+      parts in ``data`` and the imaginary parts in ``imag``;
+    * a tuple: ``{"__tuple__": [...]}``; a dict whose only key is one of these markers:
+      ``{"__dict__": {...}}``.
+
+    ``save(path)`` writes ``.json`` (that document) or ``.npz`` (every array an entry of its
+    own, named by :meth:`_npz_key`: the field name, ``out_NAME`` for a response's outputs;
+    every scalar field also as a 0-d entry, as the files always had; the document, with the
+    arrays as ``{"__npz__": entry}``, in the entry ``__result__``), atomically
+    (:func:`ujoint.paths.atomic_write`); a file object gets the ``.npz`` bytes
+    (:func:`ujoint.paths.npz_bytes`). ``Class.load(path)`` reads both; a file that is missing,
+    of another schema or type, or lacks a field raises :class:`InputError` naming the file
+    and the field. ``plot(...)`` exists where a figure makes sense (not on the engine's
+    batch :class:`FloquetResult`).
+    """
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        _REGISTRY[cls.__name__] = cls
+
+    # -- hooks of a subclass
+    def _view(self) -> dict:
+        """The summary keys of :meth:`to_dict` (outside ``fields``)."""
+        return {}
+
+    def _npz_key(self, path: tuple) -> str:
+        """The ``.npz`` entry of the array at ``path`` (field name, then dict keys or list
+        indices)."""
+        return ".".join(path)
+
+    # -- the protocol
+    def to_dict(self) -> dict:
+        return self._document(None)
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), allow_nan=False)
+
+    def _document(self, sink):
+        view = _plain(self._view())
+        clash = set(view) & set(_RESERVED)
+        if clash:
+            raise ValueError(f"{type(self).__name__}: summary keys {sorted(clash)} are reserved")
+        fields = {f.name: _encode(getattr(self, f.name), (f.name,), sink, self._npz_key)
+                  for f in dataclasses.fields(self)}
+        return {"type": type(self).__name__, "schema": SCHEMA, "module": type(self).__module__,
+                **view, "fields": fields}
+
+    def _write_npz(self, file):
+        sink: dict = {}
+        doc = self._document(sink)
+        for f in dataclasses.fields(self):  # scalars as 0-d entries, as the files always had
+            v = getattr(self, f.name)
+            if isinstance(v, (str, bool, int, float, complex, np.generic)) and f.name not in sink:
+                sink[f.name] = np.asarray(v)
+        np.savez(file, **sink, **{NPZ_META: np.array(json.dumps(doc, allow_nan=False))})
+
+    def save(self, path):
+        """Write the result to ``path`` (``.json`` or ``.npz``, see the class docstring);
+        returns the path."""
+        from .paths import atomic_write, npz_bytes
+
+        if not isinstance(path, (str, os.PathLike)):  # a file object: the .npz bytes
+            self._write_npz(path)
+            return path
+        p = Path(path)
+        suffix = p.suffix.lower()
+        if suffix == ".json":
+            return atomic_write(p, self.to_json())
+        if suffix == ".npz":
+            return atomic_write(p, npz_bytes(self._write_npz))
+        raise InputError(f"{p}: a result is saved as .json or .npz, not {suffix or 'no suffix'!r}")
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "result document"):
+        """The result of a :meth:`to_dict` document (``source`` names it in errors)."""
+        return cls._from_document(d, source, None)
+
+    @classmethod
+    def load(cls, path):
+        """The result saved in ``path`` (``.json`` or ``.npz``): an instance of ``cls`` or of
+        a registered subclass, as the file's ``type`` says."""
+        doc, arrays = _read(path)
+        return cls._from_document(doc, str(path), arrays)
+
+    @classmethod
+    def _from_document(cls, doc, source, arrays):
+        if not isinstance(doc, dict):
+            raise InputError(f"{source}: not a ujoint result (expected a JSON object)")
+        if doc.get("schema") != SCHEMA:
+            raise InputError(f"{source}: field 'schema' is {doc.get('schema')!r}, expected "
+                             f"{SCHEMA!r}")
+        name = doc.get("type")
+        if not isinstance(name, str):
+            raise InputError(f"{source}: field 'type' is missing or not a string")
+        target = _REGISTRY.get(name)
+        if target is None:
+            module = doc.get("module")
+            where = (f"import {module} first" if isinstance(module, str)
+                     else "import the module that defines it first")
+            raise InputError(f"{source}: field 'type' is {name!r}, a result class that is not "
+                             f"loaded; {where}")
+        if not issubclass(target, cls):
+            raise InputError(f"{source}: field 'type' is {name!r}, not a {cls.__name__}")
+        fields = doc.get("fields")
+        if not isinstance(fields, dict):
+            raise InputError(f"{source}: field 'fields' is missing or not an object")
+        known = {f.name: f for f in dataclasses.fields(target)}
+        unknown = sorted(set(fields) - set(known))
+        if unknown:
+            raise InputError(f"{source}: field 'fields.{unknown[0]}' is not a field of {name}")
+        values = {}
+        for fname, f in known.items():
+            if fname not in fields:
+                if (f.default is dataclasses.MISSING
+                        and f.default_factory is dataclasses.MISSING):
+                    raise InputError(f"{source}: field 'fields.{fname}' is missing")
+                continue
+            try:
+                values[fname] = _check_type(_decode(fields[fname], f"fields.{fname}", arrays),
+                                            f.type, f"fields.{fname}")
+            except _Bad as exc:
+                raise InputError(f"{source}: field '{exc.where}': {exc.what}") from None
+        return target(**values)
+
+
+def load(path) -> Result:
+    """The result in ``path`` (``.json`` or ``.npz``), of the class its ``type`` names; that
+    class's module must have been imported (the core imports no model package)."""
+    return Result.load(path)
+
+
+class _Bad(Exception):
+    def __init__(self, where, what):
+        super().__init__(f"{where}: {what}")
+        self.where, self.what = where, what
+
+
+def _read(path):
+    """(document, npz arrays or None) of a result file; InputError naming the file."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{p}: no such result file")
+    suffix = p.suffix.lower()
+    try:
+        if suffix == ".json":
+            return json.loads(p.read_text(encoding="utf-8")), None
+        if suffix == ".npz":
+            with np.load(p, allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+            if NPZ_META not in arrays:
+                raise InputError(f"{p}: field '{NPZ_META}' is missing (not a {SCHEMA} file; "
+                                 "written by an older version?)")
+            return json.loads(str(arrays.pop(NPZ_META)[()])), arrays
+    except InputError:
+        raise
+    except (OSError, ValueError, EOFError) as exc:  # unreadable, bad JSON, not a zip
+        raise InputError(f"{p}: not a readable result file ({exc})") from None
+    raise InputError(f"{p}: a result file is .json or .npz, not {suffix or 'no suffix'!r}")
+
+
+def _float(v):
+    v = float(v)
+    if math.isfinite(v):
+        return v
+    return {"__float__": "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")}
+
+
+def _floats(a):
+    values = a.tolist()
+    return values if np.all(np.isfinite(a)) else [_float(v) for v in values]
+
+
+def _encode(x, path, sink, key):
+    """``x`` in the lossless JSON form of :class:`Result` (arrays into ``sink`` when given)."""
+    if x is None or isinstance(x, (bool, str)):
+        return x
+    if isinstance(x, np.bool_):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return _float(x)
+    if isinstance(x, (complex, np.complexfloating)):
+        return {"__complex__": [_float(x.real), _float(x.imag)]}
+    if isinstance(x, np.ndarray):
+        if x.dtype.kind not in "biufcU":
+            raise TypeError(f"{'.'.join(path)}: cannot encode an array of dtype {x.dtype}")
+        if sink is not None:
+            name = key(path)
+            if name in sink or name == NPZ_META:
+                raise ValueError(f"{'.'.join(path)}: npz entry {name!r} used twice")
+            sink[name] = x
+            return {"__npz__": name}
+        flat = x.ravel()
+        body = {"dtype": x.dtype.str, "shape": list(x.shape)}
+        if x.dtype.kind == "c":
+            body.update(data=_floats(flat.real), imag=_floats(flat.imag))
+        else:
+            body["data"] = _floats(flat) if x.dtype.kind == "f" else flat.tolist()
+        return {"__ndarray__": body}
+    if isinstance(x, tuple):
+        return {"__tuple__": [_encode(v, path + (str(i),), sink, key) for i, v in enumerate(x)]}
+    if isinstance(x, list):
+        return [_encode(v, path + (str(i),), sink, key) for i, v in enumerate(x)]
+    if isinstance(x, dict):
+        if not all(isinstance(k, str) for k in x):
+            raise TypeError(f"{'.'.join(path)}: dict keys must be strings")
+        out = {k: _encode(v, path + (k,), sink, key) for k, v in x.items()}
+        return {"__dict__": out} if len(out) == 1 and next(iter(out)) in _MARKERS else out
+    raise TypeError(f"{'.'.join(path)}: cannot encode a {type(x).__name__}")
+
+
+def _decode_float(v, where):
+    if isinstance(v, dict) and len(v) == 1 and "__float__" in v:
+        v = v["__float__"]
+        if v in ("nan", "inf", "-inf"):
+            return float(v)
+        raise _Bad(where, f"bad non-finite float {v!r}")
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return float(v)
+    raise _Bad(where, f"expected a number, got {v!r}")
+
+
+def _decode_array(body, where, arrays):
+    try:
+        dtype, shape, data = np.dtype(body["dtype"]), tuple(body["shape"]), body["data"]
+    except (TypeError, KeyError, ValueError) as exc:
+        raise _Bad(where, f"bad array ({exc})") from None
+    if dtype.kind not in "biufcU" or not isinstance(data, list):
+        raise _Bad(where, "bad array")
+    try:
+        if dtype.kind == "c":
+            imag = body.get("imag")
+            if not isinstance(imag, list) or len(imag) != len(data):
+                raise _Bad(where, "a complex array needs 'imag' of the length of 'data'")
+            out = np.empty(len(data), dtype=dtype)
+            out.real = [_decode_float(v, where) for v in data]
+            out.imag = [_decode_float(v, where) for v in imag]
+        elif dtype.kind == "f":
+            out = np.array([v if type(v) is float else _decode_float(v, where) for v in data],
+                           dtype=dtype)
+        else:
+            out = np.array(data, dtype=dtype)
+        return out.reshape(shape)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise _Bad(where, f"bad array ({exc})") from None
+
+
+def _decode(x, where, arrays):
+    if isinstance(x, list):
+        return [_decode(v, f"{where}.{i}", arrays) for i, v in enumerate(x)]
+    if not isinstance(x, dict):
+        return x
+    if len(x) == 1:
+        (k, v), = x.items()
+        if k == "__float__":
+            return _decode_float(x, where)
+        if k == "__complex__":
+            if not (isinstance(v, list) and len(v) == 2):
+                raise _Bad(where, "a complex number is [re, im]")
+            return complex(_decode_float(v[0], where), _decode_float(v[1], where))
+        if k == "__ndarray__":
+            if not isinstance(v, dict):
+                raise _Bad(where, "bad array")
+            return _decode_array(v, where, arrays)
+        if k == "__tuple__":
+            if not isinstance(v, list):
+                raise _Bad(where, "a tuple is a list")
+            return tuple(_decode(e, f"{where}.{i}", arrays) for i, e in enumerate(v))
+        if k == "__dict__":
+            if not isinstance(v, dict):
+                raise _Bad(where, "an escaped dict is an object")
+            return {kk: _decode(vv, f"{where}.{kk}", arrays) for kk, vv in v.items()}
+        if k == "__npz__":
+            if arrays is None:
+                raise _Bad(where, "an .npz entry reference outside an .npz file")
+            if v not in arrays:
+                raise _Bad(where, f"the .npz entry {v!r} is missing")
+            return arrays[v]
+    return {k: _decode(v, f"{where}.{k}", arrays) for k, v in x.items()}
+
+
+def _check_type(value, annotation, where):
+    """``value`` if it fits the field's annotation (as far as a file can get it wrong)."""
+    t = str(annotation).replace(" ", "")
+    optional = "None" in t
+    if value is None and optional:
+        return value
+    base = t.split("|")[0]
+    if "ndarray" in base:
+        ok = isinstance(value, np.ndarray)
+    elif base == "float":
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    elif base == "int":
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    elif base in ("str", "bool"):
+        ok = isinstance(value, {"str": str, "bool": bool}[base])
+    elif base.startswith("tuple"):  # a hand-written file may give a list
+        ok = isinstance(value, (tuple, list))
+        value = tuple(value) if ok else value
+    elif base.startswith(("dict", "list")):
+        ok = isinstance(value, dict if base.startswith("dict") else list)
+    else:
+        ok = True
+    if not ok:
+        raise _Bad(where, f"expected {t}, got {type(value).__name__}")
+    return float(value) if base == "float" else value
+
+
+def _plain(x):
+    """A summary value as strict JSON: numpy as Python, a value that is not finite as null."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _plain(x.tolist())
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, (complex, np.complexfloating)):
+        return {"re": _plain(x.real), "im": _plain(x.imag)}
+    if x is None or isinstance(x, str):
+        return x
+    raise TypeError(f"cannot put a {type(x).__name__} in a result summary")
+
+
+# ---------------------------------------------------------------------------------------
 @dataclass
-class ResponseResult:
+class ResponseResult(Result):
     """Time series of one run against the driving angle ``tau = Omega t``.
 
     ``outputs``: gamma, beta (rad), U@Z, V@Z (m) and, for the multibody models, the driven
@@ -71,9 +435,13 @@ class ResponseResult:
             out[f"{k}_final_mean_{unit}"] = scale * self.mean(k)
         return out
 
-    def save(self, path):
-        np.savez(path, tau=self.tau, x=self.x, case=self.case, model=self.model, nu=self.nu,
-                 gamma=self.gamma, **{f"out_{k}": v for k, v in self.outputs.items()})
+    def _view(self):
+        return {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma}
+
+    def _npz_key(self, path):
+        if len(path) == 2 and path[0] == "outputs":  # out_NAME, as the files always had
+            return f"out_{path[1]}"
+        return super()._npz_key(path)
 
     def plot(self, names=None, ax=None):
         from .plotting import plot_response
@@ -82,7 +450,7 @@ class ResponseResult:
 
 
 @dataclass
-class FrequencyResult:
+class FrequencyResult(Result):
     """Natural frequencies nu_n = omega_n / Omega0 (ascending) at speed ratio ``nu``."""
 
     case: str
@@ -93,7 +461,7 @@ class FrequencyResult:
     whirl: list[str]
     extras: dict = field(default_factory=dict)
 
-    def to_dict(self):
+    def _view(self):
         return {
             "case": self.case,
             "model": self.model,
@@ -104,9 +472,14 @@ class FrequencyResult:
             **self.extras,
         }
 
+    def plot(self, ax=None):
+        from .plotting import plot_frequencies
+
+        return plot_frequencies(self, ax=ax)
+
 
 @dataclass
-class MultiplierResult:
+class MultiplierResult(Result):
     """Every multiplier of one point, sorted by modulus (largest first)."""
 
     case: str
@@ -138,7 +511,12 @@ class MultiplierResult:
         2 pair + 1 (the x- and y-plane modes of one order, ascending)."""
         return max(self.of_mode(2 * pair), self.of_mode(2 * pair + 1))
 
-    def to_dict(self) -> dict:
+    def plot(self, ax=None):
+        from .plotting import plot_multipliers
+
+        return plot_multipliers(self, ax=ax)
+
+    def _view(self) -> dict:
         def num(x):  # strict JSON: null where there is no value
             return float(x) if np.isfinite(x) else None
 
@@ -153,3 +531,27 @@ class MultiplierResult:
                 "spectral_radius": self.spectral_radius, "error_estimate": self.error_estimate,
                 "liouville_error": self.liouville_error, "settings": self.settings,
                 "multipliers": rows}
+
+
+@dataclass
+class ZonesResult(Result):
+    """Unstable intervals in ``nu_range`` at one ``gamma`` (dicts: ``nu_lo``, ``nu_hi``,
+    ``label``, ...; see :func:`reduced_models.stability.zones` and
+    :func:`multibody.floquet.zones`)."""
+
+    case: str
+    model: str
+    gamma: float
+    nu_range: tuple
+    scan_step: float
+    intervals: list
+
+    def _view(self):
+        return {"case": self.case, "model": self.model, "gamma": self.gamma,
+                "nu_range": list(self.nu_range), "scan_step": self.scan_step,
+                "intervals": self.intervals}
+
+    def plot(self, ax=None):
+        from .plotting import plot_zones
+
+        return plot_zones(self, ax=ax)
