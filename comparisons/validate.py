@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from multibody import floquet as mb_floquet
 from multibody import make_model as make_multibody
 from multibody.frequencies import natural_frequencies as multibody_frequencies
 from multibody.simulate import default_settings
@@ -318,7 +319,12 @@ def _growth_applies(case):
 def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     """Growth rates, mode by mode where the models have several.
 
-    Rigid models (quick and full): Floquet growth rate (e-folds per revolution) against the
+    Rigid models, multipliers (quick and full): exudyn-rigid's own Floquet multipliers
+    (perturbed runs of one period, :mod:`multibody.floquet`) against the reduced rigid
+    model's, mode by mode (:func:`_rigid_mode_verdicts`), tolerance 1e-3 per revolution.
+
+    Rigid models, time responses (quick and full; a second, independent measurement):
+    Floquet growth rate (e-folds per revolution) against the
     growth measured on time responses (one-period map fitted by least squares,
     :mod:`comparisons.growth`), straight joint (no forcing), 1e-5 rad start, for the reduced
     linear rigid model and exudyn-rigid, at the centres of the case's open first-order
@@ -336,7 +342,9 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     of it. Tolerance 5 % of the reduced rate or the window's resolution (0.1 / window:
     0.019 /s over 5.3 s, 0.0045 /s over 22 s), whichever is larger; a beam run that fails
     fails its rows. The paper form of eq 31 is shown beside them: it has no bending-pair
-    flutter, and its disagreement with the beam is the finding of docs/torque.md."""
+    flutter, and its disagreement with the beam is the finding of docs/torque.md. The same
+    points also get the beam's own multipliers per pair (:func:`_beam_floquet_rows`: six
+    lateral modes, perturbed runs of one period) against the same reference, 5 %."""
     sc = straight(case)
     gamma = points.growth_gamma(case)
     rigid = RigidLinear(sc)
@@ -356,6 +364,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         metric = f"{pname}, nu = {metrics[pname]['nu']:.5g}: {label}"
         verdicts.append(growth_verdict(metric, g.growth_per_revolution, ref, 0.05,
                                        _failure(res)))
+    modal = _rigid_mode_verdicts(case, sc, gamma, pts, metrics, models["exudyn-rigid"])
+    verdicts += modal
     pairs = {}
     if not quick:
         pairs = _beam_pairs(case, sc, gamma)
@@ -374,6 +384,46 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     for row in pairs.values():  # the verdicts are in res.verdicts; the rows keep the numbers
         row.pop("verdict", None)
     return res
+
+
+FLOQUET_GROWTH_TOLERANCE = 1e-3  # per revolution, multibody multipliers against Floquet
+
+
+def mode_growth(result, mode: int) -> float:
+    """Largest growth per revolution among the multipliers of ``result`` (a
+    :class:`ujoint.results.MultiplierResult`, any model) dominated by at-rest mode ``mode``
+    (0-based, ascending nu_n); None when no multiplier is."""
+    sel = np.asarray(result.mode_index) == mode
+    return float(np.max(np.asarray(result.growth_per_revolution)[sel])) if np.any(sel) else None
+
+
+def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
+    """exudyn-rigid's own multipliers (:func:`multibody.floquet.period_map`) against the
+    reduced rigid model's, mode by mode: at every point, for each of the two at-rest modes,
+    the largest growth per revolution of the multipliers it dominates; tolerance 1e-3 per
+    revolution (absolute). A Floquet point that fails is a model failure of its rows."""
+    rigid = RigidLinear(sc)
+    try:
+        mb = mb_floquet.period_maps(model, [(nu, gamma) for nu in pts.values()])
+        failure = None
+    except UjointError as exc:
+        mb, failure = [None] * len(pts), f"exudyn-rigid Floquet failed: {exc}"
+    out = []
+    for (pname, nu), r in zip(pts.items(), mb):
+        ref = multipliers(rigid, nu, gamma)
+        rows = metrics[pname].setdefault("per mode (Floquet, /rev)", {})
+        for k in range(2):
+            meas = None if r is None else mode_growth(r, k)
+            want = mode_growth(ref, k)
+            rows[f"mode {k + 1} (nu_n {ref.mode_nu_n[list(ref.mode_index).index(k)]:.4g})"] = {
+                "floquet rigid": want, "exudyn-rigid": meas,
+                "error_estimate": None if r is None else r.error_estimate}
+            out.append(V.absolute(f"{pname}, nu = {nu:.5g}: exudyn-rigid Floquet, mode "
+                                  f"{k + 1}", meas, want, FLOQUET_GROWTH_TOLERANCE,
+                                  "Floquet rigid", unit="/rev",
+                                  failure=failure or (None if meas is not None else
+                                                      f"no exudyn-rigid multiplier of mode {k + 1}")))
+    return out
 
 
 def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
@@ -447,11 +497,48 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
             row["verdict"] = V.absolute(f"{key}: exudyn-beam", meas, ref, tol,
                                         "flexible (consistent)", unit="/s", failure=failure)
             rows[key] = row
+    rows.update(_beam_floquet_rows(beam, pts, reduced))
     for pname, why in skipped.items():
         cons, paper_form = reduced[pname]
         rows[f"{pname}, {_pair_name(0)}"] = {
             "consistent": cons.of_pair(0), "paper form": paper_form.of_pair(0), "beam": None,
             "tolerance": None, "note": why, "pass": None}
+    return rows
+
+
+BEAM_FLOQUET_MODES = 6  # bearing pair and the first two bending pairs
+
+
+def _beam_floquet_rows(beam, pts, reduced) -> dict:
+    """The beam's own multipliers per pair (:func:`multibody.floquet.period_map`, six
+    at-rest lateral modes) against the consistent flexible model's, at the same points as
+    the time-response rows: tolerance 5 % of the reduced rate, or the Floquet estimate's own
+    error (converted to 1/s), whichever is larger."""
+    try:
+        maps = mb_floquet.period_maps(beam, [(nu, g) for _, nu, g in pts],
+                                      n_modes=BEAM_FLOQUET_MODES)
+        failure = None
+    except UjointError as exc:
+        maps, failure = [None] * len(pts), f"exudyn-beam Floquet failed: {exc}"
+    rows = {}
+    for (pname, nu, g), r in zip(pts, maps):
+        cons, paper_form = reduced[pname]
+        per_s = nu * beam.case.omega0 / math.pi  # d(growth per second) / d(ln rho)
+        floor = 0.0 if r is None else r.error_estimate / r.spectral_radius * per_s
+        for order in range(BEAM_FLOQUET_MODES // 2):
+            ref = cons.of_pair(order)
+            meas = None if r is None else r.of_pair(order)
+            tol, ok = pair_verdict(ref, meas, floor)
+            key = f"{pname}, {_pair_name(order)} (Floquet)"
+            rows[key] = {"nu": nu, "gamma": g, "consistent": ref,
+                         "paper form": paper_form.of_pair(order), "beam": meas,
+                         "method": "Floquet (perturbed runs of one period)",
+                         "outside": None if r is None else r.settings["outside"],
+                         "tolerance": tol, "pass": ok,
+                         "verdict": V.absolute(f"{pname}, {_pair_name(order)}: exudyn-beam "
+                                               "Floquet", meas, ref, tol,
+                                               "flexible (consistent)", unit="/s",
+                                               failure=failure)}
     return rows
 
 
@@ -515,7 +602,9 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
     import matplotlib.pyplot as plt
 
     nrow = 2 if pairs else 1
-    fig, axes = plt.subplots(nrow, 1, figsize=(10.0, 4.6 * nrow), squeeze=False)
+    columns = max(len(rigid_verdicts), len(pairs))  # wide enough for the tick labels
+    fig, axes = plt.subplots(nrow, 1, figsize=(max(10.0, 0.6 * columns), 4.6 * nrow),
+                             squeeze=False)
     _verdict_panel(axes[0, 0], rigid_verdicts, "growth per revolution",
                    f"{case.name}: rigid models against Floquet, Gamma = {gamma:.3g}")
     if pairs:
@@ -543,6 +632,8 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
 EDGE_XTOL = 1e-4     # bisection stops when the bracket is this narrow (in nu)
 EDGE_TOLERANCE = 2e-4  # the verdict: simulated edge against the monodromy edge, in nu
 EDGE_REVOLUTIONS = 40
+FLOQUET_EDGE_TOLERANCE = 1e-4  # the multibody model's own edges (root of rho - 1), in nu
+FLOQUET_EDGE_XTOL = 1e-6
 
 
 def _edge_applies(case):
@@ -598,17 +689,52 @@ def bisect_edges(growth_at, inner, lower, upper, xtol=EDGE_XTOL, per_round=3):
     return edges, samples, None
 
 
+def floquet_edges(model, gamma, inner, lower, upper, xtol=FLOQUET_EDGE_XTOL):
+    """Both edges of the unstable interval around ``inner`` as roots of the multibody
+    model's own spectral radius (:func:`multibody.floquet.zone_edge`), each bracketed by
+    ``inner`` and the nearest candidate of its side that the model finds stable (the
+    candidates' multipliers computed together, in parallel). Returns ``(edges,
+    evaluations, failure)``: a message instead of the edges when ``inner`` is stable or no
+    candidate of a side is."""
+    first = [inner, *lower, *upper]
+    try:
+        maps = mb_floquet.period_maps(model, [(nu, gamma) for nu in first])
+    except UjointError as exc:
+        return None, 0, f"a multibody Floquet point failed: {exc}"
+    rho = [r.spectral_radius for r in maps]
+    if not rho[0] > 1.0:
+        return None, len(first), (f"exudyn-rigid is stable at the inner start nu = "
+                                  f"{inner:.5g} (spectral radius {rho[0]:.6f})")
+    edges, evals = {}, len(first)
+    for side, cands, rs in (("lower", lower, rho[1:1 + len(lower)]),
+                            ("upper", upper, rho[1 + len(lower):])):
+        stable = [nu for nu, r in zip(cands, rs) if r < 1.0]
+        if not stable:
+            return None, evals, f"no {side} start point is stable for exudyn-rigid"
+        try:
+            e = mb_floquet.zone_edge(model, gamma, inner, stable[0], xtol=xtol)
+        except UjointError as exc:
+            return None, evals, f"the {side} edge's root finding failed: {exc}"
+        edges[side], evals = e["nu"], evals + e["evaluations"]
+    return edges, evals, None
+
+
 @check("zone-edge", applies=_edge_applies)
 def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     """Both edges of the principal nu1 zone (straight joint, the growth check's torque)
-    found on exudyn-rigid alone: bracketing and bisection on the sign of its measured growth
-    (40 revolutions per point, 1e-5 rad start), starting from the rest frequency nu_n1
-    (inside) and, per side, the nearest of nu_n1 (1 -+ 0.04, 0.08, 0.15, 0.25) at which
-    exudyn-rigid decays (outside): placed without the reference; each round runs three
-    points per edge; the
-    bracket is narrowed to 1e-4 and the edge interpolated in it. Reference: the monodromy
-    edges of the reduced rigid model (root finding, 1e-7). Tolerance 2e-4 in nu. A run that
-    fails, or a start point of the wrong sign, fails the check as a model failure."""
+    found on exudyn-rigid alone, in two independent ways, each starting from the rest
+    frequency nu_n1 (inside) and, per side, the nearest of nu_n1 (1 -+ 0.04, 0.08, 0.15,
+    0.25) that exudyn-rigid finds stable (outside): placed without the reference.
+
+    1. Roots of its own spectral radius (:func:`floquet_edges`: multipliers from perturbed
+       runs of one period, :mod:`multibody.floquet`; Brent's method to 1e-6). Tolerance
+       1e-4 in nu.
+    2. Bisection on the sign of its measured growth (40 revolutions per point, 1e-5 rad
+       start, three points per edge per round), the bracket narrowed to 1e-4 and the edge
+       interpolated in it. Tolerance 2e-4 in nu.
+
+    Reference: the monodromy edges of the reduced rigid model (root finding, 1e-7). A run
+    that fails, or a start point of the wrong sign, fails the check as a model failure."""
     sc = straight(case)
     gamma = points.growth_gamma(case)
     inner, lower, upper = points.edge_brackets(case, gamma)
@@ -622,16 +748,24 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
         return [None if isinstance(r, Failed) else _growth_of(r)[1].growth_per_revolution
                 for r in done]
 
+    f_edges, f_evals, f_failure = floquet_edges(m, gamma, inner, lower, upper)
     edges, samples, failure = bisect_edges(growth_at, inner, lower, upper)
-    verdicts = [V.absolute(f"{k} edge: exudyn-rigid (bisection)",
-                           None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
-                           "rigid monodromy", failure=failure) for k in ("lower", "upper")]
+    verdicts = [V.absolute(f"{k} edge: exudyn-rigid (Floquet root)",
+                           None if f_edges is None else f_edges[k], ref[k],
+                           FLOQUET_EDGE_TOLERANCE, "rigid monodromy", failure=f_failure)
+                for k in ("lower", "upper")]
+    verdicts += [V.absolute(f"{k} edge: exudyn-rigid (bisection)",
+                            None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
+                            "rigid monodromy", failure=failure) for k in ("lower", "upper")]
     res = CheckResult(
         name="zone-edge", case=case.name, models=["rigid monodromy", "exudyn-rigid"],
-        metrics={"monodromy": ref, "exudyn-rigid": edges}, tolerance=f"{EDGE_TOLERANCE:g} in nu",
+        metrics={"monodromy": ref, "exudyn-rigid (Floquet root)": f_edges,
+                 "exudyn-rigid (bisection)": edges},
+        tolerance=f"{FLOQUET_EDGE_TOLERANCE:g} in nu (Floquet root), {EDGE_TOLERANCE:g} "
+                  "(bisection of fitted growth)",
         verdicts=verdicts,
         details={"gamma": gamma, "start": {"inner": inner, "lower": lower, "upper": upper},
-                 "runs": len(samples),
+                 "floquet_evaluations": f_evals, "runs": len(samples),
                  "samples": [{"nu": a, "growth_per_revolution": b} for a, b in sorted(samples)]},
         summary=("; ".join(v.describe() for v in verdicts)))
     width = iv["nu_hi"] - iv["nu_lo"]
@@ -641,11 +775,15 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     ax = ch.plot(points=good)
     ax.axhline(gamma, color="k", lw=0.5, ls=":")
     ax.plot([], [], "ko", ms=4, label=f"exudyn-rigid runs ({len(good)}): dots grew, open squares decayed")
-    for k, v in zip(("lower", "upper"), verdicts):
+    for k, v, vf in zip(("lower", "upper"), verdicts[2:], verdicts[:2]):
         ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if k == "lower" else None)
         if edges is not None:
             ax.axvline(edges[k], color=_colour(v.passed), lw=1.2,
                        label="exudyn-rigid edge (bisection)" if k == "lower" else None)
+        if f_edges is not None:
+            ax.plot([f_edges[k]], [gamma], marker="D", ms=7, mfc="none",
+                    mec=_colour(vf.passed), ls="none",
+                    label="exudyn-rigid edge (Floquet root)" if k == "lower" else None)
         ax.axvspan(ref[k] - EDGE_TOLERANCE, ref[k] + EDGE_TOLERANCE, color="C0", alpha=0.15,
                    label=f"tolerance +-{EDGE_TOLERANCE:g}" if k == "lower" else None)
     ax.legend(fontsize=7, loc="upper left")

@@ -220,7 +220,7 @@ def _settings(exu, st: StepSettings, t_end: float, n_steps: int, sample_dt: floa
 def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
              initial=(0.0, 0.0), settings: StepSettings | None = None,
              max_deflection: float | None = None, record_nodes: bool = False,
-             initial_velocity=None) -> MultibodyResult:
+             initial_velocity=None, initial_displacement=None) -> MultibodyResult:
     """Integrate the machine at (nu, Gamma) over ``revolutions`` driving turns.
 
     ``initial``: bearing-end angles (gamma0, beta0), rad. Output sampled
@@ -236,6 +236,12 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
     layout of the system (the same for every nu and Gamma of one model: e.g. an at-rest
     eigenvector scaled by its circular frequency, :meth:`multibody.modal.LateralModes.kick`);
     it is added to the steady-rotation velocities after assembly.
+
+    ``initial_displacement``: likewise an increment of the initial ODE2 coordinates (e.g. an
+    at-rest eigenvector, which lies in the constraint null space at the initial state, so the
+    increment keeps the joints closed to first order). The steady-rotation velocities are not
+    re-projected on the moved configuration; the solver closes that first-order gap in its
+    first steps (:mod:`multibody.floquet` measures the state after them).
     """
     check_nu(nu)
     if not (np.isfinite(revolutions) and revolutions > 0):
@@ -259,14 +265,25 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
     exu = __import__("exudyn")
     built = model.build(nu, gamma, initial=(g0, b0), record_nodes=record_nodes)
     mbs, Omega = built.mbs, built.Omega
-    if initial_velocity is not None:
-        ini = exu.ConfigurationType.Initial
-        v0 = np.asarray(mbs.systemData.GetODE2Coordinates_t(ini), dtype=float)
-        dv = np.asarray(initial_velocity, dtype=float)
-        if dv.shape != v0.shape or not np.all(np.isfinite(dv)):
-            raise InputError(f"initial_velocity must be a finite vector of the model's "
-                             f"{v0.size} ODE2 velocities, got shape {dv.shape}")
-        mbs.systemData.SetODE2Coordinates_t(list(v0 + dv), ini)
+    ini = exu.ConfigurationType.Initial
+    for name, inc, get, put in (
+            ("initial_velocity", initial_velocity, mbs.systemData.GetODE2Coordinates_t,
+             mbs.systemData.SetODE2Coordinates_t),
+            ("initial_displacement", initial_displacement, mbs.systemData.GetODE2Coordinates,
+             mbs.systemData.SetODE2Coordinates)):
+        if inc is None:
+            continue
+        x0 = np.asarray(get(ini), dtype=float)
+        dx = np.asarray(inc, dtype=float)
+        if dx.shape != x0.shape or not np.all(np.isfinite(dx)):
+            raise InputError(f"{name} must be a finite vector of the model's {x0.size} ODE2 "
+                             f"coordinates, got shape {dx.shape}")
+        if name == "initial_displacement":
+            g0 = _constraint_jacobian(exu, mbs)
+            put(list(_displaced(mbs, built, x0, dx)), ini)
+            _close_velocity_constraints(exu, mbs, g0)
+        else:
+            put(list(x0 + dx), ini)
     T_rev = 2.0 * math.pi / Omega
     n_steps = int(round(st.steps_per_rev * revolutions))
     t_end = n_steps * T_rev / st.steps_per_rev
@@ -350,6 +367,65 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         i = int(np.argmax(lateral > bound))
         raise SolverError(f"{where}: {beyond(lateral[i], raw['end'][i, 0])}; no result")
     return _result(model, built, nu, gamma, raw, st, wall, n_steps, where, nodes)
+
+
+def _displaced(mbs, built, q0, dq) -> np.ndarray:
+    """ODE2 coordinates ``q0`` moved by ``dq`` given in the convention of Exudyn's
+    linearization (its eigenvectors): additive for every coordinate except the rotation of
+    a Lie-group node (the beam's), where ``dq`` is a rotation in the tangent space (the
+    node's local frame, as its velocity coordinates are local angular velocities). Adding it
+    to the rotation vector would be wrong away from zero: the beam's reference rotation
+    vector is 120 deg (local x to the shaft axis), and the plain sum put shear strains of
+    1e7 N residual into a 1e-6 m perturbation."""
+    import exudyn.utilities as eu
+
+    q = np.asarray(q0, dtype=float) + np.asarray(dq, dtype=float)
+    for node in built.nodes:
+        i = mbs.GetNodeODE2Index(node) + 3
+        ref = np.asarray(mbs.GetNode(node)["referenceCoordinates"][3:6], dtype=float)
+        R = np.asarray(eu.RotationVector2RotationMatrix(ref + q0[i:i + 3]))
+        dR = np.asarray(eu.RotationVector2RotationMatrix(dq[i:i + 3]))
+        # local (body-frame) increment: composing on the left failed Newton at 1e-6 m
+        q[i:i + 3] = np.asarray(eu.RotationMatrix2RotationVector(R @ dR)) - ref
+    return q
+
+
+def _constraint_jacobian(exu, mbs) -> np.ndarray:
+    """(AE, ODE2) Jacobian of the constraints at the initial state (Exudyn's static solver,
+    as ``ComputeODE2Eigenvalues`` gets it; for Lie-group nodes the rotation columns are the
+    local angular velocities, so ``G v`` is the constraints' velocity residual)."""
+    from exudyn.solver import DeactivateWritingOfSolvers, RestoreSimulationSettings
+
+    solver = exu.MainSolverStatic()
+    sim = exu.SimulationSettings()
+    store = DeactivateWritingOfSolvers(sim)
+    solver.InitializeSolver(mbs, sim)
+    n2 = solver.GetODE2size()
+    n1 = solver.GetODE1size()
+    # the ODE2 part first, as ComputeODE2Eigenvalues does: it sets up the system Jacobian
+    # that the AE part is written into (without it the other blocks hold stale values)
+    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=-1.0, scalarFactor_ODE2_t=0.0,
+                                  scalarFactor_ODE1=0.0)
+    solver.ComputeJacobianAE(mbs, scalarFactor_ODE2=1.0, scalarFactor_ODE2_t=0.0,
+                             scalarFactor_ODE1=0.0, velocityLevel=False)
+    jac = np.asarray(solver.GetSystemJacobian())
+    solver.FinalizeSolver(mbs, sim)
+    RestoreSimulationSettings(sim, store)
+    return jac[0:n2, n2 + n1:].T
+
+
+def _close_velocity_constraints(exu, mbs, g0: np.ndarray):
+    """After a displacement of the initial state: the smallest change of the initial
+    velocities that restores the velocity constraints they met before (``g0 v0`` is what the
+    steady rotation gave them: the driving speed, zero elsewhere). Without it the joints'
+    velocity residual ``(G - G0) v0``, of the order of the spin times the displacement, is an
+    impulse that the beam's first Newton step cannot absorb."""
+    ini = exu.ConfigurationType.Initial
+    v0 = np.asarray(mbs.systemData.GetODE2Coordinates_t(ini), dtype=float)
+    g1 = _constraint_jacobian(exu, mbs)
+    r = (g1 - g0) @ v0
+    dv = -np.linalg.lstsq(g1, r, rcond=None)[0]
+    mbs.systemData.SetODE2Coordinates_t(list(v0 + dv), ini)
 
 
 def _node_outputs(nodes, t, n, where):

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import re
 import sys
 import warnings
@@ -149,7 +150,10 @@ LINEAR_MODELS = ("rigid", "flexible", "fe")
 
 # model flags and the models they apply to (anything else refuses them)
 _MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"),
-                "modes": (("fe",), "fe"),
+                "modes": (("fe", "exudyn-beam"), "fe and exudyn-beam (floquet, zones)"),
+                "terms": (("flexible",), "flexible (Galerkin terms per plane)"),
+                "bearing": (("rigid-nonlinear",) + EXUDYN_MODELS,
+                            "rigid-nonlinear and the Exudyn models"),
                 "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
                 "load": (EXUDYN_MODELS, "the Exudyn models")}
 
@@ -161,6 +165,10 @@ def _model(args, case, allowed):
         if getattr(args, flag, None) is not None and args.model not in models:
             raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
                              f"not --model {args.model}")
+    if (getattr(args, "modes", None) is not None and args.model == "exudyn-beam"
+            and args.command not in ("floquet", "zones")):
+        raise InputError(f"--modes applies to exudyn-beam in floquet and zones only (the "
+                         f"lateral modes of its period map), not in {args.command}")
     if args.model in EXUDYN_MODELS:
         from multibody import make_model as make_multibody
 
@@ -176,7 +184,7 @@ def _model(args, case, allowed):
     options = {}
     if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
         options["bearing"] = args.bearing
-    return make_model(args.model, case, terms=args.terms, **options)
+    return make_model(args.model, case, terms=3 if args.terms is None else args.terms, **options)
 
 
 # ---------------------------------------------------------------------------------------
@@ -292,19 +300,42 @@ def _finish_simulate(args, case, r):
                           for k, v in summary.items()])
 
 
-def cmd_floquet(args):
-    from reduced_models.multipliers import multipliers
+def _multibody_floquet_options(args):
+    """period_map options from the flags (the Exudyn models have one method: perturbed runs)."""
+    if args.method != "monodromy":
+        raise InputError(f"--method {args.method} applies to the reduced models; the Exudyn "
+                         "models' multipliers come from perturbed runs of one period")
+    return {"n_modes": args.modes} if getattr(args, "modes", None) is not None else {}
 
+
+def cmd_floquet(args):
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS)
-    r = multipliers(model, args.nu, args.gamma,
-                    method="hill" if args.method == "hill" else "dop853")
+    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
+    if args.model in EXUDYN_MODELS:
+        from multibody.floquet import period_map
+
+        r = period_map(model, args.nu, args.gamma, **_multibody_floquet_options(args))
+    else:
+        from reduced_models.multipliers import multipliers
+
+        r = multipliers(model, args.nu, args.gamma,
+                        method="hill" if args.method == "hill" else "dop853")
     d = r.to_dict()
-    form = None if args.model == "rigid" else case.torque_form  # the rigid span has none
+    # the rigid spans have no torque form; the beam's torque is the physics itself
+    form = None if args.model in ("rigid",) + EXUDYN_MODELS else case.torque_form
     payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form}
     lines = [f"{case.name}, {args.model} ({f'{form} torque, ' if form else ''}{case.load} load), "
              f"nu = {args.nu:g}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
-             f"spectral radius {r.spectral_radius:.8f}"]
+             f"spectral radius {r.spectral_radius:.8f} (error estimate {r.error_estimate:.1e})"]
+    if args.model in EXUDYN_MODELS:
+        st = r.settings
+        lines.append(f"  {st['runs']} runs of one period, {st['steps_per_rev']} steps/rev, "
+                     f"{st['n_modes']} lateral modes"
+                     + (f", {100 * st['outside']:.2g} % of the motion outside them"
+                        if args.model == "exudyn-beam" else "")
+                     + f"; steady motion {1e3 * st['orbit_m']:.3g} mm off the axis (modal "
+                     f"displacement at 1/8 rev), period residual {st['periodicity']:.1e}; "
+                     f"{st['wall_seconds']:.1f} s")
     lines += [f"  |sigma| = {m['modulus']:.8f}  {m['growth_per_revolution']:+.5f} /rev  "
               f"{m['growth_per_second']:+.5f} /s  " + (
                   f"mode nu_n = {m['mode_nu_n']:.5f} ({100 * m['mode_share']:.0f} %)"
@@ -326,15 +357,20 @@ def _span(text, name):
 
 
 def cmd_zones(args):
-    from reduced_models.stability import zones
-
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS)
+    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
     lo, hi = _span(args.nu, "nu")
-    from comparisons.paper import name_zones
+    if args.model in EXUDYN_MODELS:
+        from multibody.floquet import zones
 
-    z = zones(model, args.gamma, lo, hi, n_scan=args.scan, method=args.method)
-    z.intervals = name_zones(case, z.intervals)
+        z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 41,
+                  **_multibody_floquet_options(args))
+    else:
+        from comparisons.paper import name_zones
+        from reduced_models.stability import zones
+
+        z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 2001, method=args.method)
+        z.intervals = name_zones(case, z.intervals)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
     lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [
@@ -365,7 +401,9 @@ def cmd_chart(args):
     # a sweep's worth of work: if --out fails now, the files are rescued in the temp folder
     write_outputs(out, {f"{stem}.npz": npz_bytes(ch.save), f"{stem}.png": figure_bytes(ch.plot())},
                   f"the {len(nus)} x {len(gammas)} chart of {case.name}, {args.model}")
-    payload = {**ch.to_dict(), "case": case.name, "model": args.model,
+    # the summary keys only: the grid itself is in the .npz (ChartResult.load reads it)
+    payload = {**{k: v for k, v in ch.to_dict().items() if k != "fields"},
+               "case": case.name, "model": args.model,
                "files": [f"{stem}.npz", f"{stem}.png"],
                "sweep": sweep.summarize(sweep.HISTORY[start:])}
     _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
@@ -418,10 +456,13 @@ def build_parser():
         sp.add_argument("--json", action="store_true", help="print one JSON document")
         if model_choices:
             sp.add_argument("--model", default=default_model, help=" | ".join(model_choices))
-            sp.add_argument("--terms", type=_terms, default=3, help="Galerkin terms per plane")
+            sp.add_argument("--terms", type=_terms, default=None,
+                            help="flexible: Galerkin terms per plane (default 3)")
             if "fe" in model_choices:
                 sp.add_argument("--modes", type=_modes, default=None,
-                                help="fe: keep the m lowest at-rest modes (default: all dofs)")
+                                help="fe: keep the m lowest at-rest modes (default: all dofs);"
+                                     " exudyn-beam (floquet, zones): lateral modes of the "
+                                     "period map (default 6)")
             if set(model_choices) & set(EXUDYN_MODELS + ("fe",)):
                 sp.add_argument("--elements", type=_elements, default=None,
                                 help="beam elements of exudyn-beam (even; default 32) or fe "
@@ -503,18 +544,22 @@ def build_parser():
 
     sp = sub.add_parser("floquet", help="every Floquet multiplier of one point, with its "
                         "growth and at-rest mode")
-    common(sp, LINEAR_MODELS, "flexible")
+    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "flexible")
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     method_flag(sp, ("monodromy", "hill"), "monodromy matrix (the fixed-step reference "
-                    "engine: eigenvectors name the modes) or Hill's method (exponents only)")
+                    "engine: eigenvectors name the modes) or Hill's method (exponents only); "
+                    "the Exudyn models: perturbed runs of one period (multibody/floquet.py)")
+    sweep_flags(sp)
     sp.set_defaults(func=cmd_floquet)
 
     sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
-    common(sp, LINEAR_MODELS, "rigid")
+    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "rigid")
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--nu", metavar="A:B", required=True)
-    sp.add_argument("--scan", type=_scan, default=2001, help="scan points before root finding")
+    sp.add_argument("--scan", type=_scan, default=None, help="scan points before root "
+                    "finding (default 2001; the Exudyn models 41, about 0.3 s each for "
+                    "exudyn-rigid)")
     method_flag(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_zones)
@@ -583,6 +628,34 @@ def _configure_sweeps(args):
 
 
 def main(argv=None) -> int:
+    """Run ``ujoint ARGS`` and return the exit status. A reader that closes the pipe early
+    (``ujoint ... --json | head -1``) ends the command quietly with status 1, the handling
+    Python's documentation gives for SIGPIPE: stdout is flushed here, so that a closed pipe
+    raises inside this handler rather than at interpreter exit ("Exception ignored ...
+    BrokenPipeError")."""
+    try:
+        try:
+            return _main(argv)
+        finally:
+            sys.stdout.flush()
+    except BrokenPipeError:
+        _discard_stdout()
+        return 1
+
+
+def _discard_stdout():
+    """Point stdout's file descriptor at the null device, so that Python's last flush of
+    what is still buffered does not fail a second time."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a file (a test's StringIO)
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     from . import config
 

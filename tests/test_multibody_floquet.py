@@ -1,0 +1,99 @@
+"""Floquet multipliers of the Exudyn models (multibody/floquet.py) against the reduced models.
+
+The references are the reduced models' own multipliers and zone edges (an independent
+model: eq 21, and the consistent flexible model), never numbers produced by the code under
+test."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from comparisons.points import growth_gamma, growth_points, straight, zone
+from comparisons.validate import mode_growth
+from multibody import make_model
+from multibody.floquet import SETTLE_TOL, period_map, zone_edge
+from reduced_models import FlexibleLinear, RigidLinear
+from reduced_models.multipliers import multipliers
+from ujoint.cases import load_case
+from ujoint.errors import InputError
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "my_driveline.toml"
+
+
+@pytest.mark.parametrize("case_name, zone_label", [
+    ("lab", "zone I (principal nu1)"),
+    ("lab", "zone III (sum (nu1+nu2)/2)"),
+    (str(EXAMPLE), "principal nu2"),
+])
+def test_rigid_growth_mode_by_mode(case_name, zone_label):
+    """Done-when of the issue: growth per revolution within 1e-3 of the rigid Floquet rate,
+    mode by mode, in the laboratory's zones and in a case that is not the paper's."""
+    c = load_case(case_name)
+    sc, g = straight(c), growth_gamma(c)
+    nu = growth_points(c, g)[zone_label]
+    r = period_map(make_model("exudyn-rigid", sc), nu, g)
+    ref = multipliers(RigidLinear(sc), nu, g)
+    for k in range(2):
+        assert abs(mode_growth(r, k) - mode_growth(ref, k)) < 1e-3, (k, r.growth_per_revolution)
+    assert r.error_estimate < 1e-3
+    assert r.settings["orbit_m"] == 0.0  # straight joint: the steady motion is the axis
+
+
+def test_rigid_zone_edge_by_root_finding(lab):
+    """The lower edge of zone I as the root of exudyn-rigid's own spectral radius, within
+    1e-4 of the reduced model's monodromy edge (measured 6e-7)."""
+    sc, g = straight(lab), growth_gamma(lab)
+    z = zone(lab, g)
+    centre = 0.5 * (z["nu_lo"] + z["nu_hi"])
+    outside = z["nu_lo"] - 0.5 * (z["nu_hi"] - z["nu_lo"])
+    e = zone_edge(make_model("exudyn-rigid", sc), g, centre, outside, xtol=1e-5)
+    assert abs(e["nu"] - z["nu_lo"]) < 1e-4
+    with pytest.raises(InputError, match="must be unstable"):
+        zone_edge(make_model("exudyn-rigid", sc), g, outside, centre)
+
+
+def test_misaligned_joint_settles_a_periodic_steady_motion(lab):
+    """At the case's 10/10 deg joint the torque deflects the shaft: the period map is taken
+    about a steady motion found by shooting, which repeats to the stated tolerance."""
+    g = growth_gamma(lab)
+    r = period_map(make_model("exudyn-rigid", lab), 0.0752, g, step_check=False)
+    assert r.settings["shooting_steps"] >= 1
+    assert r.settings["periodicity"] <= SETTLE_TOL
+    assert r.settings["orbit_m"] > 1e-3  # metres: the deflection is real, not round-off
+
+
+def test_beam_bearing_pair_against_flexible(lab):
+    """exudyn-beam (8 elements, its two lowest lateral modes) in zone I: the bearing pair's
+    growth within 5 % of the consistent flexible model's. Its displacement perturbations go
+    through the Lie-group rotations of the beam nodes (a plain sum of rotation vectors
+    failed Newton at 1e-6 m)."""
+    sc, g = straight(lab), growth_gamma(lab)
+    z = zone(lab, g)
+    nu = 0.5 * (z["nu_lo"] + z["nu_hi"])
+    r = period_map(make_model("exudyn-beam", sc, elements=8), nu, g, n_modes=2)
+    ref = multipliers(FlexibleLinear(sc, 3), nu, g)
+    assert r.of_pair(0) == pytest.approx(ref.of_pair(0), rel=0.05)
+    assert 0.0 <= r.settings["outside"] < 0.1
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"n_modes": 3}, "exactly 2 lateral modes"),
+    ({"perturbation": 0.5}, "perturbation"),
+])
+def test_bad_input(lab, kwargs, match):
+    with pytest.raises(InputError, match=match):
+        period_map(make_model("exudyn-rigid", lab), 0.067, 0.0008, **kwargs)
+
+
+def test_beam_mode_count_checked(lab):
+    with pytest.raises(InputError, match="n_modes"):
+        period_map(make_model("exudyn-beam", lab, elements=4), 0.067, 0.0008, n_modes=0)
+
+
+def test_mode_growth_names_modes():
+    class R:
+        mode_index = np.array([1, 0, 0, 1])
+        growth_per_revolution = np.array([0.3, 0.2, -0.2, -0.3])
+
+    assert mode_growth(R, 0) == 0.2 and mode_growth(R, 1) == 0.3 and mode_growth(R, 2) is None
