@@ -14,8 +14,10 @@ The baselines are measured in the same run, on the same settings, with the cache
 growth rate each gives is printed beside the reduced model's (the reference of validate),
 so the speed is compared at the accuracy each reaches.
 
-Usage: ``python benchmarks/bench_multibody_floquet.py [--beam-revolutions R]`` (R default
-40; the beam baseline takes about 4 minutes per 10 revolutions at this step).
+Usage: ``python benchmarks/bench_multibody_floquet.py [--beam-revolutions R]``. The beam
+baseline runs R revolutions (default 10) from a 1e-10 rad start and its time is scaled to
+40: at this point the bending pairs flutter at 1.34 /s, so a 40-revolution run (44 s)
+leaves every sanity bound whatever it starts from.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ def timed(fn):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--beam-revolutions", type=float, default=40.0)
+    ap.add_argument("--beam-revolutions", type=float, default=10.0)
     args = ap.parse_args(argv)
     lab = load_case("lab")
     sc, g = straight(lab), growth_gamma(lab)
@@ -64,7 +66,7 @@ def main(argv=None):
         fb, t_fb = timed(lambda: period_map(beam, nu_f, g, n_modes=6))
         st = floquet_settings(beam, nu_f, lateral_basis(beam, 6))
         _, t_rb = timed(lambda: simulate(beam, nu_f, g, args.beam_revolutions,
-                                         initial=(1e-6, 1e-6), settings=st))
+                                         initial=(1e-10, 1e-10), settings=st))
         t_rb *= 40.0 / args.beam_revolutions
         rows.append(("exudyn-beam 16 el, m = 6, torque flutter, bending pair 1", "per s",
                      ref_b, fb.of_pair(1), t_fb, float("nan"), t_rb))

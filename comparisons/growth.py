@@ -33,10 +33,6 @@ class MeasuredGrowth:
     residual: float  # relative least-squares residual of the fitted map
     note: str = ""  # why no rate was measured (e.g. the run left the model's bounds)
 
-    def to_dict(self):
-        return {"spectral_radius": self.spectral_radius,
-                "growth_per_revolution": self.growth_per_revolution,
-                "periods": self.periods, "fit_residual": self.residual, "note": self.note}
 
 
 def measured_growth(result, names=RIGID_LIKE, start_rev: float = 3.0) -> MeasuredGrowth:

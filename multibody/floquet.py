@@ -71,7 +71,8 @@ DEFAULT_BEAM_MODES = 6
 # laboratory beam at nu = 0.02 (quasi-static)
 RAMP_REVOLUTIONS = 1.0 / 16.0
 SETTLE_TOL = 1e-6  # period residual of the steady motion, relative to its size
-MAX_NEWTON = 6
+MAX_NEWTON = 12
+SHOOTING_STEP = 0.02  # longest shooting step, as a fraction of the shaft length
 
 
 @dataclass(frozen=True)
@@ -283,20 +284,35 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     # each step checked by a run started on its fixed point
     offset, z0, z1 = np.zeros(2 * basis.size), b0, b1
     periodicity, newton = _periodicity(z0, z1, h), 0
+    cap = SHOOTING_STEP * model.case.length
     while periodicity > SETTLE_TOL and newton < MAX_NEWTON:
         try:
-            z_star = z0 + np.linalg.solve(np.eye(len(z0)) - M, z1 - z0)
+            dz = np.linalg.solve(np.eye(len(z0)) - M, z1 - z0)
         except np.linalg.LinAlgError:
             break
-        offset = offset + np.linalg.solve(X, z_star - z0)
-        (z0, z1, _), = _runs(model, basis, nu, gamma, st, [offset])
-        runs += 1
+        # near a forced resonance the steady motion is large and the first Newton step,
+        # from the map about the axis, overshot it (333 mm on a 460 mm shaft at the
+        # laboratory's nu = 0.06): long steps are shortened and the map re-measured
+        size = float(np.linalg.norm(dz))
+        long_step = size > cap
+        if long_step:
+            dz *= cap / size
+        offset = offset + np.linalg.solve(X, dz)
         newton += 1
+        if long_step:
+            M, X, (z0, z1), _, _ = _map(model, basis, nu, gamma, st, h, offset)
+            runs += 4 * basis.size + 1
+        else:
+            (z0, z1, _), = _runs(model, basis, nu, gamma, st, [offset])
+            runs += 1
         periodicity = _periodicity(z0, z1, h)
     if periodicity > SETTLE_TOL:
         raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}: "
                           f"the steady motion did not settle in {newton} shooting steps "
-                          f"(period residual {periodicity:.1e} > {SETTLE_TOL:g}); no result")
+                          f"(period residual {periodicity:.1e} > {SETTLE_TOL:g}, last iterate "
+                          f"{1e3 * float(np.linalg.norm(z0[:basis.size])):.3g} mm off the axis: "
+                          "a large forced response, as near a forced resonance, has no "
+                          "small-motion steady state to linearize about); no result")
     orbit = float(np.linalg.norm(z0[:basis.size]))  # displacement part (m)
     if newton:  # linearize about the periodic orbit, not about the transient
         M, X, _, M1, outside = _map(model, basis, nu, gamma, st, h, offset)

@@ -355,7 +355,7 @@ class ExudynModel:
         if self.bearing == "cross":
             load_cross, load_shaft, load_marker = self._second_cross(
                 mbs, eu, exu, ground, end_marker, C[:, 1], k, w)
-        load = self._load(mbs, eu, load_marker, axis_local, Omega, T0)
+        load = self._load(mbs, eu, load_marker, T0)
         inputs = self._inputs(drive_cc, load, axis_local, Omega, T0)
         mbs.SetPreStepUserFunction(lambda mbs_, t: inputs(mbs_, t) or True)
         built = Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
@@ -521,7 +521,7 @@ class ExudynModel:
     def _ramp_time(self, Omega):
         return 2.0 * math.pi * self.ramp_revolutions / Omega if Omega > 0 else 0.0
 
-    def _load(self, mbs, eu, end_marker, axis_local, Omega, T0):
+    def _load(self, mbs, eu, end_marker, T0):
         """The load torque, zero until :meth:`_inputs` sets it (None without load)."""
         if T0 == 0.0:
             return None

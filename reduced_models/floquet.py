@@ -225,10 +225,6 @@ class FloquetResult(Result):
         """e-folds per driving revolution (2 pi in tau)."""
         return 2.0 * np.pi * self.growth_per_unit_tau
 
-    def growth_per_second(self, nu, omega0) -> np.ndarray:
-        """e-folds per second at driving speed Omega = nu Omega0 (tau = Omega t)."""
-        return self.growth_per_unit_tau * np.asarray(nu) * omega0
-
 
 def sorted_checked(mult, log_det, sys: HillSystem, liouville_tol, who: str):
     """Multipliers sorted by modulus (descending) and the relative Liouville error

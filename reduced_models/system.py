@@ -120,6 +120,7 @@ class LinearModel:
     name: str
     n_dof: int
     speed_ratio: str
+    dof_names: tuple  # names of the coordinates q (e.g. "gamma", "F1", "v3", "mode2")
 
     def coefficients(self, nu: float, gamma: float) -> PeriodicCoefficients:  # pragma: no cover
         raise NotImplementedError
