@@ -21,20 +21,7 @@ import math
 
 import numpy as np
 
-
-def rot_x(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def rot_y(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def unit(v):
-    v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v)
+from ujoint.rotations import rot_x, rot_y, unit  # noqa: F401  (the frames' building blocks)
 
 
 def driving_frame(alpha0: float, delta0: float) -> np.ndarray:

@@ -46,25 +46,10 @@ from scipy.integrate import solve_ivp
 
 from ujoint.cases import Case
 from ujoint.errors import InputError, SolverError
-
-
-def _rx(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _ry(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def _rz(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _unit(v):
-    return v / np.linalg.norm(v)
+from ujoint.rotations import rot_x as _rx
+from ujoint.rotations import rot_y as _ry
+from ujoint.rotations import rot_z as _rz
+from ujoint.rotations import unit as _unit
 
 
 class RigidExactHooke:
