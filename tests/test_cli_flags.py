@@ -72,6 +72,16 @@ PT = ["--nu", "0.06", "--gamma", "0.0008"]
     (["frequencies", "--model", "fe", "--beam-theory", "rayleigh"], "--beam-theory", "fe"),
     (["simulate", "--model", "rigid-nonlinear", "--load", "constant", *SIM], "--load",
      "rigid-nonlinear"),
+    # case overrides that the chosen model does not read
+    (["floquet", "--model", "rigid", "--torque-form", "paper", *PT], "--torque-form", "rigid"),
+    (["floquet", "--model", "exudyn-beam", "--torque-form", "paper", *PT], "--torque-form",
+     "exudyn-beam"),
+    (["frequencies", "--model", "rigid", "--material-damping", "0.01"], "--material-damping",
+     "rigid"),
+    (["simulate", "--model", "exudyn-rigid", "--material-damping", "0.01", *SIM],
+     "--material-damping", "exudyn-rigid"),
+    # the Exudyn models' multipliers: --modes is the beam's, --method hill the reduced ones'
+    (["floquet", "--model", "exudyn-rigid", "--modes", "3", *PT], "--modes", "exudyn-rigid"),
 ])
 def test_flags_that_do_not_apply_are_refused(tmp_path, args, flag, model):
     args = [str(tmp_path) if a == "OUT" else a for a in args]
@@ -93,6 +103,30 @@ def test_flags_that_apply_are_taken(args):
     doc = json.loads(out)
     if "--terms" in args:
         assert len(doc["nu_n"]) == 4  # 2 terms per plane
+
+
+def test_exudyn_floquet_refuses_hill_and_beam_modes_outside_floquet():
+    code, _, err = run_cli("floquet", "--model", "exudyn-rigid", "--method", "hill", *PT)
+    assert code == 2 and "--method hill applies to the reduced models" in err
+    code, _, err = run_cli("frequencies", "--model", "exudyn-beam", "--modes", "3")
+    assert code == 2 and "--modes applies to exudyn-beam in floquet and zones only" in err
+
+
+def test_exudyn_rigid_floquet_json(lab):
+    """The multibody multipliers through the CLI, in the reduced models' JSON shape."""
+    code, out, err = run_cli("floquet", "--model", "exudyn-rigid", "--joint-deg", "0,0",
+                             "--nu", "0.066938", "--gamma", "0.0008", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["model"] == "exudyn-rigid" and len(doc["multipliers"]) == 4
+    assert {"modulus", "growth_per_revolution", "mode_nu_n", "mode_index"} <= set(
+        doc["multipliers"][0])
+    from comparisons.points import straight
+    from reduced_models import RigidLinear
+    from reduced_models.stability import floquet
+
+    eq21 = float(floquet(RigidLinear(straight(lab)), 0.066938, 0.0008).growth_per_revolution()[0])
+    assert abs(doc["multipliers"][0]["growth_per_revolution"] - eq21) < 1e-3
 
 
 # ---- 3. the Exudyn modes name their plane in text as in JSON -------------------------------

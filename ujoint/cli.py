@@ -155,7 +155,12 @@ _MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"
                 "bearing": (("rigid-nonlinear",) + EXUDYN_MODELS,
                             "rigid-nonlinear and the Exudyn models"),
                 "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
-                "load": (EXUDYN_MODELS, "the Exudyn models")}
+                "load": (EXUDYN_MODELS, "the Exudyn models"),
+                # case overrides that only some models read: elsewhere they would do nothing
+                "torque_form": (("flexible",), "flexible (the span torque of eqs 23-24; the "
+                                "other shafts' torque follows from their own physics)"),
+                "material_damping": (("flexible", "fe", "exudyn-beam"),
+                                     "the flexible shafts (flexible, fe, exudyn-beam)")}
 
 
 def _model(args, case, allowed):
