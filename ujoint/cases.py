@@ -38,6 +38,13 @@ ALIASES = {"laboratory": "lab"}
 NU_MIN, NU_MAX = 1e-6, 1e3
 
 
+JOINT_LIMIT_DEG = 45.0  # each joint angle, in a case file and on the command line
+
+
+def joint_angle_ok(deg) -> bool:
+    return bool(abs(float(deg)) < JOINT_LIMIT_DEG)
+
+
 def check_nu(nu, what="nu", allow_zero=False):
     """InputError unless every value of ``nu`` lies in [NU_MIN, NU_MAX] (or is 0 when
     ``allow_zero``)."""
@@ -444,8 +451,9 @@ def parse_case(text: str, source: str = "<string>") -> Case:
     _check_proportions(values, fail)
     stated_warnings = _check_stated(values, fail)
     for dotted in ("joint.alpha0_deg", "joint.delta0_deg"):
-        if abs(values[dotted]) >= 45.0:
-            fail(dotted, f"must lie in (-45, 45) degrees, got {values[dotted]!r}")
+        if not joint_angle_ok(values[dotted]):
+            fail(dotted, f"must lie in (-{JOINT_LIMIT_DEG:g}, {JOINT_LIMIT_DEG:g}) degrees, got "
+                         f"{values[dotted]!r}")
     for dotted in ("bearing.kx", "bearing.ky"):
         if values[dotted] == 0:
             # A free end has a zero-frequency rigid mode that the eq 32-34 functions miss.

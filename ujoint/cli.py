@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import LOAD_TYPES, TORQUE_FORMS, builtin_names, load_case
+from .cases import (JOINT_LIMIT_DEG, LOAD_TYPES, TORQUE_FORMS, builtin_names, joint_angle_ok,
+                    load_case)
 
 # reduced_models.stability.METHODS, spelled out so that a command does not pay the engines'
 # import (1.2 s) before parsing; tests/test_cli.py pins the two equal
@@ -130,8 +131,9 @@ def _case(args):
     case = load_case(args.case)
     if getattr(args, "joint_deg", None) is not None:
         a, d = args.joint_deg
-        if abs(a) >= 45 or abs(d) >= 45:
-            raise InputError(f"--joint-deg angles must lie in (-45, 45), got {a}, {d}")
+        if not (joint_angle_ok(a) and joint_angle_ok(d)):
+            raise InputError(f"--joint-deg angles must lie in (-{JOINT_LIMIT_DEG:g}, "
+                             f"{JOINT_LIMIT_DEG:g}), got {a}, {d}")
         case = case.replace(alpha0=math.radians(a), delta0=math.radians(d))
     if getattr(args, "damping_ratio", None) is not None:
         case = case.with_damping_ratio(args.damping_ratio)
