@@ -55,18 +55,25 @@ def test_kinematics_not_applicable_with_a_large_polar_inertia(automotive, out):
 def test_growth_check(lab, out):
     r = run_check("growth", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
-    assert {(v.comparison, v.tolerance) for v in r.verdicts} == {("rel", 0.05), ("at_most", 0.0)}
+    assert {(v.comparison, v.tolerance) for v in r.verdicts} == {
+        ("rel", 0.05), ("at_most", 0.0), ("abs", 1e-3)}  # fits; decay; multipliers per mode
     zone1 = r.metrics["zone I (principal nu1)"]
     assert zone1["exudyn-rigid"] == pytest.approx(zone1["floquet rigid"], rel=0.01)
+    # exudyn-rigid's own multipliers, both modes at every point (10 verdicts)
+    modal = [v for v in r.verdicts if v.comparison == "abs"]
+    assert len(modal) == 2 * len(r.metrics) and all(v.deviation < 1e-3 for v in modal)
 
 
 def test_zone_edge_check(lab, out):
-    """Bisection on exudyn-rigid's growth sign finds the monodromy edges to 1e-4 (measured
-    1.2e-5 and 8e-6), from start points that do not know them."""
+    """exudyn-rigid's zone I edges, as roots of its spectral radius (measured 6e-7, 5e-7)
+    and by bisection on its growth sign (1.2e-5, 8e-6), match the monodromy edges from
+    start points that do not know them."""
     r = run_check("zone-edge", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
     assert all(v.deviation < 1e-4 for v in r.verdicts)
-    assert {v.tolerance for v in r.verdicts} == {2e-4}
+    roots = [v for v in r.verdicts if "Floquet root" in v.metric]
+    assert len(roots) == 2 and all(v.deviation < 1e-5 for v in roots)
+    assert {v.tolerance for v in r.verdicts} == {1e-4, 2e-4}
     nus = [s["nu"] for s in r.details["samples"]]
     assert min(abs(x - v.reference) for x in nus for v in r.verdicts) > 0  # not placed on it
 
