@@ -397,12 +397,23 @@ def mode_growth(result, mode: int) -> float:
     return float(np.max(np.asarray(result.growth_per_revolution)[sel])) if np.any(sel) else None
 
 
+def _ranked_growth(result, rank: int):
+    """The ``rank``-th largest growth per revolution of ``result`` (0-based), counting a
+    complex pair once."""
+    g = np.unique(np.round(np.asarray(result.growth_per_revolution, dtype=float), 12))[::-1]
+    return float(g[rank]) if rank < len(g) else None
+
+
 def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     """exudyn-rigid's own multipliers (:func:`multibody.floquet.period_map`) against the
     reduced rigid model's, mode by mode: at every point, for each of the two at-rest modes,
     the largest growth per revolution of the multipliers it dominates; tolerance 1e-3 per
-    revolution (absolute). A Floquet point that fails is a model failure of its rows."""
+    revolution (absolute). Where a mode dominates no multiplier in one of the two models
+    (in a sum zone both pairs can be dominated by one mode), the two are compared by rank
+    instead (the largest and the second largest growth), and the row says so. A Floquet
+    point that fails is a model failure of its rows."""
     rigid = RigidLinear(sc)
+    rest = points.rest_frequencies(sc)
     try:
         mb = mb_floquet.period_maps(model, [(nu, gamma) for nu in pts.values()])
         failure = None
@@ -412,17 +423,26 @@ def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     for (pname, nu), r in zip(pts.items(), mb):
         ref = multipliers(rigid, nu, gamma)
         rows = metrics[pname].setdefault("per mode (Floquet, /rev)", {})
+        by_mode = r is not None and all(
+            mode_growth(x, k) is not None for x in (r, ref) for k in range(2))
         for k in range(2):
-            meas = None if r is None else mode_growth(r, k)
-            want = mode_growth(ref, k)
-            rows[f"mode {k + 1} (nu_n {ref.mode_nu_n[list(ref.mode_index).index(k)]:.4g})"] = {
-                "floquet rigid": want, "exudyn-rigid": meas,
-                "error_estimate": None if r is None else r.error_estimate}
-            out.append(V.absolute(f"{pname}, nu = {nu:.5g}: exudyn-rigid Floquet, mode "
-                                  f"{k + 1}", meas, want, FLOQUET_GROWTH_TOLERANCE,
-                                  "Floquet rigid", unit="/rev",
+            if by_mode or r is None:
+                meas = None if r is None else mode_growth(r, k)
+                want = mode_growth(ref, k)
+                label = f"mode {k + 1}"
+                key = f"mode {k + 1} (nu_n {rest[k]:.4g})"
+            else:
+                meas, want = _ranked_growth(r, k), _ranked_growth(ref, k)
+                label = key = f"rank {k + 1} (modes mixed)"
+            if want is None:  # no mode naming and no second rate: nothing to compare
+                want = _ranked_growth(ref, k)
+            rows[key] = {"floquet rigid": want, "exudyn-rigid": meas,
+                         "error_estimate": None if r is None else r.error_estimate}
+            out.append(V.absolute(f"{pname}, nu = {nu:.5g}: exudyn-rigid Floquet, {label}",
+                                  meas, want, FLOQUET_GROWTH_TOLERANCE, "Floquet rigid",
+                                  unit="/rev",
                                   failure=failure or (None if meas is not None else
-                                                      f"no exudyn-rigid multiplier of mode {k + 1}")))
+                                                      f"no exudyn-rigid multiplier ({label})")))
     return out
 
 

@@ -97,3 +97,13 @@ def test_mode_growth_names_modes():
         growth_per_revolution = np.array([0.3, 0.2, -0.2, -0.3])
 
     assert mode_growth(R, 0) == 0.2 and mode_growth(R, 1) == 0.3 and mode_growth(R, 2) is None
+
+
+def test_ranked_growth_counts_a_complex_pair_once():
+    from comparisons.validate import _ranked_growth
+
+    class R:
+        growth_per_revolution = np.array([0.1, 0.1, -0.2, -0.2])
+
+    assert _ranked_growth(R, 0) == 0.1 and _ranked_growth(R, 1) == -0.2
+    assert _ranked_growth(R, 2) is None
