@@ -12,22 +12,25 @@ monodromy matrices. :func:`period_map` measures that map:
    the modal coordinates read from the run's physical outputs: the bearing-end position and
    velocity (rigid: two modes, two displacements, exact) or every node's (beam: the
    mass-weighted least-squares fit of :func:`.modal.modal_coordinates`).
-2. **Runs.** Every run starts at ``t = 0`` from the steady rotation with the full torque
-   (no ramp) plus, in ``2 x 2m`` of them, one basis direction times ``+h`` or ``-h``
-   (``h = perturbation * l``; displacements along the eigenvector, velocities along
-   ``omega`` times it). The state is read at ``t_s = 1/8`` revolution and one period later,
-   ``t_s + pi / Omega``: reading it at ``t_s`` rather than at 0 lets the solver first close
-   the first-order gap that a displacement leaves in the velocity constraints of the joints,
-   and the map between two measured states does not need the start to be exact.
+2. **Runs.** Every run starts at ``t = 0`` from the steady rotation, the torque ramped in
+   over 1/16 revolution, plus, in ``2 x 2m`` of them, one basis direction times ``+h`` or
+   ``-h`` (``h = perturbation * l``; displacements along the eigenvector, composed with the
+   Lie-group rotations of the beam's nodes and with the joints' velocity constraints closed
+   again, :func:`.simulate.simulate`; velocities along ``omega`` times it). The state is
+   read at ``t_s = 1/8`` revolution and one period later, ``t_s + pi / Omega``: reading it
+   at ``t_s`` rather than at 0 lets the solver close any gap left in the start, and the map
+   between two measured states does not need the start to be exact.
 3. **Map.** Central differences give ``X = dz(t_s)/d delta`` and ``Y = dz(t_s + T)/d delta``
    and the period map ``M = Y X^-1``; its eigenvalues are the multipliers over one period.
-4. **Steady motion.** The base run (no perturbation) is not yet periodic: the torque through
-   the angled joint drives a forced lateral motion. Its fixed point ``z*`` of the period
-   map is found by one Newton (shooting) step with ``M`` and checked by a run started on it:
-   ``periodicity`` is ``|z(t_s + T) - z(t_s)|`` of that run against the orbit's size.
-   Multipliers are those of the map measured about the base run; ``orbit`` reports how far
-   the steady motion lies from it (the map changes by that over the shaft length, second
-   order in the reduced models' sense).
+4. **Steady motion.** With an angled joint the base run (no perturbation) is not periodic:
+   the torque through the bent joint deflects the shaft. Its periodic steady motion is
+   found by shooting, Newton on ``z(t_s + T) = z(t_s)`` with the measured map, each step
+   checked by a run started on it, steps longer than 0.02 l shortened (with the map
+   measured again), until ``periodicity``, ``|z(t_s + T) - z(t_s)|`` against the orbit's
+   size, is below 1e-6; then the map is measured again about that motion, and its
+   multipliers are the result. ``orbit_m`` is the steady motion's modal displacement at
+   ``t_s``. A motion that does not settle (a large forced response) is a
+   :class:`SolverError`. With a straight joint the steady motion is the axis.
 
 Error estimate: the difference of the spectral radius between the central-difference map
 and the one-sided one (an upper bound of the O(h) perturbation error and the Newton noise
