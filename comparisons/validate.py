@@ -42,6 +42,7 @@ from ujoint import sweep
 from ujoint.cases import Case
 from ujoint.errors import InputError, UjointError
 from ujoint.paths import atomic_write
+from ujoint.results import strict_json
 from ujoint.plotting import _axes, save
 
 from . import paper, points
@@ -393,8 +394,8 @@ def mode_growth(result, mode: int) -> float:
     """Largest growth per revolution among the multipliers of ``result`` (a
     :class:`ujoint.results.MultiplierResult`, any model) dominated by at-rest mode ``mode``
     (0-based, ascending nu_n); None when no multiplier is."""
-    sel = np.asarray(result.mode_index) == mode
-    return float(np.max(np.asarray(result.growth_per_revolution)[sel])) if np.any(sel) else None
+    g = result.of_mode(mode, per="revolution")
+    return None if g == -math.inf else g
 
 
 def _ranked_growth(result, rank: int):
@@ -423,19 +424,18 @@ def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     for (pname, nu), r in zip(pts.items(), mb):
         ref = multipliers(rigid, nu, gamma)
         rows = metrics[pname].setdefault("per mode (Floquet, /rev)", {})
-        by_mode = r is not None and all(
-            mode_growth(x, k) is not None for x in (r, ref) for k in range(2))
+        by_mode = all(mode_growth(x, k) is not None for x in (r, ref) if x is not None
+                      for k in range(2))
         for k in range(2):
-            if by_mode or r is None:
+            if by_mode:
                 meas = None if r is None else mode_growth(r, k)
                 want = mode_growth(ref, k)
                 label = f"mode {k + 1}"
                 key = f"mode {k + 1} (nu_n {rest[k]:.4g})"
             else:
-                meas, want = _ranked_growth(r, k), _ranked_growth(ref, k)
-                label = key = f"rank {k + 1} (modes mixed)"
-            if want is None:  # no mode naming and no second rate: nothing to compare
+                meas = None if r is None else _ranked_growth(r, k)
                 want = _ranked_growth(ref, k)
+                label = key = f"rank {k + 1} (modes mixed)"
             rows[key] = {"floquet rigid": want, "exudyn-rigid": meas,
                          "error_estimate": None if r is None else r.error_estimate}
             out.append(V.absolute(f"{pname}, nu = {nu:.5g}: exudyn-rigid Floquet, {label}",
@@ -1271,7 +1271,7 @@ def write_results(out: Path, results, quick):
            "summary": {s: sum(r.status == s for r in results)
                        for s in ("pass", "fail", "error", "not applicable")},
            "checks": [r.to_dict() for r in results]}
-    atomic_write(out / "results.json", json.dumps(_strict(doc), indent=1, allow_nan=False))
+    atomic_write(out / "results.json", json.dumps(strict_json(doc, fallback=str), indent=1, allow_nan=False))
     atomic_write(out / "report.md", render(results, quick))
 
 
@@ -1281,26 +1281,6 @@ def load_results(path) -> dict:
     if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
         raise InputError(f"{path}: not a ujoint validate results file of schema {SCHEMA}")
     return doc
-
-
-def _strict(x):
-    """The results as strict JSON: numpy scalars and arrays as Python values, a value that
-    is not finite as null (a note, a verdict's failure or the check's summary says why)."""
-    if isinstance(x, dict):
-        return {str(k): _strict(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_strict(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _strict(x.tolist())
-    if isinstance(x, (np.floating, float)):
-        return float(x) if math.isfinite(x) else None
-    if isinstance(x, (np.integer, np.bool_)):
-        return x.item()
-    if x is None or isinstance(x, (bool, int, str)):
-        return x
-    if isinstance(x, complex):
-        return {"re": _strict(x.real), "im": _strict(x.imag)}
-    return str(x)
 
 
 def _verdict_text(r: CheckResult) -> str:

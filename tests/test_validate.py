@@ -158,10 +158,11 @@ def test_results_json_is_strict():
     """results.json must parse with a strict parser: no Infinity or NaN (null instead)."""
     import numpy as np
 
-    from comparisons.validate import _strict
+    from ujoint.results import strict_json
 
-    doc = json.dumps(_strict({"a": float("inf"), "b": [np.float64("nan"), np.int64(3)],
-                              "c": np.array([1.0, np.inf]), "d": (1, 2.5)}), allow_nan=False)
+    doc = json.dumps(strict_json({"a": float("inf"), "b": [np.float64("nan"), np.int64(3)],
+                                  "c": np.array([1.0, np.inf]), "d": (1, 2.5)}, fallback=str),
+                     allow_nan=False)
     assert json.loads(doc) == {"a": None, "b": [None, 3], "c": [1.0, None], "d": [1, 2.5]}
 
 

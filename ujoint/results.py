@@ -93,7 +93,7 @@ class Result:
         return json.dumps(self.to_dict(), allow_nan=False)
 
     def _document(self, sink):
-        view = _plain(self._view())
+        view = strict_json(self._view())
         clash = set(view) & set(_RESERVED)
         if clash:
             raise ValueError(f"{type(self).__name__}: summary keys {sorted(clash)} are reserved")
@@ -364,14 +364,20 @@ def _check_type(value, annotation, where):
     return float(value) if base == "float" else value
 
 
-def _plain(x):
-    """A summary value as strict JSON: numpy as Python, a value that is not finite as null."""
+def strict_json(x, fallback=None):
+    """``x`` as strict JSON: numpy scalars and arrays as Python values, a value that is not
+    finite as null, a complex number as ``{"re", "im"}``. Any other type is passed to
+    ``fallback`` (e.g. ``str``), or raises ``TypeError`` without one. Shared by the result
+    summaries and validate's results.json."""
+    def go(v):
+        return strict_json(v, fallback)
+
     if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
+        return {str(k): go(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
+        return [go(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
+        return go(x.tolist())
     if isinstance(x, (bool, np.bool_)):
         return bool(x)
     if isinstance(x, (int, np.integer)):
@@ -379,9 +385,11 @@ def _plain(x):
     if isinstance(x, (float, np.floating)):
         return float(x) if math.isfinite(x) else None
     if isinstance(x, (complex, np.complexfloating)):
-        return {"re": _plain(x.real), "im": _plain(x.imag)}
+        return {"re": go(x.real), "im": go(x.imag)}
     if x is None or isinstance(x, str):
         return x
+    if fallback is not None:
+        return fallback(x)
     raise TypeError(f"cannot put a {type(x).__name__} in a result summary")
 
 
@@ -500,11 +508,14 @@ class MultiplierResult(Result):
     def spectral_radius(self) -> float:
         return float(abs(self.multipliers[0]))
 
-    def of_mode(self, index: int) -> float:
-        """Largest growth per second among the multipliers dominated by at-rest mode
-        ``index`` (-inf if none is)."""
-        sel = self.mode_index == index
-        return float(np.max(self.growth_per_second[sel])) if np.any(sel) else -math.inf
+    def of_mode(self, index: int, per: str = "second") -> float:
+        """Largest growth per second (``per="revolution"``: per revolution) among the
+        multipliers dominated by at-rest mode ``index`` (-inf if none is)."""
+        if per not in ("second", "revolution"):
+            raise InputError(f"per must be 'second' or 'revolution', got {per!r}")
+        growth = self.growth_per_second if per == "second" else self.growth_per_revolution
+        sel = np.asarray(self.mode_index) == index
+        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else -math.inf
 
     def of_pair(self, pair: int) -> float:
         """Largest growth per second of mode pair ``pair``: at-rest modes 2 pair and
