@@ -288,6 +288,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     offset, z0, z1 = np.zeros(2 * basis.size), b0, b1
     periodicity, newton = _periodicity(z0, z1, h), 0
     cap = SHOOTING_STEP * model.case.length
+    mapped_here = True  # the map in hand was measured about the current start
     while periodicity > SETTLE_TOL and newton < MAX_NEWTON:
         try:
             dz = np.linalg.solve(np.eye(len(z0)) - M, z1 - z0)
@@ -303,11 +304,12 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         offset = offset + np.linalg.solve(X, dz)
         newton += 1
         if long_step:
-            M, X, (z0, z1), _, _ = _map(model, basis, nu, gamma, st, h, offset)
+            M, X, (z0, z1), M1, outside = _map(model, basis, nu, gamma, st, h, offset)
             runs += 4 * basis.size + 1
         else:
             (z0, z1, _), = _runs(model, basis, nu, gamma, st, [offset])
             runs += 1
+        mapped_here = long_step
         periodicity = _periodicity(z0, z1, h)
     if periodicity > SETTLE_TOL:
         raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}: "
@@ -317,7 +319,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
                           "a large forced response, as near a forced resonance, has no "
                           "small-motion steady state to linearize about); no result")
     orbit = float(np.linalg.norm(z0[:basis.size]))  # displacement part (m)
-    if newton:  # linearize about the periodic orbit, not about the transient
+    if not mapped_here:  # linearize about the periodic orbit, not about the transient
         M, X, _, M1, outside = _map(model, basis, nu, gamma, st, h, offset)
         runs += 4 * basis.size + 1
     rho = _radius(M)
@@ -328,7 +330,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     if step_check:
         coarse = 8 * max(4, round(0.75 * st.steps_per_rev / 8))
         st_c = type(st)(**{**st.__dict__, "steps_per_rev": coarse})
-        Mc, *_ = _map(model, basis, nu, gamma, st_c, h, offset if newton else None)
+        Mc, *_ = _map(model, basis, nu, gamma, st_c, h, offset)
         runs += 4 * basis.size + 1
         ratio = (st.steps_per_rev / coarse) ** 2 - 1.0
         step_err = abs(rho - _radius(Mc)) / ratio

@@ -57,7 +57,6 @@ class RigidExactHooke:
 
     name = "rigid-exact-hooke"
     n_dof = 2
-    period = 2.0 * math.pi
     dof_names = ("theta1", "theta2")
 
     def __init__(self, case: Case, cross_inertia: float | None = None):
@@ -92,21 +91,6 @@ class RigidExactHooke:
         a2 = _unit(np.cross(z, a1))
         r = np.linalg.solve(np.column_stack([a1, -a2, -z]), -self.K)
         return float(r[2])
-
-    def undeflected_rates(self):
-        """(theta1', theta2') / Omega of the undeflected shaft at t = 0 (joint kinematics)."""
-        a1 = self.D[:, 0]
-        z = np.array([0.0, 0.0, 1.0])
-        a2 = _unit(np.cross(z, a1))
-        r = np.linalg.solve(np.column_stack([a1, -a2, -z]), -self.K)
-        return float(r[0]), float(r[1])
-
-    def lateral_angles(self, x, tau=0.0, nu=1.0):
-        """(gamma, beta) of the shaft axis (the paper's angles) for state ``x`` at ``tau``."""
-        Omega = nu * self.case.omega0
-        _, _, Rs = self.frames(tau / Omega, x[0], x[1], Omega)
-        k = Rs[:, 2]
-        return -math.asin(max(-1.0, min(1.0, k[1]))), math.atan2(k[0], k[2])
 
     # ---- dynamics ------------------------------------------------------------------------
     def rhs(self, nu: float, gamma: float):
@@ -150,11 +134,6 @@ class RigidExactHooke:
             return np.array([x[2], x[3], dd[0] / Omega**2, dd[1] / Omega**2])
 
         return f
-
-    def initial_state(self):
-        """The undeflected shaft at tau = 0 (the start of the orbit search)."""
-        r1, r2 = self.undeflected_rates()
-        return np.array([0.0, 0.0, r1, r2])
 
     # ---- the lateral state and its half-turn map -------------------------------------------
     def lateral(self, x, tau, nu):

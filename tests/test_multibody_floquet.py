@@ -92,10 +92,13 @@ def test_beam_mode_count_checked(lab):
 
 
 def test_mode_growth_names_modes():
-    class R:
-        mode_index = np.array([1, 0, 0, 1])
-        growth_per_revolution = np.array([0.3, 0.2, -0.2, -0.3])
+    from ujoint.results import MultiplierResult
 
+    g = np.array([0.3, 0.2, -0.2, -0.3])
+    R = MultiplierResult(case="c", model="m", nu=0.1, gamma=0.0, multipliers=np.exp(g / 2),
+                         growth_per_revolution=g, growth_per_second=g, mode_nu_n=np.ones(4),
+                         mode_index=np.array([1, 0, 0, 1]), mode_share=np.ones(4),
+                         error_estimate=0.0, liouville_error=0.0, settings={})
     assert mode_growth(R, 0) == 0.2 and mode_growth(R, 1) == 0.3 and mode_growth(R, 2) is None
 
 
@@ -107,3 +110,17 @@ def test_ranked_growth_counts_a_complex_pair_once():
 
     assert _ranked_growth(R, 0) == 0.1 and _ranked_growth(R, 1) == -0.2
     assert _ranked_growth(R, 2) is None
+
+
+def test_stability_lines_mark_zone_one(lab):
+    """A line of the chart through zone I: unstable at its centre, stable outside it (the
+    reduced model's edges place the points, the multibody model decides)."""
+    from multibody.floquet import stability_lines
+
+    sc, g = straight(lab), growth_gamma(lab)
+    z = zone(lab, g)
+    w = z["nu_hi"] - z["nu_lo"]
+    nus = [z["nu_lo"] - 0.5 * w, 0.5 * (z["nu_lo"] + z["nu_hi"]), z["nu_hi"] + 0.5 * w]
+    r = stability_lines(make_model("exudyn-rigid", sc), nus, [g], step_check=False)
+    assert r["spectral_radius"].shape == (1, 3)
+    assert list(r["spectral_radius"][0] > 1.0) == [False, True, False]
