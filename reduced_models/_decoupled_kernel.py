@@ -1,7 +1,15 @@
-"""Compiled (numba) block integration of :mod:`decoupled`: every (point, cluster) block
-``w' = D(tau) w`` with ``D`` given by its trigonometric interpolant, fixed-step DOP853, one
-block per iteration of a parallel loop. The numpy form in :mod:`decoupled` is the
-reference; the tests check both agree to round-off."""
+"""Compiled (numba) kernels of :mod:`decoupled`, one point or block per iteration of a
+parallel loop, every array of one iteration small enough to stay in cache:
+
+* :func:`cluster_kernel`: the clusters of every point;
+* :func:`decouple_kernel`: the decoupling passes in the real modal basis;
+* :func:`blocks_kernel`: every (point, cluster) block ``w' = D(tau) w`` with ``D`` given by
+  its trigonometric interpolant, fixed-step DOP853.
+
+The numpy forms in :mod:`decoupled` are the reference; the tests check that both agree
+to round-off. Moduli are compared squared: a complex ``abs`` (hypot) costs more than the
+rest of these loops.
+"""
 
 import numba as nb
 import numpy as np
@@ -9,8 +17,8 @@ import numpy as np
 
 @nb.njit(parallel=True, cache=True)
 def blocks_kernel(D, off, size, steps, harm, period, A, B, c):
-    """D: flat complex coefficients, block b at off[b] as (ns, s, s); returns flat W
-    (block b at sum of s^2 of earlier blocks, as (s, s))."""
+    """Monodromy of every block. D: flat complex coefficients, block b at off[b] as
+    (ns, s, s); returns flat W (block b at the sum of s^2 of earlier blocks, as (s, s))."""
     nb_ = size.shape[0]
     ns = harm.shape[0]
     NS = A.shape[0]
@@ -29,11 +37,21 @@ def blocks_kernel(D, off, size, steps, harm, period, A, B, c):
         Z = np.empty((s, s), dtype=np.complex128)
         Dn = np.empty((s, s), dtype=np.complex128)
         E = np.empty(ns, dtype=np.complex128)
-        for j in range(steps[b]):
+        # exp(2 i m tau) at tau = (j + c_st) h as z_m^j times a per-stage factor
+        z = np.ones(ns, dtype=np.complex128)
+        zs = np.empty(ns, dtype=np.complex128)
+        cs = np.empty((NS, ns), dtype=np.complex128)
+        for q in range(ns):
+            zs[q] = np.exp(2j * harm[q] * h)
             for st in range(NS):
-                tau = (j + c[st]) * h
+                cs[st, q] = np.exp(2j * harm[q] * c[st] * h)
+        for j in range(steps[b]):
+            if j % 64 == 0:  # re-anchor: the running product drifts by round-off
                 for q in range(ns):
-                    E[q] = np.exp(2j * harm[q] * tau)
+                    z[q] = np.exp(2j * harm[q] * j * h)
+            for st in range(NS):
+                for q in range(ns):
+                    E[q] = z[q] * cs[st, q]
                 for a in range(s):
                     for e in range(s):
                         acc = 0j
@@ -61,8 +79,292 @@ def blocks_kernel(D, off, size, steps, harm, period, A, B, c):
                     for a in range(s):
                         for e in range(s):
                             W[a, e] += w * k[i, a, e]
+            for q in range(ns):
+                z[q] *= zs[q]
         o = woff[b]
         for a in range(s):
             for e in range(s):
                 out[o + a * s + e] = W[a, e]
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def _abs2(z):
+    return z.real * z.real + z.imag * z.imag
+
+
+@nb.njit(cache=True)
+def _to_complex(X, k, out):
+    """out = U^H X U for a complex (m2, m2) X (layout of decoupled._Basis)."""
+    m2 = X.shape[0]
+    s = np.sqrt(0.5)
+    Y = np.empty((m2, m2), dtype=np.complex128)
+    for i in range(k):
+        for j in range(m2):
+            a, b = X[i, j], X[k + i, j]
+            Y[i, j] = s * (a - 1j * b)
+            Y[k + i, j] = s * (a + 1j * b)
+    for i in range(2 * k, m2):
+        for j in range(m2):
+            Y[i, j] = X[i, j]
+    for i in range(m2):
+        for j in range(k):
+            a, b = Y[i, j], Y[i, k + j]
+            out[i, j] = s * (a + 1j * b)
+            out[i, k + j] = s * (a - 1j * b)
+        for j in range(2 * k, m2):
+            out[i, j] = Y[i, j]
+
+
+@nb.njit(cache=True)
+def _to_real(X, k, out):
+    """out = U X U^H (complex; real in time once summed over +-m) for a complex (m2, m2) X."""
+    m2 = X.shape[0]
+    s = np.sqrt(0.5)
+    Z = np.empty((m2, m2), dtype=np.complex128)
+    for i in range(k):
+        for j in range(m2):
+            u, lo = X[i, j], X[k + i, j]
+            Z[i, j] = s * (u + lo)
+            Z[k + i, j] = 1j * s * (u - lo)
+    for i in range(2 * k, m2):
+        for j in range(m2):
+            Z[i, j] = X[i, j]
+    for i in range(m2):
+        for j in range(k):
+            u, lo = Z[i, j], Z[i, k + j]
+            out[i, j] = s * (u + lo)
+            out[i, k + j] = -1j * s * (u - lo)
+        for j in range(2 * k, m2):
+            out[i, j] = Z[i, j]
+
+
+@nb.njit(cache=True)
+def _solve_near_identity(M, X):
+    """X <- M^-1 X, M = I + P overwritten: Gaussian elimination without pivoting when the
+    rows of P sum (in modulus) below 1/2 (M is then strictly diagonally dominant, and
+    stays so during the elimination), else with partial pivoting."""
+    n = M.shape[0]
+    q = X.shape[1]
+    dominant = True
+    for r in range(n):
+        s = 0.0
+        for j in range(n):
+            if j != r:
+                s += abs(M[r, j])
+        if s > 0.5 or abs(M[r, r] - 1.0) > 1e-12:
+            dominant = False
+            break
+    if dominant:
+        for c in range(n):
+            inv = 1.0 / M[c, c]
+            for r in range(c + 1, n):
+                f = M[r, c] * inv
+                for j in range(c + 1, n):
+                    M[r, j] -= f * M[c, j]
+                for j in range(q):
+                    X[r, j] -= f * X[c, j]
+        for c in range(n - 1, -1, -1):
+            inv = 1.0 / M[c, c]
+            for j in range(q):
+                X[c, j] *= inv
+            for r in range(c):
+                f = M[r, c]
+                for j in range(q):
+                    X[r, j] -= f * X[c, j]
+        return
+    for c in range(n):
+        p = c
+        mx = abs(M[c, c])
+        for r in range(c + 1, n):
+            if abs(M[r, c]) > mx:
+                mx = abs(M[r, c])
+                p = r
+        if p != c:
+            for j in range(n):
+                t = M[c, j]
+                M[c, j] = M[p, j]
+                M[p, j] = t
+            for j in range(q):
+                t = X[c, j]
+                X[c, j] = X[p, j]
+                X[p, j] = t
+        inv = 1.0 / M[c, c]
+        for r in range(c + 1, n):
+            f = M[r, c] * inv
+            if f != 0.0:
+                for j in range(c + 1, n):
+                    M[r, j] -= f * M[c, j]
+                for j in range(q):
+                    X[r, j] -= f * X[c, j]
+    for c in range(n - 1, -1, -1):
+        inv = 1.0 / M[c, c]
+        for j in range(q):
+            X[c, j] *= inv
+        for r in range(c):
+            f = M[r, c]
+            if f != 0.0:
+                for j in range(q):
+                    X[r, j] -= f * X[c, j]
+
+
+@nb.njit(parallel=True, cache=True)
+def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
+    """The decoupling passes of :func:`decoupled._decouple`, one point per iteration.
+
+    A: (P, ns, m2, m2) real samples in the real modal basis, transformed in place.
+    Returns (T0 (P, m2, m2), err (P,), passes (P,), Ah (P, ns, m2, m2) complex harmonics of
+    the complex-basis system in numpy's fft order)."""
+    P, ns, m2, _ = A.shape
+    nh = ns // 2  # harmonics 0 .. nh - 1 carry P; nh is Nyquist
+    F = np.empty((2 * (nh + 1), ns))
+    for m in range(nh + 1):
+        for t in range(ns):
+            F[m, t] = np.cos(2 * np.pi * m * t / ns) / ns
+            F[nh + 1 + m, t] = -np.sin(2 * np.pi * m * t / ns) / ns
+    G = np.empty((ns, 2 * nh))
+    for t in range(ns):
+        for m in range(nh):
+            c = 1.0 if m == 0 else 2.0
+            G[t, m] = c * np.cos(2 * np.pi * m * t / ns)
+            G[t, nh + m] = -c * np.sin(2 * np.pi * m * t / ns)
+    T0 = np.zeros((P, m2, m2))
+    err = np.zeros(P)
+    npass = np.zeros(P, dtype=np.int64)
+    Ahc = np.empty((P, ns, m2, m2), dtype=np.complex128)
+    for p in nb.prange(P):
+        Ap = A[p]
+        lab = labels[p]
+        for i in range(m2):
+            T0[p, i, i] = 1.0
+        Hr = np.empty((2 * (nh + 1), m2 * m2))
+        Hc = np.empty((nh + 1, m2, m2), dtype=np.complex128)
+        Xc = np.empty((m2, m2), dtype=np.complex128)
+        Pc = np.empty((m2, m2), dtype=np.complex128)
+        Pr = np.empty((m2, m2), dtype=np.complex128)
+        Ph = np.zeros((2 * nh, 2 * m2 * m2))  # [Re; Im] of (P_m, 2im P_m), m < nh
+        L = np.empty(m2, dtype=np.complex128)
+        R2 = np.empty((m2, m2))
+        for it in range(max_passes + 1):
+            Hr[:, :] = np.dot(F, Ap.reshape((ns, m2 * m2)))
+            for m in range(nh + 1):
+                for i in range(m2):
+                    for j in range(m2):
+                        Xc[i, j] = Hr[m, i * m2 + j] + 1j * Hr[nh + 1 + m, i * m2 + j]
+                _to_complex(Xc, k, Hc[m])
+            for i in range(m2):
+                L[i] = Hc[0, i, i]
+            for i in range(m2):
+                for j in range(m2):
+                    r = 0.0
+                    for m in range(nh + 1):
+                        r = max(r, _abs2(Hc[m, i, j]))
+                    R2[i, j] = r
+            e = 0.0
+            for i in range(m2):
+                row = 0.0
+                for j in range(m2):
+                    if lab[i] == lab[j]:
+                        continue
+                    # harmonic -m of (i, j) is the conjugate of harmonic m of the partners
+                    ii, jj = partner[i], partner[j]
+                    r1 = max(R2[i, j], R2[ii, jj])
+                    r2 = max(R2[j, i], R2[jj, ii])
+                    # the smallest |2 i m - d| over m = -nh .. nh-1 is at the m nearest Im d / 2
+                    d = L[i] - L[j]
+                    mm = min(max(np.round(0.5 * d.imag), -nh), nh - 1)
+                    dmin = np.sqrt(d.real ** 2 + (2 * mm - d.imag) ** 2)
+                    row += np.sqrt(r1 * r2) / dmin if dmin > 0 else np.inf
+                e = max(e, row)
+            err[p] = e
+            if not (e > tol_exp) or it == max_passes:
+                break
+            npass[p] += 1
+            for m in range(nh):
+                for i in range(m2):
+                    for j in range(m2):
+                        if lab[i] == lab[j]:
+                            Pc[i, j] = 0.0
+                        else:
+                            dv = 2j * m - (L[i] - L[j])
+                            d2 = _abs2(dv)
+                            Pc[i, j] = Hc[m, i, j] * np.conj(dv) * (1.0 / d2) if d2 > 0 else 0.0
+                _to_real(Pc, k, Pr)
+                for i in range(m2):
+                    for j in range(m2):
+                        v = Pr[i, j]
+                        dv = 2j * m * v
+                        o = i * m2 + j
+                        Ph[m, o] = v.real
+                        Ph[nh + m, o] = v.imag
+                        Ph[m, m2 * m2 + o] = dv.real
+                        Ph[nh + m, m2 * m2 + o] = dv.imag
+            S = np.dot(G, Ph)  # (ns, 2 m2^2): P(t) and P'(t)
+            for t in range(ns):
+                Pt = S[t, :m2 * m2].reshape((m2, m2))
+                X = np.dot(Ap[t], Pt)
+                M = Pt.copy()
+                for i in range(m2):
+                    M[i, i] += 1.0
+                    for j in range(m2):
+                        X[i, j] += Ap[t, i, j] - S[t, m2 * m2 + i * m2 + j]
+                if t == 0:
+                    T0[p] = np.dot(T0[p], M)
+                _solve_near_identity(M, X)
+                Ap[t] = X
+        # the system's harmonics in the complex basis, all of numpy's fft order
+        for m in range(nh + 1):
+            for i in range(m2):
+                for j in range(m2):
+                    Ahc[p, m, i, j] = Hc[m, i, j]
+        for m in range(1, nh):
+            for i in range(m2):
+                for j in range(m2):
+                    Ahc[p, ns - m, i, j] = np.conj(Hc[m, partner[i], partner[j]])
+    return T0, err, npass, Ahc
+
+
+@nb.njit(parallel=True, cache=True)
+def cluster_kernel(A, k, lam, eps, mh):
+    """:func:`decoupled._clusters` of :func:`decoupled._coupling`, one point per iteration:
+    the label (smallest state index of its component) of every state, where states i, j
+    are joined when ``max_t |A_c(t) - diag mean|_ij`` (either way round) exceeds
+    ``eps min_|m|<=mh |2 i m - (lam_i - lam_j)|``."""
+    P, ns, m2, _ = A.shape
+    out = np.empty((P, m2), dtype=np.int64)
+    for p in nb.prange(P):
+        Xc = np.empty((m2, m2), dtype=np.complex128)
+        Ac = np.empty((ns, m2, m2), dtype=np.complex128)
+        for t in range(ns):
+            for i in range(m2):
+                for j in range(m2):
+                    Xc[i, j] = A[p, t, i, j]
+            _to_complex(Xc, k, Ac[t])
+        for i in range(m2):
+            mean = 0j
+            for t in range(ns):
+                mean += Ac[t, i, i]
+            mean /= ns
+            for t in range(ns):
+                Ac[t, i, i] -= mean
+        c2 = np.zeros((m2, m2))  # squared moduli: no square roots in the loop
+        for t in range(ns):
+            for i in range(m2):
+                for j in range(m2):
+                    c2[i, j] = max(c2[i, j], _abs2(Ac[t, i, j]))
+        lab = np.arange(m2)
+        for i in range(m2):
+            for j in range(i + 1, m2):
+                d = lam[p, i] - lam[p, j]
+                mm = min(max(np.round(0.5 * d.imag), -mh), mh)  # the nearest harmonic
+                div2 = d.real ** 2 + (2 * mm - d.imag) ** 2
+                if div2 * eps * eps < max(c2[i, j], c2[j, i]):
+                    # union: relabel the larger label to the smaller one
+                    a, b = lab[i], lab[j]
+                    if a != b:
+                        lo, hi = min(a, b), max(a, b)
+                        for q in range(m2):
+                            if lab[q] == hi:
+                                lab[q] = lo
+        out[p] = lab
     return out

@@ -7,32 +7,47 @@ For every point of a :class:`floquet.HillSystem`:
    its period mean ``A0`` (mean stiffness, damping and gyroscopic terms):
    ``A_hat(tau) = Lambda + B(tau)``, Lambda diagonal (propagated exactly), B the periodic
    part (the 2 tau harmonics, p1, p2), sampled at ``n_samples`` equidistant times.
+   The system is real, so its modal states come in conjugate pairs (``_Basis``: the
+   upper halves, their conjugates, then the real eigenvalues of overdamped modes). The
+   *real* modal basis ``[Re v, Im v]`` differs from the complex one by a constant unitary
+   with two entries per row: every dense product below runs in real arithmetic (a
+   quarter of the complex work), and a matrix moves to the complex basis, where the
+   divisors are diagonal, in O(n^2).
 2. **Clusters.** States i, j whose coupling can be resonant, ``|2 i m - (l_i - l_j)| <
    max|B_ij| / eps`` for some harmonic ``|m| <= 3``, are put in one cluster (transitively).
    The low modes form one cluster, each stiff bending pair forms two (its +/- frequency
-   halves), and at high speed everything is one cluster (then nothing is stiff).
+   halves, conjugate to each other), and at high speed everything is one cluster (then
+   nothing is stiff).
 3. **Decoupling.** A periodic near-identity change of variables ``x = (I + P(tau)) y``
    (period pi, so the multipliers do not change) removes the coupling between clusters:
    ``P' - [Lambda, P] = A_ob`` is solved exactly harmonic by harmonic (FFT), and
    ``A <- (I + P)^-1 (A (I + P) - P')`` is evaluated exactly at the samples; repeated until
    the neglected inter-cluster coupling R changes the exponents by less than the tolerance
    (second order: ``sum_j |R_ij| |R_ji| / |divisor_ij|``). Each pass shrinks R by
-   ``coupling / gap``, so stiffer modes converge *faster*.
+   ``coupling / gap``, so stiffer modes converge *faster*; two passes are typical.
 4. **Blocks.** Each cluster's diagonal block of the decoupled system is integrated over one
    period in a frame rotating with the cluster's mean frequency (an exact factor
    ``exp(i theta pi)`` on its multipliers), with fixed-step DOP853 (order 8) whose step
    resolves only the cluster's own slow dynamics (``h w <= h_omega``). The coefficients
    between samples come from their trigonometric interpolant (spectrally accurate; the top
-   harmonics are checked).
+   harmonics are checked). A cluster's conjugate has the conjugate monodromy, so only one
+   of each pair is integrated.
 
 Error estimate: the decoupling bound above, the size of the top harmonics, and a
-Richardson estimate of the block integration (a sample rerun with 4/5 of the steps), all
-in units of the spectral radius. Liouville's formula is checked on the product of the
-block determinants. The cost is estimated up front (block steps per period) and a point
-that would exceed ``max_steps`` is named before any integration.
+Richardson estimate of the block integration (``n_check`` points rerun with 4/5 of the
+steps), all in units of the spectral radius. Liouville's formula is checked on the product
+of the block determinants. The cost is estimated up front (block steps per period) and a
+point that would exceed ``max_steps`` is named before any integration.
+
+Compiled: with numba, the clusters, the decoupling passes (one point per iteration of a
+parallel loop, everything in cache) and the block integration run in
+:mod:`_decoupled_kernel`; the numpy code here is the reference (``UJOINT_FLOQUET=numpy``)
+and the tests check that both agree to round-off.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,52 +62,119 @@ from ._tableau import N_STAGES as _NS
 ORDER = 8
 EPS_GAP = 0.05  # largest coupling / divisor allowed between clusters
 MAX_PASSES = 12
+_KERNEL_FAILED = False  # set once a compiled kernel failed in this process
 CHUNK_BYTES = 24e6  # one (points, samples, 2n, 2n) complex array per chunk
 
 
-def _modal(sys: HillSystem, ns: int):
-    """Eigen-decomposition of the mean and the modal periodic part at ns samples."""
+class _Basis:
+    """Index layout of the complex modal basis of real systems: ``k`` conjugate pairs and
+    ``r`` real eigenvalues, ordered [upper halves (imag > 0), their conjugates, reals].
+
+    The real modal basis ``Wr = [sqrt2 Re v, sqrt2 Im v, w]`` and the complex one
+    ``Vc = Wr U`` differ by a constant unitary ``U`` with two entries per row, so a matrix
+    moves between them in O(n^2) (:meth:`to_complex`, :meth:`to_real`). Every dense
+    product of the decoupling runs in the real basis (a quarter of the complex work); the
+    divisors and the clusters live in the complex one."""
+
+    def __init__(self, k: int, r: int):
+        self.k, self.r, self.m2 = k, r, 2 * k + r
+        i = np.arange(self.m2)
+        self.partner = np.where(i < k, i + k, np.where(i < 2 * k, i - k, i))
+
+    def to_complex(self, X):
+        """U^H X U over the last two axes (X real or complex)."""
+        k, s = self.k, np.sqrt(0.5)
+        a, b, c = X[..., :k, :], X[..., k:2 * k, :], X[..., 2 * k:, :]
+        Y = np.concatenate([s * (a - 1j * b), s * (a + 1j * b), c + 0j], axis=-2)
+        a, b, c = Y[..., :k], Y[..., k:2 * k], Y[..., 2 * k:]
+        return np.concatenate([s * (a + 1j * b), s * (a - 1j * b), c], axis=-1)
+
+    def to_real(self, X):
+        """U X U^H over the last two axes, real part (exact for conjugate-symmetric X)."""
+        k, s = self.k, np.sqrt(0.5)
+        u, lo, c = X[..., :k, :], X[..., k:2 * k, :], X[..., 2 * k:, :]
+        Z = np.concatenate([s * (u + lo), 1j * s * (u - lo), c], axis=-2)
+        u, lo, c = Z[..., :k], Z[..., k:2 * k], Z[..., 2 * k:]
+        return np.concatenate([(s * (u + lo)).real, (-1j * s * (u - lo)).real, c.real], axis=-1)
+
+
+def _mean_matrix(sys: HillSystem, ns: int):
+    """Sample times' coefficient weights and the period-mean first-order matrix A0."""
     n, P = sys.n_dof, sys.n_points
     s = np.arange(ns) * (sys.period / ns)
     fk = np.asarray(sys.fK(s), float).reshape(sys.K.shape[0], ns)
     fc = np.asarray(sys.fC(s), float).reshape(sys.C.shape[0], ns)
     mk, mc = fk.mean(axis=1), fc.mean(axis=1)
-    Kbar = np.einsum("k,kpij->pij", mk, sys.K)
-    Cbar = np.einsum("k,kpij->pij", mc, sys.C)
     A0 = np.zeros((P, 2 * n, 2 * n))
     A0[:, :n, n:] = np.eye(n)
-    A0[:, n:, :n] = -Kbar
-    A0[:, n:, n:] = -Cbar
-    lam, V = np.linalg.eig(A0)
-    # order states by frequency (then decay) so that clusters are mostly contiguous
-    order = np.argsort(lam.imag + 1e-9 * lam.real, axis=1)
-    lam = np.take_along_axis(lam, order, axis=1)
-    V = np.take_along_axis(V, order[:, None, :], axis=2)
-    Vi = np.linalg.inv(V)
-    Vb = Vi[:, :, n:]  # (P, 2n, n)
-    A = np.zeros((P, ns, 2 * n, 2 * n), complex)
-    for k in range(sys.K.shape[0]):
-        d = fk[k] - mk[k]
-        if np.max(np.abs(d)) == 0:
-            continue
-        Bk = -Vb @ (sys.K[k] @ V[:, :n, :])
-        A += d[None, :, None, None] * Bk[:, None]
-    for k in range(sys.C.shape[0]):
-        d = fc[k] - mc[k]
-        if np.max(np.abs(d)) == 0:
-            continue
-        Bk = -Vb @ (sys.C[k] @ V[:, n:, :])
-        A += d[None, :, None, None] * Bk[:, None]
-    idx = np.arange(2 * n)
-    A[:, :, idx, idx] += lam[:, None, :]
-    return lam, V, Vi, A
+    A0[:, n:, :n] = -np.einsum("k,kpij->pij", mk, sys.K)
+    A0[:, n:, n:] = -np.einsum("k,kpij->pij", mc, sys.C)
+    return fk - mk[:, None], fc - mc[:, None], A0
 
 
-def _clusters(lam, A, eps=EPS_GAP, mh=3):
-    """Cluster label of every state (P, 2n): the smallest state index of its component."""
+def _modal(sys: HillSystem, ns: int, dk, dc, A0, lam, V, basis: _Basis):
+    """The system at ns samples in the real modal basis of its mean: (P, ns, 2n, 2n) real.
+
+    ``lam``, ``V``: eigenvalues and eigenvectors of ``A0`` in the basis's order."""
+    n, P = sys.n_dof, sys.n_points
+    k = basis.k
+    Wr = np.concatenate([np.sqrt(2) * V[:, :, :k].real, np.sqrt(2) * V[:, :, :k].imag,
+                         V[:, :, 2 * k:].real], axis=2)
+    Wi = np.linalg.inv(Wr)
+    Wb = Wi[:, :, n:]  # (P, 2n, n)
+    terms, weights = [Wi @ A0 @ Wr], [np.ones(ns)]
+    for M, d, rows in ((sys.K, dk, slice(None, n)), (sys.C, dc, slice(n, None))):
+        for j in range(M.shape[0]):
+            if np.max(np.abs(d[j])) > 0:
+                terms.append(-Wb @ (M[j] @ Wr[:, rows, :]))
+                weights.append(d[j])
+    B = np.stack(terms, axis=1).reshape(P, len(terms), 4 * n * n)
+    A = np.matmul(np.stack(weights, axis=1), B).reshape(P, ns, 2 * n, 2 * n)
+    return A, Wr, Wi
+
+
+def _eigen(lam, V):
+    """Eigenvalues and eigenvectors of the mean (from ``np.linalg.eig``) in the layout of
+    :class:`_Basis`: (k, lam, V), k the number of conjugate pairs, which must be the same
+    for every point given (see :func:`_by_pairs`)."""
+    up = lam.imag > 0
+    re = lam.imag == 0
+    k = int(up.sum(axis=1)[0])
+    # upper halves by frequency, then their exact conjugates, then the reals by value
+    o_up = np.argsort(np.where(up, lam.imag, np.inf), axis=1)[:, :k]
+    o_re = np.argsort(np.where(re, lam.real, np.inf), axis=1)[:, :lam.shape[1] - 2 * k]
+    lu = np.take_along_axis(lam, o_up, axis=1)
+    Vu = np.take_along_axis(V, o_up[:, None, :], axis=2)
+    lr = np.take_along_axis(lam, o_re, axis=1).real + 0j
+    Vr = np.take_along_axis(V, o_re[:, None, :], axis=2).real + 0j
+    return k, np.concatenate([lu, lu.conj(), lr], axis=1), np.concatenate([Vu, Vu.conj(), Vr], axis=2)
+
+
+def _by_pairs(lam):
+    """Index sets of the points with equal numbers of conjugate pairs (the layout of the
+    modal basis depends on it; a real eigenvalue is an overdamped mode)."""
+    k = np.sum(lam.imag > 0, axis=1)
+    return [np.nonzero(k == v)[0] for v in np.unique(k)]
+
+
+def _labels(lam, A, basis: _Basis):
+    """:func:`_clusters` of the system's samples A (real modal basis); compiled when numba
+    is available."""
+    kernel = _compiled("cluster_kernel")
+    out = None if kernel is None else kernel(A, basis.k, lam, EPS_GAP, 3)
+    if out is not None:
+        return out
+    Ac = basis.to_complex(A)
+    m2 = A.shape[-1]
+    dev = Ac - np.diagonal(Ac, axis1=2, axis2=3).mean(axis=1)[:, None, :, None] * np.eye(m2)
+    return _clusters(lam, np.max(np.abs(dev), axis=1))
+
+
+def _clusters(lam, c, eps=EPS_GAP, mh=3):
+    """Cluster label of every state (P, 2n): the smallest state index of its component;
+    ``c``: the largest periodic coupling of every pair of states over the samples,
+    ``max_t |A_c(t) - diag(mean A_c)|`` (complex basis)."""
     P, m2 = lam.shape
-    dev = A - np.diagonal(A, axis1=2, axis2=3).mean(axis=1)[:, None, :, None] * np.eye(m2)
-    c = np.max(np.abs(dev), axis=1)
     c = np.maximum(c, c.transpose(0, 2, 1))
     d = lam[:, :, None] - lam[:, None, :]
     harm = np.arange(-mh, mh + 1)
@@ -109,23 +191,23 @@ def _harmonics(ns):
     return np.fft.fftfreq(ns, 1.0 / ns).astype(int)
 
 
-def _decouple(lam, A, labels, tol_exp, max_passes=MAX_PASSES):
-    """Block-diagonalize A (P, ns, 2n, 2n) between clusters; returns (A, T0, err, passes).
-
-    T0 = T(0), the accumulated transformation at tau = 0 (the samples start at 0)."""
+def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
+    """Block-diagonalize A (P, ns, 2n, 2n), real modal basis, between clusters; returns
+    (A, T0, err, passes) with A and T0 = T(0) (the samples start at 0) in that basis and
+    err the neglected coupling's bound on the exponents (per unit tau)."""
     P, ns, m2, _ = A.shape
     ob = labels[:, :, None] != labels[:, None, :]  # (P, 2n, 2n)
     m = _harmonics(ns)
     nyq = np.abs(m) == ns // 2
-    T0 = np.broadcast_to(np.eye(m2, dtype=complex), (P, m2, m2)).copy()
+    T0 = np.broadcast_to(np.eye(m2), (P, m2, m2)).copy()
     eye = np.eye(m2)
     err = np.zeros(P)
     passes = 0
-    active = np.ones(P, dtype=bool)
+    idx = np.arange(m2)
     for it in range(max_passes + 1):
-        Lk = np.diagonal(A, axis1=2, axis2=3).mean(axis=1)  # (P, 2n)
-        R = np.where(ob[:, None], A, 0.0)
-        Rh = np.fft.fft(R, axis=1) / ns  # (P, m, 2n, 2n)
+        Ac = basis.to_complex(A)
+        Lk = Ac[:, :, idx, idx].mean(axis=1)  # (P, 2n)
+        Rh = np.fft.fft(np.where(ob[:, None], Ac, 0.0), axis=1) / ns  # (P, m, 2n, 2n)
         divs = 2j * m[None, :, None, None] - (Lk[:, None, :, None] - Lk[:, None, None, :])
         Rmax = np.max(np.abs(Rh), axis=1)
         dmin = np.min(np.abs(divs), axis=1)
@@ -141,8 +223,8 @@ def _decouple(lam, A, labels, tol_exp, max_passes=MAX_PASSES):
             Ph = np.where(ob[ia, None], Rh[ia] / divs[ia], 0.0)
         Ph[:, nyq] = 0.0
         Ph = np.nan_to_num(Ph)
-        Pt = np.fft.ifft(Ph, axis=1) * ns
-        dPt = np.fft.ifft(Ph * (2j * m)[None, :, None, None], axis=1) * ns
+        Pt = basis.to_real(np.fft.ifft(Ph, axis=1) * ns)
+        dPt = basis.to_real(np.fft.ifft(Ph * (2j * m)[None, :, None, None], axis=1) * ns)
         Aa = A[ia]
         X = Aa + Aa @ Pt - dPt
         IP = Pt + eye
@@ -179,43 +261,132 @@ def _block_bound(Dh):
     """Frequency bound of each block w' = D w (per unit tau): |eig(mean)| + deviation."""
     mean = Dh[:, 0]
     w = np.max(np.abs(np.linalg.eigvals(mean)), axis=1) if mean.shape[-1] > 0 else 0
-    dev = np.sum(np.linalg.norm(Dh[:, 1:], ord=2, axis=(2, 3)), axis=1)
+    dev = np.sum(np.sqrt(np.sum(np.abs(Dh[:, 1:]) ** 2, axis=(2, 3))), axis=1)  # Frobenius
     return w + dev
 
 
-def estimate_cost(sys: HillSystem, h_omega: float = 0.35, n_samples: int = 16):
-    """Block steps per period each point will need (no integration)."""
-    lam, V, Vi, A = _modal(sys, n_samples)
-    labels = _clusters(lam, A)
+
+def _compiled(name: str):
+    """The numba kernel ``name`` of :mod:`_decoupled_kernel`, or None (numba missing, a
+    compiler failure earlier in this process, or ``UJOINT_FLOQUET=numpy``)."""
+    import os
+    if _KERNEL_FAILED or os.environ.get("UJOINT_FLOQUET", "").lower() == "numpy":
+        return None
+    try:
+        from . import _decoupled_kernel
+    except ImportError:
+        return None
+    fn = getattr(_decoupled_kernel, name)
+
+    def guarded(*args):
+        global _KERNEL_FAILED
+        try:
+            return fn(*args)
+        except Exception as exc:  # a compiler problem must not stop the analysis
+            import warnings
+            _KERNEL_FAILED = True
+            warnings.warn(f"compiled kernel {name} unavailable ({exc}); using numpy",
+                          RuntimeWarning)
+            return None
+    return guarded
+
+
+def _decoupled_harmonics(lam, A, basis, labels, tol_exp):
+    """:func:`_decouple`, then the harmonics of the result in the complex basis (P, ns, 2n,
+    2n); compiled when numba is available (``A`` is overwritten either way)."""
+    kernel = _compiled("decouple_kernel")
+    out = None if kernel is None else kernel(
+        A, labels.astype(np.int64), basis.k, basis.partner.astype(np.int64), float(tol_exp),
+        MAX_PASSES)
+    if out is not None:
+        T0, err, npass, Ah = out
+        return Ah, T0, err, int(npass.max(initial=0))
+    A, T0, err, passes = _decouple(lam, A, basis, labels, tol_exp)
+    return np.fft.fft(basis.to_complex(A), axis=1) / A.shape[1], T0, err, passes
+
+
+@dataclass
+class _Blocks:
+    """The decoupled chunk: one entry per integrated (point, cluster) block, grouped by
+    block size so that every group is one batched array."""
+
+    groups: list  # (points (Q,), state indices (Q, s), Dh (Q, ns, s, s), theta (Q,), steps (Q,))
+    dec_err: np.ndarray  # (P,) bound of the neglected coupling on the exponents
+    tail: np.ndarray  # (P,) size of the top harmonics, times the period
+    T0: np.ndarray  # (P, 2n, 2n) the change of variables at tau = 0 (real modal basis)
+    Wr: np.ndarray  # (P, 2n, 2n) the real modal basis
+    basis: _Basis
+    passes: int
+
+
+def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: int,
+             max_steps: int, eig) -> _Blocks:
+    """Modal form, clusters, decoupling and block step counts of every point of ``sys``;
+    ``eig``: ``np.linalg.eig`` of the points' means, all with the same number of pairs."""
+    T = sys.period
+    dk, dc_, A0 = _mean_matrix(sys, ns)
+    k, lam, V = _eigen(*eig)
+    basis = _Basis(k, A0.shape[1] - 2 * k)
+    A, Wr, _ = _modal(sys, ns, dk, dc_, A0, lam, V, basis)
+    labels = _labels(lam, A, basis)
+    # exponent tolerance: d rho = rho T d mu; keep the decoupling well below tol
+    Ah, T0, dec_err, passes = _decoupled_harmonics(lam, A, basis, labels, 0.05 * tol / T)
+    m = _harmonics(ns)
+    top = np.abs(m) >= ns // 2 - 1
+    tail = np.max(np.abs(Ah[:, top]), axis=(1, 2, 3)) * T
+    # blocks: the states of each cluster, contiguous once sorted by label; a cluster's
+    # conjugate has the conjugate monodromy, so only one of the two is integrated
+    P, m2 = labels.shape
+    order = np.argsort(labels, axis=1, kind="stable")
+    counts = np.zeros((P, m2), dtype=int)
+    np.add.at(counts, (np.arange(P)[:, None], labels), 1)
+    starts = np.cumsum(counts, axis=1) - counts
+    conj_label = np.take_along_axis(labels, basis.partner[np.arange(m2)][None, :].repeat(P, 0), axis=1)
+    keep = (counts > 0) & (conj_label >= np.arange(m2)[None, :])
+    groups = []
+    for s in np.unique(counts[keep]):
+        pts, lab = np.nonzero(keep & (counts == s))
+        idx = order[pts[:, None], starts[pts, lab][:, None] + np.arange(s)[None, :]]
+        Dh = Ah[pts[:, None, None, None], np.arange(ns)[None, :, None, None],
+                idx[:, None, :, None], idx[:, None, None, :]]
+        theta = np.take_along_axis(lam[pts], idx, axis=1).imag.mean(axis=1)
+        Dh[:, 0] -= 1j * theta[:, None, None] * np.eye(s)
+        need = np.maximum(T * _block_bound(Dh) / h_omega, min_steps)
+        bad = ~(need <= max_steps)
+        if np.any(bad):
+            b = int(np.argmax(bad))
+            raise InputError(f"Floquet engine (decoupled): point {pts[b]} of this batch needs "
+                             f"{need[b]:.3g} steps per period for a block of {s} states "
+                             f"(at most {max_steps}); speed too low against its low modes")
+        groups.append((pts, idx, Dh, theta, (8 * np.ceil(need / 8)).astype(np.int64)))
+    return _Blocks(groups, dec_err, tail, T0, Wr, basis, passes)
+
+
+def _mean_eig(sys: HillSystem, ns: int):
+    """``np.linalg.eig`` of every point's period-mean first-order matrix (mean over ns
+    samples, as in :func:`_prepare`)."""
+    return np.linalg.eig(_mean_matrix(sys, ns)[2])
+
+
+def estimate_cost(sys: HillSystem, h_omega: float = 0.35, n_samples: int = 16,
+                  tol: float = 1e-10) -> np.ndarray:
+    """Block steps per period each point will need (decoupling, no integration)."""
     out = np.zeros(sys.n_points)
-    for p in range(sys.n_points):
-        for lab in np.unique(labels[p]):
-            idx = np.nonzero(labels[p] == lab)[0]
-            theta = float(np.mean(lam[p, idx].imag))
-            blk = A[p][:, idx][:, :, idx] - 1j * theta * np.eye(len(idx))
-            Dh = np.fft.fft(blk, axis=0)[None] / n_samples
-            out[p] = max(out[p], sys.period * _block_bound(Dh)[0] / h_omega)
+    lam, V = _mean_eig(sys, n_samples)
+    for part in _by_pairs(lam):
+        bl = _prepare(sys.take(part), n_samples, tol, h_omega, 1, np.inf, (lam[part], V[part]))
+        for pts, _, _, _, steps in bl.groups:
+            np.maximum.at(out, part[pts], steps)
     return out
-
-
-_KERNEL_FAILED = False
 
 
 def _blocks(Dflat, off, size, steps, m, period):
     """Integrate all blocks (flat layout); compiled when numba is available."""
-    global _KERNEL_FAILED
-    import os
-    if not _KERNEL_FAILED and os.environ.get("UJOINT_FLOQUET", "").lower() != "numpy":
-        try:
-            from ._decoupled_kernel import blocks_kernel
-            return blocks_kernel(Dflat, off, size, steps.astype(np.int64), m.astype(np.float64),
-                                 float(period), _A, _B, _C)
-        except ImportError:
-            pass
-        except Exception as exc:  # a compiler problem must not stop the analysis
-            import warnings
-            _KERNEL_FAILED = True
-            warnings.warn(f"compiled block kernel unavailable ({exc}); using numpy", RuntimeWarning)
+    kernel = _compiled("blocks_kernel")
+    out = None if kernel is None else kernel(Dflat, off, size, steps.astype(np.int64),
+                                             m.astype(np.float64), float(period), _A, _B, _C)
+    if out is not None:
+        return out
     ns = len(m)
     out = []
     for b in range(len(size)):
@@ -225,92 +396,84 @@ def _blocks(Dflat, off, size, steps, m, period):
     return np.concatenate(out) if out else np.zeros(0, complex)
 
 
-def _run_chunk(sys, lam, V, A, labels, tol, h_omega, min_steps, max_steps, n_check,
-               keep_matrices):
-    """All points of one chunk: decouple, then integrate every (point, cluster) block."""
-    P, ns, m2, _ = A.shape
+def _coarse(steps):
+    """About 4/5 of the steps, a multiple of 8 (the Richardson rerun)."""
+    return np.minimum(8 * np.ceil(0.8 * steps / 8), steps - 8).astype(np.int64)
+
+
+def _integrate(groups, period, coarse=False):
+    """Monodromy of every block of ``groups``: a list of W (Q, s, s), one per group;
+    ``coarse``: with :func:`_coarse` steps."""
+    sizes, steps, parts = [], [], []
+    for pts, idx, Dh, _, st in groups:
+        sizes.append(np.full(len(pts), idx.shape[1], np.int64))
+        steps.append(_coarse(st) if coarse else st)
+        parts.append(Dh.ravel())
+    if not sizes:
+        return []
+    size = np.concatenate(sizes)
+    ns = groups[0][2].shape[1]
+    off = np.concatenate([[0], np.cumsum(ns * size * size)]).astype(np.int64)
+    W = _blocks(np.concatenate(parts), off, size, np.concatenate(steps).astype(np.int64),
+                _harmonics(ns), period)
+    out, o = [], 0
+    for pts, idx, _, _, _ in groups:
+        s = idx.shape[1]
+        out.append(W[o:o + len(pts) * s * s].reshape(len(pts), s, s))
+        o += len(pts) * s * s
+    return out
+
+
+def _richardson(bl: _Blocks, Ws, period) -> float:
+    """Integration error of the spectral radius from a rerun of every block with 4/5 of
+    the steps (order 8)."""
+    Wc = _integrate(bl.groups, period, coarse=True)
+    e = 0.0
+    for (_, _, _, _, st), W, W2 in zip(bl.groups, Ws, Wc):
+        rf = np.max(np.abs(np.linalg.eigvals(W)), axis=1)
+        rc = np.max(np.abs(np.linalg.eigvals(W2)), axis=1)
+        e = max(e, float(np.max(np.abs(rf - rc) / ((st / _coarse(st)) ** ORDER - 1.0))))
+    return e
+
+
+def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices, eig):
+    """All points of one chunk: decouple, then integrate every (point, cluster) block;
+    ``check``: also estimate the integration error (:func:`_richardson`)."""
+    P, m2 = sys.n_points, 2 * sys.n_dof
     T = sys.period
-    m = _harmonics(ns)
-    # exponent tolerance: d rho = rho T d mu; keep the decoupling well below tol
-    A, T0, dec_err, passes = _decouple(lam, A, labels, tol_exp=0.05 * tol / T)
-    Ah = np.fft.fft(A, axis=1) / ns
-    top = np.abs(m) >= ns // 2 - 1
-    tail = np.max(np.abs(Ah[:, top]), axis=(1, 2, 3)) * T
-    # flat list of blocks
-    pts, idxs, thetas, Dparts, need = [], [], [], [], []
-    for p in range(P):
-        for g in np.unique(labels[p]):
-            idx = np.nonzero(labels[p] == g)[0]
-            th = float(np.mean(lam[p, idx].imag))
-            Dh = Ah[p][:, idx][:, :, idx].copy()
-            Dh[0] -= 1j * th * np.eye(len(idx))
-            pts.append(p)
-            idxs.append(idx)
-            thetas.append(th)
-            Dparts.append(Dh)
-    size = np.array([len(i) for i in idxs], dtype=np.int64)
-    # cost up front: steps per block from its frequency bound
-    for s_ in np.unique(size):
-        sel = np.nonzero(size == s_)[0]
-        Dh = np.stack([Dparts[i] for i in sel])
-        w = _block_bound(Dh)
-        need.append((sel, np.maximum(T * w / h_omega, min_steps)))
-    st = np.empty(len(size))
-    for sel, nd in need:
-        st[sel] = nd
-    bad = ~(st <= max_steps)
-    if np.any(bad):
-        b = int(np.argmax(bad))
-        raise InputError(f"Floquet engine (decoupled): point {pts[b]} of this batch needs "
-                         f"{st[b]:.3g} steps per period for a block of {size[b]} states "
-                         f"(at most {max_steps}); speed too low against its low modes")
-    st = (8 * np.ceil(st / 8)).astype(np.int64)
-    off = np.zeros(len(size) + 1, dtype=np.int64)
-    off[1:] = np.cumsum(ns * size * size)
-    Dflat = np.concatenate([d.ravel() for d in Dparts])
-    Wflat = _blocks(Dflat, off, size, st, m, T)
-    woff = np.zeros(len(size) + 1, dtype=np.int64)
-    woff[1:] = np.cumsum(size * size)
-    Ws = [Wflat[woff[b]:woff[b + 1]].reshape(size[b], size[b]) for b in range(len(size))]
-    pts = np.array(pts)
-    err_int = np.zeros(P)
-    if n_check:
-        pick = np.unique(np.linspace(0, P - 1, min(n_check, P)).astype(int))
-        bs = np.nonzero(np.isin(pts, pick))[0]
-        cs = np.array([min(int(8 * np.ceil(0.8 * st[b] / 8)), st[b] - 8) for b in bs], np.int64)
-        o2 = np.zeros(len(bs) + 1, dtype=np.int64)
-        o2[1:] = np.cumsum(ns * size[bs] * size[bs])
-        Wc = _blocks(np.concatenate([Dparts[b].ravel() for b in bs]), o2, size[bs], cs, m, T)
-        w2 = np.zeros(len(bs) + 1, dtype=np.int64)
-        w2[1:] = np.cumsum(size[bs] ** 2)
-        e = 0.0
-        for i, b in enumerate(bs):
-            Wb = Wc[w2[i]:w2[i + 1]].reshape(size[b], size[b])
-            rf = np.max(np.abs(np.linalg.eigvals(Ws[b])))
-            rc = np.max(np.abs(np.linalg.eigvals(Wb)))
-            e = max(e, abs(rf - rc) / ((st[b] / cs[i]) ** ORDER - 1.0))
-        err_int[:] = e
+    bl = _prepare(sys, ns, tol, h_omega, min_steps, max_steps, eig)
+    Ws = _integrate(bl.groups, T)
+    err_int = _richardson(bl, Ws, T) if check else 0.0
     mult = np.empty((P, m2), complex)
     logdet = np.zeros(P, complex)
     steps_used = np.zeros(P, dtype=int)
     Sd = np.zeros((P, m2, m2), complex) if keep_matrices else None
-    for b in range(len(size)):
-        p, idx, th = pts[b], idxs[b], thetas[b]
-        ph = np.exp(1j * th * T)
-        W = Ws[b]
-        mult[p, idx] = np.linalg.eigvals(W) * ph
+    partner = bl.basis.partner
+    for (pts, idx, _, theta, st), W in zip(bl.groups, Ws):
+        s = idx.shape[1]
+        ph = np.exp(1j * theta * T)
+        ev = np.linalg.eigvals(W) * ph[:, None]
         sign, ld = np.linalg.slogdet(W)
-        logdet[p] += ld + np.log(sign) + 1j * th * T * len(idx)
-        steps_used[p] = max(steps_used[p], st[b])
+        ld = ld + np.log(sign) + 1j * theta * T * s
+        cj = partner[idx]
+        own = np.all(np.sort(cj, axis=1) == idx, axis=1)  # self-conjugate clusters
+        mult[pts[:, None], idx] = ev
+        np.add.at(logdet, pts, ld)  # a point may have several blocks of one size
+        o = ~own
+        mult[pts[o, None], cj[o]] = ev[o].conj()
+        np.add.at(logdet, pts[o], ld[o].conj())
+        np.maximum.at(steps_used, pts, st)
         if keep_matrices:
-            Sd[p][np.ix_(idx, idx)] = W * ph
+            Wp = W * ph[:, None, None]
+            Sd[pts[:, None, None], idx[:, :, None], idx[:, None, :]] = Wp
+            Sd[pts[o, None, None], cj[o][:, :, None], cj[o][:, None, :]] = Wp[o].conj()
     S = None
     if keep_matrices:
-        Sm = T0 @ Sd @ np.linalg.inv(T0)
-        S = (V @ Sm @ np.linalg.inv(V)).real
+        Sr = bl.basis.to_real(Sd)
+        S = bl.Wr @ bl.T0 @ Sr @ np.linalg.inv(bl.T0) @ np.linalg.inv(bl.Wr)
     rho = np.max(np.abs(mult), axis=1)
-    err = rho * (T * dec_err + tail) + err_int
-    return mult, logdet, steps_used, err, S, passes
+    err = rho * (T * bl.dec_err + bl.tail) + err_int
+    return mult, logdet, steps_used, err, S, bl.passes
 
 
 def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 16,
@@ -331,17 +494,24 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
     err = np.empty(P)
     S = np.empty((P, m2, m2)) if keep_matrices else None
     chunk = max(8, int(CHUNK_BYTES / (n_samples * m2 * m2 * 16)))
-    for c0 in range(0, P, chunk):
-        part = np.arange(c0, min(P, c0 + chunk))
-        sub = sys.take(part)
-        ns = n_samples
-        lam, V, Vi, A = _modal(sub, ns)
-        labels = _clusters(lam, A)
-        out = _run_chunk(sub, lam, V, A, labels, tol, h_omega, min_steps, max_steps, n_check,
-                         keep_matrices)
-        mult[part], logdet[part], steps[part], err[part] = out[:4]
-        if keep_matrices:
-            S[part] = out[4]
+    lam, V = _mean_eig(sys, n_samples)
+    pick = np.unique(np.linspace(0, P - 1, min(n_check, P)).astype(int)) if n_check else []
+    err_int = 0.0
+    for group in _by_pairs(lam):
+        for c0 in range(0, len(group), chunk):
+            part = group[c0:c0 + chunk]
+            out = _run_chunk(sys.take(part), n_samples, tol, h_omega, min_steps, max_steps,
+                             False, keep_matrices, (lam[part], V[part]))
+            mult[part], logdet[part], steps[part], err[part] = out[:4]
+            if keep_matrices:
+                S[part] = out[4]
+        # the integration error, from a sample of the points (rerun with fewer steps)
+        sample = group[np.isin(group, pick)]
+        if len(sample):
+            out = _run_chunk(sys.take(sample), n_samples, tol, h_omega, min_steps, max_steps,
+                             True, False, (lam[sample], V[sample]))
+            err_int = max(err_int, float(np.max(out[3] - err[sample])))
+    err += max(err_int, 0.0)
     if not np.all(np.isfinite(mult)):
         bad = int(np.argmax(~np.isfinite(mult).all(axis=1)))
         raise SolverError(f"Floquet engine (decoupled): point {bad} overflowed")

@@ -82,12 +82,64 @@ def _same_set(a, b, tol):
                for p in range(len(a)))
 
 
-def test_decoupled_kernel_matches_numpy(lab, monkeypatch):
-    hs = hill_system(FlexibleLinear(lab, 2), [0.05, 0.8], [0.0, 0.001])
+@pytest.mark.parametrize("terms, nus, gammas", [
+    (2, [0.05, 0.8], [0.0, 0.001]),
+    # N = 6 under torque: several decoupling passes, conjugate cluster pairs, one big cluster
+    (6, [0.015, 0.067, 0.15, 1.5], [0.0012, 0.0008, 0.0006, 0.001])])
+def test_decoupled_kernel_matches_numpy(lab, monkeypatch, terms, nus, gammas):
+    hs = hill_system(FlexibleLinear(lab, terms), nus, gammas)
     a = dc.monodromy_decoupled(hs)
     monkeypatch.setenv("UJOINT_FLOQUET", "numpy")
     b = dc.monodromy_decoupled(hs)
-    assert _same_set(a.multipliers, b.multipliers, 1e-12)
+    # round-off only (the two solve I + P differently): relative to the spectral radius
+    assert _same_set(a.multipliers, b.multipliers, 1e-11 * max(1.0, a.spectral_radius.max()))
+    assert np.array_equal(a.steps, b.steps)
+
+
+@pytest.mark.parametrize("k, r", [(3, 0), (2, 3), (0, 2)])
+def test_real_modal_basis_round_trip(k, r):
+    """The decoupling's real basis and the complex modal one differ by a constant unitary:
+    real matrices map to conjugate-symmetric ones and back exactly."""
+    b = dc._Basis(k, r)
+    X = np.random.default_rng(1).normal(size=(3, b.m2, b.m2))
+    Xc = b.to_complex(X)
+    p = b.partner
+    assert np.allclose(Xc[:, p][:, :, p], Xc.conj(), atol=1e-15)
+    assert np.allclose(b.to_real(Xc), X, atol=1e-14)
+    # the norm is kept (U is unitary)
+    assert np.allclose(np.linalg.norm(Xc, axis=(1, 2)), np.linalg.norm(X, axis=(1, 2)))
+
+
+def test_decoupled_overdamped_modes():
+    """Real eigenvalues of the mean (an overdamped mode) next to a lightly damped pair, and
+    a batch mixing points with and without them: against the fixed-step reference."""
+    n, P = 2, 4
+    K0 = np.zeros((P, n, n))
+    K0[:, 0, 0] = [1.0, 1.0, 1.0, 1.0]
+    K0[:, 1, 1] = [0.3, 2.5, 0.3, 1.5]
+    C0 = np.zeros((P, n, n))
+    C0[:, 0, 0] = 0.02
+    C0[:, 1, 1] = [3.0, 3.0, 0.1, 3.0]  # c^2 > 4k: overdamped at points 0, 1 and 3
+    Kp = np.zeros((P, n, n))
+    Kp[:, 0, 0] = -0.4
+    Kp[:, 0, 1] = Kp[:, 1, 0] = 0.3
+    Kp[:, 1, 1] = 0.2
+    hs = HillSystem(np.stack([K0, Kp]), lambda t: np.stack([np.ones_like(t), np.cos(2 * t)]),
+                    C0[None], _ones, np.pi)
+    lam = np.linalg.eigvals(np.block([[np.zeros((P, n, n)), np.broadcast_to(np.eye(n), (P, n, n))],
+                                      [-K0, -C0]]))
+    assert np.sum(lam.imag == 0, axis=1).tolist() == [2, 0, 0, 2]
+    ref = monodromy(hs, h_omega=0.1, liouville_tol=None)
+    new = dc.monodromy_decoupled(hs)
+    assert np.max(np.abs(new.spectral_radius - ref.spectral_radius)) < 1e-9
+    assert _same_set(new.multipliers, ref.multipliers, 1e-8)
+    assert new.liouville_error.max() < 1e-10
+
+
+def test_cost_estimate_is_the_steps_used(lab):
+    """The up-front estimate (no integration) is what the integration then uses."""
+    hs = hill_system(FlexibleLinear(lab, 6), [0.003, 0.02, 0.1, 1.5], [0.0008, 0.0, 0.0012, 0.001])
+    assert np.array_equal(dc.estimate_cost(hs), dc.monodromy_decoupled(hs).steps)
 
 
 def test_cost_is_named_up_front(lab):
