@@ -4,7 +4,8 @@ parallel loop, every array of one iteration small enough to stay in cache:
 * :func:`cluster_kernel`: the clusters of every point;
 * :func:`decouple_kernel`: the decoupling passes in the real modal basis;
 * :func:`blocks_kernel`: every (point, cluster) block ``w' = D(tau) w`` with ``D`` given by
-  its trigonometric interpolant, fixed-step DOP853.
+  its trigonometric interpolant, fixed-step DOP853; :func:`real_blocks_kernel` the same
+  for the self-conjugate clusters in their real basis.
 
 The numpy forms in :mod:`decoupled` are the reference; the tests check that both agree
 to round-off. Moduli are compared squared: a complex ``abs`` (hypot) costs more than the
@@ -367,4 +368,79 @@ def cluster_kernel(A, k, lam, eps, mh):
                             if lab[q] == hi:
                                 lab[q] = lo
         out[p] = lab
+    return out
+
+
+@nb.njit(parallel=True, cache=True)
+def real_blocks_kernel(D, off, size, steps, nh, period, A, B, c):
+    """:func:`blocks_kernel` for self-conjugate clusters in their real basis, all real:
+    ``D(tau) = sum_m Cm cos 2m tau - Sm sin 2m tau`` (m = 0 .. nh), block b at off[b] as
+    (2, nh + 1, s, s) = (C, S); returns flat real W."""
+    nb_ = size.shape[0]
+    NS = A.shape[0]
+    woff = np.zeros(nb_ + 1, dtype=np.int64)
+    for b in range(nb_):
+        woff[b + 1] = woff[b] + size[b] * size[b]
+    out = np.zeros(woff[nb_])
+    for b in nb.prange(nb_):
+        s = size[b]
+        h = period / steps[b]
+        Dh = D[off[b]:off[b] + 2 * (nh + 1) * s * s].reshape((2, nh + 1, s, s))
+        W = np.zeros((s, s))
+        for i in range(s):
+            W[i, i] = 1.0
+        k = np.zeros((NS, s, s))
+        Z = np.empty((s, s))
+        Dn = np.empty((s, s))
+        cs = np.empty(nh + 1)
+        sn = np.empty(nh + 1)
+        z = np.ones(nh + 1, dtype=np.complex128)
+        zs = np.empty(nh + 1, dtype=np.complex128)
+        st_ = np.empty((NS, nh + 1), dtype=np.complex128)
+        for q in range(nh + 1):
+            zs[q] = np.exp(2j * q * h)
+            for st in range(NS):
+                st_[st, q] = np.exp(2j * q * c[st] * h)
+        for j in range(steps[b]):
+            if j % 64 == 0:  # re-anchor: the running product drifts by round-off
+                for q in range(nh + 1):
+                    z[q] = np.exp(2j * q * j * h)
+            for st in range(NS):
+                for q in range(nh + 1):
+                    e = z[q] * st_[st, q]
+                    cs[q] = e.real
+                    sn[q] = e.imag
+                for a in range(s):
+                    for e_ in range(s):
+                        acc = 0.0
+                        for q in range(nh + 1):
+                            acc += cs[q] * Dh[0, q, a, e_] - sn[q] * Dh[1, q, a, e_]
+                        Dn[a, e_] = acc
+                for a in range(s):
+                    for e_ in range(s):
+                        Z[a, e_] = W[a, e_]
+                for i in range(st):
+                    w = h * A[st, i]
+                    if w != 0.0:
+                        for a in range(s):
+                            for e_ in range(s):
+                                Z[a, e_] += w * k[i, a, e_]
+                for a in range(s):
+                    for e_ in range(s):
+                        acc = 0.0
+                        for q in range(s):
+                            acc += Dn[a, q] * Z[q, e_]
+                        k[st, a, e_] = acc
+            for i in range(NS):
+                w = h * B[i]
+                if w != 0.0:
+                    for a in range(s):
+                        for e_ in range(s):
+                            W[a, e_] += w * k[i, a, e_]
+            for q in range(nh + 1):
+                z[q] *= zs[q]
+        o = woff[b]
+        for a in range(s):
+            for e_ in range(s):
+                out[o + a * s + e_] = W[a, e_]
     return out

@@ -31,7 +31,9 @@ For every point of a :class:`floquet.HillSystem`:
    resolves only the cluster's own slow dynamics (``h w <= h_omega``). The coefficients
    between samples come from their trigonometric interpolant (spectrally accurate; the top
    harmonics are checked). A cluster's conjugate has the conjugate monodromy, so only one
-   of each pair is integrated.
+   of each pair is integrated; a self-conjugate cluster (the low modes, or everything at
+   high speed) has no mean frequency and is integrated in its own real basis, in real
+   arithmetic, with the real trigonometric interpolant.
 
 Error estimate: the decoupling bound above, the size of the top harmonics, and a
 Richardson estimate of the block integration (``n_check`` points rerun with 4/5 of the
@@ -40,7 +42,7 @@ of the block determinants. The cost is estimated up front (block steps per perio
 point that would exceed ``max_steps`` is named before any integration.
 
 Compiled: with numba, the clusters, the decoupling passes (one point per iteration of a
-parallel loop, everything in cache) and the block integration run in
+parallel loop, everything in cache) and the block integrations run in
 :mod:`_decoupled_kernel`; the numpy code here is the reference (``UJOINT_FLOQUET=numpy``)
 and the tests check that both agree to round-off.
 """
@@ -89,13 +91,15 @@ class _Basis:
         a, b, c = Y[..., :k], Y[..., k:2 * k], Y[..., 2 * k:]
         return np.concatenate([s * (a + 1j * b), s * (a - 1j * b), c], axis=-1)
 
-    def to_real(self, X):
-        """U X U^H over the last two axes, real part (exact for conjugate-symmetric X)."""
+    def to_real(self, X, real: bool = True):
+        """U X U^H over the last two axes; its real part (``real``: exact for
+        conjugate-symmetric X, as a real system's matrices in time are)."""
         k, s = self.k, np.sqrt(0.5)
         u, lo, c = X[..., :k, :], X[..., k:2 * k, :], X[..., 2 * k:, :]
         Z = np.concatenate([s * (u + lo), 1j * s * (u - lo), c], axis=-2)
         u, lo, c = Z[..., :k], Z[..., k:2 * k], Z[..., 2 * k:]
-        return np.concatenate([(s * (u + lo)).real, (-1j * s * (u - lo)).real, c.real], axis=-1)
+        Y = np.concatenate([s * (u + lo), -1j * s * (u - lo), c], axis=-1)
+        return Y.real if real else Y
 
 
 def _mean_matrix(sys: HillSystem, ns: int):
@@ -257,6 +261,37 @@ def _integrate_blocks(Dh, m, period, steps):
     return W
 
 
+def _real_coefficients(Dh, b: _Basis):
+    """A self-conjugate block's harmonics (Q, ns, s, s) as the real trigonometric
+    interpolant of its real-basis form: (Q, 2, ns/2 + 1, s, s), the C and S of
+    ``D(tau) = sum_m C_m cos 2m tau - S_m sin 2m tau`` (m = 0 .. ns/2)."""
+    Q, ns, s, _ = Dh.shape
+    nh = ns // 2
+    H = b.to_real(Dh[:, :nh + 1], real=False)  # harmonics 0 .. nh - 1, then Nyquist
+    w = np.full(nh + 1, 2.0)
+    w[0] = w[nh] = 1.0
+    H = H * w[None, :, None, None]
+    return np.stack([H.real, H.imag], axis=1)
+
+
+def _integrate_real_blocks(R, period, steps):
+    """:func:`_integrate_blocks` for real coefficients R (Q, 2, nh + 1, s, s): real W."""
+    Q, _, nh1, s, _ = R.shape
+    h = period / steps
+    q = np.arange(nh1)
+    W = np.broadcast_to(np.eye(s), (Q, s, s)).copy()
+    k = np.empty((_NS, Q, s, s))
+    for j in range(steps):
+        tau = (j + _C) * h
+        cs, sn = np.cos(2 * np.outer(tau, q)), np.sin(2 * np.outer(tau, q))
+        Dn = np.einsum("tm,qmij->qtij", cs, R[:, 0]) - np.einsum("tm,qmij->qtij", sn, R[:, 1])
+        for st in range(_NS):
+            Z = W if st == 0 else W + h * np.tensordot(_A[st, :st], k[:st], axes=(0, 0))
+            k[st] = Dn[:, st] @ Z
+        W = W + h * np.tensordot(_B, k, axes=(0, 0))
+    return W
+
+
 def _block_bound(Dh):
     """Frequency bound of each block w' = D w (per unit tau): |eig(mean)| + deviation."""
     mean = Dh[:, 0]
@@ -310,7 +345,11 @@ class _Blocks:
     """The decoupled chunk: one entry per integrated (point, cluster) block, grouped by
     block size so that every group is one batched array."""
 
-    groups: list  # (points (Q,), state indices (Q, s), Dh (Q, ns, s, s), theta (Q,), steps (Q,))
+    # (points (Q,), state indices (Q, s), coefficients, theta (Q,), steps (Q,), kind): kind
+    # None: a complex block, Dh (Q, ns, s, s) its harmonics (numpy's fft order); kind k_b:
+    # a self-conjugate block with k_b pairs, in its real basis, (Q, 2, ns/2 + 1, s, s) the
+    # cosine and sine coefficients (see _real_coefficients)
+    groups: list
     dec_err: np.ndarray  # (P,) bound of the neglected coupling on the exponents
     tail: np.ndarray  # (P,) size of the top harmonics, times the period
     T0: np.ndarray  # (P, 2n, 2n) the change of variables at tau = 0 (real modal basis)
@@ -343,22 +382,33 @@ def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: in
     starts = np.cumsum(counts, axis=1) - counts
     conj_label = np.take_along_axis(labels, basis.partner[np.arange(m2)][None, :].repeat(P, 0), axis=1)
     keep = (counts > 0) & (conj_label >= np.arange(m2)[None, :])
+    self_conj = conj_label == np.arange(m2)[None, :]
     groups = []
     for s in np.unique(counts[keep]):
         pts, lab = np.nonzero(keep & (counts == s))
         idx = order[pts[:, None], starts[pts, lab][:, None] + np.arange(s)[None, :]]
-        Dh = Ah[pts[:, None, None, None], np.arange(ns)[None, :, None, None],
-                idx[:, None, :, None], idx[:, None, None, :]]
-        theta = np.take_along_axis(lam[pts], idx, axis=1).imag.mean(axis=1)
-        Dh[:, 0] -= 1j * theta[:, None, None] * np.eye(s)
-        need = np.maximum(T * _block_bound(Dh) / h_omega, min_steps)
-        bad = ~(need <= max_steps)
-        if np.any(bad):
-            b = int(np.argmax(bad))
-            raise InputError(f"Floquet engine (decoupled): point {pts[b]} of this batch needs "
-                             f"{need[b]:.3g} steps per period for a block of {s} states "
-                             f"(at most {max_steps}); speed too low against its low modes")
-        groups.append((pts, idx, Dh, theta, (8 * np.ceil(need / 8)).astype(np.int64)))
+        own = self_conj[pts, lab]
+        kb = np.sum(idx < basis.k, axis=1)  # conjugate pairs inside a self-conjugate block
+        for sel, kind in [(~own, None)] + [(own & (kb == v), int(v)) for v in np.unique(kb[own])]:
+            if not np.any(sel):
+                continue
+            p_, i_ = pts[sel], idx[sel]
+            Dh = Ah[p_[:, None, None, None], np.arange(ns)[None, :, None, None],
+                    i_[:, None, :, None], i_[:, None, None, :]]
+            # a complex block turns with its mean frequency; a self-conjugate one has none
+            theta = np.zeros(len(p_)) if kind is not None else \
+                np.take_along_axis(lam[p_], i_, axis=1).imag.mean(axis=1)
+            Dh[:, 0] -= 1j * theta[:, None, None] * np.eye(s)
+            need = np.maximum(T * _block_bound(Dh) / h_omega, min_steps)
+            bad = ~(need <= max_steps)
+            if np.any(bad):
+                b = int(np.argmax(bad))
+                raise InputError(f"Floquet engine (decoupled): point {p_[b]} of this batch needs "
+                                 f"{need[b]:.3g} steps per period for a block of {s} states "
+                                 f"(at most {max_steps}); speed too low against its low modes")
+            if kind is not None:
+                Dh = _real_coefficients(Dh, _Basis(kind, s - 2 * kind))
+            groups.append((p_, i_, Dh, theta, (8 * np.ceil(need / 8)).astype(np.int64), kind))
     return _Blocks(groups, dec_err, tail, T0, Wr, basis, passes)
 
 
@@ -369,25 +419,41 @@ def _mean_eig(sys: HillSystem, ns: int):
 
 
 def estimate_cost(sys: HillSystem, h_omega: float = 0.35, n_samples: int = 16,
-                  tol: float = 1e-10) -> np.ndarray:
-    """Block steps per period each point will need (decoupling, no integration)."""
-    out = np.zeros(sys.n_points)
+                  tol: float = 1e-10, min_steps: int = 16) -> np.ndarray:
+    """Block steps per period each point will need with these settings of
+    :func:`monodromy_decoupled` (decoupling, no integration)."""
+    out = np.zeros(sys.n_points, dtype=int)
     lam, V = _mean_eig(sys, n_samples)
     for part in _by_pairs(lam):
-        bl = _prepare(sys.take(part), n_samples, tol, h_omega, 1, np.inf, (lam[part], V[part]))
-        for pts, _, _, _, steps in bl.groups:
+        bl = _prepare(sys.take(part), n_samples, tol, h_omega, min_steps, np.inf,
+                      (lam[part], V[part]))
+        for pts, _, _, _, steps, _ in bl.groups:
             np.maximum.at(out, part[pts], steps)
     return out
 
 
-def _blocks(Dflat, off, size, steps, m, period):
-    """Integrate all blocks (flat layout); compiled when numba is available."""
+def _real_blocks(Rflat, off, size, steps, nh1, period):
+    """Integrate all real blocks (flat layout, (2, nh1, s, s) each); compiled when numba
+    is available."""
+    kernel = _compiled("real_blocks_kernel")
+    out = None if kernel is None else kernel(Rflat, off, size, steps, nh1 - 1, float(period),
+                                             _A, _B, _C)
+    if out is not None:
+        return out
+    out = [_integrate_real_blocks(Rflat[off[b]:off[b + 1]].reshape(1, 2, nh1, size[b], size[b]),
+                                  period, int(steps[b]))[0].ravel() for b in range(len(size))]
+    return np.concatenate(out) if out else np.zeros(0)
+
+
+def _blocks(Dflat, off, size, steps, ns, period):
+    """Integrate all complex blocks (flat layout, (ns, s, s) each); compiled when numba is
+    available."""
+    m = _harmonics(ns)
     kernel = _compiled("blocks_kernel")
     out = None if kernel is None else kernel(Dflat, off, size, steps.astype(np.int64),
                                              m.astype(np.float64), float(period), _A, _B, _C)
     if out is not None:
         return out
-    ns = len(m)
     out = []
     for b in range(len(size)):
         sz = size[b]
@@ -402,25 +468,27 @@ def _coarse(steps):
 
 
 def _integrate(groups, period, coarse=False):
-    """Monodromy of every block of ``groups``: a list of W (Q, s, s), one per group;
-    ``coarse``: with :func:`_coarse` steps."""
-    sizes, steps, parts = [], [], []
-    for pts, idx, Dh, _, st in groups:
-        sizes.append(np.full(len(pts), idx.shape[1], np.int64))
-        steps.append(_coarse(st) if coarse else st)
-        parts.append(Dh.ravel())
-    if not sizes:
-        return []
-    size = np.concatenate(sizes)
-    ns = groups[0][2].shape[1]
-    off = np.concatenate([[0], np.cumsum(ns * size * size)]).astype(np.int64)
-    W = _blocks(np.concatenate(parts), off, size, np.concatenate(steps).astype(np.int64),
-                _harmonics(ns), period)
-    out, o = [], 0
-    for pts, idx, _, _, _ in groups:
-        s = idx.shape[1]
-        out.append(W[o:o + len(pts) * s * s].reshape(len(pts), s, s))
-        o += len(pts) * s * s
+    """Monodromy of every block of ``groups``: a list of W (Q, s, s), one per group (real
+    for the self-conjugate blocks); ``coarse``: with :func:`_coarse` steps."""
+    out = [None] * len(groups)
+    for real in (False, True):
+        sel = [g for g, grp in enumerate(groups) if (grp[5] is not None) == real]
+        if not sel:
+            continue
+        size = np.concatenate([np.full(len(groups[g][0]), groups[g][1].shape[1], np.int64)
+                               for g in sel])
+        steps = np.concatenate([_coarse(groups[g][4]) if coarse else groups[g][4] for g in sel])
+        coef = np.concatenate([groups[g][2].ravel() for g in sel])
+        per = np.array([groups[g][2][0].size for g in sel for _ in groups[g][0]], np.int64)
+        off = np.concatenate([[0], np.cumsum(per)]).astype(np.int64)
+        ns = groups[sel[0]][2].shape[2 if real else 1]
+        W = (_real_blocks if real else _blocks)(coef, off, size, steps.astype(np.int64), ns,
+                                                period)
+        o = 0
+        for g in sel:
+            Q, s = len(groups[g][0]), groups[g][1].shape[1]
+            out[g] = W[o:o + Q * s * s].reshape(Q, s, s)
+            o += Q * s * s
     return out
 
 
@@ -429,7 +497,7 @@ def _richardson(bl: _Blocks, Ws, period) -> float:
     the steps (order 8)."""
     Wc = _integrate(bl.groups, period, coarse=True)
     e = 0.0
-    for (_, _, _, _, st), W, W2 in zip(bl.groups, Ws, Wc):
+    for (_, _, _, _, st, _), W, W2 in zip(bl.groups, Ws, Wc):
         rf = np.max(np.abs(np.linalg.eigvals(W)), axis=1)
         rc = np.max(np.abs(np.linalg.eigvals(W2)), axis=1)
         e = max(e, float(np.max(np.abs(rf - rc) / ((st / _coarse(st)) ** ORDER - 1.0))))
@@ -448,8 +516,9 @@ def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices
     logdet = np.zeros(P, complex)
     steps_used = np.zeros(P, dtype=int)
     Sd = np.zeros((P, m2, m2), complex) if keep_matrices else None
+    floor = np.zeros(P)
     partner = bl.basis.partner
-    for (pts, idx, _, theta, st), W in zip(bl.groups, Ws):
+    for (pts, idx, _, theta, st, kind), W in zip(bl.groups, Ws):
         s = idx.shape[1]
         ph = np.exp(1j * theta * T)
         ev = np.linalg.eigvals(W) * ph[:, None]
@@ -462,9 +531,12 @@ def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices
         o = ~own
         mult[pts[o, None], cj[o]] = ev[o].conj()
         np.add.at(logdet, pts[o], ld[o].conj())
+        # round-off of the block determinants (see floquet.sorted_checked)
+        np.add.at(floor, pts, np.where(own, 1, 2) * s * np.finfo(float).eps * np.linalg.cond(W))
         np.maximum.at(steps_used, pts, st)
         if keep_matrices:
-            Wp = W * ph[:, None, None]
+            Wc = W if kind is None else _Basis(kind, s - 2 * kind).to_complex(W)
+            Wp = Wc * ph[:, None, None]
             Sd[pts[:, None, None], idx[:, :, None], idx[:, None, :]] = Wp
             Sd[pts[o, None, None], cj[o][:, :, None], cj[o][:, None, :]] = Wp[o].conj()
     S = None
@@ -473,7 +545,7 @@ def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices
         S = bl.Wr @ bl.T0 @ Sr @ np.linalg.inv(bl.T0) @ np.linalg.inv(bl.Wr)
     rho = np.max(np.abs(mult), axis=1)
     err = rho * (T * bl.dec_err + bl.tail) + err_int
-    return mult, logdet, steps_used, err, S, bl.passes
+    return mult, logdet, steps_used, err, S, floor
 
 
 def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int = 16,
@@ -492,6 +564,7 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
     logdet = np.empty(P, complex)
     steps = np.empty(P, dtype=int)
     err = np.empty(P)
+    floor = np.empty(P)
     S = np.empty((P, m2, m2)) if keep_matrices else None
     chunk = max(8, int(CHUNK_BYTES / (n_samples * m2 * m2 * 16)))
     lam, V = _mean_eig(sys, n_samples)
@@ -503,6 +576,7 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
             out = _run_chunk(sys.take(part), n_samples, tol, h_omega, min_steps, max_steps,
                              False, keep_matrices, (lam[part], V[part]))
             mult[part], logdet[part], steps[part], err[part] = out[:4]
+            floor[part] = out[5]
             if keep_matrices:
                 S[part] = out[4]
         # the integration error, from a sample of the points (rerun with fewer steps)
@@ -515,7 +589,8 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
     if not np.all(np.isfinite(mult)):
         bad = int(np.argmax(~np.isfinite(mult).all(axis=1)))
         raise SolverError(f"Floquet engine (decoupled): point {bad} overflowed")
-    mult, liou = sorted_checked(mult, logdet, sys, liouville_tol, "Floquet engine (decoupled)")
+    mult, liou = sorted_checked(mult, logdet, sys, liouville_tol, "Floquet engine (decoupled)",
+                                floor)
     return FloquetResult(multipliers=mult, spectral_radius=np.abs(mult[:, 0]), steps=steps,
                          error_estimate=float(np.max(err)), liouville_error=liou,
                          period=sys.period, monodromy=S)

@@ -226,17 +226,27 @@ class FloquetResult(Result):
         return 2.0 * np.pi * self.growth_per_unit_tau
 
 
-def sorted_checked(mult, log_det, sys: HillSystem, liouville_tol, who: str):
+def sorted_checked(mult, log_det, sys: HillSystem, liouville_tol, who: str, floor=None):
     """Multipliers sorted by modulus (descending) and the relative Liouville error
     ``|exp(log det S - int tr A) - 1|`` per point (``log_det``: (P,) real); a SolverError
-    naming ``who`` and the worst point when it exceeds ``liouville_tol``."""
+    naming ``who`` and the worst point when it exceeds ``liouville_tol``, or at a point
+    whose determinant round-off ``floor`` (P,) is larger, that floor (times 10).
+
+    The floor matters only far inside a flutter region: a determinant computed from a
+    matrix of condition number kappa carries a relative round-off of about eps kappa, and
+    with multipliers of 1e5 and 1e-5 in one block that is 1e-6 whatever the integration
+    did."""
     order = np.argsort(-np.abs(mult), axis=1)
     mult = np.take_along_axis(mult, order, axis=1)
     liou = np.abs(np.exp(log_det - sys.trace_integral()) - 1.0)
-    if liouville_tol is not None and np.max(liou) > liouville_tol:
-        worst = int(np.argmax(liou))
-        raise SolverError(f"{who}: Liouville check failed at point {worst} "
-                          f"(relative error {liou[worst]:.1e} > {liouville_tol:g})")
+    if liouville_tol is not None:
+        limit = np.full(len(liou), float(liouville_tol))
+        if floor is not None:
+            limit = np.maximum(limit, 10.0 * floor)
+        if np.any(~(liou <= limit)):
+            worst = int(np.argmax(liou / limit))
+            raise SolverError(f"{who}: Liouville check failed at point {worst} "
+                              f"(relative error {liou[worst]:.1e} > {limit[worst]:.1e})")
     return mult, liou
 
 

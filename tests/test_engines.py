@@ -136,6 +136,28 @@ def test_decoupled_overdamped_modes():
     assert new.liouville_error.max() < 1e-10
 
 
+def test_liouville_check_and_its_round_off_floor(lab):
+    """Far inside torque flutter (rho 2.7e5 per half turn, nu = 0.003) a block's
+    determinant carries round-off eps * cond ~ 1e-5 whatever the integration did: the
+    check then allows that floor; elsewhere it fails at 1e-8, as before."""
+    from reduced_models.floquet import sorted_checked
+    from ujoint.errors import SolverError
+
+    hs = hill_system(FlexibleLinear(lab, 2), [0.003, 0.1], [0.0021, 0.001])
+    r = dc.monodromy_decoupled(hs)
+    ref = monodromy(hs, h_omega=0.1, max_steps=10**7, liouville_tol=None)
+    assert r.spectral_radius[0] > 1e5
+    assert np.allclose(r.spectral_radius, ref.spectral_radius, rtol=1e-10)
+    assert r.liouville_error[1] < 1e-10
+    exact = hs.trace_integral()
+    m = np.ones((2, 8), complex)
+    with pytest.raises(SolverError, match="Liouville check failed at point 1"):
+        sorted_checked(m, exact + np.array([0.0, 1e-7]), hs, 1e-8, "test")
+    with pytest.raises(SolverError, match="Liouville check failed at point 1"):
+        sorted_checked(m, exact + np.array([0.0, 1e-7]), hs, 1e-8, "test", np.array([1e-4, 1e-15]))
+    sorted_checked(m, exact + np.array([1e-4, 0.0]), hs, 1e-8, "test", np.array([1e-4, 1e-15]))
+
+
 def test_cost_estimate_is_the_steps_used(lab):
     """The up-front estimate (no integration) is what the integration then uses."""
     hs = hill_system(FlexibleLinear(lab, 6), [0.003, 0.02, 0.1, 1.5], [0.0008, 0.0, 0.0012, 0.001])
