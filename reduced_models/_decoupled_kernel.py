@@ -3,9 +3,9 @@ parallel loop, every array of one iteration small enough to stay in cache:
 
 * :func:`cluster_kernel`: the clusters of every point;
 * :func:`decouple_kernel`: the decoupling passes in the real modal basis;
-* :func:`blocks_kernel`: every (point, cluster) block ``w' = D(tau) w`` with ``D`` given by
-  its trigonometric interpolant, fixed-step DOP853; :func:`real_blocks_kernel` the same
-  for the self-conjugate clusters in their real basis.
+* :func:`nodes_kernel`: every (point, cluster) block ``w' = D(tau) w`` over one period,
+  fixed-step DOP853, with D given at the stage nodes (evaluated from the block's
+  trigonometric interpolant by one matrix product in :mod:`decoupled`).
 
 The numpy forms in :mod:`decoupled` are the reference; the tests check that both agree
 to round-off. Moduli are compared squared: a complex ``abs`` (hypot) costs more than the
@@ -14,79 +14,6 @@ rest of these loops.
 
 import numba as nb
 import numpy as np
-
-
-@nb.njit(parallel=True, cache=True)
-def blocks_kernel(D, off, size, steps, harm, period, A, B, c):
-    """Monodromy of every block. D: flat complex coefficients, block b at off[b] as
-    (ns, s, s); returns flat W (block b at the sum of s^2 of earlier blocks, as (s, s))."""
-    nb_ = size.shape[0]
-    ns = harm.shape[0]
-    NS = A.shape[0]
-    woff = np.zeros(nb_ + 1, dtype=np.int64)
-    for b in range(nb_):
-        woff[b + 1] = woff[b] + size[b] * size[b]
-    out = np.zeros(woff[nb_], dtype=np.complex128)
-    for b in nb.prange(nb_):
-        s = size[b]
-        h = period / steps[b]
-        Dh = D[off[b]:off[b] + ns * s * s].reshape((ns, s, s))
-        W = np.zeros((s, s), dtype=np.complex128)
-        for i in range(s):
-            W[i, i] = 1.0
-        k = np.zeros((NS, s, s), dtype=np.complex128)
-        Z = np.empty((s, s), dtype=np.complex128)
-        Dn = np.empty((s, s), dtype=np.complex128)
-        E = np.empty(ns, dtype=np.complex128)
-        # exp(2 i m tau) at tau = (j + c_st) h as z_m^j times a per-stage factor
-        z = np.ones(ns, dtype=np.complex128)
-        zs = np.empty(ns, dtype=np.complex128)
-        cs = np.empty((NS, ns), dtype=np.complex128)
-        for q in range(ns):
-            zs[q] = np.exp(2j * harm[q] * h)
-            for st in range(NS):
-                cs[st, q] = np.exp(2j * harm[q] * c[st] * h)
-        for j in range(steps[b]):
-            if j % 64 == 0:  # re-anchor: the running product drifts by round-off
-                for q in range(ns):
-                    z[q] = np.exp(2j * harm[q] * j * h)
-            for st in range(NS):
-                for q in range(ns):
-                    E[q] = z[q] * cs[st, q]
-                for a in range(s):
-                    for e in range(s):
-                        acc = 0j
-                        for q in range(ns):
-                            acc += E[q] * Dh[q, a, e]
-                        Dn[a, e] = acc
-                for a in range(s):
-                    for e in range(s):
-                        Z[a, e] = W[a, e]
-                for i in range(st):
-                    w = h * A[st, i]
-                    if w != 0.0:
-                        for a in range(s):
-                            for e in range(s):
-                                Z[a, e] += w * k[i, a, e]
-                for a in range(s):
-                    for e in range(s):
-                        acc = 0j
-                        for q in range(s):
-                            acc += Dn[a, q] * Z[q, e]
-                        k[st, a, e] = acc
-            for i in range(NS):
-                w = h * B[i]
-                if w != 0.0:
-                    for a in range(s):
-                        for e in range(s):
-                            W[a, e] += w * k[i, a, e]
-            for q in range(ns):
-                z[q] *= zs[q]
-        o = woff[b]
-        for a in range(s):
-            for e in range(s):
-                out[o + a * s + e] = W[a, e]
-    return out
 
 
 @nb.njit(cache=True, inline="always")
@@ -372,75 +299,52 @@ def cluster_kernel(A, k, lam, eps, mh):
 
 
 @nb.njit(parallel=True, cache=True)
-def real_blocks_kernel(D, off, size, steps, nh, period, A, B, c):
-    """:func:`blocks_kernel` for self-conjugate clusters in their real basis, all real:
-    ``D(tau) = sum_m Cm cos 2m tau - Sm sin 2m tau`` (m = 0 .. nh), block b at off[b] as
-    (2, nh + 1, s, s) = (C, S); returns flat real W."""
+def nodes_kernel(D, off, size, steps, period, A, B):
+    """DOP853 over one period of every block ``w' = D(tau) w``, W(0) = I, with D given at
+    every stage node: block b at off[b] as (steps[b] * stages, s, s), node ``j * stages +
+    st`` at tau = (j + c_st) h. Real or complex; returns flat W (block b at the sum of s^2
+    of earlier blocks, as (s, s))."""
     nb_ = size.shape[0]
     NS = A.shape[0]
     woff = np.zeros(nb_ + 1, dtype=np.int64)
     for b in range(nb_):
         woff[b + 1] = woff[b] + size[b] * size[b]
-    out = np.zeros(woff[nb_])
+    out = np.zeros(woff[nb_], dtype=D.dtype)
     for b in nb.prange(nb_):
         s = size[b]
         h = period / steps[b]
-        Dh = D[off[b]:off[b] + 2 * (nh + 1) * s * s].reshape((2, nh + 1, s, s))
-        W = np.zeros((s, s))
+        Dn = D[off[b]:off[b] + steps[b] * NS * s * s].reshape((steps[b] * NS, s, s))
+        W = np.zeros((s, s), dtype=D.dtype)
         for i in range(s):
             W[i, i] = 1.0
-        k = np.zeros((NS, s, s))
-        Z = np.empty((s, s))
-        Dn = np.empty((s, s))
-        cs = np.empty(nh + 1)
-        sn = np.empty(nh + 1)
-        z = np.ones(nh + 1, dtype=np.complex128)
-        zs = np.empty(nh + 1, dtype=np.complex128)
-        st_ = np.empty((NS, nh + 1), dtype=np.complex128)
-        for q in range(nh + 1):
-            zs[q] = np.exp(2j * q * h)
-            for st in range(NS):
-                st_[st, q] = np.exp(2j * q * c[st] * h)
+        k = np.zeros((NS, s, s), dtype=D.dtype)
+        Z = np.empty((s, s), dtype=D.dtype)
         for j in range(steps[b]):
-            if j % 64 == 0:  # re-anchor: the running product drifts by round-off
-                for q in range(nh + 1):
-                    z[q] = np.exp(2j * q * j * h)
             for st in range(NS):
-                for q in range(nh + 1):
-                    e = z[q] * st_[st, q]
-                    cs[q] = e.real
-                    sn[q] = e.imag
                 for a in range(s):
-                    for e_ in range(s):
-                        acc = 0.0
-                        for q in range(nh + 1):
-                            acc += cs[q] * Dh[0, q, a, e_] - sn[q] * Dh[1, q, a, e_]
-                        Dn[a, e_] = acc
-                for a in range(s):
-                    for e_ in range(s):
-                        Z[a, e_] = W[a, e_]
+                    for e in range(s):
+                        Z[a, e] = W[a, e]
                 for i in range(st):
                     w = h * A[st, i]
                     if w != 0.0:
                         for a in range(s):
-                            for e_ in range(s):
-                                Z[a, e_] += w * k[i, a, e_]
+                            for e in range(s):
+                                Z[a, e] += w * k[i, a, e]
+                node = j * NS + st
                 for a in range(s):
-                    for e_ in range(s):
-                        acc = 0.0
-                        for q in range(s):
-                            acc += Dn[a, q] * Z[q, e_]
-                        k[st, a, e_] = acc
+                    for e in range(s):
+                        acc = Dn[node, a, 0] * Z[0, e]
+                        for q in range(1, s):
+                            acc += Dn[node, a, q] * Z[q, e]
+                        k[st, a, e] = acc
             for i in range(NS):
                 w = h * B[i]
                 if w != 0.0:
                     for a in range(s):
-                        for e_ in range(s):
-                            W[a, e_] += w * k[i, a, e_]
-            for q in range(nh + 1):
-                z[q] *= zs[q]
+                        for e in range(s):
+                            W[a, e] += w * k[i, a, e]
         o = woff[b]
         for a in range(s):
-            for e_ in range(s):
-                out[o + a * s + e_] = W[a, e_]
+            for e in range(s):
+                out[o + a * s + e] = W[a, e]
     return out

@@ -66,6 +66,7 @@ EPS_GAP = 0.05  # largest coupling / divisor allowed between clusters
 MAX_PASSES = 12
 _KERNEL_FAILED = False  # set once a compiled kernel failed in this process
 CHUNK_BYTES = 24e6  # one (points, samples, 2n, 2n) complex array per chunk
+NODE_BYTES = 16e6  # block coefficients at the stage nodes, per batch
 
 
 class _Basis:
@@ -237,30 +238,6 @@ def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
     return A, T0, err, passes
 
 
-def _eval(Dh, m, tau):
-    """Trigonometric interpolant sum_m Dh_m exp(2 i m tau) at tau (1-D): (Q, len, s, s)."""
-    E = np.exp(2j * np.outer(tau, m))  # (len, ns)
-    return np.einsum("tm,qmij->qtij", E, Dh)
-
-
-def _integrate_blocks(Dh, m, period, steps):
-    """DOP853 with `steps` fixed steps of w' = D(tau) w, W(0) = I; Dh (Q, ns, s, s)."""
-    Q, ns, s, _ = Dh.shape
-    h = period / steps
-    W = np.broadcast_to(np.eye(s, dtype=complex), (Q, s, s)).copy()
-    k = np.empty((_NS, Q, s, s), complex)
-    for j in range(steps):
-        Dn = _eval(Dh, m, (j + _C) * h)  # (Q, NS, s, s)
-        for st in range(_NS):
-            if st == 0:
-                Z = W
-            else:
-                Z = W + h * np.tensordot(_A[st, :st], k[:st], axes=(0, 0))
-            k[st] = Dn[:, st] @ Z
-        W = W + h * np.tensordot(_B, k, axes=(0, 0))
-    return W
-
-
 def _real_coefficients(Dh, b: _Basis):
     """A self-conjugate block's harmonics (Q, ns, s, s) as the real trigonometric
     interpolant of its real-basis form: (Q, 2, ns/2 + 1, s, s), the C and S of
@@ -274,20 +251,44 @@ def _real_coefficients(Dh, b: _Basis):
     return np.stack([H.real, H.imag], axis=1)
 
 
-def _integrate_real_blocks(R, period, steps):
-    """:func:`_integrate_blocks` for real coefficients R (Q, 2, nh + 1, s, s): real W."""
-    Q, _, nh1, s, _ = R.shape
+def _node_values(coef, kind, steps: int, period: float):
+    """A block's coefficient matrix at every DOP853 stage node of ``steps`` equal steps:
+    (Q, steps * stages, s, s), node ``j * stages + st`` at tau = (j + c_st) h; one matrix
+    product over all blocks of the batch. ``kind`` None: ``coef`` are the complex harmonics
+    (Q, ns, s, s) (numpy's fft order); else the real coefficients of
+    :func:`_real_coefficients`."""
+    tau = ((np.arange(steps)[:, None] + _C[None, :]) * (period / steps)).ravel()
+    if kind is None:
+        Q, ns, s, _ = coef.shape
+        E = np.exp(2j * np.outer(tau, _harmonics(ns)))
+        D = E @ coef.transpose(1, 0, 2, 3).reshape(ns, Q * s * s)
+    else:
+        Q, _, nh1, s, _ = coef.shape
+        arg = 2.0 * np.outer(tau, np.arange(nh1))
+        D = (np.cos(arg) @ coef[:, 0].transpose(1, 0, 2, 3).reshape(nh1, Q * s * s)
+             - np.sin(arg) @ coef[:, 1].transpose(1, 0, 2, 3).reshape(nh1, Q * s * s))
+    return np.ascontiguousarray(D.reshape(len(tau), Q, s, s).transpose(1, 0, 2, 3))
+
+
+def _rk_nodes(Dn, steps: int, period: float):
+    """DOP853 with ``steps`` fixed steps of w' = D(tau) w, W(0) = I, D at the stage nodes
+    (Q, steps * stages, s, s) from :func:`_node_values`: W (Q, s, s). Compiled when numba
+    is available."""
+    Q, _, s, _ = Dn.shape
+    kernel = _compiled("nodes_kernel")
+    if kernel is not None:
+        off = np.arange(Q + 1, dtype=np.int64) * (steps * _NS * s * s)
+        out = kernel(Dn.ravel(), off, np.full(Q, s, np.int64), np.full(Q, steps, np.int64),
+                     float(period), _A, _B)
+        if out is not None:
+            return out.reshape(Q, s, s)
     h = period / steps
-    q = np.arange(nh1)
-    W = np.broadcast_to(np.eye(s), (Q, s, s)).copy()
-    k = np.empty((_NS, Q, s, s))
+    W = np.broadcast_to(np.eye(s, dtype=Dn.dtype), (Q, s, s)).copy()
+    k = np.empty((_NS, Q, s, s), Dn.dtype)
     for j in range(steps):
-        tau = (j + _C) * h
-        cs, sn = np.cos(2 * np.outer(tau, q)), np.sin(2 * np.outer(tau, q))
-        Dn = np.einsum("tm,qmij->qtij", cs, R[:, 0]) - np.einsum("tm,qmij->qtij", sn, R[:, 1])
         for st in range(_NS):
             Z = W if st == 0 else W + h * np.tensordot(_A[st, :st], k[:st], axes=(0, 0))
-            k[st] = Dn[:, st] @ Z
+            k[st] = Dn[:, j * _NS + st] @ Z
         W = W + h * np.tensordot(_B, k, axes=(0, 0))
     return W
 
@@ -432,36 +433,6 @@ def estimate_cost(sys: HillSystem, h_omega: float = 0.35, n_samples: int = 16,
     return out
 
 
-def _real_blocks(Rflat, off, size, steps, nh1, period):
-    """Integrate all real blocks (flat layout, (2, nh1, s, s) each); compiled when numba
-    is available."""
-    kernel = _compiled("real_blocks_kernel")
-    out = None if kernel is None else kernel(Rflat, off, size, steps, nh1 - 1, float(period),
-                                             _A, _B, _C)
-    if out is not None:
-        return out
-    out = [_integrate_real_blocks(Rflat[off[b]:off[b + 1]].reshape(1, 2, nh1, size[b], size[b]),
-                                  period, int(steps[b]))[0].ravel() for b in range(len(size))]
-    return np.concatenate(out) if out else np.zeros(0)
-
-
-def _blocks(Dflat, off, size, steps, ns, period):
-    """Integrate all complex blocks (flat layout, (ns, s, s) each); compiled when numba is
-    available."""
-    m = _harmonics(ns)
-    kernel = _compiled("blocks_kernel")
-    out = None if kernel is None else kernel(Dflat, off, size, steps.astype(np.int64),
-                                             m.astype(np.float64), float(period), _A, _B, _C)
-    if out is not None:
-        return out
-    out = []
-    for b in range(len(size)):
-        sz = size[b]
-        Dh = Dflat[off[b]:off[b] + ns * sz * sz].reshape(1, ns, sz, sz)
-        out.append(_integrate_blocks(Dh, m, period, int(steps[b]))[0].ravel())
-    return np.concatenate(out) if out else np.zeros(0, complex)
-
-
 def _coarse(steps):
     """About 4/5 of the steps, a multiple of 8 (the Richardson rerun)."""
     return np.minimum(8 * np.ceil(0.8 * steps / 8), steps - 8).astype(np.int64)
@@ -469,26 +440,20 @@ def _coarse(steps):
 
 def _integrate(groups, period, coarse=False):
     """Monodromy of every block of ``groups``: a list of W (Q, s, s), one per group (real
-    for the self-conjugate blocks); ``coarse``: with :func:`_coarse` steps."""
-    out = [None] * len(groups)
-    for real in (False, True):
-        sel = [g for g, grp in enumerate(groups) if (grp[5] is not None) == real]
-        if not sel:
-            continue
-        size = np.concatenate([np.full(len(groups[g][0]), groups[g][1].shape[1], np.int64)
-                               for g in sel])
-        steps = np.concatenate([_coarse(groups[g][4]) if coarse else groups[g][4] for g in sel])
-        coef = np.concatenate([groups[g][2].ravel() for g in sel])
-        per = np.array([groups[g][2][0].size for g in sel for _ in groups[g][0]], np.int64)
-        off = np.concatenate([[0], np.cumsum(per)]).astype(np.int64)
-        ns = groups[sel[0]][2].shape[2 if real else 1]
-        W = (_real_blocks if real else _blocks)(coef, off, size, steps.astype(np.int64), ns,
-                                                period)
-        o = 0
-        for g in sel:
-            Q, s = len(groups[g][0]), groups[g][1].shape[1]
-            out[g] = W[o:o + Q * s * s].reshape(Q, s, s)
-            o += Q * s * s
+    for the self-conjugate blocks); ``coarse``: with :func:`_coarse` steps. Blocks of
+    equal step count share one evaluation of their coefficients at the nodes."""
+    out = []
+    for pts, idx, coef, _, st, kind in groups:
+        s = idx.shape[1]
+        st = _coarse(st) if coarse else st
+        W = np.empty((len(pts), s, s), float if kind is not None else complex)
+        for n in np.unique(st):
+            sel = np.nonzero(st == n)[0]
+            per = max(1, int(NODE_BYTES / (n * _NS * s * s * 16)))
+            for c0 in range(0, len(sel), per):
+                part = sel[c0:c0 + per]
+                W[part] = _rk_nodes(_node_values(coef[part], kind, int(n), period), int(n), period)
+        out.append(W)
     return out
 
 
