@@ -15,6 +15,8 @@ rest of these loops.
 import numba as nb
 import numpy as np
 
+NEUMANN_MAX = 6  # terms of (I + P)^-1 = sum (-P)^j worth more than an elimination
+
 
 @nb.njit(cache=True, inline="always")
 def _abs2(z):
@@ -238,8 +240,25 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
                         X[i, j] += Ap[t, i, j] - S[t, m2 * m2 + i * m2 + j]
                 if t == 0:
                     T0[p] = np.dot(T0[p], M)
-                _solve_near_identity(M, X)
-                Ap[t] = X
+                # (I + P)^-1 X: by its Neumann series when P is small enough that a few
+                # terms reach round-off (the later passes), else by elimination
+                pn = 0.0
+                for i in range(m2):
+                    r = 0.0
+                    for j in range(m2):
+                        r += abs(Pt[i, j])
+                    pn = max(pn, r)
+                terms = NEUMANN_MAX + 1
+                if pn < 0.5:
+                    terms = int(np.ceil(np.log(1e-17) / np.log(max(pn, 1e-300))))
+                if terms <= NEUMANN_MAX:
+                    Y = X.copy()
+                    for _ in range(terms - 1):  # Y <- X - P Y: error |P|^terms |X|
+                        Y = X - np.dot(Pt, Y)
+                    Ap[t] = Y
+                else:
+                    _solve_near_identity(M, X)
+                    Ap[t] = X
         # the system's harmonics in the complex basis, all of numpy's fft order
         for m in range(nh + 1):
             for i in range(m2):
