@@ -21,7 +21,9 @@ For every point of a :class:`floquet.HillSystem`:
 3. **Decoupling.** A periodic near-identity change of variables ``x = (I + P(tau)) y``
    (period pi, so the multipliers do not change) removes the coupling between clusters:
    ``P' - [Lambda, P] = A_ob`` is solved exactly harmonic by harmonic (FFT), and
-   ``A <- (I + P)^-1 (A (I + P) - P')`` is evaluated exactly at the samples; repeated until
+   ``A <- (I + P)^-1 (A (I + P) - P')`` is evaluated exactly at the samples (the inverse
+   by elimination, or by its Neumann series once P is so small that a few terms reach
+   round-off, as in the later passes); repeated until
    the neglected inter-cluster coupling R changes the exponents by less than the tolerance
    (second order: ``sum_j |R_ij| |R_ji| / |divisor_ij|``). Each pass shrinks R by
    ``coupling / gap``, so stiffer modes converge *faster*; two passes are typical.

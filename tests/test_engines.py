@@ -52,11 +52,18 @@ def test_decoupled_flutter_and_low_speed(lab):
     assert new.liouville_error.max() < 1e-9  # the reference needs h_omega 0.25 here
 
 
-def test_default_settings_pass_liouville_n8_low_speed(lab):
+def test_default_settings_pass_liouville_n8_low_speed(lab, automotive):
     """Issue 14: the defaults never fail their Liouville check for N <= 8, nu >= 0.003."""
     r = floquet(FlexibleLinear(lab, 8), [0.003, 0.003, 2.0], [0.0008, 0.0, 0.0012])
     assert r.liouville_error.max() < 1e-8
     assert r.error_estimate < 1e-8
+    # the corners of the cases' boxes, deep in torque flutter at the lowest speed included:
+    # floquet raises a SolverError when its Liouville check fails (this one did, at 3e-6,
+    # before the check allowed the determinant's round-off there)
+    for case in (lab, automotive):
+        r = floquet(FlexibleLinear(case, 8), [0.003, 0.003, 2.0, 2.0],
+                    [case.gamma_max, 0.0, case.gamma_max, 0.0])
+        assert np.all(np.isfinite(r.spectral_radius))
 
 
 def test_decoupled_fe_model(lab):
