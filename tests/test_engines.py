@@ -212,13 +212,18 @@ def test_hill_matches_monodromy_engines(case_name, make, request):
 
 
 def test_zone_edges_hill_vs_monodromy(lab, automotive):
-    """Issue 14: the two methods agree on zone edges to 1e-5 in nu."""
-    for model, g, lo, hi in ((RigidLinear(lab), 0.0008, 0.06, 0.075),
-                             (FlexibleLinear(automotive, 2), 0.0002, 0.25, 0.33)):
+    """Issue 14: the two methods agree on zone edges to 1e-5 in nu. The automotive shaft
+    with the consistent torque flutters at every speed of its box (no edges there), so its
+    parametric zones V and VI are taken with the paper's torque form; every edge must lie
+    inside the scanned range (an interval clipped by the range would compare nothing)."""
+    for model, g, lo, hi, count in (
+            (RigidLinear(lab), 0.0008, 0.06, 0.075, 1),
+            (FlexibleLinear(automotive, 2, torque_form="paper"), 0.0004, 0.79, 0.825, 2)):
         zm = zones(model, g, lo, hi, n_scan=41, method="monodromy")
         zh = zones(model, g, lo, hi, n_scan=41, method="hill")
-        assert len(zm.intervals) == len(zh.intervals) >= 1
+        assert len(zm.intervals) == len(zh.intervals) == count
         for a, b in zip(zm.intervals, zh.intervals):
+            assert lo < a["nu_lo"] < a["nu_hi"] < hi
             assert abs(a["nu_lo"] - b["nu_lo"]) < 1e-5 and abs(a["nu_hi"] - b["nu_hi"]) < 1e-5
 
 
