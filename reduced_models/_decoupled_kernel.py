@@ -70,39 +70,10 @@ def _to_real(X, k, out):
 
 
 @nb.njit(cache=True)
-def _solve_near_identity(M, X):
-    """X <- M^-1 X, M = I + P overwritten: Gaussian elimination without pivoting when the
-    rows of P sum (in modulus) below 1/2 (M is then strictly diagonally dominant, and
-    stays so during the elimination), else with partial pivoting."""
+def _solve(M, X):
+    """X <- M^-1 X by Gaussian elimination with partial pivoting; M is overwritten."""
     n = M.shape[0]
     q = X.shape[1]
-    dominant = True
-    for r in range(n):
-        s = 0.0
-        for j in range(n):
-            if j != r:
-                s += abs(M[r, j])
-        if s > 0.5 or abs(M[r, r] - 1.0) > 1e-12:
-            dominant = False
-            break
-    if dominant:
-        for c in range(n):
-            inv = 1.0 / M[c, c]
-            for r in range(c + 1, n):
-                f = M[r, c] * inv
-                for j in range(c + 1, n):
-                    M[r, j] -= f * M[c, j]
-                for j in range(q):
-                    X[r, j] -= f * X[c, j]
-        for c in range(n - 1, -1, -1):
-            inv = 1.0 / M[c, c]
-            for j in range(q):
-                X[c, j] *= inv
-            for r in range(c):
-                f = M[r, c]
-                for j in range(q):
-                    X[r, j] -= f * X[c, j]
-        return
     for c in range(n):
         p = c
         mx = abs(M[c, c])
@@ -257,7 +228,7 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
                         Y = X - np.dot(Pt, Y)
                     Ap[t] = Y
                 else:
-                    _solve_near_identity(M, X)
+                    _solve(M, X)
                     Ap[t] = X
         # the system's harmonics in the complex basis, all of numpy's fft order
         for m in range(nh + 1):
