@@ -114,8 +114,8 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
     """The decoupling passes of :func:`decoupled._decouple`, one point per iteration.
 
     A: (P, ns, m2, m2) real samples in the real modal basis, transformed in place.
-    Returns (T0 (P, m2, m2), err (P,), passes (P,), Ah (P, ns, m2, m2) complex harmonics of
-    the complex-basis system in numpy's fft order)."""
+    Returns (T0 (P, m2, m2), err (P,), Ah (P, ns, m2, m2) complex harmonics of the
+    complex-basis system in numpy's fft order)."""
     P, ns, m2, _ = A.shape
     nh = ns // 2  # harmonics 0 .. nh - 1 carry P; nh is Nyquist
     F = np.empty((2 * (nh + 1), ns))
@@ -131,7 +131,6 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
             G[t, nh + m] = -c * np.sin(2 * np.pi * m * t / ns)
     T0 = np.zeros((P, m2, m2))
     err = np.zeros(P)
-    npass = np.zeros(P, dtype=np.int64)
     Ahc = np.empty((P, ns, m2, m2), dtype=np.complex128)
     for p in nb.prange(P):
         Ap = A[p]
@@ -180,7 +179,6 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
             err[p] = e
             if not (e > tol_exp) or it == max_passes:
                 break
-            npass[p] += 1
             for m in range(nh):
                 for i in range(m2):
                     for j in range(m2):
@@ -239,12 +237,12 @@ def decouple_kernel(A, labels, k, partner, tol_exp, max_passes):
             for i in range(m2):
                 for j in range(m2):
                     Ahc[p, ns - m, i, j] = np.conj(Hc[m, partner[i], partner[j]])
-    return T0, err, npass, Ahc
+    return T0, err, Ahc
 
 
 @nb.njit(parallel=True, cache=True)
 def cluster_kernel(A, k, lam, eps, mh):
-    """:func:`decoupled._clusters` of :func:`decoupled._coupling`, one point per iteration:
+    """:func:`decoupled._labels` (the numpy form), one point per iteration:
     the label (smallest state index of its component) of every state, where states i, j
     are joined when ``max_t |A_c(t) - diag mean|_ij`` (either way round) exceeds
     ``eps min_|m|<=mh |2 i m - (lam_i - lam_j)|``."""
@@ -289,27 +287,22 @@ def cluster_kernel(A, k, lam, eps, mh):
 
 
 @nb.njit(parallel=True, cache=True)
-def nodes_kernel(D, off, size, steps, period, A, B):
-    """DOP853 over one period of every block ``w' = D(tau) w``, W(0) = I, with D given at
-    every stage node: block b at off[b] as (steps[b] * stages, s, s), node ``j * stages +
-    st`` at tau = (j + c_st) h. Real or complex; returns flat W (block b at the sum of s^2
-    of earlier blocks, as (s, s))."""
-    nb_ = size.shape[0]
+def nodes_kernel(D, steps, period, A, B):
+    """DOP853 over one period of the blocks ``w' = D(tau) w``, W(0) = I, with D (Q,
+    steps * stages, s, s) given at every stage node: node ``j * stages + st`` at
+    tau = (j + c_st) h. Real or complex; returns W (Q, s, s)."""
+    Q, _, s, _ = D.shape
     NS = A.shape[0]
-    woff = np.zeros(nb_ + 1, dtype=np.int64)
-    for b in range(nb_):
-        woff[b + 1] = woff[b] + size[b] * size[b]
-    out = np.zeros(woff[nb_], dtype=D.dtype)
-    for b in nb.prange(nb_):
-        s = size[b]
-        h = period / steps[b]
-        Dn = D[off[b]:off[b] + steps[b] * NS * s * s].reshape((steps[b] * NS, s, s))
-        W = np.zeros((s, s), dtype=D.dtype)
+    h = period / steps
+    out = np.zeros((Q, s, s), dtype=D.dtype)
+    for b in nb.prange(Q):
+        Dn = D[b]
+        W = out[b]
         for i in range(s):
             W[i, i] = 1.0
         k = np.zeros((NS, s, s), dtype=D.dtype)
         Z = np.empty((s, s), dtype=D.dtype)
-        for j in range(steps[b]):
+        for j in range(steps):
             for st in range(NS):
                 for a in range(s):
                     for e in range(s):
@@ -333,8 +326,4 @@ def nodes_kernel(D, off, size, steps, period, A, B):
                     for a in range(s):
                         for e in range(s):
                             W[a, e] += w * k[i, a, e]
-        o = woff[b]
-        for a in range(s):
-            for e in range(s):
-                out[o + a * s + e] = W[a, e]
     return out

@@ -200,7 +200,7 @@ def _harmonics(ns):
 
 def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
     """Block-diagonalize A (P, ns, 2n, 2n), real modal basis, between clusters; returns
-    (A, T0, err, passes) with A and T0 = T(0) (the samples start at 0) in that basis and
+    (A, T0, err) with A and T0 = T(0) (the samples start at 0) in that basis and
     err the neglected coupling's bound on the exponents (per unit tau)."""
     P, ns, m2, _ = A.shape
     ob = labels[:, :, None] != labels[:, None, :]  # (P, 2n, 2n)
@@ -209,7 +209,6 @@ def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
     T0 = np.broadcast_to(np.eye(m2), (P, m2, m2)).copy()
     eye = np.eye(m2)
     err = np.zeros(P)
-    passes = 0
     idx = np.arange(m2)
     for it in range(max_passes + 1):
         Ac = basis.to_complex(A)
@@ -224,7 +223,6 @@ def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
         active = err > tol_exp
         if not np.any(active) or it == max_passes:
             break
-        passes += 1
         ia = np.nonzero(active)[0]
         with np.errstate(divide="ignore", invalid="ignore"):
             Ph = np.where(ob[ia, None], Rh[ia] / divs[ia], 0.0)
@@ -237,7 +235,7 @@ def _decouple(lam, A, basis: _Basis, labels, tol_exp, max_passes=MAX_PASSES):
         IP = Pt + eye
         A[ia] = np.linalg.solve(IP, X)
         T0[ia] = T0[ia] @ IP[:, 0]
-    return A, T0, err, passes
+    return A, T0, err
 
 
 def _real_coefficients(Dh, b: _Basis):
@@ -278,12 +276,9 @@ def _rk_nodes(Dn, steps: int, period: float):
     is available."""
     Q, _, s, _ = Dn.shape
     kernel = _compiled("nodes_kernel")
-    if kernel is not None:
-        off = np.arange(Q + 1, dtype=np.int64) * (steps * _NS * s * s)
-        out = kernel(Dn.ravel(), off, np.full(Q, s, np.int64), np.full(Q, steps, np.int64),
-                     float(period), _A, _B)
-        if out is not None:
-            return out.reshape(Q, s, s)
+    out = None if kernel is None else kernel(Dn, int(steps), float(period), _A, _B)
+    if out is not None:
+        return out
     h = period / steps
     W = np.broadcast_to(np.eye(s, dtype=Dn.dtype), (Q, s, s)).copy()
     k = np.empty((_NS, Q, s, s), Dn.dtype)
@@ -301,7 +296,6 @@ def _block_bound(Dh):
     w = np.max(np.abs(np.linalg.eigvals(mean)), axis=1) if mean.shape[-1] > 0 else 0
     dev = np.sum(np.sqrt(np.sum(np.abs(Dh[:, 1:]) ** 2, axis=(2, 3))), axis=1)  # Frobenius
     return w + dev
-
 
 
 def _compiled(name: str):
@@ -337,10 +331,10 @@ def _decoupled_harmonics(lam, A, basis, labels, tol_exp):
         A, labels.astype(np.int64), basis.k, basis.partner.astype(np.int64), float(tol_exp),
         MAX_PASSES)
     if out is not None:
-        T0, err, npass, Ah = out
-        return Ah, T0, err, int(npass.max(initial=0))
-    A, T0, err, passes = _decouple(lam, A, basis, labels, tol_exp)
-    return np.fft.fft(basis.to_complex(A), axis=1) / A.shape[1], T0, err, passes
+        T0, err, Ah = out
+        return Ah, T0, err
+    A, T0, err = _decouple(lam, A, basis, labels, tol_exp)
+    return np.fft.fft(basis.to_complex(A), axis=1) / A.shape[1], T0, err
 
 
 @dataclass
@@ -358,7 +352,6 @@ class _Blocks:
     T0: np.ndarray  # (P, 2n, 2n) the change of variables at tau = 0 (real modal basis)
     Wr: np.ndarray  # (P, 2n, 2n) the real modal basis
     basis: _Basis
-    passes: int
 
 
 def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: int,
@@ -372,7 +365,7 @@ def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: in
     A, Wr, _ = _modal(sys, ns, dk, dc_, A0, lam, V, basis)
     labels = _labels(lam, A, basis)
     # exponent tolerance: d rho = rho T d mu; keep the decoupling well below tol
-    Ah, T0, dec_err, passes = _decoupled_harmonics(lam, A, basis, labels, 0.05 * tol / T)
+    Ah, T0, dec_err = _decoupled_harmonics(lam, A, basis, labels, 0.05 * tol / T)
     m = _harmonics(ns)
     top = np.abs(m) >= ns // 2 - 1
     tail = np.max(np.abs(Ah[:, top]), axis=(1, 2, 3)) * T
@@ -383,7 +376,7 @@ def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: in
     counts = np.zeros((P, m2), dtype=int)
     np.add.at(counts, (np.arange(P)[:, None], labels), 1)
     starts = np.cumsum(counts, axis=1) - counts
-    conj_label = np.take_along_axis(labels, basis.partner[np.arange(m2)][None, :].repeat(P, 0), axis=1)
+    conj_label = labels[:, basis.partner]  # label of the conjugate of each state
     keep = (counts > 0) & (conj_label >= np.arange(m2)[None, :])
     self_conj = conj_label == np.arange(m2)[None, :]
     groups = []
@@ -412,7 +405,7 @@ def _prepare(sys: HillSystem, ns: int, tol: float, h_omega: float, min_steps: in
             if kind is not None:
                 Dh = _real_coefficients(Dh, _Basis(kind, s - 2 * kind))
             groups.append((p_, i_, Dh, theta, (8 * np.ceil(need / 8)).astype(np.int64), kind))
-    return _Blocks(groups, dec_err, tail, T0, Wr, basis, passes)
+    return _Blocks(groups, dec_err, tail, T0, Wr, basis)
 
 
 def _mean_eig(sys: HillSystem, ns: int):
@@ -471,14 +464,12 @@ def _richardson(bl: _Blocks, Ws, period) -> float:
     return e
 
 
-def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices, eig):
-    """All points of one chunk: decouple, then integrate every (point, cluster) block;
-    ``check``: also estimate the integration error (:func:`_richardson`)."""
+def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, keep_matrices, eig):
+    """All points of one chunk: decouple, then integrate every (point, cluster) block."""
     P, m2 = sys.n_points, 2 * sys.n_dof
     T = sys.period
     bl = _prepare(sys, ns, tol, h_omega, min_steps, max_steps, eig)
     Ws = _integrate(bl.groups, T)
-    err_int = _richardson(bl, Ws, T) if check else 0.0
     mult = np.empty((P, m2), complex)
     logdet = np.zeros(P, complex)
     steps_used = np.zeros(P, dtype=int)
@@ -491,27 +482,28 @@ def _run_chunk(sys, ns, tol, h_omega, min_steps, max_steps, check, keep_matrices
         ev = np.linalg.eigvals(W) * ph[:, None]
         sign, ld = np.linalg.slogdet(W)
         ld = ld + np.log(sign) + 1j * theta * T * s
+        own = kind is not None  # a self-conjugate cluster; else its conjugate is implied
         cj = partner[idx]
-        own = np.all(np.sort(cj, axis=1) == idx, axis=1)  # self-conjugate clusters
         mult[pts[:, None], idx] = ev
         np.add.at(logdet, pts, ld)  # a point may have several blocks of one size
-        o = ~own
-        mult[pts[o, None], cj[o]] = ev[o].conj()
-        np.add.at(logdet, pts[o], ld[o].conj())
+        if not own:
+            mult[pts[:, None], cj] = ev.conj()
+            np.add.at(logdet, pts, ld.conj())
         # round-off of the block determinants (see floquet.sorted_checked)
-        np.add.at(floor, pts, np.where(own, 1, 2) * s * np.finfo(float).eps * np.linalg.cond(W))
+        np.add.at(floor, pts, (1 if own else 2) * s * np.finfo(float).eps * np.linalg.cond(W))
         np.maximum.at(steps_used, pts, st)
         if keep_matrices:
-            Wc = W if kind is None else _Basis(kind, s - 2 * kind).to_complex(W)
+            Wc = _Basis(kind, s - 2 * kind).to_complex(W) if own else W
             Wp = Wc * ph[:, None, None]
             Sd[pts[:, None, None], idx[:, :, None], idx[:, None, :]] = Wp
-            Sd[pts[o, None, None], cj[o][:, :, None], cj[o][:, None, :]] = Wp[o].conj()
+            if not own:
+                Sd[pts[:, None, None], cj[:, :, None], cj[:, None, :]] = Wp.conj()
     S = None
     if keep_matrices:
         Sr = bl.basis.to_real(Sd)
         S = bl.Wr @ bl.T0 @ Sr @ np.linalg.inv(bl.T0) @ np.linalg.inv(bl.Wr)
     rho = np.max(np.abs(mult), axis=1)
-    err = rho * (T * bl.dec_err + bl.tail) + err_int
+    err = rho * (T * bl.dec_err + bl.tail)
     return mult, logdet, steps_used, err, S, floor
 
 
@@ -541,7 +533,7 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
         for c0 in range(0, len(group), chunk):
             part = group[c0:c0 + chunk]
             out = _run_chunk(sys.take(part), n_samples, tol, h_omega, min_steps, max_steps,
-                             False, keep_matrices, (lam[part], V[part]))
+                             keep_matrices, (lam[part], V[part]))
             mult[part], logdet[part], steps[part], err[part] = out[:4]
             floor[part] = out[5]
             if keep_matrices:
@@ -549,10 +541,11 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
         # the integration error, from a sample of the points (rerun with fewer steps)
         sample = group[np.isin(group, pick)]
         if len(sample):
-            out = _run_chunk(sys.take(sample), n_samples, tol, h_omega, min_steps, max_steps,
-                             True, False, (lam[sample], V[sample]))
-            err_int = max(err_int, float(np.max(out[3] - err[sample])))
-    err += max(err_int, 0.0)
+            bl = _prepare(sys.take(sample), n_samples, tol, h_omega, min_steps, max_steps,
+                          (lam[sample], V[sample]))
+            err_int = max(err_int, _richardson(bl, _integrate(bl.groups, sys.period),
+                                               sys.period))
+    err += err_int
     if not np.all(np.isfinite(mult)):
         bad = int(np.argmax(~np.isfinite(mult).all(axis=1)))
         raise SolverError(f"Floquet engine (decoupled): point {bad} overflowed")
