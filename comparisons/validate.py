@@ -458,7 +458,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
     of it, would outgrow the bearing pair by more than e^9 over that window (the band filter
     rejects ~1e-4), the bearing pair is not measured and its row says so."""
     flex = FlexibleLinear(sc, 3)
-    flex_paper = FlexibleLinear(sc, 3, torque_form="paper")
+    flex_paper = FlexibleLinear(sc.with_idealization(torque_form="paper", load="follower"), 3)
     nu1 = points.rest_frequencies(sc)[0]
     pts = [("torque flutter", 0.3 * nu1, gamma)]
     for g, tag in ((gamma, "principal nu1"), (0.25 * gamma, f"principal nu1, Gamma {0.25 * gamma:.3g}")):
@@ -847,8 +847,8 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
     lin, nl, mb = simulate_all([
         Run(RigidLinear(sc), nu, g, lin_revs, x0),
-        Run(RigidNonlinear(sc, bearing="paper"), nu, g, revs, x0),
-        Run(make_multibody("exudyn-rigid", sc, bearing="paper", ramp_revolutions=0.0), nu, g,
+        Run(RigidNonlinear(sc), nu, g, revs, x0),
+        Run(make_multibody("exudyn-rigid", sc, ramp_revolutions=0.0), nu, g,
             revs, x0[:2], allow_failure=True, max_deflection=BOUNDED * case.length)],
         label=f"nonlinear {case.name}")
     peaks = {"rigid-nonlinear": math.degrees(nl.peak("gamma")),
@@ -938,7 +938,7 @@ def _nu(v):
 
 def _forced_models(case, quick):
     m = {"rigid-linear": RigidLinear(case),
-         "rigid-nonlinear": RigidNonlinear(case, bearing="fixed"),
+         "rigid-nonlinear": RigidNonlinear(case),
          "exudyn-rigid": make_multibody("exudyn-rigid", case)}
     if not quick:
         m["flexible"] = FlexibleLinear(case, 3)

@@ -71,10 +71,11 @@ def energy_balance(model, result) -> EnergyBalance:
     # the load's power is T_L times the spin about the load's own axis: the shaft's axis
     # (follower, body-fixed) or the global z axis (axial)
     spin = w_loc[:, 2] if model.load_type == "follower" else raw["omega"][:, 3]
-    p_load = -model.load_torque(t, Omega, T0) * spin
+    p_load = -result.outputs["load_torque"] * spin
     p_diss = c.cx * v[:, 0] ** 2 + c.cy * v[:, 1] ** 2
-    if model.bearing != "fixed":
-        raise InputError("the energy balance assumes the fixed-axis bearing (bearing='fixed')")
+    if model.bearing_law != "fixed-axes" or model.load_type == "semitangential":
+        raise InputError("the energy balance assumes the fixed-axes bearing law and a "
+                         "follower or axial load")
 
     def integral(y):
         return cumulative_trapezoid(y, t, initial=0.0)

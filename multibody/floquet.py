@@ -57,6 +57,7 @@ from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
 from ujoint.results import MultiplierResult, ZonesResult
 
+from . import integrator
 from .frequencies import at_rest_eigen
 from .model import ExudynModel
 from .modal import lateral_modes, modal_coordinates
@@ -233,11 +234,16 @@ def _map(model, basis, nu, gamma, settings, h, offset=None):
 
 def floquet_settings(model: ExudynModel, nu: float, basis: Basis):
     """:func:`.simulate.default_settings` with at least :data:`STEPS_PER_MODE_PERIOD` steps
-    per period of the highest mode of ``basis`` (a multiple of 64 per revolution)."""
+    per period of the highest mode of ``basis`` (a multiple of 64 per revolution), and the
+    integrator's spectral radius (and, if needed, more steps) chosen so that its numerical
+    damping stays below 5 % of every basis mode's physical damping
+    (:func:`.integrator.bounded`)."""
     st = default_settings(model, nu)
     need = STEPS_PER_MODE_PERIOD * float(np.max(basis.nu_n)) / nu
     steps = max(st.steps_per_rev, int(64 * math.ceil(need / 64)))
-    return type(st)(**{**st.__dict__, "steps_per_rev": steps})
+    rho, steps, _ = integrator.bounded(basis, model.case, nu * model.case.omega0, steps)
+    return type(st)(**{**st.__dict__, "steps_per_rev": int(64 * math.ceil(steps / 64)),
+                       "spectral_radius": rho})
 
 
 def _periodicity(z0, z1, h):
@@ -355,6 +361,8 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         settings={**model.describe(), "method": "perturbed runs", "n_modes": n,
                   "mode_kind": list(basis.kind), "perturbation_m": h,
                   "steps_per_rev": st.steps_per_rev, "step_error": step_err,
+                  "integrator": integrator.estimate(basis, c, nu * c.omega0, st.steps_per_rev,
+                                                    st.spectral_radius),
                   "periodicity": periodicity, "orbit_m": orbit, "shooting_steps": newton,
                   "outside": outside,
                   "runs": runs, "wall_seconds": time.perf_counter() - wall})

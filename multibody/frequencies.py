@@ -75,7 +75,7 @@ def at_rest_eigen(model: ExudynModel):
     import exudyn as exu
 
     c = model.case
-    built = model.build(0.0, 0.0)
+    built = model.at_rest_twin().build(0.0, 0.0)
     try:
         ev, vec = exu.solver.ComputeODE2Eigenvalues(built.mbs, useSparseSolver=False)
     except Exception as exc:  # noqa: BLE001  (Exudyn raises plain exceptions)

@@ -9,7 +9,7 @@ gets its own growth rate.
 1. :func:`lateral_modes`: the at-rest modes of Exudyn's ``ComputeODE2Eigenvalues`` (as
    :mod:`.frequencies`, same classification), as lateral node displacements u, v (global x,
    y) scaled to a largest node displacement of 1 m, with nu_n, kind and order (0 = bearing
-   pair, 1 = first bending pair, ...; with a pinned end, ``bearing="pinned"`` or
+   pair, 1 = first bending pair, ...; with a pinned end, ``end="pinned"`` or
    ``"cross"``, there is no bearing pair and the orders start at 1).
 2. ``simulate(..., record_nodes=True)`` records node positions and velocities at the output
    rate; :meth:`LateralModes.kick` makes an initial-velocity increment that starts chosen
@@ -128,7 +128,7 @@ def lateral_modes(model: ExudynModel, nu_max: float = DEFAULT_NU_MAX) -> Lateral
     z = np.linspace(0.0, c.length, n_el + 1)
     # order 0 is the bearing (rigid-like) pair; a pinned end at z = l (bearing "pinned" or
     # "cross") has none, so there the first bending pair is still order 1
-    first = 1 if getattr(model, "bearing", "fixed") in PINNED_ENDS else 0
+    first = 1 if getattr(model, "end", "bearing") in PINNED_ENDS else 0
     us, vs, vecs, order, count = [], [], [], [], {k: first for k in LATERAL}
     for i in keep:
         phi = vec[:, i]

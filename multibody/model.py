@@ -90,16 +90,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ujoint.cases import Case
+from ujoint.cases import IDEALIZATION_FIELDS, Case
 from ujoint.errors import InputError
+from ujoint.idealization import Implements, refuse
 
 from . import geometry as geo
 
 SHAFTS = ("rigid", "beam")
-BEARINGS = ("fixed", "paper", "pinned", "cross")
+ENDS = ("bearing", "pinned", "cross")
 PINNED_ENDS = ("pinned", "cross")  # the end at z = l is held on the axis: no bearing pair
-LOADS = ("power", "constant")
-LOAD_TYPES = ("follower", "axial")
+# What each shaft implements of the idealization (ujoint.idealization). The rigid shaft's
+# torsion is rigid by construction; "elastic" is taken in its quasi-static limit (its bearing
+# modes lie far below torsion). The beam's "rigid" torsion is GJ x RIGID_TORSION_FACTOR.
+IMPLEMENTS = {
+    "rigid": Implements({"driver": ("constant-speed",)}),
+    "beam": Implements(
+        {"driver": ("constant-speed",), "load_law": ("nominal-power", "constant")},
+        why={"load_law": "a load torque that absorbs the spin inertia at once (driving-torque) "
+                         "or follows the measured spin (measured-power, a negative torsional "
+                         "damper of T0 / omega, ten times the critical damping of the "
+                         "laboratory beam's torsion) needs a torsionally rigid shaft: use "
+                         "exudyn-rigid, or a prescribed load torque"}),
+}
+RIGID_TORSION_FACTOR = 100.0  # GJ scale of the beam's "rigid" torsion (torsion mode x 10)
 BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
 # Limits of the shear-deformable element: (shear stiffness, bending rotary inertia) scales.
 # x 100 shear leaves 1e-4 of the automotive shear shift; x 1e-3 rotary inertia leaves 4e-6.
@@ -146,6 +159,9 @@ class Built:
     # bearing="cross": the second cross-piece and the load shaft (rigid bodies), else None
     load_cross: int | None = None
     load_shaft: int | None = None
+    axis_local: tuple = (0.0, 0.0, 1.0)  # the shaft axis in the end body's / node's frame
+    # time -> load torque T_L (N m) applied in the step ending then (state-dependent laws)
+    load_log: dict | None = None
 
     def shaft_output(self, var, where: str = "end", mbs=None):
         """Current ``var`` (an ``exu.OutputVariableType``) of the driven shaft at its
@@ -163,36 +179,31 @@ class Built:
 class ExudynModel:
     """The multibody machine for one case; :meth:`build` assembles it at (nu, Gamma).
 
+    The machine's idealization is the case's (:attr:`ujoint.cases.Case.idealization`): the
+    bearing law, the load law and direction, the shaft's torsion and material damping; a
+    value this model does not implement is refused (:data:`IMPLEMENTS`, one line).
+
     ``shaft``: ``"rigid"`` or ``"beam"``; ``elements``: beam elements (even, >= 2);
-    ``bearing``: ``"fixed"`` or ``"paper"`` (spring-dampers), ``"pinned"`` (spherical joint
-    at z = l) or ``"cross"`` (a second cardan cross to a load shaft on a fixed axis); the last
-    two pin the end (beam only; see the module docstring and :meth:`reduced_equivalent`);
-    ``load``: ``"power"`` or ``"constant"``;
+    ``end``: ``"bearing"`` (the spring-damper bearing at z = l, law from the case),
+    ``"pinned"`` (spherical joint at z = l) or ``"cross"`` (a second cardan cross to a load
+    shaft on a fixed axis, which realizes the semitangential load from joints); the last two
+    pin the end (beam only; see the module docstring and :meth:`reduced_equivalent`);
     ``cross_inertia``: kg m^2 (default 1 % of the shaft's polar inertia), also the second
     cross's; ``load_inertia``: the load shaft's (``"cross"`` only; default the shaft's polar
     inertia Jz);
     ``beam_theory``: ``"timoshenko"`` (default: the element as it is, shear-deformable with
     rotary inertia), ``"rayleigh"`` (shear removed: the paper's flexible model) or
     ``"euler-bernoulli"`` (shear and bending rotary inertia removed: eq 34).
-    ``load_type``: ``"follower"`` (torque about the shaft's own axis at the bearing end) or
-    ``"axial"`` (about the fixed global z axis); default the case's ``load`` when it is one
-    of these. ``"semitangential"`` raises :class:`InputError` (see the module docstring),
-    also when it comes from the case, except with ``bearing="cross"``, which realizes it
-    from joints: there the load acts on the load shaft about its fixed axis (``load_type``
-    None, ``"axial"`` or ``"semitangential"``; ``"follower"`` raises; the case's load is not
-    used and ``describe()`` says so).
     """
 
     def __init__(self, case: Case, shaft: str = "rigid", elements: int = DEFAULT_ELEMENTS,
-                 bearing: str = "fixed", load: str = "power", cross_inertia: float | None = None,
+                 end: str = "bearing", cross_inertia: float | None = None,
                  ramp_revolutions: float = 2.0, beam_theory: str = "timoshenko",
-                 load_type: str | None = None, load_inertia: float | None = None):
+                 load_inertia: float | None = None):
         if shaft not in SHAFTS:
             raise InputError(f"shaft must be one of {SHAFTS}, got {shaft!r}")
-        if bearing not in BEARINGS:
-            raise InputError(f"bearing must be one of {BEARINGS}, got {bearing!r}")
-        if load not in LOADS:
-            raise InputError(f"load must be one of {LOADS}, got {load!r}")
+        if end not in ENDS:
+            raise InputError(f"end must be one of {ENDS}, got {end!r}")
         if (isinstance(elements, bool) or not isinstance(elements, (int, np.integer))
                 or elements < 2 or elements % 2 or elements > 512):
             raise InputError(f"elements must be an even integer in 2..512 (a node at mid-span),"
@@ -203,55 +214,35 @@ class ExudynModel:
             raise InputError(f"ramp_revolutions must be finite and >= 0, got {ramp_revolutions!r}")
         if beam_theory not in BEAM_THEORIES:
             raise InputError(f"beam_theory must be one of {BEAM_THEORIES}, got {beam_theory!r}")
-        if bearing in PINNED_ENDS and shaft != "beam":
-            raise InputError(f"bearing {bearing!r} needs shaft 'beam' (exudyn-beam): a rigid shaft"
+        if end in PINNED_ENDS and shaft != "beam":
+            raise InputError(f"end {end!r} needs shaft 'beam' (exudyn-beam): a rigid shaft"
                              " held at O and at z = l has no lateral freedom left, and its axial"
                              " position at z = l would be constrained twice")
-        if load_inertia is not None and bearing != "cross":
-            raise InputError(f"load_inertia applies to bearing 'cross' only, not {bearing!r}")
+        if load_inertia is not None and end != "cross":
+            raise InputError(f"load_inertia applies to end 'cross' only, not {end!r}")
         if load_inertia is not None and not (math.isfinite(load_inertia) and load_inertia > 0):
             raise InputError(f"load_inertia must be finite and > 0, got {load_inertia!r}")
-        case_load = getattr(case, "load", "follower")
-        if bearing == "cross":
-            # the load shaft's axis is fixed: its torque is axial; what the driven shaft's
-            # end receives through the cross is on average semitangential
-            if load_type not in (None, "axial", "semitangential"):
-                raise InputError(f"load_type {load_type!r} cannot go with bearing 'cross': the "
-                                 "load torque acts on the load shaft about its fixed axis; leave"
-                                 " load_type unset or pass 'axial' (or 'semitangential', what "
-                                 "the shaft's end receives on average)")
-            self.load_type_source = ("argument" if load_type is not None
-                                     else f"cross (case load {case_load!r} not used)")
-            load_type = "axial"
-        else:
-            if load_type == "semitangential":
-                raise InputError("load_type 'semitangential' cannot be built in the multibody "
-                                 "model as a force law: it is the conservative torque a second "
-                                 "Hooke joint passes on, which no force law on the bearing end "
-                                 "reproduces honestly; use bearing='cross' (a second cardan "
-                                 f"cross built from joints) or choose load_type from {LOAD_TYPES}")
-            if load_type is not None and load_type not in LOAD_TYPES:
-                raise InputError(f"load_type must be one of {LOAD_TYPES}, got {load_type!r}")
-            if load_type is not None:
-                self.load_type_source = "argument"
-            elif case_load in LOAD_TYPES:
-                load_type, self.load_type_source = case_load, "case"
-            else:  # a silent substitute would compare another machine: refuse
-                raise InputError(f"{case.source}: torque.load {case_load!r} cannot be built in "
-                                 "the multibody model as a force law (the conservative torque of"
-                                 " a second Hooke joint is no force law on one end); pass "
-                                 "bearing='cross' to build it from joints, or load_type "
-                                 "'follower' or 'axial' explicitly to compare that load instead")
-        self.load_type = load_type
-        self.load_inertia = (case.Jz if load_inertia is None else float(load_inertia)) \
-            if bearing == "cross" else None
-        self.material_damping_ratio = float(case.material_damping_ratio) if shaft == "beam" \
-            else 0.0
         self.case = case
         self.shaft = shaft
+        # the load law acts only under torque (checked in build): at rest, or at zero torque,
+        # the machine is the same whatever the law
+        IMPLEMENTS[shaft].check(self.name, case,
+                                [f for f in IDEALIZATION_FIELDS if f != "load_law"])
+        if end == "cross" and case.load != "semitangential":
+            refuse(self.name, case, "load", case.load, "semitangential with end 'cross'",
+                   "the second cross passes the load torque on from a load shaft of fixed "
+                   "axis: what the shaft's end receives is on average semitangential")
+        self.end = end
+        self.bearing_law = case.bearing_law
+        self.load_law = case.load_law
+        # the direction the load torque is applied in: with the cross, on the load shaft
+        # about its fixed axis (the shaft's end receives it semitangentially through joints)
+        self.load_type = "axial" if end == "cross" else case.load
+        self.load_inertia = (case.Jz if load_inertia is None else float(load_inertia)) \
+            if end == "cross" else None
+        self.material_damping_ratio = float(case.material_damping_ratio) if shaft == "beam" \
+            else 0.0
         self.elements = int(elements)
-        self.bearing = bearing
-        self.load = load
         self.cross_inertia = 0.01 * case.Jz if cross_inertia is None else float(cross_inertia)
         self.ramp_revolutions = float(ramp_revolutions)
         self.beam_theory = beam_theory
@@ -260,29 +251,50 @@ class ExudynModel:
     def name(self) -> str:
         return f"exudyn-{self.shaft}"
 
+    def idealization(self):
+        """The machine this model runs: the case's (with a pinned end there is no bearing,
+        and the rigid shaft's torsion is the case's in its quasi-static limit)."""
+        return self.case.idealization
+
     def describe(self) -> dict:
-        d = {"shaft": self.shaft, "bearing": self.bearing, "load": self.load,
-             "load_type": self.load_type, "load_type_source": self.load_type_source,
+        d = {"shaft": self.shaft, "end": self.end, "idealization": self.case.idealization.as_dict(),
+             "load_applied": self.load_type + (" force law" if self.load_type ==
+                                               "semitangential" else ""),
              "cross_inertia_kg_m2": self.cross_inertia, "ramp_revolutions": self.ramp_revolutions}
+        if self.load_law == "driving-torque":
+            d["load_law_realization"] = ("speed-held driver; the load torque servoed every step "
+                                         "so that the drive constraint's torque stays T0")
         if self.shaft == "beam":
             d.update(elements=self.elements, beam_theory=self.beam_theory)
+            if self.case.torsion == "rigid":
+                d["torsion_realization"] = f"GJ x {RIGID_TORSION_FACTOR:g}"
             if self.material_damping_ratio > 0:
                 d.update(material_damping_ratio=self.material_damping_ratio,
                          kelvin_voigt_time_s=self.case.kelvin_voigt_time)
-        if self.bearing == "cross":
+        if self.end == "cross":
             d.update(load_inertia_kg_m2=self.load_inertia, end_load="semitangential (mean)")
         return d
 
+    def at_rest_twin(self) -> "ExudynModel":
+        """The same machine with the fixed-axes bearing law: at rest both bearing laws
+        linearize to the same springs (eqs 9-12 to first order), but the moving-axes law is
+        a user-function force, which Exudyn's eigenvalue solver does not linearize."""
+        if self.bearing_law == "fixed-axes" or self.end != "bearing":
+            return self
+        from copy import copy
+
+        twin = copy(self)
+        twin.case = self.case.with_idealization(bearing="fixed-axes")
+        twin.bearing_law = "fixed-axes"
+        return twin
+
     def reduced_equivalent(self) -> dict:
-        """What a like-with-like reduced model needs: ``end`` (``"bearing"`` for the spring
-        bearings, ``"pinned"`` for ``"pinned"`` and ``"cross"``) and ``load`` at z = l
-        (``"follower"`` / ``"axial"`` as ``load_type`` says; ``"semitangential"`` for the
-        cross, whose moment on the shaft's end is that on average, the 2 Omega parts aside),
-        plus ``material_damping_ratio`` (the beam's zeta_m; 0 for the rigid shaft). E.g.
-        ``reduced_models.make_model("fe", case, end=d["end"], load=d["load"])``."""
-        end = "pinned" if self.bearing in PINNED_ENDS else "bearing"
-        load = "semitangential" if self.bearing == "cross" else self.load_type
-        return {"end": end, "load": load, "material_damping_ratio": self.material_damping_ratio}
+        """What a like-with-like reduced model needs beyond the case: ``end`` (``"bearing"``
+        for the spring bearings, ``"pinned"`` for ``"pinned"`` and ``"cross"``), plus
+        ``material_damping_ratio`` (the beam's zeta_m; 0 for the rigid shaft). E.g.
+        ``reduced_models.make_model("fe", case, end=d["end"])``."""
+        end = "pinned" if self.end in PINNED_ENDS else "bearing"
+        return {"end": end, "material_damping_ratio": self.material_damping_ratio}
 
     # ------------------------------------------------------------------------------------
     def build(self, nu: float, gamma: float, initial=(0.0, 0.0),
@@ -295,9 +307,9 @@ class ExudynModel:
         ``sensors["_nodes_vel"]``: lists of sensor numbers, node 0 at the joint)."""
         if record_nodes and self.shaft != "beam":
             raise InputError(f"record_nodes applies to exudyn-beam only, not {self.name}")
-        if self.bearing in PINNED_ENDS and any(float(a) != 0.0 for a in initial):
+        if self.end in PINNED_ENDS and any(float(a) != 0.0 for a in initial):
             raise InputError(f"initial (a rigid turn of the shaft about O, got {initial!r}) is "
-                             f"not admissible with bearing {self.bearing!r}: the end at z = l is "
+                             f"not admissible with end {self.end!r}: the end at z = l is "
                              "pinned; start a perturbation with an initial velocity instead "
                              "(simulate(..., initial_velocity=LateralModes.kick(...)))")
         exu = _exudyn()
@@ -306,6 +318,8 @@ class ExudynModel:
         c = self.case
         Omega = float(nu) * c.omega0
         T0 = c.torque(gamma)
+        if T0 != 0.0:
+            IMPLEMENTS[self.shaft].check(self.name, c, ["load_law"])
         m = c.mass
         D = geo.driving_frame(c.alpha0, c.delta0)
         K, a1 = D[:, 2], D[:, 0]
@@ -352,16 +366,18 @@ class ExudynModel:
         end_marker, axis_local, shaft_body, nodes = parts
         load_cross = load_shaft = None
         load_marker = end_marker
-        if self.bearing == "cross":
+        if self.end == "cross":
             load_cross, load_shaft, load_marker = self._second_cross(
                 mbs, eu, exu, ground, end_marker, C[:, 1], k, w)
-        load = self._load(mbs, eu, load_marker, T0)
-        inputs = self._inputs(drive_cc, load, axis_local, Omega, T0)
+        ref = {"T": 0.0, "log": {}}  # the load's magnitude and its history (see _inputs)
+        load = self._load(mbs, eu, exu, load_marker, T0, ref)
+        inputs = self._inputs(drive_cc, load, axis_local, Omega, T0, ref)
         mbs.SetPreStepUserFunction(lambda mbs_, t: inputs(mbs_, t) or True)
         built = Built(SC=SC, mbs=mbs, Omega=Omega, T0=T0, drive_constraint=drive_cc,
                       end_marker=end_marker, shaft_body=shaft_body, nodes=nodes, sensors={},
                       length=c.length, inputs=inputs, load_cross=load_cross,
-                      load_shaft=load_shaft)
+                      load_shaft=load_shaft, axis_local=tuple(axis_local), load_log=ref["log"])
+        ref["built"] = built
         self._bearing(mbs, eu, exu, ground, built)
         built.sensors.update(self._sensors(mbs, exu, drive_cc, shaft_body, nodes, cross))
         if load_shaft is not None:
@@ -413,7 +429,9 @@ class ExudynModel:
         EA = c.youngs_modulus * c.area
         kGA = shear * c.shear_correction * c.shear_modulus * c.area
         EI = c.bending_stiffness
-        sec.stiffnessMatrix = np.diag([EA, kGA, kGA, c.torsional_stiffness, EI, EI])
+        # "rigid" torsion (the paper's): GJ x RIGID_TORSION_FACTOR, the torsion mode 10 x higher
+        GJ = c.torsional_stiffness * (RIGID_TORSION_FACTOR if c.torsion == "rigid" else 1.0)
+        sec.stiffnessMatrix = np.diag([EA, kGA, kGA, GJ, EI, EI])
         jp = c.polar_inertia_per_length
         sec.inertia = np.diag([jp, 0.5 * jp * rotary, 0.5 * jp * rotary])
         sec.massPerLength = c.mass_per_length
@@ -475,15 +493,15 @@ class ExudynModel:
         c = self.case
         end_marker = built.end_marker
         l = c.length
-        if self.bearing == "cross":  # the end is held by the second cross (_second_cross)
+        if self.end == "cross":  # the end is held by the second cross (_second_cross)
             return
         g_marker = mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=ground,
                                                        localPosition=[0.0, 0.0, l]))
-        if self.bearing == "pinned":  # spherical joint: every translation fixed, rotations free
+        if self.end == "pinned":  # spherical joint: every translation fixed, rotations free
             mbs.AddObject(eu.ObjectJointSpherical(markerNumbers=[g_marker, end_marker],
                                                   constrainedAxes=[1, 1, 1]))
             return
-        if self.bearing == "fixed":
+        if self.bearing_law == "fixed-axes":
             mbs.AddObject(eu.ObjectConnectorCartesianSpringDamper(
                 markerNumbers=[g_marker, end_marker], stiffness=[c.kx, c.ky, 0.0],
                 damping=[c.cx, c.cy, 0.0]))
@@ -509,46 +527,125 @@ class ExudynModel:
         mbs.AddLoad(eu.LoadForceVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
                                        loadVectorUserFunction=paper_force))
 
-    def load_torque(self, t, Omega: float, T0: float):
-        """T_L(t) = T0 s(t) q(t), N m (see the module docstring); arrays allowed."""
+    def load_torque(self, t, Omega: float, T0: float, built: Built | None = None):
+        """T_L(t), N m, arrays allowed: ``T0 s(t) q(t)`` for the prescribed laws (``s`` the
+        ramp, ``q = 1 / p2`` for nominal-power, 1 for constant); for the laws that depend on
+        the state (driving-torque, measured-power), the values the run applied, from
+        ``built.load_log`` (at the run's step times)."""
         t = np.asarray(t, dtype=float)
-        t_r = self._ramp_time(Omega)
-        s = np.where(t >= t_r, 1.0, 0.5 * (1.0 - np.cos(np.pi * t / max(t_r, 1e-300))))
-        if self.load == "power":
+        if T0 == 0.0:
+            return np.zeros_like(t)
+        if self.load_law in ("driving-torque", "measured-power"):
+            if built is None or not built.load_log:
+                raise InputError(f"{self.name}: the {self.load_law} load torque depends on the "
+                                 "state; pass the run's built system (its load_log)")
+            times = np.array(sorted(built.load_log))
+            values = np.array([built.load_log[k] for k in times])
+            return np.interp(t, times, values)
+        s = self._ramp(t, Omega)
+        if self.load_law == "nominal-power":
             return T0 * s / geo.nominal_speed_ratio(Omega * t, self.case.alpha0, self.case.delta0)
         return T0 * s
+
+    def _ramp(self, t, Omega):
+        t_r = self._ramp_time(Omega)
+        return np.where(t >= t_r, 1.0, 0.5 * (1.0 - np.cos(np.pi * t / max(t_r, 1e-300))))
 
     def _ramp_time(self, Omega):
         return 2.0 * math.pi * self.ramp_revolutions / Omega if Omega > 0 else 0.0
 
-    def _load(self, mbs, eu, end_marker, T0):
-        """The load torque, zero until :meth:`_inputs` sets it (None without load)."""
+    def _direction(self):
+        """(kind, state_dependent): how the load torque's direction is applied."""
+        return self.load_type, self.load_type == "semitangential" or \
+            self.load_law == "measured-power"
+
+    def _load(self, mbs, eu, exu, marker, T0, ref):
+        """The load torque, zero until :meth:`_inputs` sets it (None without load).
+
+        Follower and axial loads of a prescribed or servoed magnitude are a torque vector set
+        once per step (body-fixed about the shaft's own axis, or global about z). The
+        semitangential force law ``-T_L (k + z) / (1 + k . z)`` and the measured-power law
+        (``T_L = T0 s Omega / (w . d)``) depend on the current state: a user function of the
+        end's orientation and angular velocity, evaluated with the state of every Newton
+        iteration."""
         if T0 == 0.0:
             return None
-        return mbs.AddLoad(eu.LoadTorqueVector(markerNumber=end_marker, loadVector=[0.0, 0.0, 0.0],
-                                               bodyFixed=self.load_type == "follower"))
+        kind, state_dependent = self._direction()
+        if not state_dependent:
+            return mbs.AddLoad(eu.LoadTorqueVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0],
+                                                   bodyFixed=kind == "follower"))
+        ovt = exu.OutputVariableType
+        ez = np.array([0.0, 0.0, 1.0])
+        measured = self.load_law == "measured-power"
 
-    def _inputs(self, drive_cc, load, axis_local, Omega, T0):
+        def torque(mbs_, t, load):
+            built = ref["built"]
+            R = built.shaft_output(ovt.RotationMatrix, mbs=mbs_).reshape(3, 3)
+            k = R @ np.asarray(built.axis_local)
+            d = k if kind == "follower" else ez if kind == "axial" else (k + ez) / (1.0 + k[2])
+            T = ref["T"]
+            if measured:  # ref["T"] holds T0 s(t) Omega
+                T = T / float(built.shaft_output(ovt.AngularVelocity, mbs=mbs_) @ d)
+                ref["log"][t] = T
+            return list(-T * d)
+
+        return mbs.AddLoad(eu.LoadTorqueVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0],
+                                               bodyFixed=False, loadVectorUserFunction=torque))
+
+    def _inputs(self, drive_cc, load, axis_local, Omega, T0, ref):
         """Time-dependent inputs of a step ending at t: the driving angle Omega t (offset of
-        the spin constraint) and the load torque (scalar twin of :meth:`load_torque`).
+        the spin constraint) and the load torque.
 
         Set once per step from the pre-step function rather than by Exudyn user functions:
         Exudyn evaluates every load and constraint of a step at its end time, the time the
         pre-step function receives, so the values are the same (bit-identical results), and
-        the ~10 user-function calls per step (measured: 2.8 load, 6.6 offset) become one."""
-        # follower: about the end's own axis (node or body frame, the load is body-fixed);
-        # axial: about the global z axis, the undeflected shaft axis (not body-fixed)
-        axis = axis_local if self.load_type == "follower" else (0.0, 0.0, 1.0)
+        the ~10 user-function calls per step (measured: 2.8 load, 6.6 offset) become one.
+
+        ``driving-torque`` (eq 18: the driving torque stays T0 at constant driving speed) is
+        realized by a servo on the load: after each step the drive constraint's torque
+        ``T_d`` is read, the load that would have made it ``T0 s`` is
+        ``T* = T_L + (T0 s - T_d) / p2`` (``dT_d / dT_L`` is the speed ratio for a joint of
+        negligible inertia), and the next step's load is ``T*`` extrapolated linearly from
+        the last two steps (residual second order in the step; ``simulate`` reports the
+        largest ``|T_d - T0| / T0`` after the ramp)."""
+        kind, state_dependent = self._direction()
+        axis = axis_local if kind == "follower" else (0.0, 0.0, 1.0)
         ax, ay, az = (-float(x) for x in axis)
         t_r = self._ramp_time(Omega)
         ratio = geo.speed_ratio_function(self.case.alpha0, self.case.delta0)
-        power = self.load == "power"
+        law = self.load_law
+        ovt = _exudyn().OutputVariableType
+        servo = {"prev": None, "star": []}  # (t, T_L) of the last step; past T* values
+
+        def ramp(t):
+            return 1.0 if t >= t_r else 0.5 * (1.0 - math.cos(math.pi * t / t_r))
 
         def inputs(mbs_, t):
             mbs_.SetObjectParameter(drive_cc, "offset", Omega * t)
-            if load is not None:
-                s = 1.0 if t >= t_r else 0.5 * (1.0 - math.cos(math.pi * t / t_r))
-                T = T0 * s / ratio(Omega * t) if power else T0 * s
+            if load is None:
+                return
+            s = ramp(t)
+            if law == "nominal-power":
+                T = T0 * s / ratio(Omega * t)
+            elif law == "constant":
+                T = T0 * s
+            elif law == "measured-power":
+                T = T0 * s * Omega  # divided by the measured spin in the load's user function
+            else:  # driving-torque: the servo
+                prev = servo["prev"]
+                if prev is not None and prev[0] > 0.0:
+                    tp, Tp = prev
+                    Td = -float(np.ravel(mbs_.GetObjectOutput(drive_cc, ovt.Force))[0])
+                    servo["star"] = (servo["star"] + [Tp + (T0 * ramp(tp) - Td)
+                                                      / ratio(Omega * tp)])[-2:]
+                star = servo["star"]
+                T = (2.0 * star[-1] - star[-2] if len(star) == 2 else
+                     star[-1] if star else T0 * s / ratio(Omega * t))
+                servo["prev"] = (t, T)
+            ref["T"] = T
+            if law == "driving-torque":
+                ref["log"][t] = T
+            if not state_dependent:
                 mbs_.SetLoadParameter(load, "loadVector", [T * ax, T * ay, T * az])
         return inputs
 

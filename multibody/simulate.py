@@ -461,8 +461,16 @@ def _result(model, built, nu, gamma, raw, st, wall, n_steps, where, nodes=None):
                "U@1": end[:, 0], "V@1": end[:, 1],
                "spin": raw["spin"][:, 1 + built.sensors["_spin_axis"]] / built.Omega,
                "torque": -raw["torque"][:, 1]}  # the multiplier is the reaction on the drive
+    outputs["load_torque"] = np.asarray(model.load_torque(t, built.Omega, built.T0, built),
+                                        dtype=float) * np.ones_like(t)
     settings = {**model.describe(), **st.__dict__, "steps": n_steps,
                 "wall_seconds": wall, "wall_seconds_per_rev": wall / (built.Omega * t[-1] / 2 / np.pi)}
+    if model.load_law == "driving-torque" and built.T0 > 0:
+        # how closely the servo held the paper's law: the driving torque against T0 s(t)
+        target = built.T0 * model._ramp(t, built.Omega)
+        after = t > 1.05 * model._ramp_time(built.Omega)
+        dev = np.abs(outputs["torque"] - target)[after] / built.T0
+        settings["driving_torque_residual"] = float(dev.max()) if dev.size else math.nan
     x = np.vstack([outputs[k] for k in outputs])
     if nodes is not None:  # after x: x holds the scalar outputs only
         outputs.update(_node_outputs(nodes, t, n, where))

@@ -2,7 +2,8 @@
 
 Models (no analysis imports): :class:`rigid.RigidLinear` (eq 21),
 :class:`rigid.RigidNonlinear` (eqs 19-20), :class:`flexible.FlexibleLinear` (eq 31),
-:class:`fe.FiniteElementShaft` (Hermite finite elements, independent of eq 31).
+:class:`fe.FiniteElementShaft` (Hermite finite elements, independent of eq 31),
+:class:`hooke_exact.RigidExactHooke` (a rigid shaft on an exact Hooke joint, every law).
 Analyses (take any model through :mod:`system`): :mod:`frequencies`, :mod:`flutter`,
 :mod:`response`. Plotting: :mod:`plotting`.
 """
@@ -12,7 +13,7 @@ from .rigid import RigidLinear, RigidNonlinear
 
 __all__ = ["FlexibleLinear", "RigidLinear", "RigidNonlinear", "make_model", "MODEL_NAMES"]
 
-MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "flexible", "fe")
+MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "rigid-exact", "flexible", "fe")
 
 
 def make_model(name: str, case, terms: int = 3, **options):
@@ -23,6 +24,10 @@ def make_model(name: str, case, terms: int = 3, **options):
         return RigidLinear(case, **options)
     if name == "rigid-nonlinear":
         return RigidNonlinear(case, **options)
+    if name == "rigid-exact":  # the exact Hooke joint, every load and bearing law
+        from .hooke_exact import RigidExactHooke
+
+        return RigidExactHooke(case, **options)
     if name == "flexible":
         return FlexibleLinear(case, terms=terms, **options)
     if name == "fe":  # the finite-element shaft: a third model, no equations shared

@@ -100,6 +100,7 @@ from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, Case
 from ujoint.errors import InputError
 
 from .kinematics import SPEED_RATIO_FORMS
+from .root_spin import LINEAR_IMPLEMENTS, RootSpin
 from .system import LinearModel, PeriodicCoefficients
 
 ROOTS = ("hooke", "pinned", "clamped")
@@ -146,13 +147,13 @@ class FiniteElementShaft(LinearModel):
     name = "fe"
 
     def __init__(self, case: Case, elements: int = 16, modes: int | None = None,
-                 beam_theory: str = "rayleigh", load: str | None = None, root: str = "hooke",
+                 beam_theory: str = "rayleigh", root: str = "hooke",
                  root_torque: str = "semitangential", end: str = "bearing",
                  speed_ratio: str = "exact"):
         if isinstance(elements, bool) or not isinstance(elements, (int, np.integer)) or elements < 1:
             raise InputError(f"elements must be an integer >= 1, got {elements!r}")
-        load = case.load if load is None else load
-        _check_choice(load, "load", LOAD_TYPES)
+        LINEAR_IMPLEMENTS.check(self.name, case)
+        load = case.load
         _check_choice(beam_theory, "beam_theory", BEAM_THEORIES)
         _check_choice(root, "root", ROOTS)
         _check_choice(root_torque, "root_torque", ROOT_TORQUES)
@@ -176,16 +177,24 @@ class FiniteElementShaft(LinearModel):
             modes = int(modes)
         self.modes = modes
         self._rest = None  # (shapes, nu_n) of the retained coordinates, on demand
+        # the root spin coupling acts at a Hooke joint only
+        self.spin = RootSpin(case if root == "hooke" else case.with_idealization(
+            load_law="driving-torque"))
         if modes is None:
             self._basis = None
-            self.n_dof = n_nodal
-            self.dof_names = tuple(self._nodal_names[i] for i in self._keep)
+            self.n_base = n_nodal
+            names = tuple(self._nodal_names[i] for i in self._keep)
         else:
             self._rest = self._at_rest(modes)
             self._basis = self._rest[0]
-            self.n_dof = modes
-            self.dof_names = tuple(f"mode{k + 1}" for k in range(modes))
+            self.n_base = modes
+            names = tuple(f"mode{k + 1}" for k in range(modes))
+        self.n_dof = self.n_base + self.spin.extra
+        self.dof_names = names + self.spin.dof_names()
         self._reduced = {k: self._project(v) for k, v in self._nodal.items()}
+        root_slopes = np.zeros((2, self._n_all))
+        root_slopes[0, 1], root_slopes[1, 3] = 1.0, 1.0
+        self._root_slopes = self._project_rows(root_slopes[:, self._keep])
 
     # ---- assembly ------------------------------------------------------------------
     def _assemble(self):
@@ -283,11 +292,15 @@ class FiniteElementShaft(LinearModel):
             return A
         return P.T @ A if A.ndim == 1 else P.T @ A @ P
 
+    def _project_rows(self, R):
+        """Rows of nodal functionals (like the root slopes) on the retained coordinates."""
+        return R if self._basis is None else R @ self._basis
+
     # ---- the interface ----------------------------------------------------------------
     def coefficients(self, nu, gamma):
         c, R = self.case, self._reduced
         g1 = c.torque(float(gamma)) / (c.mass_per_length * c.omega0**2 * c.length**3)
-        return PeriodicCoefficients(
+        pc = PeriodicCoefficients(
             M=nu**2 * R["M"],
             C0=nu * R["C"],
             Cp=nu**2 * R["G"],
@@ -303,17 +316,19 @@ class FiniteElementShaft(LinearModel):
             speed_ratio=self.speed_ratio,
             Kr=nu * R["Kr"],
         )
+        return self.spin.augment(pc, nu, self._root_slopes, c.mass_per_length * c.length**3)
 
     def modes_at_rest(self):
-        """(nu_n, basis) of the retained coordinates: nu_n (units of Omega0) of the at-rest
-        modes and their shapes in the model's own coordinates (columns). With ``modes=m``
-        the coordinates are these modes (basis = identity, m x m); with ``modes=None`` all
-        n_dof nodal mode shapes (mass-normalized)."""
+        """(nu_n, basis) of the retained lateral coordinates (without the root spin's
+        torsional ones): nu_n (units of Omega0) of the at-rest modes of the shaft alone and
+        their shapes in the model's own coordinates (columns). With ``modes=m`` the
+        coordinates are these modes (basis = identity, m x m); with ``modes=None`` all
+        nodal mode shapes (mass-normalized)."""
         if self._rest is None:
-            self._rest = self._at_rest(self.n_dof)
+            self._rest = self._at_rest(self.n_base)
         shapes, nu_n = self._rest
         if self._basis is not None:
-            return nu_n.copy(), np.eye(self.n_dof)
+            return nu_n.copy(), np.eye(self.n_base)
         return nu_n.copy(), shapes.copy()
 
     def modal_basis(self, m):
@@ -353,13 +368,14 @@ class FiniteElementShaft(LinearModel):
 
     def end_map(self):
         full = np.zeros((self._n_all, self.n_dof))
-        full[self._keep] = np.eye(len(self._keep)) if self._basis is None else self._basis
+        full[self._keep, :self.n_base] = (np.eye(len(self._keep)) if self._basis is None
+                                          else self._basis)
         ne = self.elements
         return full[[4 * ne, 4 * ne + 2]]
 
     def observe(self, x, stations=(0.5, 1.0)):
         x = np.asarray(x)
-        q = x[: self.n_dof]
+        q = x[: self.n_base]
         full = self._nodal_full(q)
         ne, l = self.elements, self.case.length
         out = {"gamma": -full[4 * ne + 2], "beta": full[4 * ne]}

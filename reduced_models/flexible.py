@@ -19,8 +19,10 @@ of :mod:`galerkin` exactly as eq 31 (torque group Gamma1 = 2 Gamma / 3 with J = 
 
 Both groups are of order eta ~ 1e-5..1e-3 and move the paper's frequencies by < 1e-4.
 
-``torque_form`` and ``load`` (default: the case's ``[torque]`` table, else
-``"consistent"`` and ``"follower"``; derivation in docs/torque.md):
+The case's idealization sets the span torque form and the load (derivation in
+docs/torque.md) and, at an angled joint under a load law that leaves the shaft's spin
+inertia to the joint, the root spin coupling of :mod:`.root_spin` (with elastic torsion:
+torsional coordinates after the lateral ones):
 
 * ``"consistent"``: the span torque enters with the sign that the joint moment of eqs 26-27
   (and eq 21) requires: the joint drives the shaft with ``+T0`` about z, so the torque
@@ -45,11 +47,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, TORQUE_FORMS, Case
+from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import InputError
 
 from .galerkin import Coefficients, coefficients, mode_shape
 from .kinematics import SPEED_RATIO_FORMS
+from .root_spin import LINEAR_IMPLEMENTS, RootSpin
 from .system import LinearModel, PeriodicCoefficients
 
 ROTARY_FORMS = ("paper", "consistent")
@@ -61,35 +64,32 @@ class FlexibleLinear(LinearModel):
     name = "flexible"
 
     def __init__(self, case: Case, terms: int = 3, speed_ratio: str = "exact",
-                 rotary: str | None = None, torque_form: str | None = None,
-                 load: str | None = None):
+                 rotary: str | None = None):
         if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or terms < 1:
             raise InputError(f"terms must be an integer >= 1, got {terms!r}")
         if speed_ratio not in SPEED_RATIO_FORMS:
             raise InputError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {speed_ratio!r}")
-        torque_form = case.torque_form if torque_form is None else torque_form
+        LINEAR_IMPLEMENTS.check(self.name, case)
+        torque_form, load = case.torque_form, case.load
         if rotary is None:  # one consistent model, or the paper's as printed
             rotary = "paper" if torque_form == "paper" else "consistent"
         if rotary not in ROTARY_FORMS:
             raise InputError(f"rotary must be one of {ROTARY_FORMS}, got {rotary!r}")
-        load = case.load if load is None else load
-        if torque_form not in TORQUE_FORMS:
-            raise InputError(f"torque_form must be one of {TORQUE_FORMS}, got {torque_form!r}")
-        if load not in LOAD_TYPES:
-            raise InputError(f"load must be one of {LOAD_TYPES}, got {load!r}")
         if torque_form == "paper" and load != "follower":
-            raise InputError(f"load {load!r} needs torque_form 'consistent': eqs 23-24 as "
-                             "printed are the paper's follower-torque model only")
+            raise InputError(f"{case.source}: load {load!r} needs torque_form 'consistent': "
+                             "eqs 23-24 as printed are the paper's follower-torque model only")
         self.torque_form, self.load = torque_form, load
         self.case = case
         self.terms = int(terms)
-        self.n_dof = 2 * self.terms
+        self.spin = RootSpin(case)
+        self.n_base = 2 * self.terms
+        self.n_dof = self.n_base + self.spin.extra
         self.speed_ratio = speed_ratio
         self.rotary = rotary
         self.coef: Coefficients = coefficients(case.kx_beam, case.ky_beam, self.terms)
         self.dof_names = tuple(f"F{i + 1}" for i in range(terms)) + tuple(
             f"G{i + 1}" for i in range(terms)
-        )
+        ) + self.spin.dof_names()
 
     def _lambdas(self):
         k = self.coef
@@ -106,7 +106,7 @@ class FlexibleLinear(LinearModel):
         g1 = c.gamma1(float(gamma))
         a0, d0 = c.alpha0, c.delta0
         blk = np.block
-        return PeriodicCoefficients(
+        pc = PeriodicCoefficients(
             M=nu**2 * blk([[k.gamma1 - c.X3 * l1, Z], [Z, k.gamma2 - c.X3 * l2]]),
             C0=nu * (blk([[c.d1 * k.xi1, Z], [Z, c.d2 * k.xi2]])
                      + 2.0 * c.material_damping_ratio * c.X2
@@ -124,6 +124,9 @@ class FlexibleLinear(LinearModel):
             delta0=d0,
             speed_ratio=self.speed_ratio,
         )
+        Zn = np.zeros(n)
+        B = np.array([np.concatenate([k.dphi0, Zn]), np.concatenate([Zn, k.dpsi0])])
+        return self.spin.augment(pc, nu, B, c.mass_per_length * c.length**3)
 
     def _torque_matrix(self):
         """The p1-weighted torque stiffness per unit Gamma1 (x rows F, y rows G)."""
@@ -138,8 +141,9 @@ class FlexibleLinear(LinearModel):
         return np.block([[Z, xg], [yf, Z]])
 
     def end_map(self):
-        one, zero = np.ones(self.terms), np.zeros(self.terms)
-        return np.array([np.concatenate([one, zero]), np.concatenate([zero, one])])
+        one, zero = np.ones(self.terms), np.zeros(self.terms + self.spin.extra)
+        return np.array([np.concatenate([one, zero]),
+                         np.concatenate([zero[:self.terms], one, zero[self.terms:]])])
 
     def shapes(self, stations, derivative: int = 0):
         """(Phi(Z), Psi(Z)) at the stations, shapes (N, P)."""

@@ -94,6 +94,31 @@ def speed_ratios(tau, alpha0, delta0, form="exact"):
     raise ValueError(f"speed_ratio must be one of {SPEED_RATIO_FORMS}, got {form!r}")
 
 
+def tilt_spin(tau, alpha0, delta0):
+    """Spin of the driven shaft per unit tilt rate of its root, at the undeflected joint:
+    ``c(tau)`` with ``d(spin)/dtau = c . d(u0', v0')/dtau`` (u0', v0' the root slopes).
+
+    The cross turns about the driving arm a1; a tilt rate of the shaft axis k needs a turn
+    rate about a1 of ``(b u0'' - a v0'') / (a^2 + b^2)`` (``(a, b, c) = a1`` in the driven
+    frame; the arm a2 takes the rest), and that turn spins the shaft by ``a1 . k = c`` of it:
+    ``c(tau) = c / (a^2 + b^2) (b, -a)``, of length ``tan chi`` (chi the arm's lean out of
+    the shaft's cross-section). Zero for a straight joint; period pi. Shape (2,) + tau.shape."""
+    a, b, c = _arm_in_driven_frame(np.asarray(tau, dtype=float), alpha0, delta0)
+    r = c / (a * a + b * b)
+    return np.stack([r * b, -r * a])
+
+
+def tilt_spin_mean(alpha0, delta0, samples: int = 256):
+    """Mean over a turn of ``c c^T`` (:func:`tilt_spin`), 2 x 2: the tensor by which the
+    shaft's polar inertia becomes a root rotary inertia (anisotropic: for equal joint angles
+    its axes are the diagonals). The integrand is a trigonometric polynomial in tau for small
+    angles; 256 samples of its period pi are exact to round-off for any joint angle below
+    the limit."""
+    t = np.arange(samples) * np.pi / samples
+    cv = tilt_spin(t, alpha0, delta0)
+    return np.einsum("it,jt->ij", cv, cv) / samples
+
+
 def moving_frame(beta, gamma):
     """Rotation xyz <- x2y2z2: Ry(beta) Rx(gamma); columns are i2, j2, k2 in xyz."""
     cb, sb, cg, sg = np.cos(beta), np.sin(beta), np.cos(gamma), np.sin(gamma)

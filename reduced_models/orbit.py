@@ -4,21 +4,22 @@ Eq 21 is the linearization of eqs 19-20 about the undeflected shaft. With an ang
 (alpha0, delta0 != 0) the undeflected shaft is not a solution of eqs 19-20: the torque's
 moment through the bent joint deflects the shaft (a mean offset plus a 2 Omega part), and
 the shaft's stability is that of the periodic motion it actually runs in. This module
-finds that motion and its multipliers for any model with ``rhs(nu, gamma)(tau, x)`` whose
-forcing has period pi in tau (the non-linear rigid model of eqs 19-20), or with a
-``half_turn_map`` of its own (the exact Hooke joint of :mod:`.hooke_exact`):
+finds that motion and its multipliers for the non-linear rigid model of eqs 19-20
+(``rhs(nu, gamma)(tau, x)``, forcing of period pi in tau) and for the exact Hooke joint of
+:mod:`.hooke_exact` (its own ``half_turn_map``, compiled and batched):
 
-1. **Shooting.** The period map ``P(x)`` is one DOP853 integration over ``[0, pi]``; its
-   Jacobian ``J`` by central differences (step ``h``). Newton on ``P(x) = x``,
-   ``x <- x + (I - J)^-1 (P(x) - x)``, until the period residual is below ``tol`` (relative
-   to the orbit's size, or to 1e-3 for an orbit smaller than that), continued in the torque from
-   the unloaded shaft (``continuation`` stages) so that it follows the small steady motion
-   and does not jump to a large resonant one.
+1. **Shooting.** The period map ``P(x)`` is one integration over ``[0, pi]``; its Jacobian
+   ``J`` by central differences (step ``h``), all ``2 n + 1`` integrations in one batch.
+   Newton on ``P(x) = x``, ``x <- x + (I - J)^-1 (P(x) - x)``, until the period residual is
+   below ``tol`` (relative to the orbit's size, or to 1e-3 for an orbit smaller than that),
+   continued in the torque from the unloaded shaft (``continuation`` stages) so that it
+   follows the small steady motion and does not jump to a large resonant one.
 2. **Multipliers.** The eigenvalues of ``J`` at the fixed point: growth per revolution
-   ``2 ln|sigma|``, each named by the at-rest mode of ``linear`` (default: the linear rigid
-   model of the same case) that dominates its eigenvector
-   (:func:`.frequencies.dominant_modes`). Error estimate: the spectral radius from the
-   Jacobian at ``h`` against ``2 h`` (central differences are second order in h).
+   ``2 ln|sigma|``, each named by the at-rest mode of the linear rigid model of the same case
+   that dominates its eigenvector (:func:`.frequencies.dominant_modes`; the exact joint's
+   eigenvectors are first carried to the bearing-end angles). Error estimate: the spectral
+   radius from the Jacobian at ``h`` against ``2 h`` (central differences are second order in
+   h), and for the exact joint's fixed steps the radius at 4/5 of the steps (order 8).
 
 It is the reduced models' independent counterpart of :func:`multibody.floquet.period_map`
 about the multibody model's steady motion.
@@ -38,60 +39,70 @@ from ujoint.results import MultiplierResult
 from .frequencies import dominant_modes, modes_at_rest
 
 
-def _map(model, nu, gamma, rtol, atol, where):
-    """(P, period, start): the period map of ``model``'s state, its period in tau and the
-    state the search starts from. A model with ``half_turn_map`` (the exact Hooke joint,
-    whose joint angles repeat only after a full turn) gives its own map of the bearing
-    end's state; otherwise one integration of ``rhs`` over pi."""
+def _batched_map(model, nu, gamma, rtol, where, steps=None):
+    """``P(X)`` on rows of X: the exact joint's compiled half-turn map, or one DOP853
+    integration over pi per row of ``model.rhs``."""
     if hasattr(model, "half_turn_map"):
-        return model.half_turn_map(nu, gamma, rtol, atol), math.pi, np.zeros(4)
+        return model.half_turn_map(nu, gamma, steps)
     f = model.rhs(nu, gamma)
 
-    def P(x):
-        sol = solve_ivp(f, (0.0, math.pi), x, method="DOP853", rtol=rtol, atol=atol)
-        if not sol.success:
-            raise SolverError(f"{where}: one-period integration failed: {sol.message}")
-        return sol.y[:, -1]
+    def P(X):
+        out = []
+        for x in np.atleast_2d(X):
+            sol = solve_ivp(f, (0.0, math.pi), x, method="DOP853", rtol=rtol, atol=1e-14)
+            if not sol.success:
+                raise SolverError(f"{where}: one-period integration failed: {sol.message}")
+            out.append(sol.y[:, -1])
+        return np.array(out)
 
-    return P, math.pi, np.zeros(2 * model.n_dof)
+    return P
 
 
-def _jacobian(P, x, h):
+def _map_and_jacobian(P, x, h):
+    """(P(x), dP/dx) by central differences, one batch of 2 n + 1 rows."""
     n = len(x)
-    J = np.empty((n, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = h
-        J[:, j] = (P(x + e) - P(x - e)) / (2 * h)
-    return J
+    E = h * np.eye(n)
+    Y = P(np.vstack([x[None], x + E, x - E]))
+    return Y[0], (Y[1:n + 1] - Y[n + 1:]).T / (2 * h)
+
+
+def _to_bearing_angles(model, x, X):
+    """Eigenvectors ``X`` of the exact joint's map (joint coordinates at orbit state x)
+    carried to the bearing-end angles (gamma, beta, gamma', beta') of the linear models."""
+    e = 1e-7
+    L = np.empty((4, 4))
+    for j in range(4):
+        d = np.zeros(4)
+        d[j] = e
+        L[:, j] = (model.lateral(x + d, 0.0) - model.lateral(x - d, 0.0)) / (2 * e)
+    # (k_x, k_y) = (sin b cos g, -sin g) ~ (beta, -gamma) at small angles
+    T = np.array([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 0, -1], [0, 0, 1, 0]], dtype=float)
+    return T @ L @ X
 
 
 def orbit_multipliers(model, nu: float, gamma: float, linear=None, h: float = 1e-6,
-                      rtol: float = 1e-11, tol: float = 1e-8, max_newton: int = 10,
+                      rtol: float = 1e-11, tol: float = 1e-9, max_newton: int = 12,
                       continuation: int = 4) -> MultiplierResult:
     """Multipliers of ``model`` about its periodic steady motion at (nu, Gamma) (see the
     module docstring). ``settings`` of the result holds the orbit (``orbit_state``: the
-    state at tau = 0, ``orbit_deg``: its largest angle), the period residual and the Newton
-    steps."""
+    state at tau = 0, ``orbit_deg``: its largest bearing-end angle), the period residual and
+    the Newton steps."""
     check_nu(nu)
     if not (math.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
-    if linear is None and tuple(getattr(model, "dof_names", ())) == ("gamma", "beta"):
+    exact = hasattr(model, "half_turn_map")
+    if linear is None:  # names the multipliers by the at-rest modes, which every law shares
         from .rigid import RigidLinear
 
-        linear = RigidLinear(model.case)
+        linear = RigidLinear(model.case.with_idealization(load_law="driving-torque"))
     where = f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}"
-    atol = 1e-14
-    # continuation in the torque from the unloaded shaft (whose steady motion is the
-    # undeflected one), so that Newton follows the small steady motion
     steps = 0
-    x = None
+    x = np.zeros(2 * model.n_dof)
+    residual = 0.0
     for share in np.linspace(0.0, 1.0, continuation + 1)[1:]:
-        P, T, start = _map(model, nu, share * gamma, rtol, atol, where)
-        x = start if x is None else x
-        n = len(x)
+        P = _batched_map(model, nu, share * gamma, rtol, where)
         for k in range(max_newton + 1):
-            px = P(x)
+            px, J = _map_and_jacobian(P, x, h)
             residual = float(np.linalg.norm(px - x) / max(np.linalg.norm(x), 1e-3))
             if residual < tol:
                 break
@@ -99,29 +110,39 @@ def orbit_multipliers(model, nu: float, gamma: float, linear=None, h: float = 1e
                 raise SolverError(f"{where}: the periodic steady motion was not found in "
                                   f"{max_newton} Newton steps at {share:.2f} of the torque "
                                   f"(period residual {residual:.1e})")
-            x = x + np.linalg.solve(np.eye(n) - _jacobian(P, x, h), px - x)
+            x = x + np.linalg.solve(np.eye(len(x)) - J, px - x)
             steps += 1
-    J = _jacobian(P, x, h)
-    J2 = _jacobian(P, x, 2 * h)
+    _, J = _map_and_jacobian(P, x, h)
+    _, J2 = _map_and_jacobian(P, x, 2 * h)
     w, X = np.linalg.eig(J)
     order = np.argsort(-np.abs(w))
     w, X = w[order], X[:, order]
-    if linear:
-        rest = modes_at_rest(linear)
-        idx, share = dominant_modes(linear, X, nu, rest)
-        nu_n = rest[0][idx]
-    else:  # coordinates unlike the linear models': the multipliers are not named
-        idx, share, nu_n = np.full(len(w), -1), np.full(len(w), np.nan), np.full(len(w), np.nan)
     rho = float(np.abs(w[0]))
     err = abs(rho - float(np.max(np.abs(np.linalg.eigvals(J2))))) / 3.0
-    per_tau = np.log(np.abs(w)) / T
+    settings = {}
+    if exact:  # the fixed steps' own error: the radius at 4/5 of the steps (order 8)
+        n_steps = model.steps(nu)
+        coarse = int(round(0.8 * n_steps))
+        _, Jc = _map_and_jacobian(model.half_turn_map(nu, gamma, coarse), x, h)
+        err = max(err, abs(rho - float(np.max(np.abs(np.linalg.eigvals(Jc)))))
+                  / ((n_steps / coarse) ** 8 - 1.0))
+        settings["steps_per_half_turn"] = n_steps
+        Xg = _to_bearing_angles(model, x, X)
+        k = model.lateral(x, 0.0)
+        orbit_deg = float(np.degrees(np.max(np.abs(np.arcsin(np.clip(k[:2], -1, 1))))))
+    else:
+        Xg = X
+        orbit_deg = float(np.degrees(np.max(np.abs(x[:2]))))
+    rest = modes_at_rest(linear)
+    idx, share = dominant_modes(linear, Xg, nu, rest)
+    per_tau = np.log(np.abs(w)) / math.pi
     return MultiplierResult(
         case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma),
         multipliers=w, growth_per_revolution=2.0 * math.pi * per_tau,
-        growth_per_second=per_tau * nu * model.case.omega0, mode_nu_n=nu_n,
+        growth_per_second=per_tau * nu * model.case.omega0, mode_nu_n=rest[0][idx],
         mode_index=idx, mode_share=share, error_estimate=err, liouville_error=math.nan,
         settings={"method": "shooting, central differences", "orbit_state": x.tolist(),
-                  "orbit_deg": float(np.degrees(np.max(np.abs(x[:2])))),
-                  "period_tau": T,
+                  "orbit_deg": orbit_deg, "period_tau": math.pi,
                   "periodicity": residual, "newton_steps": steps, "continuation": continuation,
-                  "h": h, "rtol": rtol})
+                  "h": h, "rtol": rtol, **settings,
+                  "idealization": model.case.idealization.as_dict()})

@@ -130,8 +130,10 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
 def _result(model, nu, gamma, tau, x, stations, rtol, atol, method, nfev):
     if not np.all(np.isfinite(x)):
         raise SolverError(f"{_where(model, nu, gamma)}: non-finite state; no result")
+    outputs = (model.observe(x, stations, tau=tau, nu=nu, gamma=gamma)
+               if getattr(model, "observes_time", False) else model.observe(x, stations))
     return ResponseResult(
         case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma), tau=tau, x=x,
-        outputs=model.observe(x, stations),
+        outputs=outputs,
         settings={"rtol": rtol, "atol": atol, "method": method, "nfev": int(nfev)},
     )

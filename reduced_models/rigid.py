@@ -17,14 +17,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, Case
+from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import InputError
+from ujoint.idealization import Implements
 
 from .kinematics import SPEED_RATIO_FORMS, joint_cosine, joint_moment, speed_ratios
+from .root_spin import LINEAR_IMPLEMENTS, RootSpin
 from .system import LinearModel, PeriodicCoefficients
 
 _G = np.array([[0.0, 1.0], [-1.0, 0.0]])
-BEARING_LAWS = ("paper", "fixed")
+NONLINEAR_IMPLEMENTS = Implements(
+    {"driver": ("constant-speed",), "load_law": ("driving-torque",), "load": ("follower",)},
+    why={"load_law": "eqs 19-20 take the driven spin from the undeflected joint and the "
+                     "joint's moment from eq 18; the other laws need the deflected joint's "
+                     "spin: use rigid-exact",
+         "load": "eqs 19-20 have the follower load; use rigid-exact for the others"})
 
 
 def _check_form(speed_ratio):
@@ -44,7 +51,7 @@ def _observe_rigid(case: Case, x, stations):
 class RigidLinear(LinearModel):
     """Eq 21. ``speed_ratio`` selects p2 (see :mod:`kinematics`); default exact.
 
-    ``load`` (default ``case.load``): the load torque at the bearing end. Eq 21 is the
+    The case's load (``case.load``): the load torque at the bearing end. Eq 21 is the
     ``follower`` load (no lateral moment in the shaft's own axes). A load with the lateral
     part ``f`` times the follower's (``semitangential`` 1/2, ``axial`` 0; docs/torque.md)
     adds the moment ``(1 - f) T0 t_perp`` (t_perp = (beta, -gamma), the shaft's tilt), so
@@ -56,20 +63,20 @@ class RigidLinear(LinearModel):
     n_dof = 2
     dof_names = ("gamma", "beta")
 
-    def __init__(self, case: Case, speed_ratio: str = "exact", load: str | None = None):
+    def __init__(self, case: Case, speed_ratio: str = "exact"):
         _check_form(speed_ratio)
-        load = case.load if load is None else load
-        if load not in LOAD_TYPES:
-            raise InputError(f"load must be one of {LOAD_TYPES}, got {load!r}")
+        LINEAR_IMPLEMENTS.check(self.name, case)
         self.case = case
         self.speed_ratio = speed_ratio
-        self.load = load
+        self.load = case.load
+        # the rigid shaft's torsion is quasi-static (its bearing modes lie far below torsion)
+        self.spin = RootSpin(case.with_idealization(torsion="rigid"))
 
     def coefficients(self, nu, gamma):
         c = self.case
         a0, d0 = c.alpha0, c.delta0
         G = float(gamma)
-        return PeriodicCoefficients(
+        pc = PeriodicCoefficients(
             M=nu**2 * np.eye(2),
             C0=nu * np.diag([c.Cy_t, c.Cx_t]),
             Cp=nu**2 * c.eta * _G,
@@ -84,6 +91,8 @@ class RigidLinear(LinearModel):
             delta0=d0,
             speed_ratio=self.speed_ratio,
         )
+        # root slopes (u0', v0') = (beta, -gamma)
+        return self.spin.augment(pc, nu, np.array([[0.0, 1.0], [-1.0, 0.0]]), c.J)
 
     def end_map(self):
         return np.array([[0.0, 1.0], [-1.0, 0.0]])
@@ -93,12 +102,15 @@ class RigidLinear(LinearModel):
 
 
 class RigidNonlinear:
-    """Eqs 19-20 with the exact joint moment.
+    """Eqs 19-20 with the exact joint moment, under the case's idealization.
 
-    ``bearing``: ``"paper"`` is the law of eqs 9-12 (spring forces ``K l sin`` along the
-    moving axes i2, j2); ``"fixed"`` is a linear spring-damper acting along the fixed x, y
-    axes on the actual bearing-end displacement ``(l sin b cos g, -l sin g)``. Both
-    linearize to eq 21.
+    Bearing law (``case.bearing_law``): ``moving-axes`` is the law of eqs 9-12 (spring forces
+    ``K l sin`` along the moving axes i2, j2); ``fixed-axes`` is a linear spring-damper
+    acting along the fixed x, y axes on the actual bearing-end displacement
+    ``(l sin b cos g, -l sin g)``. Both linearize to eq 21. The load law is the paper's
+    (eq 18, ``driving-torque``): the joint's moment is ``T0 / (e_n . K)`` along the exact
+    crosspiece normal and the driven spin is the undeflected joint's; the other laws need
+    the spin of the deflected joint (``rigid-exact``).
     """
 
     name = "rigid-nonlinear"
@@ -109,16 +121,12 @@ class RigidNonlinear:
                         "singularity, or total joint angle -> 90 deg: joint lock)")
     dof_names = ("gamma", "beta")
 
-    def __init__(self, case: Case, speed_ratio: str = "exact", bearing: str = "paper"):
+    def __init__(self, case: Case, speed_ratio: str = "exact"):
         _check_form(speed_ratio)
-        if case.load != "follower":
-            raise InputError(f"{case.source}: rigid-nonlinear has the paper's follower load "
-                             f"only (eqs 19-20), not load {case.load!r}")
-        if bearing not in BEARING_LAWS:
-            raise InputError(f"bearing must be one of {BEARING_LAWS} for the reduced non-linear model, got {bearing!r}")
+        NONLINEAR_IMPLEMENTS.check(self.name, case)
         self.case = case
         self.speed_ratio = speed_ratio
-        self.bearing = bearing
+        self.bearing = "paper" if case.bearing_law == "moving-axes" else "fixed"
 
     def bearing_moment(self, nu, g, b, gd, bd):
         """Dimensionless bearing moment (x2, y2 components) on the shaft about O."""

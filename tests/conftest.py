@@ -21,3 +21,20 @@ def lab():
 @pytest.fixture(scope="session")
 def automotive():
     return load_case("automotive")
+
+
+@pytest.fixture(scope="session")
+def mb_lab(lab):
+    """The laboratory machine under the idealization the multibody tests measure: a
+    prescribed load torque T0 / p2 of the undeflected joint (a law the beam implements, unlike
+    the paper's driving-torque law), bearing springs along the fixed axes (a physical bearing,
+    and Exudyn's eigenvalue solver linearizes it), elastic torsion (the beam as it is)."""
+    return lab.with_idealization(load_law="nominal-power", bearing="fixed-axes",
+                                 torsion="elastic")
+
+
+@pytest.fixture(scope="session")
+def mb_automotive(automotive):
+    """The automotive tube under the multibody tests' idealization (see ``mb_lab``)."""
+    return automotive.with_idealization(load_law="nominal-power", bearing="fixed-axes",
+                                        torsion="elastic")

@@ -54,7 +54,8 @@ values = st.one_of(
 names = st.text("abcdefghijklmnopqrstuvwxyz_", min_size=1, max_size=8)
 
 
-OPTIONAL = {"shaft": {"area_moment", "inertia_ratio", "poisson_ratio"}}
+OPTIONAL = {"shaft": {"area_moment", "inertia_ratio", "poisson_ratio"},
+            "idealization": set(LAB["idealization"])}  # every idealization field has a default
 
 
 def _breaks_schema(doc) -> bool:

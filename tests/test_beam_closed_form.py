@@ -170,7 +170,8 @@ CASES = [  # (case, beam theory, joint override in degrees or None, cross inerti
 
 @pytest.mark.parametrize("name, theory, joint, ic", CASES)
 def test_beam_converges_to_closed_form_with_root_inertia(name, theory, joint, ic, request):
-    case = request.getfixturevalue(name)
+    # the beam at rest with its torsion elastic (the closed form's free torsional end)
+    case = request.getfixturevalue(name).with_idealization(torsion="elastic")
     if joint is not None:
         case = case.replace(alpha0=math.radians(joint[0]), delta0=math.radians(joint[1]))
     cross = None if ic is None else ic * case.Jz

@@ -125,6 +125,7 @@ def test_frequencies_json_same_shape_for_exudyn_models():
 
 def test_simulate_exudyn_writes_npz_and_png(tmp_path):
     r = ujoint("simulate", "--model", "exudyn-beam", "--elements", "8", "--nu", "0.0605",
+               "--load-law", "nominal-power",
                "--gamma", "0.0002", "--revolutions", "2", "--initial-deg", "0.5,0.5",
                "--out", str(tmp_path), "--json")
     assert r.returncode == 0, r.stderr

@@ -48,9 +48,9 @@ PT = ["--nu", "0.06", "--gamma", "0.0008"]
 
 
 @pytest.mark.parametrize("args, flag, model", [
-    # --bearing: rigid-nonlinear and the Exudyn models have bearing laws; simulate has the flag
-    (["simulate", "--model", "rigid-linear", "--bearing", "fixed", *SIM], "--bearing", "rigid-linear"),
-    (["simulate", "--model", "flexible", "--bearing", "paper", *SIM], "--bearing", "flexible"),
+    # --end: the ends that pin the shaft exist for the FE shaft and the beam only
+    (["simulate", "--model", "rigid-linear", "--end", "pinned", *SIM], "--end", "rigid-linear"),
+    (["simulate", "--model", "exudyn-rigid", "--end", "pinned", *SIM], "--end", "exudyn-rigid"),
     # --terms: Galerkin terms of the flexible model only
     (["frequencies", "--model", "exudyn-rigid", "--terms", "4"], "--terms", "exudyn-rigid"),
     (["frequencies", "--model", "exudyn-beam", "--terms", "4"], "--terms", "exudyn-beam"),
@@ -70,8 +70,6 @@ PT = ["--nu", "0.06", "--gamma", "0.0008"]
     (["frequencies", "--model", "flexible", "--elements", "8"], "--elements", "flexible"),
     (["frequencies", "--model", "exudyn-rigid", "--modes", "4"], "--modes", "exudyn-rigid"),
     (["frequencies", "--model", "fe", "--beam-theory", "rayleigh"], "--beam-theory", "fe"),
-    (["simulate", "--model", "rigid-nonlinear", "--load", "constant", *SIM], "--load",
-     "rigid-nonlinear"),
     # case overrides that the chosen model does not read
     (["floquet", "--model", "rigid", "--torque-form", "paper", *PT], "--torque-form", "rigid"),
     (["floquet", "--model", "exudyn-beam", "--torque-form", "paper", *PT], "--torque-form",
@@ -94,8 +92,10 @@ def test_flags_that_do_not_apply_are_refused(tmp_path, args, flag, model):
 
 @pytest.mark.parametrize("args", [
     ["frequencies", "--model", "flexible", "--terms", "2", "--json"],
-    ["simulate", "--model", "rigid-nonlinear", "--bearing", "fixed", "--nu", "0.06", "--gamma",
-     "0", "--revolutions", "0.5", "--json"],
+    ["simulate", "--model", "rigid-nonlinear", "--bearing-law", "fixed-axes", "--nu", "0.06",
+     "--gamma", "0", "--revolutions", "0.5", "--json"],
+    ["simulate", "--model", "rigid-exact", "--load-law", "constant", "--nu", "0.06",
+     "--gamma", "0.0002", "--revolutions", "0.5", "--json"],
 ])
 def test_flags_that_apply_are_taken(args):
     code, out, err = run_cli(*args)
@@ -103,6 +103,15 @@ def test_flags_that_apply_are_taken(args):
     doc = json.loads(out)
     if "--terms" in args:
         assert len(doc["nu_n"]) == 4  # 2 terms per plane
+
+
+def test_renamed_flags_are_not_taken_for_abbreviations():
+    """--bearing and --load (the Exudyn options before the idealization was declared in the
+    case) are unknown now; argparse's abbreviations are off, so neither is read as a prefix
+    of --bearing-law or --load-law."""
+    for flag in ("--bearing", "--load"):
+        code, out, err = run_cli("simulate", "--model", "exudyn-rigid", flag, "fixed", *SIM)
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "unrecognized" in err, err
 
 
 def test_exudyn_floquet_refuses_hill_and_beam_modes_outside_floquet():
@@ -131,7 +140,8 @@ def test_exudyn_rigid_floquet_json(lab):
 
 # ---- 3. the Exudyn modes name their plane in text as in JSON -------------------------------
 def test_exudyn_beam_text_names_each_modes_plane():
-    base = ["frequencies", "--case", "automotive", "--model", "exudyn-beam", "--elements", "8"]
+    base = ["frequencies", "--case", "automotive", "--model", "exudyn-beam", "--elements", "8",
+            "--torsion", "elastic"]
     code, out, err = run_cli(*base)
     assert code == 0, err
     code, js, err = run_cli(*base, "--json")

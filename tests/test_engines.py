@@ -218,7 +218,7 @@ def test_zone_edges_hill_vs_monodromy(lab, automotive):
     inside the scanned range (an interval clipped by the range would compare nothing)."""
     for model, g, lo, hi, count in (
             (RigidLinear(lab), 0.0008, 0.06, 0.075, 1),
-            (FlexibleLinear(automotive, 2, torque_form="paper"), 0.0004, 0.79, 0.825, 2)):
+            (FlexibleLinear(automotive.with_idealization(torque_form="paper", load="follower"), 2), 0.0004, 0.79, 0.825, 2)):
         zm = zones(model, g, lo, hi, n_scan=41, method="monodromy")
         zh = zones(model, g, lo, hi, n_scan=41, method="hill")
         assert len(zm.intervals) == len(zh.intervals) == count

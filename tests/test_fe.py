@@ -128,8 +128,8 @@ def test_greenhill_pinned_pinned_axial_torque(iso, ne):
     # EI w'''' + i T w''' = 0, w = 0 and EI w'' + i T w' = 0 at both ends (w = u + i v):
     # g = w'' + i k w' is linear and vanishes at both ends, so w' = b e^{-ikz} and w(l) = 0
     # needs e^{-ikl} = 1: T = 2 pi EI / l
-    m = FiniteElementShaft(iso, elements=ne, root="pinned", root_torque="axial",
-                           end="pinned", load="axial")
+    m = FiniteElementShaft(iso.replace(load="axial"), elements=ne, root="pinned", root_torque="axial",
+                           end="pinned")
     T_exact = 2 * np.pi * iso.bending_stiffness / iso.length
     T = divergence_torque(m, iso, 0.9 * T_exact, 1.1 * T_exact)
     assert abs(T / T_exact - 1) < 1e-3
@@ -144,7 +144,7 @@ def test_greenhill_pinned_pinned_axial_torque(iso, ne):
 # ---- 3. Nikolai: clamped-free shaft under end torques --------------------------------
 @pytest.mark.parametrize("load", ["follower", "axial"])
 def test_cantilever_flutters_under_any_follower_or_axial_torque(iso, load):
-    m = FiniteElementShaft(iso, elements=16, root="clamped", end="free", load=load)
+    m = FiniteElementShaft(iso.replace(load=load), elements=16, root="clamped", end="free")
     T = 0.05 * np.pi * iso.bending_stiffness / iso.length
     s = np.linalg.eigvals(first_order(*m.constant_physical(0.0, iso.gamma_from_torque(T))))
     assert np.max(s.real / np.abs(s)) > 1e-3
@@ -155,7 +155,7 @@ def test_cantilever_semitangential_is_conservative_and_diverges_at_pi(iso):
     # w'' + i k w' = c, w(0) = w'(0) = 0, so w' = c (1 - e^{-ikz}) / (ik); the
     # semitangential end moment gives w'' + (i k / 2) w' = 0 at l, i.e.
     # c (1 + e^{-ikl}) / 2 = 0: T = pi EI / l (k = T / EI)
-    m = FiniteElementShaft(iso, elements=16, root="clamped", end="free", load="semitangential")
+    m = FiniteElementShaft(iso.replace(load="semitangential"), elements=16, root="clamped", end="free")
     T_cr = np.pi * iso.bending_stiffness / iso.length
     for f in (0.05, 0.5, 0.9, 0.99):
         M, C, K = m.constant_physical(0.0, iso.gamma_from_torque(f * T_cr))
@@ -190,7 +190,7 @@ def test_rigid_limit_floquet_zone_I_matches_eq21(lab):
     def fe_rho(scale, load="follower"):
         stiff = lab.replace(youngs_modulus=lab.youngs_modulus * scale)
         r = stiff.omega0 / lab.omega0
-        m = FiniteElementShaft(stiff, elements=8, modes=4, load=load)
+        m = FiniteElementShaft(stiff.replace(load=load), elements=8, modes=4)
         return floquet(m, nu_I / r, G / r**2, liouville_tol=1e-6).spectral_radius[0]
 
     d2, d4 = abs(fe_rho(1e2) - rho_rigid), abs(fe_rho(1e4) - rho_rigid)
@@ -301,7 +301,7 @@ def test_scaling_and_interface(lab):
 
 @pytest.mark.parametrize("kw, word", [
     ({"elements": 0}, "elements"), ({"modes": 0}, "modes"), ({"modes": 10**6}, "modes"),
-    ({"beam_theory": "timoshenko"}, "beam_theory"), ({"load": "dead"}, "load"),
+    ({"beam_theory": "timoshenko"}, "beam_theory"),
     ({"root": "free"}, "root"), ({"root_torque": "x"}, "root_torque"),
     ({"end": "clamped"}, "end"), ({"speed_ratio": "bad"}, "speed_ratio"),
 ])

@@ -24,7 +24,7 @@ def test_closed_form_root_equal_stiffness(lab, nu, gamma, damping):
 
 
 @pytest.mark.parametrize("model_cls", [RigidLinear, lambda c: FlexibleLinear(c, 3),
-                                       lambda c: FlexibleLinear(c, 3, torque_form="paper")])
+                                       lambda c: FlexibleLinear(c.with_idealization(torque_form="paper", load="follower"), 3)])
 @pytest.mark.parametrize("case_name", ["lab", "automotive"])
 def test_zero_damping_is_unstable_everywhere(model_cls, case_name, request):
     case = request.getfixturevalue(case_name).replace(cx=0.0, cy=0.0)
@@ -43,7 +43,7 @@ def test_conservative_at_zero_torque_is_not_flagged(lab):
 
 
 @pytest.mark.parametrize("model_cls", [RigidLinear,
-                                       lambda c: FlexibleLinear(c, 3, torque_form="paper")])
+                                       lambda c: FlexibleLinear(c.with_idealization(torque_form="paper", load="follower"), 3)])
 def test_lab_boundary_outside_practical_box(lab, model_cls):
     """Figs 3-4: the light damping puts flutter outside nu <= 2, Gamma <= 0.0021 -- for the
     rigid model and for eq 31 as printed (docs/torque.md)."""

@@ -41,7 +41,7 @@ def test_paper_frequencies_within_one_percent(case_name, lab, automotive):
     rigid = natural_frequencies(RigidLinear(case)).nu_n
     # the paper's model as printed (its Appendix A rotary form; the weak Rayleigh form of
     # the consistent model is 0.6 % lower for the automotive tube, README)
-    flex = natural_frequencies(FlexibleLinear(case, 3, torque_form="paper")).nu_n
+    flex = natural_frequencies(FlexibleLinear(case.with_idealization(torque_form="paper", load="follower"), 3)).nu_n
     assert rigid[:2] == pytest.approx(ref[:2], rel=0.01)
     assert flex[2:4] == pytest.approx(ref[2:4], rel=0.01)
     assert flex[0] == pytest.approx(ref[0], rel=0.01)

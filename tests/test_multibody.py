@@ -38,16 +38,16 @@ def test_geometry_speed_ratio_is_the_exact_hooke_formula(lab):
         assert nominal_speed_ratio(tau, a, d) == pytest.approx(p2_exact(tau, a, d), abs=1e-14)
 
 
-def test_driven_spin_matches_exact_hooke_joint_ratio(lab):
+def test_driven_spin_matches_exact_hooke_joint_ratio(mb_lab):
     # 1024 steps per revolution, tight Newton: the generalized-alpha velocity error (second
     # order; 6.8e-6 at 256, 4.6e-7 at 1024 measured) is below the issue's 1e-6.
-    assert _spin_error(lab, p2_exact) <= 1e-6
+    assert _spin_error(mb_lab, p2_exact) <= 1e-6
 
 
-def test_driven_spin_against_eq6_is_order_angle_4_and_erratum(lab):
+def test_driven_spin_against_eq6_is_order_angle_4_and_erratum(mb_lab):
     """The corrected second-order ratio misses the spin by O(angle^4); eq 6 as printed by
     O(angle^2) (its mean is 1 - (a0^2 + d0^2)/2, the erratum in kinematics.py)."""
-    small, large = (lab.replace(alpha0=math.radians(a), delta0=math.radians(a)) for a in (6, 12))
+    small, large = (mb_lab.replace(alpha0=math.radians(a), delta0=math.radians(a)) for a in (6, 12))
     e2 = [_spin_error(c, p2_second_order, steps=1024) for c in (small, large)]
     e6 = [_spin_error(c, p2_paper, steps=1024) for c in (small, large)]
     assert 12.0 < e2[1] / e2[0] < 20.0  # doubling the angle: x 16
@@ -56,8 +56,8 @@ def test_driven_spin_against_eq6_is_order_angle_4_and_erratum(lab):
 
 
 @pytest.mark.parametrize("name", ["exudyn-rigid", "exudyn-beam"])
-def test_straight_unloaded_shaft_stays_on_its_axis(lab, name):
-    case = lab.replace(alpha0=0.0, delta0=0.0)
+def test_straight_unloaded_shaft_stays_on_its_axis(mb_lab, name):
+    case = mb_lab.replace(alpha0=0.0, delta0=0.0)
     m = make_model(name, case, elements=8 if name == "exudyn-beam" else None)
     r = simulate(m, 0.067, 0.0, 3)
     # the beam's Newton residual floor (1e-7 N) allows ~1e-12 m and a spin error of 2e-8
@@ -66,7 +66,7 @@ def test_straight_unloaded_shaft_stays_on_its_axis(lab, name):
 
 
 @pytest.mark.parametrize("name", ["exudyn-rigid", "exudyn-beam"])
-def test_straight_loaded_quiet_shaft_keeps_exact_spin(lab, name):
+def test_straight_loaded_quiet_shaft_keeps_exact_spin(mb_lab, name):
     """Straight joint under load (Gamma = 0.0008) from a 2e-8 rad start, default settings,
     every step sampled over 6 revolutions (past the odd revolutions where a rotation-vector
     node meets its 2 pi singularity). The Hooke ratio of a straight joint is exactly 1.
@@ -74,7 +74,7 @@ def test_straight_loaded_quiet_shaft_keeps_exact_spin(lab, name):
     cross gave a 5e-6 kick at revolution 3 with full Newton), lateral within 2e-7 m (start
     9e-9 m; measured below 2e-8 m; the rotation-vector rigid shaft jumped to 5e-4 m at
     revolution 5, and so did the beam at revolution 3 with modified Newton)."""
-    case = lab.replace(alpha0=0.0, delta0=0.0)
+    case = mb_lab.replace(alpha0=0.0, delta0=0.0)
     m = make_model(name, case, elements=16 if name == "exudyn-beam" else None)
     steps = default_settings(m, 0.0669).steps_per_rev
     st = default_settings(m, 0.0669, samples_per_rev=steps)
@@ -84,13 +84,13 @@ def test_straight_loaded_quiet_shaft_keeps_exact_spin(lab, name):
 
 
 @pytest.mark.parametrize("straight, gamma, start", [(False, 0.0002, 0.0), (True, 0.0008, 2e-8)])
-def test_beam_default_newton_matches_full_newton(lab, straight, gamma, start):
+def test_beam_default_newton_matches_full_newton(mb_lab, straight, gamma, start):
     """The beam's default (modified Newton, one Jacobian per step) against full Newton:
     at forced resonance (angled joint) and in a quiet loaded state (straight joint, 2e-8
     rad start), 3 revolutions, 8 elements. Tolerance 1e-6 of the peak plus 1e-12 m:
     measured 3e-8 of the peak at resonance and 1e-15 m in the quiet state (the
     rotation-vector cross made it 5e-4 m)."""
-    case = lab.replace(alpha0=0.0, delta0=0.0) if straight else lab
+    case = mb_lab.replace(alpha0=0.0, delta0=0.0) if straight else mb_lab
     m = make_model("exudyn-beam", case, elements=8)
     runs = [simulate(m, 0.0605, gamma, 3, initial=(start, 0.0),
                      settings=default_settings(m, 0.0605, **kw))
@@ -101,12 +101,12 @@ def test_beam_default_newton_matches_full_newton(lab, straight, gamma, start):
         assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b)) + 1e-12
 
 
-def test_energy_conserved_without_damping_and_torque(lab):
+def test_energy_conserved_without_damping_and_torque(mb_lab):
     """Angled joint, 1 and 2 deg perturbation, no dampers, no load: the driving constraint's
     work equals the change of mechanical energy. Tolerance 1e-5 of the energy content:
     measured 4.7e-7 at 1024 steps per revolution, 2.4e-5 at 256 (generalized-alpha's energy
     error, second order); the rotation-vector nodes gave 1.5e-5 at 1024."""
-    m = make_model("exudyn-rigid", lab.replace(cx=0.0, cy=0.0))
+    m = make_model("exudyn-rigid", mb_lab.replace(cx=0.0, cy=0.0))
     st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
     r = simulate(m, 0.0605, 0.0, 10, initial=(0.02, 0.03), settings=st)
     eb = energy_balance(m, r)
@@ -114,18 +114,18 @@ def test_energy_conserved_without_damping_and_torque(lab):
     assert eb.relative_residual() < 1e-5
 
 
-def test_power_balance_with_load_and_damping(lab):
+def test_power_balance_with_load_and_damping(mb_lab):
     """W_drive + W_load - D = Delta(KE + PE) at the forced-resonance point. Tolerance 1e-5
     of the transmitted work (measured 4.1e-6 at 256 steps, 2.6e-7 at 1024) and 1 % of the
     dissipated energy, the smallest term."""
-    m = make_model("exudyn-rigid", lab)
+    m = make_model("exudyn-rigid", mb_lab)
     st = default_settings(m, steps_per_rev=1024, samples_per_rev=1024)
     r = simulate(m, 0.0605, 0.0002, 10, initial=(0.02, 0.03), settings=st)
     eb = energy_balance(m, r)
     assert eb.relative_residual() < 1e-5
     assert abs(eb.residual[-1]) < 0.01 * eb.dissipated[-1]
     # the driving torque averages T0 (power-consistent load): within the inertial share
-    assert np.mean(r.outputs["torque"][r.revolutions > 5]) == pytest.approx(lab.torque(0.0002),
+    assert np.mean(r.outputs["torque"][r.revolutions > 5]) == pytest.approx(mb_lab.torque(0.0002),
                                                                              rel=0.03)
 
 
@@ -176,11 +176,11 @@ def test_beam_bending_frequency_converges_to_eq34(case_name, request):
     assert np.all(np.abs(richardson - 1.0) < 2e-4), richardson
 
 
-def test_beam_rayleigh_limit_matches_weak_form_reduced_model(lab, automotive):
+def test_beam_rayleigh_limit_matches_weak_form_reduced_model(mb_lab, mb_automotive):
     """With shear removed the beam is a Rayleigh beam; its first bending pair agrees with
     the reduced flexible model in the weak (consistent) rotary form to the mesh error
     (+0.14 % at 32 elements), not with the paper's strong form on the automotive shaft."""
-    for case in (lab, automotive):
+    for case in (mb_lab, mb_automotive):
         mb = natural_frequencies(make_model("exudyn-beam", case, elements=32,
                                             beam_theory="rayleigh"), n_modes=4).nu_n
         red = reduced_frequencies(FlexibleLinear(case, terms=6, rotary="consistent")).nu_n[:4]
@@ -193,9 +193,10 @@ def test_exudyn_rigid_follows_reduced_nonlinear_model(lab):
     Measured: 0.36 % (gamma) and 0.91 % (beta) at the default 1024 steps per revolution;
     0.30 % and 0.73 % at 4096, the modelling difference (the reduced model takes the spin
     and the joint moment from the undeflected joint)."""
-    m = make_model("exudyn-rigid", lab, ramp_revolutions=0.0)
+    case = lab.with_idealization(bearing="fixed-axes")  # the paper's load law in both
+    m = make_model("exudyn-rigid", case, ramp_revolutions=0.0)
     r = simulate(m, 0.04, 0.0002, 15)
-    red = reduced_simulate(RigidNonlinear(lab, bearing="fixed"), 0.04, 0.0002, 15)
+    red = reduced_simulate(RigidNonlinear(case), 0.04, 0.0002, 15)
     for k in ("gamma", "beta"):
         dev = np.max(np.abs(r.outputs[k] - red.outputs[k]))
         assert dev < 0.02 * red.peak(k), k
@@ -205,19 +206,19 @@ def test_paper_bearing_law_follows_reduced_paper_law(lab):
     """The paper's bearing law (eqs 9-12) in both models from a 5 / 3 deg start: 3 % of the
     peak (measured 1.2 % gamma, 0.53 % beta)."""
     g0, b0 = math.radians(5.0), math.radians(3.0)
-    m = make_model("exudyn-rigid", lab, bearing="paper", ramp_revolutions=0.0)
+    m = make_model("exudyn-rigid", lab, ramp_revolutions=0.0)  # the paper's laws in both
     r = simulate(m, 0.0605, 0.0002, 8, initial=(g0, b0))
-    red = reduced_simulate(RigidNonlinear(lab, bearing="paper"), 0.0605, 0.0002, 8,
+    red = reduced_simulate(RigidNonlinear(lab), 0.0605, 0.0002, 8,
                            np.array([g0, b0, 0.0, 0.0]))
     for k in ("gamma", "beta"):
         assert np.max(np.abs(r.outputs[k] - red.outputs[k])) < 0.03 * red.peak(k), k
 
 
-def test_time_step_convergence_of_reference_response(lab):
+def test_time_step_convergence_of_reference_response(mb_lab):
     """Forced-resonance response, 8 revolutions: the default step (640 per revolution here)
     lies within 0.5 % of the peak from a 4x finer run, and halving it cuts the deviation
     about 4x (second order)."""
-    m = make_model("exudyn-rigid", lab)
+    m = make_model("exudyn-rigid", mb_lab)
     n0 = default_settings(m, 0.0605).steps_per_rev
     runs = {k: simulate(m, 0.0605, 0.0002, 8, settings=default_settings(m, steps_per_rev=k * n0))
             for k in (1, 2, 4)}
@@ -228,48 +229,48 @@ def test_time_step_convergence_of_reference_response(lab):
 
 
 # ---- failures are loud ---------------------------------------------------------------------
-def test_displacement_beyond_sanity_bound_stops_the_run(lab):
-    m = make_model("exudyn-rigid", lab)
+def test_displacement_beyond_sanity_bound_stops_the_run(mb_lab):
+    m = make_model("exudyn-rigid", mb_lab)
     with pytest.raises(SolverError, match=r"laboratory, exudyn-rigid.*sanity bound.*t = "):
         simulate(m, 0.067, 0.001, 3, max_deflection=1e-4)
 
 
-def test_spin_outside_kinematic_band_stops_the_run(lab):
-    m = make_model("exudyn-rigid", lab)
+def test_spin_outside_kinematic_band_stops_the_run(mb_lab):
+    m = make_model("exudyn-rigid", mb_lab)
     with pytest.raises(SolverError, match=r"spin ratio .* outside the kinematically possible"):
         simulate(m, 0.067, 1.0, 2, max_deflection=1e3,
                  settings=default_settings(m, steps_per_rev=64))
 
 
-def test_newton_failure_is_reported_not_returned(lab):
+def test_newton_failure_is_reported_not_returned(mb_lab):
     """Exudyn's default absolute tolerance (1e-10 N) is below the beam's round-off residual
     (EA ~ 3.7e6 N): Newton fails, and the run says so (notes.md)."""
-    m = make_model("exudyn-beam", lab, elements=8)
+    m = make_model("exudyn-beam", mb_lab, elements=8)
     with pytest.raises(SolverError, match=r"exudyn-beam.*Newton iteration failed at t = "):
         simulate(m, 0.067, 0.0008, 1, settings=default_settings(m, newton_atol=1e-10,
                                                                 modified_newton=True))
 
 
-def test_bad_arguments(lab):
+def test_bad_arguments(mb_lab):
     with pytest.raises(InputError, match="elements"):
-        make_model("exudyn-beam", lab, elements=7)
+        make_model("exudyn-beam", mb_lab, elements=7)
     with pytest.raises(InputError, match="elements applies to exudyn-beam"):
-        make_model("exudyn-rigid", lab, elements=8)
-    with pytest.raises(InputError, match="bearing"):
-        make_model("exudyn-rigid", lab, bearing="soft")
+        make_model("exudyn-rigid", mb_lab, elements=8)
+    with pytest.raises(InputError, match="end must be one of"):
+        make_model("exudyn-rigid", mb_lab, end="soft")
     with pytest.raises(InputError, match="nu must be 0"):
-        natural_frequencies(make_model("exudyn-rigid", lab), nu=0.1)
-    m = make_model("exudyn-rigid", lab)
+        natural_frequencies(make_model("exudyn-rigid", mb_lab), nu=0.1)
+    m = make_model("exudyn-rigid", mb_lab)
     with pytest.raises(InputError, match="nu"):
         simulate(m, 0.0, 0.0, 1)
     with pytest.raises(InputError, match="samples_per_rev"):
         simulate(m, 0.05, 0.0, 1, settings=default_settings(m, samples_per_rev=100))
 
 
-def test_result_saves_and_plots(lab, tmp_path):
+def test_result_saves_and_plots(mb_lab, tmp_path):
     from ujoint.plotting import save
 
-    r = simulate(make_model("exudyn-beam", lab, elements=8), 0.0605, 0.0002, 2)
+    r = simulate(make_model("exudyn-beam", mb_lab, elements=8), 0.0605, 0.0002, 2)
     r.save(tmp_path / "run.npz")
     data = np.load(tmp_path / "run.npz")
     assert set(data.files) >= {"tau", "out_gamma", "out_U@0.5", "out_spin", "out_torque"}
@@ -277,16 +278,16 @@ def test_result_saves_and_plots(lab, tmp_path):
     assert (tmp_path / "run.png").stat().st_size > 1000
 
 
-def test_newton_tolerance_scales_with_a_light_machine(lab):
+def test_newton_tolerance_scales_with_a_light_machine(mb_lab):
     """1e-8 N is the laboratory's; a shaft with 1/300 of its force scale J Omega0^2 / l gets
     1/300 of it (at 1e-8 N its flutter rate came out 10x low), a heavier one keeps it."""
     from multibody.simulate import LAB_FORCE_SCALE
 
-    light = lab.replace(length=0.3, youngs_modulus=7e10, density=2700.0, outer_radius=6e-4,
+    light = mb_lab.replace(length=0.3, youngs_modulus=7e10, density=2700.0, outer_radius=6e-4,
                         area_moment_given=None, inertia_ratio_given=None, kx=0.0536, ky=0.0214)
-    assert LAB_FORCE_SCALE == pytest.approx(lab.force_scale, rel=1e-4)  # the lab's, stated
+    assert LAB_FORCE_SCALE == pytest.approx(mb_lab.force_scale, rel=1e-4)  # the laboratory's, stated
     assert light.force_scale < LAB_FORCE_SCALE / 100
     for name, base in (("exudyn-rigid", 1e-8), ("exudyn-beam", 1e-7)):
         st = default_settings(make_model(name, light))
         assert st.newton_atol == pytest.approx(base * light.force_scale / LAB_FORCE_SCALE)
-        assert default_settings(make_model(name, lab)).newton_atol == pytest.approx(base)
+        assert default_settings(make_model(name, mb_lab)).newton_atol == pytest.approx(base)

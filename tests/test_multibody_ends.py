@@ -1,4 +1,4 @@
-"""Bearing-end options of the Exudyn beam (``bearing="pinned"``, ``"cross"``) and its material
+"""End options of the Exudyn beam (``end="pinned"``, ``"cross"``) and its material
 (Kelvin-Voigt) damping.
 
 Expected values come from outside the code under test: the kinematics of a pin (the end
@@ -21,19 +21,17 @@ from ujoint.errors import InputError
 
 
 @pytest.fixture(scope="module")
-def straight(lab):
-    return lab.replace(alpha0=0.0, delta0=0.0)
+def straight(mb_lab):
+    return mb_lab.replace(alpha0=0.0, delta0=0.0)
 
 
 # ---- arguments -------------------------------------------------------------------------------
 @pytest.mark.parametrize("kwargs, name", [
-    (dict(bearing="cross", load_type="follower"), "load_type"),
-    (dict(bearing="pinned", shaft="rigid"), "bearing"),
-    (dict(bearing="cross", shaft="rigid"), "bearing"),
-    (dict(bearing="fixed", load_inertia=1e-6), "load_inertia"),
-    (dict(bearing="cross", load_inertia=-1.0), "load_inertia"),
-    (dict(bearing="soft"), "bearing"),
-    (dict(bearing="fixed", load_type="semitangential"), "load_type 'semitangential'"),
+    (dict(end="pinned", shaft="rigid"), "end"),
+    (dict(end="cross", shaft="rigid"), "end"),
+    (dict(end="bearing", load_inertia=1e-6), "load_inertia"),
+    (dict(end="cross", load_inertia=-1.0), "load_inertia"),
+    (dict(end="soft"), "end"),
 ])
 def test_bad_argument_combinations_name_the_argument(straight, kwargs, name):
     from multibody.model import ExudynModel
@@ -43,25 +41,29 @@ def test_bad_argument_combinations_name_the_argument(straight, kwargs, name):
         ExudynModel(straight, **kwargs)
 
 
+def test_cross_end_needs_the_semitangential_load(straight):
+    """The second cross realizes the semitangential load: a case with another load refuses
+    it, naming the field."""
+    with pytest.raises(InputError, match=r"idealization.load = 'follower'"):
+        make_model("exudyn-beam", straight.with_idealization(load="follower"), elements=8,
+                   end="cross")
+
+
 def test_pinned_end_refuses_a_rigid_tilt_start(straight):
-    m = make_model("exudyn-beam", straight, elements=8, bearing="pinned")
+    m = make_model("exudyn-beam", straight, elements=8, end="pinned")
     with pytest.raises(InputError, match="initial"):
         simulate(m, 0.02, 0.0, 1.0, initial=(1e-3, 0.0))
 
 
 def test_reduced_equivalent(straight):
-    def eq(**kw):
-        return make_model("exudyn-beam", straight, elements=8, **kw).reduced_equivalent()
-    assert eq() == {"end": "bearing", "load": "follower", "material_damping_ratio": 0.0}
-    assert eq(bearing="paper", load_type="axial")["end"] == "bearing"
-    assert eq(bearing="pinned") == {"end": "pinned", "load": "follower",
-                                    "material_damping_ratio": 0.0}
-    assert eq(bearing="pinned", load_type="axial")["load"] == "axial"
-    for lt in (None, "axial", "semitangential"):
-        m = make_model("exudyn-beam", straight, elements=8, bearing="cross", load_type=lt)
-        assert m.reduced_equivalent()["end"] == "pinned"
-        assert m.reduced_equivalent()["load"] == "semitangential"
-        assert m.load_type == "axial"  # on the load shaft, about its fixed axis
+    def eq(case=straight, **kw):
+        return make_model("exudyn-beam", case, elements=8, **kw).reduced_equivalent()
+    assert eq() == {"end": "bearing", "material_damping_ratio": 0.0}
+    assert eq(end="pinned") == {"end": "pinned", "material_damping_ratio": 0.0}
+    semi = straight.with_idealization(load="semitangential")
+    m = make_model("exudyn-beam", semi, elements=8, end="cross")
+    assert m.reduced_equivalent()["end"] == "pinned"
+    assert m.load_type == "axial"  # on the load shaft, about its fixed axis
     damped = straight.replace(material_damping_ratio=0.005)
     assert make_model("exudyn-beam", damped, elements=8).reduced_equivalent()[
         "material_damping_ratio"] == 0.005
@@ -71,8 +73,9 @@ def test_reduced_equivalent(straight):
 def test_pinned_ends_have_no_bearing_pair(straight):
     """Pinned at both ends: the first lateral pair is a bending pair (order 1), near the
     pinned-pinned value nu_n = 1 (X2 = 1 / pi^4); 2-node elements are ~2 % stiff at 8."""
-    for bearing in ("pinned", "cross"):
-        md = lateral_modes(make_model("exudyn-beam", straight, elements=8, bearing=bearing))
+    semi = straight.with_idealization(load="semitangential")
+    for end in ("pinned", "cross"):
+        md = lateral_modes(make_model("exudyn-beam", semi, elements=8, end=end))
         assert 0 not in md.pairs and md.pairs[0] == 1
         assert md.nu_n[md.pair(1)] == pytest.approx([1.0, 1.0], rel=0.03)
         assert md.nu_n[md.pair(2)] == pytest.approx([4.0, 4.0], rel=0.1)
@@ -83,7 +86,7 @@ def test_pinned_end_holds_the_end_point_under_a_tilt_start(straight):
     """Start: every node given the velocity of a rigid tilt of the shaft about O (1e-3 rad/s
     about x and y), which the pin forbids. The end point stays at (0, 0, l) to round-off,
     while mid-span moves by ~1e-6 m; loaded (follower, Gamma = 0.0008), 1 revolution."""
-    m = make_model("exudyn-beam", straight, elements=8, bearing="pinned")
+    m = make_model("exudyn-beam", straight, elements=8, end="pinned")
     b = m.build(0.0, 0.0)
     dv = np.zeros(len(b.mbs.systemData.GetODE2Coordinates()))
     w, n = 1e-3, len(b.nodes)
@@ -109,7 +112,8 @@ def test_cross_transmits_the_torque_and_keeps_the_spin(straight):
     load shaft turn at Omega (ratio 1 to 1e-8 after the ramp; during the ramp the load
     shaft lags by the rate of the torsional wind-up, measured 0.8 %), and the cross holds
     the shaft's end on the axis."""
-    m = make_model("exudyn-beam", straight, elements=8, bearing="cross")
+    m = make_model("exudyn-beam", straight.with_idealization(load="semitangential"),
+                   elements=8, end="cross")
     r = simulate(m, 0.02, 0.0008, 4.0)
     o = r.outputs
     after = r.tau / (2 * math.pi) >= 2.0 + 1e-9
@@ -123,8 +127,8 @@ def test_cross_transmits_the_torque_and_keeps_the_spin(straight):
 
 
 # ---- material damping --------------------------------------------------------------------------
-def _decay(case, bearing, nu, seconds, window, steps=None):
-    m = make_model("exudyn-beam", case, elements=8, bearing=bearing, ramp_revolutions=0.0)
+def _decay(case, end, nu, seconds, window, steps=None):
+    m = make_model("exudyn-beam", case, elements=8, end=end, ramp_revolutions=0.0)
     md = lateral_modes(m)
     n = steps or default_settings(m, nu).steps_per_rev
     st = default_settings(m, nu, steps_per_rev=n, samples_per_rev=n)
@@ -135,8 +139,8 @@ def _decay(case, bearing, nu, seconds, window, steps=None):
     return g, md.omega[md.pair(1)]
 
 
-@pytest.mark.parametrize("bearing", ["fixed", "pinned"])
-def test_material_damping_decay_at_low_speed(straight, bearing):
+@pytest.mark.parametrize("end", ["bearing", "pinned"])
+def test_material_damping_decay_at_low_speed(straight, end):
     """nu = 0.003, no torque, bearing dampers removed, zeta_m = 0.5 %: the first bending pair
     decays at (mu / 2) omega_n^2 = zeta_m omega_n^2 / Omega0 (mu = 2 zeta_m / Omega0; the
     spin's correction -+Omega / omega_n is 0.2 % and cancels in the pair's energy), omega_n
@@ -146,7 +150,7 @@ def test_material_damping_decay_at_low_speed(straight, bearing):
     for the bearing end.) Measured: fixed -3.552 against -3.635 /s, pinned -1.463 against
     -1.474 /s."""
     case = straight.replace(cx=0.0, cy=0.0, material_damping_ratio=0.005)
-    g, w = _decay(case, bearing, 0.003, 1.5, (0.1, 1.5))
+    g, w = _decay(case, end, 0.003, 1.5, (0.1, 1.5))
     expected = -0.5 * case.kelvin_voigt_time * float(np.mean(w**2))
     assert g.r2 > 0.999 and not g.roundoff
     assert g.rate_per_s == pytest.approx(expected, rel=0.05)

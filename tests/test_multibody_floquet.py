@@ -63,13 +63,13 @@ def test_misaligned_joint_settles_a_periodic_steady_motion(lab):
     assert r.settings["orbit_m"] > 1e-3  # metres: the deflection is real, not round-off
 
 
-def test_beam_bearing_pair_against_flexible(lab):
+def test_beam_bearing_pair_against_flexible(mb_lab):
     """exudyn-beam (8 elements, its two lowest lateral modes) in zone I: the bearing pair's
     growth within 5 % of the consistent flexible model's. Its displacement perturbations go
     through the Lie-group rotations of the beam nodes (a plain sum of rotation vectors
     failed Newton at 1e-6 m)."""
-    sc, g = straight(lab), growth_gamma(lab)
-    z = zone(lab, g)
+    sc, g = straight(mb_lab), growth_gamma(mb_lab)
+    z = zone(mb_lab, g)
     nu = 0.5 * (z["nu_lo"] + z["nu_hi"])
     r = period_map(make_model("exudyn-beam", sc, elements=8), nu, g, n_modes=2)
     ref = multipliers(FlexibleLinear(sc, 3), nu, g)

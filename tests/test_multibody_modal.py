@@ -17,8 +17,8 @@ from ujoint.errors import InputError
 
 
 @pytest.fixture(scope="module")
-def straight(lab):
-    return lab.replace(alpha0=0.0, delta0=0.0)
+def straight(mb_lab):
+    return mb_lab.replace(alpha0=0.0, delta0=0.0)
 
 
 @pytest.fixture(scope="module")
@@ -81,14 +81,16 @@ def test_projection_and_fit_recover_known_growth(modes8):
     assert g[1].rate_per_s == pytest.approx(1.2, abs=1e-3)
 
 
-def test_load_type_argument(straight, lab):
-    assert make_model("exudyn-beam", straight, elements=8).describe()["load_type"] == "follower"
-    m = make_model("exudyn-rigid", straight, load_type="axial")
-    assert m.describe()["load_type"] == "axial"
-    with pytest.raises(InputError, match="load_type 'semitangential' cannot"):
-        make_model("exudyn-beam", straight, elements=8, load_type="semitangential")
-    with pytest.raises(InputError, match="load_type must be one of"):
-        make_model("exudyn-rigid", straight, load_type="radial")
+def test_load_type_comes_from_the_case(straight):
+    assert make_model("exudyn-beam", straight, elements=8).describe()["load_applied"] == \
+        "follower"
+    m = make_model("exudyn-rigid", straight.with_idealization(load="axial"))
+    assert m.describe()["load_applied"] == "axial"
+    semi = make_model("exudyn-beam", straight.with_idealization(load="semitangential"),
+                      elements=8)
+    assert semi.describe()["load_applied"] == "semitangential force law"
+    with pytest.raises(InputError, match="idealization.load must be one of"):
+        straight.with_idealization(load="radial")
     with pytest.raises(InputError, match="record_nodes applies to exudyn-beam only"):
         simulate(m, 0.02, 0.0, 1, record_nodes=True)
 
@@ -101,7 +103,7 @@ def test_axial_and_follower_torque_differ_only_under_torque(straight, modes8):
     kick = modes8.kick({("pair", 1): 1e-6})
     runs = {}
     for load_type in ("follower", "axial"):
-        m = make_model("exudyn-beam", straight, elements=8, load_type=load_type)
+        m = make_model("exudyn-beam", straight.with_idealization(load=load_type), elements=8)
         for gamma in (0.0, 0.0008):
             runs[load_type, gamma] = simulate(m, 0.02, gamma, 3, initial=(1e-3, 0.0),
                                               record_nodes=True, initial_velocity=kick)

@@ -33,12 +33,12 @@ def complex_step_jacobian(f, tau, x, h=1e-30):
     return J
 
 
-@pytest.mark.parametrize("bearing", ["paper", "fixed"])
+@pytest.mark.parametrize("bearing", ["moving-axes", "fixed-axes"])
 @pytest.mark.parametrize("tau", [0.0, 0.3, 1.1, 2.0, 2.9])
 def test_nonlinear_jacobian_at_origin_is_eq21(lab, bearing, tau):
-    case = lab.replace(alpha0=0.0, delta0=0.0)
+    case = lab.replace(alpha0=0.0, delta0=0.0).with_idealization(bearing=bearing)
     nu, gamma = 0.37, 0.0011
-    f = RigidNonlinear(case, bearing=bearing).rhs(nu, gamma)
+    f = RigidNonlinear(case).rhs(nu, gamma)
     J = complex_step_jacobian(f, tau, np.zeros(4))
     A, _ = eq21(case, nu, gamma, tau)
     assert np.max(np.abs(J - A)) <= 1e-8 * np.max(np.abs(A))

@@ -101,7 +101,7 @@ def test_rigid_and_flexible_principal_zones_agree(lab):
         er = [iv for iv in name_zones(lab, zones(RigidLinear(lab), 0.0008, lo, hi,
                                                  n_scan=201).intervals)
               if iv["paper_name"] == name]
-        ef = [iv for iv in name_zones(lab, zones(FlexibleLinear(lab, 2, torque_form="paper"),
+        ef = [iv for iv in name_zones(lab, zones(FlexibleLinear(lab.with_idealization(torque_form="paper", load="follower"), 2),
                                                  0.0008, lo, hi, n_scan=201).intervals)
               if iv["paper_name"] == name]
         assert len(er) == len(ef) == 1

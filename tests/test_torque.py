@@ -32,7 +32,7 @@ def test_consistent_follower_is_eq31_with_reversed_beta(lab):
     eq 31): the identity of docs/torque.md, to quadrature accuracy."""
     for n in (1, 3, 6):
         cons = FlexibleLinear(lab, n, rotary="paper").coefficients(1.0, 1.0)
-        paper = FlexibleLinear(lab, n, torque_form="paper").coefficients(1.0, 1.0)
+        paper = FlexibleLinear(lab.with_idealization(torque_form="paper", load="follower"), n).coefficients(1.0, 1.0)
         assert np.max(np.abs(cons.Kp + paper.Kp)) < 1e-10 * np.max(np.abs(paper.Kp))
         for name in ("M", "C0", "Cp", "K0", "Ks", "Kc", "f0", "fs", "fc"):
             assert np.array_equal(getattr(cons, name), getattr(paper, name)), name
@@ -52,7 +52,7 @@ def test_one_function_circulatory_coupling(lab, form):
     (Gamma1 / 2) (2 phi'(0)^2 - phi'(1)^2) (as printed)."""
     case = _straight(lab.replace(ky=lab.kx))
     n = 3
-    model = FlexibleLinear(case, n, torque_form=form)
+    model = FlexibleLinear(case.with_idealization(torque_form=form), n)
     M, C, K = model.coefficients(1.0, 1.0).constant()
     K0 = model.coefficients(1.0, 0.0).constant()[2]
     T = (K - K0)  # per unit Gamma
@@ -75,7 +75,7 @@ def test_bending_pair_growth_both_forms(lab):
     printed (today's reduced model). The paper form must reproduce the old numbers."""
     case = _straight(lab)
     cons = multipliers(FlexibleLinear(case, 3), 0.003, 0.0008, liouville_tol=None)
-    paper = multipliers(FlexibleLinear(case, 3, torque_form="paper"), 0.003, 0.0008,
+    paper = multipliers(FlexibleLinear(case.with_idealization(torque_form="paper", load="follower"), 3), 0.003, 0.0008,
                         liouville_tol=None)
     # at-rest modes 0.0665, 0.1195 (bearing), 1.5640, 1.5683 (first bending pair), ...
     g_cons = max(cons.of_mode(2), cons.of_mode(3))
@@ -83,7 +83,7 @@ def test_bending_pair_growth_both_forms(lab):
     assert g_cons == pytest.approx(1.188, rel=0.01)
     assert g_paper == pytest.approx(0.0069, rel=0.02)  # the issue's "as built 0.007"
     undamped = _straight(lab.replace(cx=0.0, cy=0.0))
-    p0 = multipliers(FlexibleLinear(undamped, 3, torque_form="paper"), 0.02, 0.0008)
+    p0 = multipliers(FlexibleLinear(undamped.with_idealization(torque_form="paper", load="follower"), 3), 0.02, 0.0008)
     assert max(p0.of_mode(2), p0.of_mode(3)) == pytest.approx(0.006, rel=0.15)  # README value
 
 
@@ -93,7 +93,7 @@ def test_rigid_load_types_closed_form(lab, load, share, damping):
     """Section 5's root with Gamma -> (2 f - 1) Gamma (docs/torque.md, rigid limit)."""
     c = lab.replace(kx=lab.ky, cx=damping * lab.cy, cy=damping * lab.cy)
     nu, gamma = 0.5, 1e-3
-    lam = flutter_eigenvalues(RigidLinear(c, load=load), nu, gamma)
+    lam = flutter_eigenvalues(RigidLinear(c.replace(load=load)), nu, gamma)
     K, C, eta, G = c.Ky_t, c.Cy_t, c.eta, (2 * share - 1) * gamma
     ref = (-C + eta * nu * 1j + np.sqrt((C**2 - nu**2 * eta**2 - 4 * K)
                                         + (4 * G - 2 * C * nu * eta) * 1j)) / (2 * nu)
@@ -106,9 +106,9 @@ def test_semitangential_load_removes_rigid_flutter(lab):
     c = lab.replace(cx=0.0, cy=0.0)
     for nu in (0.02, 0.5, 2.0):
         for gamma in (1e-4, 1e-3):
-            assert growth_margin(RigidLinear(c, load="follower"), nu, gamma) > 0
-            assert growth_margin(RigidLinear(c, load="axial"), nu, gamma) > 0
-            lam = flutter_eigenvalues(RigidLinear(c, load="semitangential"), nu, gamma)
+            assert growth_margin(RigidLinear(c.replace(load="follower")), nu, gamma) > 0
+            assert growth_margin(RigidLinear(c.replace(load="axial")), nu, gamma) > 0
+            lam = flutter_eigenvalues(RigidLinear(c.replace(load="semitangential")), nu, gamma)
             assert np.max(np.abs(lam.real)) < 1e-12 * np.max(np.abs(lam))
 
 
@@ -120,10 +120,10 @@ def test_stiff_flexible_shaft_tends_to_rigid_for_every_load(lab, load):
     def rates(s):
         case = lab.replace(youngs_modulus=s * lab.youngs_modulus, cx=0.0, cy=0.0)
         nu, g = 0.05 / math.sqrt(s), 0.0008 / s
-        lr = flutter_eigenvalues(RigidLinear(case, load=load), nu, g)
+        lr = flutter_eigenvalues(RigidLinear(case.replace(load=load)), nu, g)
         # the weak rotary form keeps the rigid-body gyroscopic term eta of eq 21, which the
         # undamped rigid flutter needs (flexible.py docstring)
-        lf = flutter_eigenvalues(FlexibleLinear(case, 1, load=load, rotary="consistent"), nu, g)
+        lf = flutter_eigenvalues(FlexibleLinear(case.replace(load=load), 1, rotary="consistent"), nu, g)
         lr, lf = lr[np.argsort(lr.imag)], lf[np.argsort(lf.imag)]
         return lr, np.max(np.abs(lf.real - lr.real)), np.max(np.abs(lf - lr))
 
@@ -137,11 +137,11 @@ def test_stiff_flexible_shaft_tends_to_rigid_for_every_load(lab, load):
 
 def test_paper_form_accepts_only_the_follower_load(lab):
     with pytest.raises(InputError, match="consistent"):
-        FlexibleLinear(lab, 2, torque_form="paper", load="axial")
-    with pytest.raises(InputError, match="load"):
-        FlexibleLinear(lab, 2, load="sideways")
-    with pytest.raises(InputError, match="torque_form"):
-        FlexibleLinear(lab, 2, torque_form="printed")
+        FlexibleLinear(lab.replace(torque_form="paper", load="axial"), 2)
+    with pytest.raises(InputError, match="idealization.load must be one of"):
+        lab.with_idealization(load="sideways")
+    with pytest.raises(InputError, match="idealization.torque_form must be one of"):
+        lab.with_idealization(torque_form="printed")
 
 
 def test_case_file_sets_torque_form_and_load(tmp_path):
@@ -150,12 +150,18 @@ def test_case_file_sets_torque_form_and_load(tmp_path):
     from ujoint.cases import load_case
     from ujoint.errors import CaseError
 
-    text = resources.files("ujoint.data").joinpath("lab.toml").read_text()
+    full = resources.files("ujoint.data").joinpath("lab.toml").read_text()
     p = tmp_path / "c.toml"
+    # the legacy [torque] table sets what [idealization] leaves unstated
+    text = full.replace('load = "follower"\n', "", 1)
     p.write_text(text + '\n[torque]\nform = "paper"\nload = "follower"\n')
     c = load_case(p)
     assert (c.torque_form, c.load) == ("paper", "follower")
     assert FlexibleLinear(c, 2).torque_form == "paper"
+    # one source of truth: a field stated in both tables is refused
+    p.write_text(full + '\n[torque]\nload = "follower"\n')
+    with pytest.raises(CaseError, match=r"torque\.load.*also set by idealization\.load"):
+        load_case(p)
     p.write_text(text + '\n[torque]\nload = "sideways"\n')
     with pytest.raises(CaseError, match=r"torque\.load"):
         load_case(p)

@@ -80,14 +80,47 @@ _TOP = ("name", "description")
 # such a case is compared with the paper's printed numbers (comparisons/paper.py holds them).
 # Its ``name`` is free text and never decides that.
 REFERENCES = ("mazzei1999-laboratory", "mazzei1999-automotive")
-# Optional [torque] table: how the transmitted torque loads the flexible shaft
-# (docs/torque.md). Strings, so they are checked apart from the numeric schema.
-TORQUE_FORMS = ("consistent", "paper")
+# ---- the idealization: the machine every model of a comparison must share ------------------
+# (docs/idealization.md). Declared once, in the case's optional [idealization] table; every
+# model reads it from the case and implements each value or refuses it, naming itself and
+# the field (ujoint.idealization).
+#
+# driver: how the driving shaft turns. "constant-speed": at Omega exactly (the paper).
+DRIVERS = ("constant-speed",)
+# load_law: the load torque T_L at the bearing end. "driving-torque": whatever keeps the
+# driving torque at the constant T0 while the driver holds its speed (eq 18, the paper's:
+# the load absorbs the driven shaft's spin inertia); "nominal-power": T0 / p2(Omega t) with
+# the speed ratio of the undeflected joint; "constant": T0; "measured-power": T0 Omega /
+# omega with omega the shaft's measured spin.
+LOAD_LAWS = ("driving-torque", "nominal-power", "constant", "measured-power")
+# load (direction of the load torque): along the shaft's deformed end tangent, along the
+# fixed undeflected axis, or half-way (the mean moment of a second Hooke joint or a coupling,
+# conservative): what defines each type (docs/torque.md) is the lateral part of the end
+# torque as a multiple of the follower's ``T t_perp``
 LOAD_TYPES = ("follower", "axial", "semitangential")
-# what defines each type (docs/torque.md): the lateral part of the end torque as a multiple
-# of the follower's ``T t_perp`` (along the deformed tangent; half of it; none)
 LOAD_TANGENT_SHARE = {"follower": 1.0, "semitangential": 0.5, "axial": 0.0}
-_TORQUE_KEYS = {"form": TORQUE_FORMS, "load": LOAD_TYPES}
+# bearing: the law of the bearing's spring-dampers. "moving-axes": eqs 9-12, forces along the
+# moving axes of the shaft's Euler angles; "fixed-axes": along the fixed lateral axes on the
+# bearing end's displacement (a physical bearing). Both linearize to eq 21.
+BEARING_LAWS = ("moving-axes", "fixed-axes")
+# torsion of the driven shaft: "rigid" (the paper: torsion neglected) or "elastic" (GJ of the
+# section, polar inertia along the shaft); it matters where a tilt of the shaft's root spins it
+# (an angled joint) and the load does not absorb that spin (every law but driving-torque)
+TORSIONS = ("rigid", "elastic")
+# torque_form: the span torque of the flexible shaft, "consistent" (docs/torque.md) or
+# "paper" (eqs 23-24 as printed, for the reproduction)
+TORQUE_FORMS = ("consistent", "paper")
+IDEALIZATION_FIELDS = {"driver": DRIVERS, "load_law": LOAD_LAWS, "load": LOAD_TYPES,
+                       "bearing": BEARING_LAWS, "torsion": TORSIONS,
+                       "torque_form": TORQUE_FORMS}
+# a case that does not state a field gets (docs/idealization.md, "Defaults"): a driver held
+# at speed, a load torque that does not follow the joint's 2 Omega fluctuation, leaving through
+# a second joint or a coupling (semitangential), physical bearings, an elastic shaft
+DEFAULT_IDEALIZATION = {"driver": "constant-speed", "load_law": "constant",
+                        "load": "semitangential", "bearing": "fixed-axes",
+                        "torsion": "elastic", "torque_form": "consistent"}
+# the legacy [torque] table's keys and the fields they set
+_LEGACY_TORQUE_KEYS = {"form": "torque_form", "load": "load"}
 
 _POSITIVE = {
     "shaft.length",
@@ -150,8 +183,12 @@ class Case:
     inertia_ratio_given: float | None = None
     poisson_ratio: float = 0.3
     material_damping_ratio: float = 0.0
-    torque_form: str = "consistent"
-    load: str = "follower"
+    torque_form: str = DEFAULT_IDEALIZATION["torque_form"]
+    load: str = DEFAULT_IDEALIZATION["load"]
+    driver: str = DEFAULT_IDEALIZATION["driver"]
+    load_law: str = DEFAULT_IDEALIZATION["load_law"]
+    bearing_law: str = DEFAULT_IDEALIZATION["bearing"]
+    torsion: str = DEFAULT_IDEALIZATION["torsion"]
     reference: str | None = None  # one of REFERENCES: this case is that machine of the paper
     source: str = field(default="<memory>", compare=False)
 
@@ -330,6 +367,37 @@ class Case:
         """A copy with some fields changed (SI units, angles in radians)."""
         return dataclasses.replace(self, **changes)
 
+    # ---- the idealization ---------------------------------------------------------------
+    @property
+    def idealization(self) -> "Idealization":
+        """The machine's idealization (driver, load law and direction, bearing law, torsion,
+        torque form, material damping): what every model of a comparison must share."""
+        return Idealization(driver=self.driver, load_law=self.load_law, load=self.load,
+                            bearing=self.bearing_law, torsion=self.torsion,
+                            torque_form=self.torque_form,
+                            material_damping_ratio=self.material_damping_ratio)
+
+    def with_idealization(self, **changes) -> "Case":
+        """A copy with idealization fields changed (names as in the [idealization] table:
+        driver, load_law, load, bearing, torsion, torque_form, material_damping_ratio);
+        an unknown field or value is an :class:`InputError` naming it."""
+        out = {}
+        for key, value in changes.items():
+            if key == "material_damping_ratio":
+                if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                    raise InputError(f"material_damping_ratio must be finite and >= 0, got "
+                                     f"{value!r}")
+                out[key] = float(value)
+                continue
+            if key not in IDEALIZATION_FIELDS:
+                raise InputError(f"unknown idealization field {key!r}; choose from "
+                                 f"{', '.join(IDEALIZATION_FIELDS)}, material_damping_ratio")
+            if value not in IDEALIZATION_FIELDS[key]:
+                raise InputError(f"idealization.{key} must be one of "
+                                 f"{', '.join(IDEALIZATION_FIELDS[key])}, got {value!r}")
+            out[_CASE_FIELD.get(key, key)] = value
+        return self.replace(**out)
+
     def groups(self) -> dict[str, float]:
         """Every derived quantity, for reports and --json output."""
         return {
@@ -352,6 +420,35 @@ class Case:
             "torque_per_gamma_N_m": self.torque(1.0),
             "gamma1_per_gamma": self.gamma1(1.0),
         }
+
+
+# idealization field -> Case attribute (where the names differ)
+_CASE_FIELD = {"bearing": "bearing_law"}
+
+
+@dataclass(frozen=True)
+class Idealization:
+    """The idealized machine of a case (see :data:`IDEALIZATION_FIELDS`). Two models compare
+    like with like only when they run the same one (:mod:`ujoint.idealization`)."""
+
+    driver: str
+    load_law: str
+    load: str
+    bearing: str
+    torsion: str
+    torque_form: str
+    material_damping_ratio: float
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def describe(self) -> str:
+        """One line a report opens with."""
+        zeta = self.material_damping_ratio
+        return (f"driver {self.driver}; load law {self.load_law}, {self.load} load; "
+                f"bearing {self.bearing}; torsion {self.torsion}; span torque "
+                f"{self.torque_form}; material damping "
+                + (f"{100 * zeta:g} %" if zeta else "none"))
 
 
 def builtin_names() -> list[str]:
@@ -392,16 +489,10 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         raise CaseError(f"{source}: field '{fieldname}': {why}")
 
     for key in doc:
-        if key not in _TOP and key not in _SCHEMA and key not in ("torque", "reference"):
+        if key not in _TOP and key not in _SCHEMA and key not in ("torque", "reference",
+                                                                   "idealization"):
             fail(key, "unknown key")
-    torque = doc.get("torque", {})
-    if not isinstance(torque, dict):
-        fail("torque", "must be a table")
-    for key, value in torque.items():
-        if key not in _TORQUE_KEYS:
-            fail(f"torque.{key}", "unknown key")
-        if value not in _TORQUE_KEYS[key]:
-            fail(f"torque.{key}", f"must be one of {', '.join(_TORQUE_KEYS[key])}, got {value!r}")
+    ideal = _parse_idealization(doc, fail)
     for key in _TOP:
         if key not in doc:
             fail(key, "missing")
@@ -471,8 +562,12 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         inertia_ratio_given=values.get("shaft.inertia_ratio"),
         poisson_ratio=values.get("shaft.poisson_ratio", 0.3),
         material_damping_ratio=values.get("shaft.material_damping_ratio", 0.0),
-        torque_form=torque.get("form", "consistent"),
-        load=torque.get("load", "follower"),
+        torque_form=ideal["torque_form"],
+        load=ideal["load"],
+        driver=ideal["driver"],
+        load_law=ideal["load_law"],
+        bearing_law=ideal["bearing"],
+        torsion=ideal["torsion"],
         reference=reference,
         kx=values["bearing.kx"],
         ky=values["bearing.ky"],
@@ -490,6 +585,35 @@ def parse_case(text: str, source: str = "<string>") -> Case:
     for fieldname, why in stated_warnings:
         warnings.warn(f"{source}: field '{fieldname}': {why}", CaseWarning, stacklevel=2)
     return case
+
+
+def _parse_idealization(doc, fail) -> dict:
+    """The idealization fields of a case document: the [idealization] table, the legacy
+    [torque] table (form, load) for what it sets, :data:`DEFAULT_IDEALIZATION` for the rest.
+    A field set in both tables is refused (one source of truth)."""
+    out = dict(DEFAULT_IDEALIZATION)
+    seen = {}
+    for table, names in (("idealization", {k: k for k in IDEALIZATION_FIELDS}),
+                         ("torque", _LEGACY_TORQUE_KEYS)):
+        t = doc.get(table, {})
+        if not isinstance(t, dict):
+            fail(table, "must be a table")
+        for key, value in t.items():
+            if key not in names:
+                fail(f"{table}.{key}", "unknown key; choose from " + ", ".join(names))
+            name = names[key]
+            choices = IDEALIZATION_FIELDS[name]
+            if value not in choices:
+                fail(f"{table}.{key}", f"must be one of {', '.join(choices)}, got {value!r}")
+            if name in seen:
+                fail(f"{table}.{key}", f"is also set by {seen[name]}: state it once, in "
+                     "[idealization]")
+            seen[name] = f"{table}.{key}"
+            out[name] = value
+    if out["torque_form"] == "paper" and out["load"] != "follower":
+        fail("idealization.torque_form", "'paper' (eqs 23-24 as printed) is the paper's "
+             f"follower-load model only, not load {out['load']!r}")
+    return out
 
 
 def _check_plausible(dotted, value, fail):

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import (JOINT_LIMIT_DEG, LOAD_TYPES, TORQUE_FORMS, builtin_names, joint_angle_ok,
-                    load_case)
+from .cases import (BEARING_LAWS, DRIVERS, JOINT_LIMIT_DEG, LOAD_LAWS, LOAD_TYPES, TORQUE_FORMS,
+                    TORSIONS, builtin_names, joint_angle_ok, load_case)
 
 # reduced_models.stability.METHODS, spelled out so that a command does not pay the engines'
 # import (1.2 s) before parsing; tests/test_cli.py pins the two equal
@@ -28,7 +28,8 @@ from .errors import InputError, UjointError
 
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
+        # no abbreviations: a flag that was renamed must not be read as a prefix of another
+        super().__init__(*args, **{"allow_abbrev": False, **kwargs})
         # a value like -1:0.002:5 (a range from a negative number) is a value, not a flag:
         # it then gets the range's own error instead of "expected one argument"
         self._negative_number_matcher = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.eE+-]*[:,]")
@@ -137,27 +138,35 @@ def _case(args):
         case = case.replace(alpha0=math.radians(a), delta0=math.radians(d))
     if getattr(args, "damping_ratio", None) is not None:
         case = case.with_damping_ratio(args.damping_ratio)
-    if getattr(args, "torque_form", None) is not None:
-        case = case.replace(torque_form=args.torque_form)
-    if getattr(args, "load_type", None) is not None:
-        case = case.replace(load=args.load_type)
-    if getattr(args, "material_damping", None) is not None:
-        case = case.replace(material_damping_ratio=args.material_damping)
+    changes = {field: getattr(args, dest) for dest, field in _IDEALIZATION_FLAGS.items()
+               if getattr(args, dest, None) is not None}
+    if changes:
+        case = case.with_idealization(**changes)
+        if case.torque_form == "paper" and case.load != "follower":
+            raise InputError(f"--torque-form paper (eqs 23-24 as printed) is the paper's "
+                             f"follower-load model only, not load {case.load!r}; use "
+                             "--torque-form consistent")
     return case
+
+
+# the idealization flags (every command with --model): argparse dest -> case field
+_IDEALIZATION_FLAGS = {"driver": "driver", "load_law": "load_law", "load_type": "load",
+                       "bearing_law": "bearing", "torsion": "torsion",
+                       "torque_form": "torque_form", "material_damping": "material_damping_ratio"}
 
 
 from multibody.model import MODEL_NAMES as EXUDYN_MODELS  # noqa: E402 (cheap: no Exudyn yet)
 LINEAR_MODELS = ("rigid", "flexible", "fe")
+# non-linear reduced models whose multipliers come from their periodic steady motion
+ORBIT_MODELS = ("rigid-nonlinear", "rigid-exact")
 
 
 # model flags and the models they apply to (anything else refuses them)
 _MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"),
                 "modes": (("fe", "exudyn-beam"), "fe and exudyn-beam (floquet, zones)"),
                 "terms": (("flexible",), "flexible (Galerkin terms per plane)"),
-                "bearing": (("rigid-nonlinear",) + EXUDYN_MODELS,
-                            "rigid-nonlinear and the Exudyn models"),
+                "end": (("fe", "exudyn-beam"), "fe and exudyn-beam"),
                 "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
-                "load": (EXUDYN_MODELS, "the Exudyn models"),
                 # case overrides that only some models read: elsewhere they would do nothing
                 "torque_form": (("flexible",), "flexible (the span torque of eqs 23-24; the "
                                 "other shafts' torque follows from their own physics)"),
@@ -179,19 +188,16 @@ def _model(args, case, allowed):
     if args.model in EXUDYN_MODELS:
         from multibody import make_model as make_multibody
 
-        options = {k: getattr(args, k) for k in ("bearing", "load", "beam_theory")
+        options = {k: getattr(args, k) for k in ("end", "beam_theory")
                    if getattr(args, k, None) is not None}
         return make_multibody(args.model, case, elements=args.elements, **options)
     from reduced_models import make_model
 
     if args.model == "fe":
-        options = {k: getattr(args, k) for k in ("elements", "modes")
+        options = {k: getattr(args, k) for k in ("elements", "modes", "end")
                    if getattr(args, k, None) is not None}
         return make_model("fe", case, **options)
-    options = {}
-    if getattr(args, "bearing", None) and args.model == "rigid-nonlinear":
-        options["bearing"] = args.bearing
-    return make_model(args.model, case, terms=3 if args.terms is None else args.terms, **options)
+    return make_model(args.model, case, terms=3 if args.terms is None else args.terms)
 
 
 # ---------------------------------------------------------------------------------------
@@ -270,7 +276,8 @@ def cmd_simulate(args):
     from reduced_models.response import simulate
 
     case = _case(args)
-    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "flexible") + EXUDYN_MODELS)
+    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "rigid-exact", "flexible")
+                   + EXUDYN_MODELS)
     if args.model in EXUDYN_MODELS:
         _finish_simulate(args, case, _simulate_multibody(args, model))
         return
@@ -282,6 +289,8 @@ def cmd_simulate(args):
         g0, b0 = np.radians(args.initial_deg)
         if args.model == "flexible":  # rigid-like start: first function in each plane
             x0[0], x0[model.terms] = b0, -g0
+        elif args.model == "rigid-exact":  # joint angles of that bearing-end position
+            x0 = model.from_bearing_angles(g0, b0)
         else:
             x0[0], x0[1] = g0, b0
     stations = tuple(args.stations) if args.stations else (0.5, 1.0)
@@ -317,11 +326,19 @@ def _multibody_floquet_options(args):
 
 def cmd_floquet(args):
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
+    model = _model(args, case, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS)
     if args.model in EXUDYN_MODELS:
         from multibody.floquet import period_map
 
         r = period_map(model, args.nu, args.gamma, **_multibody_floquet_options(args))
+    elif args.model in ORBIT_MODELS:
+        from reduced_models.orbit import orbit_multipliers
+
+        if args.method != "monodromy":
+            raise InputError(f"--method {args.method} applies to the linear models; "
+                             f"{args.model}'s multipliers come from its period map about its "
+                             "steady motion (shooting)")
+        r = orbit_multipliers(model, args.nu, args.gamma)
     else:
         from reduced_models.multipliers import multipliers
 
@@ -329,11 +346,17 @@ def cmd_floquet(args):
                         method="hill" if args.method == "hill" else "dop853")
     d = r.to_dict()
     # the rigid spans have no torque form; the beam's torque is the physics itself
-    form = None if args.model in ("rigid",) + EXUDYN_MODELS else case.torque_form
-    payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form}
-    lines = [f"{case.name}, {args.model} ({f'{form} torque, ' if form else ''}{case.load} load), "
-             f"nu = {args.nu:g}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
-             f"spectral radius {r.spectral_radius:.8f} (error estimate {r.error_estimate:.1e})"]
+    form = None if args.model in ("rigid",) + ORBIT_MODELS + EXUDYN_MODELS else case.torque_form
+    payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form,
+               "idealization": case.idealization.as_dict()}
+    lines = [f"{case.name}, {args.model}, nu = {args.nu:g}, Gamma = {args.gamma:g} "
+             f"({case.torque(args.gamma):.4g} N m): spectral radius {r.spectral_radius:.8f} "
+             f"(error estimate {r.error_estimate:.1e})",
+             f"  idealization: {case.idealization.describe()}"]
+    if args.model in ORBIT_MODELS:
+        st = r.settings
+        lines.append(f"  steady motion: largest bearing-end angle {st['orbit_deg']:.4g} deg, "
+                     f"period residual {st['periodicity']:.1e}, {st['newton_steps']} Newton steps")
     if args.model in EXUDYN_MODELS:
         st = r.settings
         lines.append(f"  {st['runs']} runs of one period, {st['steps_per_rev']} steps/rev, "
@@ -480,14 +503,24 @@ def build_parser():
                                      "inertia (euler-bernoulli); default timoshenko")
         sp.add_argument("--joint-deg", type=_pair, metavar="ALPHA0,DELTA0",
                         help="override the case's joint angles (degrees)")
-        sp.add_argument("--torque-form", choices=TORQUE_FORMS,
-                        help="span torque of the flexible models: consistent (default) or "
-                             "paper (eqs 23-24 as printed); docs/torque.md")
-        sp.add_argument("--load-type", choices=LOAD_TYPES,
-                        help="load torque at the bearing end: follower (default), axial, "
-                             "semitangential")
-        sp.add_argument("--material-damping", type=_non_negative("material damping"),
-                        help="shaft material (Kelvin-Voigt) damping ratio at Omega0")
+        g = sp.add_argument_group("idealization (override the case's [idealization] table; "
+                                  "docs/idealization.md)")
+        g.add_argument("--driver", choices=DRIVERS, help="driving shaft: constant-speed")
+        g.add_argument("--load-law", choices=LOAD_LAWS,
+                       help="load torque T_L: driving-torque (eq 18: the driving torque stays "
+                            "T0), nominal-power (T0 / p2 of the undeflected joint), constant "
+                            "(T0), measured-power (T0 Omega / measured spin)")
+        g.add_argument("--load-type", choices=LOAD_TYPES,
+                       help="direction of the load torque: follower, axial, semitangential")
+        g.add_argument("--bearing-law", choices=BEARING_LAWS,
+                       help="bearing forces along the moving axes (eqs 9-12) or the fixed axes")
+        g.add_argument("--torsion", choices=TORSIONS, help="the shaft's torsion: rigid (the "
+                       "paper) or elastic")
+        g.add_argument("--torque-form", choices=TORQUE_FORMS,
+                       help="span torque of the flexible models: consistent or paper (eqs "
+                            "23-24 as printed); docs/torque.md")
+        g.add_argument("--material-damping", type=_non_negative("material damping"),
+                       help="shaft material (Kelvin-Voigt) damping ratio at Omega0")
         sp.add_argument("--damping-ratio", type=_non_negative("damping ratio"),
                         help="set bearing dampers for this damping ratio on both rigid modes")
 
@@ -535,13 +568,10 @@ def build_parser():
                     help="initial bearing-end angles in degrees (default: at rest)")
     sp.add_argument("--stations", type=_non_negative("station"), nargs="+", metavar="Z",
                     help="stations Z = z/l for U, V output (default 0.5 1)")
-    sp.add_argument("--bearing", choices=("paper", "fixed", "pinned", "cross"),
-                    help="bearing law: eqs 9-12 or fixed-axis springs (default: paper for "
-                         "rigid-nonlinear, fixed for the Exudyn models); exudyn-beam also: "
-                         "pinned (spherical joint at z = l) or cross (a second cardan cross "
-                         "to a load shaft on a fixed axis)")
-    sp.add_argument("--load", choices=("power", "constant"),
-                    help="Exudyn load torque: T0/p2 (driving torque T0, default) or T0")
+    sp.add_argument("--end", choices=("bearing", "pinned", "cross"),
+                    help="exudyn-beam and fe: the end at z = l on the bearing (default), "
+                         "pinned, or (exudyn-beam) held by a second cardan cross to a load "
+                         "shaft on a fixed axis")
     sp.add_argument("--rtol", type=_positive("rtol"), help="reduced models (default 1e-8)")
     sp.add_argument("--steps-per-rev", type=_steps, help="Exudyn models: time steps per "
                     "driving revolution (default 256)")
@@ -551,7 +581,7 @@ def build_parser():
 
     sp = sub.add_parser("floquet", help="every Floquet multiplier of one point, with its "
                         "growth and at-rest mode")
-    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "flexible")
+    common(sp, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS, "flexible")
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     method_flag(sp, ("monodromy", "hill"), "monodromy matrix (the fixed-step reference "

@@ -58,7 +58,7 @@ def compute() -> dict:
         out[f"lab first bending pair growth nu={nu}"] = (float(r), f"| {r:.4f} |")
     # Fig 15 (validate, full suite): reduced non-linear peak |gamma|, 600 revolutions
     x0 = np.radians([1.0, 1.0, 0.0, 0.0])
-    nl = simulate(RigidNonlinear(points.straight(lab), bearing="paper"), 0.067, 0.0002, 600, x0)
+    nl = simulate(RigidNonlinear(points.straight(lab)), 0.067, 0.0002, 600, x0)
     peak = math.degrees(nl.peak("gamma"))
     out["lab fig15 reduced non-linear peak deg"] = (peak, f"{peak:.3f}")
     return out
