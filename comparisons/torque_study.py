@@ -22,14 +22,19 @@ from pathlib import Path
 import numpy as np
 
 from reduced_models import FlexibleLinear
-from reduced_models.flutter import pair_flutter_boundary
+from reduced_models.flutter import follower_flutter_limit, pair_flutter_boundary, pair_flutter_gamma
 from reduced_models.multipliers import multipliers
 from reduced_models.plotting import save
 from reduced_models.stability import chart
 from ujoint.cases import LOAD_TYPES, Case
 
 TERMS = 4  # bearing pair and three bending pairs
-MATERIAL_DAMPING = (0.0, 0.0025, 0.005, 0.01)
+# the sensitivity every report shows (0, 0.1 %, 0.5 %), and 1 %
+MATERIAL_DAMPING = (0.0, 0.001, 0.005, 0.01)
+CONVERGENCE_TERMS = (2, 4, 6, 8, 12)  # the undamped onset against the number of terms
+# fractions of the first bending critical speed at which the first pair's threshold with
+# material damping is followed up to the critical speed (it keeps falling there)
+NEAR_CRITICAL = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.98, 0.99, 0.995, 0.999)
 
 
 def _variants(case: Case):
@@ -124,8 +129,42 @@ def charts(case: Case, out: Path):
     return res
 
 
+def onset_convergence(case: Case):
+    """The consistent follower model without material damping: the flutter onset (lowest
+    threshold of any pair over the case's speeds below the first bending critical speed)
+    for N = 2..12 terms, the pair that sets it, and the closed-form limit as the pairs grow
+    (:func:`reduced_models.flutter.follower_flutter_limit`)."""
+    c = case.replace(torque_form="consistent", load="follower", material_damping_ratio=0.0)
+    nus = _speeds(case)
+    rows = []
+    for n in CONVERGENCE_TERMS:
+        r = pair_flutter_boundary(FlexibleLinear(c, n), nus, gamma_max=1.0)
+        sub = nus < r.pair_nu_n[1, 0] if len(r.pair_nu_n) > 1 else np.ones(len(nus), bool)
+        t = np.min(r.gamma_f[sub], axis=0)
+        p = int(np.argmin(t))
+        rows.append({"terms": n, "onset": float(t[p]), "pair": p, "pairs": len(t),
+                     "thresholds": [float(x) if np.isfinite(x) else None for x in t]})
+    return {"rows": rows, "limit": follower_flutter_limit(c)}
+
+
+def near_critical(case: Case, zeta_m: float = 0.005):
+    """The first bending pair's flutter threshold with material damping ``zeta_m`` as the
+    speed approaches the first bending critical speed from below (N = TERMS): rotating
+    damping stabilizes less and less as the spin approaches the whirl."""
+    c = case.replace(torque_form="consistent", load="follower", material_damping_ratio=zeta_m)
+    m = FlexibleLinear(c, TERMS)
+    from reduced_models.frequencies import natural_frequencies
+
+    crit = float(natural_frequencies(m).nu_n[2])
+    rows = [{"fraction": f, "nu": f * crit,
+             "gamma_f": float(pair_flutter_gamma(m, f * crit, gamma_max=1.0)[1])}
+            for f in NEAR_CRITICAL]
+    return {"zeta_m": zeta_m, "critical_nu": crit, "rows": rows}
+
+
 def run(case: Case, out: Path):
-    return {"pair_flutter": pair_boundaries(case), "floquet_threshold": thresholds(case),
+    return {"pair_flutter": pair_boundaries(case), "onset_convergence": onset_convergence(case),
+            "near_critical": near_critical(case), "floquet_threshold": thresholds(case),
             "charts": charts(case, out)}
 
 
@@ -153,6 +192,20 @@ def render(t: dict, gamma_max: float) -> list[str]:
             note = " (above the critical speed: unstable at zero torque)" if e[
                 "supercritical_unstable_without_torque"] else ""
             L.append(f"| {name} | {100 * float(zm):g} %{note} | " + " | ".join(cells) + " |")
+    oc = t["onset_convergence"]
+    L += ["", "Onset without material damping against the number of Galerkin terms N (each pair's "
+          "own threshold is converged in N; the onset is set by the highest pair kept and "
+          f"tends to the closed-form limit Gamma = {_g(oc['limit'])} as the pairs grow, "
+          "docs/flutter.md):", "", "| N | onset | set by pair | against the limit |",
+          "|---|---|---|---|"]
+    for row in oc["rows"]:
+        L.append(f"| {row['terms']} | {_g(row['onset'])} | {row['pair']} of {row['pairs'] - 1} | "
+                 f"{100 * (row['onset'] / oc['limit'] - 1):+.1f} % |")
+    nc = t["near_critical"]
+    L += ["", f"First bending pair with material damping {100 * nc['zeta_m']:g} %, towards the "
+          f"first bending critical speed nu = {nc['critical_nu']:.4g}:", "",
+          "| nu / critical | nu | Gamma_f |", "|---|---|---|"]
+    L += [f"| {r['fraction']:g} | {r['nu']:.4g} | {_g(r['gamma_f'])} |" for r in nc["rows"]]
     L += ["", "First bending pair, Floquet threshold (Gamma at which its multiplier leaves the "
           "unit circle, N = 2):", "", "| form, load | speed | case joint | straight joint |",
           "|---|---|---|---|"]

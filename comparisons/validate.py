@@ -34,6 +34,8 @@ from multibody.simulate import default_settings
 from multibody.simulate import simulate as simulate_multibody
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.flutter import growth_margin
+from reduced_models.hooke_exact import RigidExactHooke
+from reduced_models.orbit import orbit_multipliers
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.multipliers import multipliers
@@ -41,6 +43,7 @@ from reduced_models.stability import chart, floquet
 from ujoint import sweep
 from ujoint.cases import Case
 from ujoint.errors import InputError, UjointError
+from ujoint.idealization import same_machine
 from ujoint.paths import atomic_write
 from ujoint.results import strict_json
 from ujoint.plotting import _axes, save
@@ -52,8 +55,70 @@ from .pair_runs import SETTLE, PairRun, measure_all, resolution
 from .points import NotApplicable, straight
 from .runs import Failed, Run, simulate_all
 
-SCHEMA = "ujoint.validate/2"
+SCHEMA = "ujoint.validate/3"
 PASS_COLOUR, FAIL_COLOUR = "C2", "C3"
+
+
+# ---- the machine each comparison runs (like with like) ------------------------------------
+def reduced_nonlinear(case: Case):
+    """The non-linear reduced model of the case's idealization: eqs 19-20 where it is the
+    paper's (driving-torque law, follower load), else the exact Hooke joint, which implements
+    every law (eqs 19-20 would be another machine)."""
+    if case.load_law == "driving-torque" and case.load == "follower":
+        return RigidNonlinear(case)
+    return RigidExactHooke(case)
+
+
+def start_state(model, gamma0: float, beta0: float):
+    """A run's start for bearing-end angles (gamma0, beta0): the state vector of a reduced
+    model (the exact joint's joint angles), the angles themselves for a multibody model."""
+    if isinstance(model, RigidExactHooke):
+        return tuple(model.from_bearing_angles(gamma0, beta0))
+    if hasattr(model, "build"):
+        return (gamma0, beta0)
+    return (gamma0, beta0, 0.0, 0.0)
+
+
+def beam_machine(case: Case):
+    """(case, note): the machine of the rows that set exudyn-beam beside the flexible
+    models: the case's own, unless its load law is one the beam does not implement under
+    torque (driving-torque, measured-power: they need a torsionally rigid shaft), then the
+    case under nominal-power, with the note saying so. Both models of such a row run it."""
+    from multibody.model import IMPLEMENTS
+
+    if IMPLEMENTS["beam"].allows("load_law", case.load_law):
+        return case, None
+    note = (f"run under load law nominal-power: exudyn-beam does not implement "
+            f"{case.load_law!r} under torque" + (
+                " (with a straight joint every load law linearizes to the same equations)"
+                if case.alpha0 == 0.0 and case.delta0 == 0.0 else ""))
+    return case.with_idealization(load_law="nominal-power"), note
+
+
+def machine(*models, note=None, equivalent=()) -> dict:
+    """The one idealization ``models`` share (:func:`ujoint.idealization.same_machine`
+    refuses a mixed set), with a note on why it is not the case's own; ``equivalent``:
+    fields shown not to matter for the comparison (:func:`about_the_axis`)."""
+    out = {"idealization": same_machine(*models, equivalent=equivalent),
+           "models": [m.name for m in models]}
+    if note:
+        out["note"] = note
+    return out
+
+
+# small motion about a straight joint's axis: the bearing laws linearize to the same eq 21
+# (tests/test_orbit.py: every bearing and load law of the exact joint gives eq 21 there)
+AXIS_EQUIVALENT = ("bearing",)
+AXIS_NOTE = ("small motion about a straight joint's axis: the moving-axes and fixed-axes "
+             "bearing laws linearize to the same equations (eq 21); exudyn-rigid runs the "
+             "fixed-axes law, its native spring-damper")
+
+
+def about_the_axis(case: Case) -> Case:
+    """The case for a multibody model whose comparison is the small motion about a straight
+    joint's axis: the fixed-axes bearing law (Exudyn's native spring-damper, 4x faster than
+    the moving-axes law's user function), equivalent there (:data:`AXIS_EQUIVALENT`)."""
+    return case.with_idealization(bearing="fixed-axes")
 
 
 @dataclass
@@ -75,6 +140,9 @@ class CheckResult:
     seconds: float = 0.0
     work: dict = field(default_factory=dict)  # the check's sweeps: chunks, from cache, backend
     reference: str | None = None  # the case's ``reference`` (one of the paper's machines)
+    # the machines its comparisons ran: group -> machine() (each group one idealization)
+    machines: dict = field(default_factory=dict)
+    not_run: list = field(default_factory=list)  # (row, why): comparisons refused, with why
 
     def __post_init__(self):
         if not self.status:
@@ -93,7 +161,11 @@ class CheckResult:
 
     @property
     def paper_verdicts(self) -> list:
-        return [v for v in self.verdicts if not v.counts]
+        return [v for v in self.verdicts if not v.counts and not v.beside]
+
+    @property
+    def beside_verdicts(self) -> list:
+        return [v for v in self.verdicts if v.beside]
 
     @property
     def paper_agrees(self):
@@ -110,9 +182,11 @@ class CheckResult:
                 "reason": self.reason, "models": self.models, "tolerance": self.tolerance,
                 "verdicts": [v.to_dict() for v in self.verdicts if v.counts],
                 "paper": [v.to_dict() for v in self.paper_verdicts],
+                "beside": [v.to_dict() for v in self.beside_verdicts],
                 "paper_agrees": self.paper_agrees, "key_figure": self.key_figure(),
                 "metrics": self.metrics, "details": self.details, "figure": self.figure,
-                "summary": self.summary, "seconds": self.seconds, "work": self.work}
+                "summary": self.summary, "seconds": self.seconds, "work": self.work,
+                "machines": self.machines, "not_run": [list(x) for x in self.not_run]}
 
 
 @dataclass(frozen=True)
@@ -174,14 +248,25 @@ def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
     form is 0.6 % above the weak form for the automotive tube, inside 1 %). The
     shear-deformable (Timoshenko) beam is reported but not compared: shear, absent from the
     paper's models, lowers the automotive bending pair a further 1.2 %. For the paper's
-    machines the paper's four values are set beside (1 %, not counted)."""
-    m = {"rigid": natural_frequencies(RigidLinear(case)).nu_n[:2].tolist()}
-    for n in (1, 2, 3, 4):
-        m[f"flexible N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
-    m["exudyn-rigid"] = multibody_frequencies(make_multibody("exudyn-rigid", case)).nu_n[:2].tolist()
-    for theory in ("rayleigh", "timoshenko"):
-        r = multibody_frequencies(make_multibody("exudyn-beam", case, elements=64,
-                                                 beam_theory=theory), n_modes=4)
+    machines the paper's four values are set beside (1 %, not counted).
+
+    The machine: at rest and unloaded no load law acts, and nothing absorbs the shaft's spin,
+    so the reduced models run with a prescribed (zero) load torque: at an angled joint the
+    shaft's polar inertia then acts on the root as the beam's does (the tilt-spin coupling;
+    its mean over a turn in the reduced models, the joint's rest position in the beam: 8e-4
+    at most on the automotive tube's y-plane mode)."""
+    unloaded = case.with_idealization(load_law="constant")
+    rigid = RigidLinear(unloaded)
+    m = {"rigid": natural_frequencies(rigid).nu_n[:2].tolist()}
+    flex = {n: FlexibleLinear(unloaded, n) for n in (1, 2, 3, 4)}
+    for n, f in flex.items():
+        m[f"flexible N={n}"] = natural_frequencies(f).nu_n[:4].tolist()
+    mb_rigid = make_multibody("exudyn-rigid", unloaded)
+    m["exudyn-rigid"] = multibody_frequencies(mb_rigid).nu_n[:2].tolist()
+    beams = {theory: make_multibody("exudyn-beam", unloaded, elements=64, beam_theory=theory)
+             for theory in ("rayleigh", "timoshenko")}
+    for theory, beam in beams.items():
+        r = multibody_frequencies(beam, n_modes=4)
         m[f"exudyn-beam {theory}"] = r.nu_n.tolist()
     verdicts = [V.rel(f"nu_n{i + 1}: exudyn-rigid", m["exudyn-rigid"][i], m["rigid"][i], 0.01,
                       "rigid-linear") for i in range(2)]
@@ -193,7 +278,10 @@ def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
                      for k, n in (("exudyn-rigid", 2), ("flexible N=4", 4)) for i in range(n)]
     res = CheckResult(name="frequencies", case=case.name, models=list(m), metrics=m,
                       tolerance="1 % between models (rigid-like and bending modes)",
-                      verdicts=verdicts)
+                      verdicts=verdicts,
+                      machines={"at rest, unloaded": machine(
+                          rigid, *flex.values(), mb_rigid, *beams.values(),
+                          note="at rest and unloaded: the load law does not act")})
     ax = _axes(None, figsize=(9.5, 3.8))
     series = {}
     for v in verdicts:
@@ -234,8 +322,9 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     automotive tube; physics, not error). The check also compares against the corrected
     second-order ratio (its truncation, O(angle^4), must match the closed-form difference
     to 2e-6) and reports eq 6 as printed (not counted: its error is the constant
-    (alpha0^2 + delta0^2)/2, the erratum)."""
-    m = make_multibody("exudyn-rigid", case)
+    (alpha0^2 + delta0^2)/2, the erratum). Unloaded, the shaft stays on its axis, where
+    the bearing law does not act: the fixed-axes one is run."""
+    m = make_multibody("exudyn-rigid", about_the_axis(case))
     st = default_settings(m, steps_per_rev=1024, newton_rtol=1e-10, newton_atol=1e-12)
     r = simulate_multibody(m, 0.067, 0.0, 2, settings=st)
     a0, d0, tau, spin = case.alpha0, case.delta0, r.tau, r.outputs["spin"]
@@ -350,7 +439,10 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     gamma = points.growth_gamma(case)
     rigid = RigidLinear(sc)
     pts = points.growth_points(case, gamma)
-    models = {"rigid-linear": rigid, "exudyn-rigid": make_multibody("exudyn-rigid", sc)}
+    models = {"rigid-linear": rigid,
+              "exudyn-rigid": make_multibody("exudyn-rigid", about_the_axis(sc))}
+    machines = {"rigid models": machine(*models.values(), note=AXIS_NOTE,
+                                        equivalent=AXIS_EQUIVALENT)}
     metrics, plan, verdicts = {}, [], []
     for pname, nu in pts.items():
         ref_r = float(floquet(rigid, nu, gamma).growth_per_revolution()[0])
@@ -369,7 +461,9 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     verdicts += modal
     pairs = {}
     if not quick:
-        pairs = _beam_pairs(case, sc, gamma)
+        bc, note = beam_machine(sc)
+        pairs = _beam_pairs(case, bc, gamma)
+        machines["beam pairs"] = {**pairs.pop("_machine"), **({"note": note} if note else {})}
         verdicts += [row["verdict"] for row in pairs.values() if row.get("verdict") is not None]
     res = CheckResult(
         name="growth", case=case.name, models=["floquet"] + list(models)
@@ -377,7 +471,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         metrics={**metrics, **({"beam pairs (1/s)": pairs} if pairs else {})},
         tolerance="5 % of the Floquet rate in zones; decay at stable points; beam pairs: 5 % "
                   "or the window's resolution", verdicts=verdicts,
-        details={"gamma": gamma})
+        details={"gamma": gamma}, machines=machines)
     failed = [v.metric for v in verdicts if not v.passed]
     res.summary = "all models agree" if res.passed else "disagreements: " + "; ".join(failed)
     res.figure = _growth_figure(case, out, gamma, [v for v in verdicts if v.unit == "/rev"],
@@ -407,12 +501,8 @@ def _ranked_growth(result, rank: int):
 
 def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     """exudyn-rigid's own multipliers (:func:`multibody.floquet.period_map`) against the
-    reduced rigid model's, mode by mode: at every point, for each of the two at-rest modes,
-    the largest growth per revolution of the multipliers it dominates; tolerance 1e-3 per
-    revolution (absolute). Where a mode dominates no multiplier in one of the two models
-    (in a sum zone both pairs can be dominated by one mode), the two are compared by rank
-    instead (the largest and the second largest growth), and the row says so. A Floquet
-    point that fails is a model failure of its rows."""
+    reduced rigid model's, mode by mode (:func:`mode_verdicts`), tolerance 1e-3 per
+    revolution (absolute). A Floquet point that fails is a model failure of its rows."""
     rigid = RigidLinear(sc)
     rest = points.rest_frequencies(sc)
     try:
@@ -423,26 +513,16 @@ def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     out = []
     for (pname, nu), r in zip(pts.items(), mb):
         ref = multipliers(rigid, nu, gamma)
+        vs = mode_verdicts(f"{pname}, nu = {nu:.5g}", r, ref, FLOQUET_GROWTH_TOLERANCE,
+                           "exudyn-rigid Floquet", "Floquet rigid", failure)
         rows = metrics[pname].setdefault("per mode (Floquet, /rev)", {})
-        by_mode = all(mode_growth(x, k) is not None for x in (r, ref) if x is not None
-                      for k in range(2))
-        for k in range(2):
-            if by_mode:
-                meas = None if r is None else mode_growth(r, k)
-                want = mode_growth(ref, k)
-                label = f"mode {k + 1}"
-                key = f"mode {k + 1} (nu_n {rest[k]:.4g})"
-            else:
-                meas = None if r is None else _ranked_growth(r, k)
-                want = _ranked_growth(ref, k)
-                label = key = f"rank {k + 1} (modes mixed)"
-            rows[key] = {"floquet rigid": want, "exudyn-rigid": meas,
+        for k, v in enumerate(vs):
+            key = (f"mode {k + 1} (nu_n {rest[k]:.4g})"
+                   if v.metric.rsplit(", ", 1)[1].startswith("mode")
+                   else f"rank {k + 1} (modes mixed)")
+            rows[key] = {"floquet rigid": v.reference, "exudyn-rigid": v.value,
                          "error_estimate": None if r is None else r.error_estimate}
-            out.append(V.absolute(f"{pname}, nu = {nu:.5g}: exudyn-rigid Floquet, {label}",
-                                  meas, want, FLOQUET_GROWTH_TOLERANCE, "Floquet rigid",
-                                  unit="/rev",
-                                  failure=failure or (None if meas is not None else
-                                                      f"no exudyn-rigid multiplier ({label})")))
+        out += vs
     return out
 
 
@@ -458,7 +538,8 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
     of it, would outgrow the bearing pair by more than e^9 over that window (the band filter
     rejects ~1e-4), the bearing pair is not measured and its row says so."""
     flex = FlexibleLinear(sc, 3)
-    flex_paper = FlexibleLinear(sc.with_idealization(torque_form="paper", load="follower"), 3)
+    flex_paper = FlexibleLinear(sc.with_idealization(torque_form="paper", load="follower",
+                                                     load_law="driving-torque"), 3)
     nu1 = points.rest_frequencies(sc)[0]
     pts = [("torque flutter", 0.3 * nu1, gamma)]
     for g, tag in ((gamma, "principal nu1"), (0.25 * gamma, f"principal nu1, Gamma {0.25 * gamma:.3g}")):
@@ -468,6 +549,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
             continue
         pts.append((tag, 0.5 * (z["nu_lo"] + z["nu_hi"]), g))
     beam = make_multibody("exudyn-beam", sc, elements=16)
+    found = machine(flex, beam)  # the paper form is shown beside, not compared
     ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
     reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
@@ -518,6 +600,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
                                         "flexible (consistent)", unit="/s", failure=failure)
             rows[key] = row
     rows.update(_beam_floquet_rows(beam, pts, reduced))
+    rows["_machine"] = found
     for pname, why in skipped.items():
         cons, paper_form = reduced[pname]
         rows[f"{pname}, {_pair_name(0)}"] = {
@@ -648,6 +731,184 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
     return name
 
 
+# ---- 3b. the angled joint: each model about its own deflected steady motion ----------------
+ANGLED_TOLERANCE = 2e-4  # per revolution, mode by mode (measured <= 5e-5 of 0.3)
+MULTIBODY_LAWS = ("driving-torque", "nominal-power", "constant", "measured-power")
+
+
+def _angled_applies(case):
+    if case.alpha0 == 0.0 and case.delta0 == 0.0:
+        raise NotApplicable("the joint is straight: the steady motion is the axis, and the "
+                            "growth check covers it")
+    points.growth_points(case, points.growth_gamma(case))
+
+
+def mode_verdicts(label, measured, reference, tol, name, ref_name, failure=None) -> list:
+    """Verdicts of two :class:`MultiplierResult` mode by mode (the largest growth per
+    revolution among the multipliers each at-rest mode dominates), or by rank where a mode
+    dominates no multiplier in one of them (a sum zone), absolute tolerance ``tol``."""
+    by_mode = all(mode_growth(x, k) is not None for x in (measured, reference)
+                  if x is not None for k in range(2))
+    out = []
+    for k in range(2):
+        if by_mode:
+            meas = None if measured is None else mode_growth(measured, k)
+            want, tag = mode_growth(reference, k), f"mode {k + 1}"
+        else:
+            meas = None if measured is None else _ranked_growth(measured, k)
+            want, tag = _ranked_growth(reference, k), f"rank {k + 1} (modes mixed)"
+        out.append(V.absolute(f"{label}: {name}, {tag}", meas, want, tol, ref_name, unit="/rev",
+                              failure=failure or (None if meas is not None else
+                                                  f"no {name} multiplier ({tag})")))
+    return out
+
+
+@check("angled-joint", applies=_angled_applies)
+def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
+    """At the case's own joint angles the torque through the bent joint deflects the shaft,
+    and its stability is that of the deflected steady motion, which each model finds for
+    itself (shooting on its own period map): the exact Hooke joint (rigid-exact), eqs 19-20
+    where the case's law is the paper's, and exudyn-rigid (its own multipliers, perturbed
+    runs). Two comparisons, each of one machine:
+
+    1. the case's idealization: every rigid model that implements it, mode by mode, at the
+       centres of the open first-order zones (principal nu1, sum, principal nu2; quick: the
+       principal nu1 zone) at the growth torque, against rigid-exact;
+    2. each load law the multibody model has (driving-torque, nominal-power, constant,
+       measured-power), at the principal nu1 zone's centre: exudyn-rigid against rigid-exact
+       under the same law and the case's bearing law.
+
+    Tolerance 2e-4 per revolution, mode by mode. Eq 21 is set beside (not counted): it is the
+    linearization about the undeflected shaft to first order in the joint angles, and its
+    distance from the exact model (3-14 % of the laboratory's zone I growth at 10/10 deg,
+    depending on the law) is what the linear models leave out."""
+    g = points.growth_gamma(case)
+    pts = {k: v for k, v in points.growth_points(case, g).items() if not k.startswith("stable")}
+    if quick:
+        pts = dict(list(pts.items())[:1])
+    zone1_name, zone1 = next(iter(pts.items()))
+    ref_model = RigidExactHooke(case)
+    rigid = {"exudyn-rigid": make_multibody("exudyn-rigid", case)}
+    if case.load_law == "driving-torque" and case.load == "follower":
+        rigid["rigid-nonlinear"] = RigidNonlinear(case)
+    machines = {"the case's": machine(ref_model, *rigid.values())}
+    verdicts, metrics, not_run = [], {}, []
+    exact = {nu: orbit_multipliers(ref_model, nu, g) for nu in pts.values()}
+    try:
+        mb = dict(zip(pts.values(), mb_floquet.period_maps(rigid["exudyn-rigid"],
+                                                           [(nu, g) for nu in pts.values()],
+                                                           step_check=False)))
+        mb_failure = None
+    except UjointError as exc:
+        mb, mb_failure = {}, f"exudyn-rigid Floquet failed: {exc}"
+    for pname, nu in pts.items():
+        ref = exact[nu]
+        row = metrics.setdefault(pname, {"nu": nu, "gamma": g, "orbit_deg": ref.settings[
+            "orbit_deg"], "rigid-exact": ref.growth_per_revolution[:2].tolist()})
+        verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}", mb.get(nu), ref, ANGLED_TOLERANCE,
+                                  "exudyn-rigid", "rigid-exact", mb_failure)
+        row["exudyn-rigid"] = None if nu not in mb else mb[nu].growth_per_revolution[:2].tolist()
+        if "rigid-nonlinear" in rigid:
+            nl = orbit_multipliers(rigid["rigid-nonlinear"], nu, g)
+            verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}", nl, ref, ANGLED_TOLERANCE,
+                                      "rigid-nonlinear (eqs 19-20)", "rigid-exact")
+            row["rigid-nonlinear"] = nl.growth_per_revolution[:2].tolist()
+        eq21 = multipliers(RigidLinear(case), nu, g)
+        row["eq 21"] = eq21.growth_per_revolution[:2].tolist()
+        verdicts.append(V.rel(f"{pname}: eq 21 (first order in the joint angles)",
+                              float(np.max(eq21.growth_per_revolution)),
+                              float(np.max(ref.growth_per_revolution)), 0.05, "rigid-exact",
+                              unit="/rev", beside=True))
+    laws = {}
+    for law in MULTIBODY_LAWS:
+        c = case.with_idealization(load_law=law)
+        if law == case.load_law:
+            continue
+        try:
+            em, rm = make_multibody("exudyn-rigid", c), RigidExactHooke(c)
+        except InputError as exc:  # a law one of them does not implement: not a comparison
+            not_run.append((f"load law {law}", str(exc)))
+            continue
+        machines[f"load law {law}"] = machine(rm, em)
+        laws[law] = (rm, em)
+    law_mb = {}
+    if laws:
+        try:
+            law_mb = dict(zip(laws, [r for law in laws for r in mb_floquet.period_maps(
+                laws[law][1], [(zone1, g)], step_check=False)]))
+            law_failure = None
+        except UjointError as exc:
+            law_failure = f"exudyn-rigid Floquet failed: {exc}"
+    for law, (rm, em) in laws.items():
+        ref = orbit_multipliers(rm, zone1, g)
+        meas = law_mb.get(law)
+        verdicts += mode_verdicts(f"{zone1_name}, load law {law}", meas, ref, ANGLED_TOLERANCE,
+                                  "exudyn-rigid", "rigid-exact",
+                                  None if meas is not None else law_failure)
+        metrics[f"load law {law}"] = {"nu": zone1, "rigid-exact":
+                                      ref.growth_per_revolution[:2].tolist(),
+                                      "exudyn-rigid": None if meas is None else
+                                      meas.growth_per_revolution[:2].tolist()}
+    res = CheckResult(
+        name="angled-joint", case=case.name,
+        models=["rigid-exact", *rigid, "eq 21 (beside)"], metrics=metrics,
+        tolerance=f"{ANGLED_TOLERANCE:g} per revolution, mode by mode", verdicts=verdicts,
+        details={"gamma": g, "joint_deg": [math.degrees(case.alpha0),
+                                           math.degrees(case.delta0)]},
+        machines=machines, not_run=not_run)
+    res.summary = V.worst(verdicts).describe() if verdicts else "no verdict"
+    res.figure = _angled_figure(case, out, g, metrics, res.passed)
+    return res
+
+
+def _angled_figure(case, out, gamma, metrics, passed):
+    """Top: the largest growth per revolution at each point and law (rigid-exact, the models
+    compared with it, eq 21 beside). Bottom: each compared model's deviation from rigid-exact
+    (largest over the two modes, log scale) against the tolerance."""
+    import matplotlib.pyplot as plt
+
+    keys = list(metrics)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(max(7.5, 1.5 * len(keys)), 6.2), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 2]})
+    x = np.arange(len(keys))
+    styles = {"rigid-exact": ("o", "C0"), "exudyn-rigid": ("s", "C1"),
+              "rigid-nonlinear": ("^", "C2"), "eq 21": ("x", "0.4")}
+    for j, (name, (mk, col)) in enumerate(styles.items()):
+        ys = [max(metrics[k][name]) if metrics[k].get(name) else np.nan for k in keys]
+        if np.any(np.isfinite(ys)):
+            ax.plot(x + 0.08 * j, ys, mk, color=col, ms=6, mfc="none", mew=1.5, ls="none",
+                    label=name + (" (beside: first order in the joint angles)"
+                                  if name == "eq 21" else ""))
+        if name in ("exudyn-rigid", "rigid-nonlinear"):
+            dev = [max(abs(a - b) for a, b in zip(metrics[k][name], metrics[k]["rigid-exact"]))
+                   if metrics[k].get(name) else np.nan for k in keys]
+            ax2.semilogy(x + 0.08 * j, np.maximum(dev, 1e-9), mk, color=col, ms=6, mfc="none",
+                         mew=1.5, ls="none", label=f"{name} against rigid-exact")
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.3 * (hi - lo))  # room for the legend and the badge
+    ax.set_ylabel("largest growth per revolution")
+    ax.set_title(f"{case.name}: angled joint {math.degrees(case.alpha0):g}/"
+                 f"{math.degrees(case.delta0):g} deg, Gamma = {gamma:.3g}; each model about "
+                 "its own steady motion", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", ncol=2)
+    ax.grid(alpha=0.3, axis="y")
+    ax2.axhline(ANGLED_TOLERANCE, color="C3", lw=1, ls="--",
+                label=f"tolerance {ANGLED_TOLERANCE:g} /rev")
+    ax2.set_ylabel("|deviation| per revolution")
+    ax2.set_ylim(top=50 * ANGLED_TOLERANCE)  # the legend above the tolerance line
+    ax2.legend(fontsize=7, loc="upper left", ncol=3)
+    ax2.grid(alpha=0.3, which="both", axis="y")
+    lab = [f"case's law\n{k.split(' (')[0]}" if not k.startswith("load law")
+           else k.replace("load law ", "law:\n") for k in keys]
+    ax2.set_xticks(x)
+    ax2.set_xticklabels(lab, fontsize=7)
+    _mark(ax, passed)
+    fig.tight_layout()
+    name = f"angled_joint_{case.name}.png"
+    save(ax, out / name)
+    return name
+
+
 # ---- 4. a zone edge from simulation ---------------------------------------------------------
 EDGE_XTOL = 1e-4     # bisection stops when the bracket is this narrow (in nu)
 EDGE_TOLERANCE = 2e-4  # the verdict: simulated edge against the monodromy edge, in nu
@@ -760,7 +1021,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     inner, lower, upper = points.edge_brackets(case, gamma)
     iv = points.zone(case, gamma)
     ref = {"lower": iv["nu_lo"], "upper": iv["nu_hi"]}
-    m = make_multibody("exudyn-rigid", sc)
+    m = make_multibody("exudyn-rigid", about_the_axis(sc))
 
     def growth_at(nus):
         done = simulate_all([_growth_run("exudyn-rigid", m, nu, gamma, EDGE_REVOLUTIONS)
@@ -779,6 +1040,8 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
                             "rigid monodromy", failure=failure) for k in ("lower", "upper")]
     res = CheckResult(
         name="zone-edge", case=case.name, models=["rigid monodromy", "exudyn-rigid"],
+        machines={"exudyn-rigid against eq 21": machine(RigidLinear(sc), m, note=AXIS_NOTE,
+                                                        equivalent=AXIS_EQUIVALENT)},
         metrics={"monodromy": ref, "exudyn-rigid (Floquet root)": f_edges,
                  "exudyn-rigid (bisection)": edges},
         tolerance=f"{FLOQUET_EDGE_TOLERANCE:g} in nu (Floquet root), {EDGE_TOLERANCE:g} "
@@ -825,13 +1088,13 @@ def _nonlinear_applies(case):
 @check("nonlinear", applies=_nonlinear_applies)
 def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     """A parametric resonance limited by the bearing's non-linearity: straight joint, 1 deg
-    start, the paper's bearing law (eqs 9-12) in both non-linear models, in the principal
-    nu1 zone at a quarter of the growth torque (the paper's laboratory: Fig 15's point,
-    Gamma = 0.0002, nu = 0.067). Reduced linear: unbounded (its per-revolution peak grows
-    by a factor at least 100 from its smallest to its last); reduced non-linear and exudyn-rigid: bounded (below 80 deg), peak |gamma|
-    within a tolerance of 10 % of each other (they differ only in the spin and joint moment
-    taken from the actual rather than the undeflected joint, 1 % in small-amplitude runs).
-    The paper's Fig 15 (about 43 deg) is set beside for its laboratory (not counted)."""
+    start, the case's bearing and load laws in every model, in the principal nu1 zone at a
+    quarter of the growth torque (the paper's laboratory: Fig 15's point, Gamma = 0.0002,
+    nu = 0.067). Reduced linear: unbounded (its per-revolution peak grows by a factor at
+    least 100 from its smallest to its last); the reduced non-linear model (eqs 19-20 under
+    the paper's law, the exact Hooke joint under any other) and exudyn-rigid: bounded (below
+    80 deg), peak |gamma| within a tolerance of 10 % of each other. The paper's Fig 15
+    (about 43 deg) is set beside for its laboratory (not counted)."""
     sc = straight(case)
     nu, g = points.nonlinear_point(case)
     rate = float(floquet(RigidLinear(sc), nu, g).growth_per_revolution()[0])
@@ -844,21 +1107,24 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     revs = 300 if quick else 600
     if paper.machine(case) != "laboratory":  # saturation takes a few e-folds of the growth
         revs = int(np.clip(15.0 / rate, revs, 1200))
-    x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
+    one = math.radians(1.0)
+    lin_m, nl_m = RigidLinear(sc), reduced_nonlinear(sc)
+    mb_m = make_multibody("exudyn-rigid", sc, ramp_revolutions=0.0)
     lin, nl, mb = simulate_all([
-        Run(RigidLinear(sc), nu, g, lin_revs, x0),
-        Run(RigidNonlinear(sc), nu, g, revs, x0),
-        Run(make_multibody("exudyn-rigid", sc, ramp_revolutions=0.0), nu, g,
-            revs, x0[:2], allow_failure=True, max_deflection=BOUNDED * case.length)],
+        Run(lin_m, nu, g, lin_revs, start_state(lin_m, one, one)),
+        Run(nl_m, nu, g, revs, start_state(nl_m, one, one)),
+        Run(mb_m, nu, g, revs, start_state(mb_m, one, one), allow_failure=True,
+            max_deflection=BOUNDED * case.length)],
         label=f"nonlinear {case.name}")
-    peaks = {"rigid-nonlinear": math.degrees(nl.peak("gamma")),
+    ref_name = nl_m.name
+    peaks = {ref_name: math.degrees(nl.peak("gamma")),
              "exudyn-rigid": None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
     # unbounded: the final per-revolution peak over the smallest one (the start's stable
     # part decays first, so the peak over the start's 1 deg would understate it)
     _, env_lin = envelope(lin, ("gamma",))
     growth_lin = float(env_lin[-1] / env_lin.min())
-    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks["exudyn-rigid"], peaks["rigid-nonlinear"],
-                      0.10, "rigid-nonlinear", unit="deg", failure=_failure(mb)),
+    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks["exudyn-rigid"], peaks[ref_name],
+                      0.10, ref_name, unit="deg", failure=_failure(mb)),
                 V.at_least(f"rigid-linear growth factor over {lin_revs} rev", growth_lin, 100.0),
                 *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
                             failure=_failure(mb) if k == "exudyn-rigid" else None)
@@ -869,7 +1135,8 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
                            failure=_failure(mb) if k == "exudyn-rigid" else None)
                      for k, v in peaks.items()]
     res = CheckResult(
-        name="nonlinear", case=case.name, models=["rigid-linear", "rigid-nonlinear", "exudyn-rigid"],
+        name="nonlinear", case=case.name, models=["rigid-linear", ref_name, "exudyn-rigid"],
+        machines={"all": machine(lin_m, nl_m, mb_m)},
         metrics={f"rigid-linear growth factor ({lin_revs} rev)": growth_lin,
                  **{f"{k} peak gamma deg": v for k, v in peaks.items()}},
         tolerance="10 % between the non-linear models", verdicts=verdicts,
@@ -885,9 +1152,9 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
             continue
         rev, env = envelope(r, ("gamma",))
         ax.plot(rev, np.degrees(env), style, lw=1.4, label=f"{tag}: peak |gamma| per revolution")
-    p0 = peaks["rigid-nonlinear"]
+    p0 = peaks[ref_name]
     ax.axhspan(0.9 * p0, 1.1 * p0, color="C0", alpha=0.12,
-               label="tolerance: +-10 % of the reduced non-linear peak")
+               label=f"tolerance: +-10 % of the {ref_name} peak")
     if paper.machine(case) == "laboratory":
         ax.axhline(paper.FIG15["amplitude_deg"], color="0.4", ls=":", lw=1,
                    label="the paper's Fig 15 (not counted)")
@@ -924,26 +1191,44 @@ def _peak_verdict(metric, peaks, model, reference, reference_name=None):
 
 def _curves(models, grid, g, revs, name="U@1", label="resonance"):
     """Largest ``name`` (mm) over ``revs`` revolutions from rest at every speed of ``grid``,
-    for every model; and the peak location of each curve."""
+    for every model; and the peak location of each curve. A multibody run may swing the
+    bearing end up to 80 deg (the bound of the non-linear check) before it counts as
+    failed; a failed run leaves its curve without a peak (the verdict says so)."""
     keys = list(models)
-    done = iter(simulate_all([Run(models[k], nu, g, revs) for k in keys for nu in grid],
-                             label=label))
-    curves = {k: [1e3 * next(done).peak(name) for _ in grid] for k in keys}
-    return curves, {k: _peak_location(grid, np.array(v)) for k, v in curves.items()}
+    runs = [Run(models[k], nu, g, revs, allow_failure=True,
+                max_deflection=BOUNDED * models[k].case.length) for k in keys for nu in grid]
+    done = iter(simulate_all(runs, label=label))
+    curves = {}
+    for k in keys:
+        res = [next(done) for _ in grid]
+        curves[k] = [math.nan if isinstance(r, Failed) else 1e3 * r.peak(name) for r in res]
+    return curves, {k: (None if np.any(~np.isfinite(v)) else _peak_location(grid, np.array(v)))
+                    for k, v in curves.items()}
 
 
 def _nu(v):
     return "not bracketed" if v is None else f"{v:.5f}"
 
 
-def _forced_models(case, quick):
-    m = {"rigid-linear": RigidLinear(case),
-         "rigid-nonlinear": RigidNonlinear(case),
-         "exudyn-rigid": make_multibody("exudyn-rigid", case)}
+def _forced_models(case, quick, small=False):
+    """The models of a resonance curve, all of one machine: the rigid ones (the non-linear
+    reduced model of the case's law, see :func:`reduced_nonlinear`), and in the full suite
+    the flexible model and the beam; where the beam does not implement the case's load law
+    every model runs :func:`beam_machine`'s. ``small``: the 1 deg joint, whose response
+    stays within a few degrees, where the bearing laws differ by O(angle^2) (< 0.3 %, against
+    the 1 % tolerance in nu): exudyn-rigid runs the fixed-axes law there (native, 4x faster).
+    Returns (models keyed by name, note)."""
+    note = None
+    if not quick:
+        case, note = beam_machine(case)
+    nl = reduced_nonlinear(case)
+    m = {"rigid-linear": RigidLinear(case), nl.name: nl,
+         "exudyn-rigid": make_multibody("exudyn-rigid", case if not small else
+                                        about_the_axis(case))}
     if not quick:
         m["flexible"] = FlexibleLinear(case, 3)
         m["exudyn-beam"] = make_multibody("exudyn-beam", case, elements=16)
-    return m
+    return m, note
 
 
 def _forced_applies(case):
@@ -978,24 +1263,32 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     # for the automotive tube, whose peak fell off a grid centred on nu_n2 / 2 at rest)
     centre = points.resonance_speed(RigidLinear(case), 1)
     grid = centre * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
-    c_small, p_small = _curves(_forced_models(small, quick), grid, g, revs,
+    small_models, small_note = _forced_models(small, quick, small=True)
+    c_small, p_small = _curves(small_models, grid, g, revs,
                                label=f"resonance 1 deg {case.name}")
     grid_nl = centre * (1 + np.linspace(points.FORCED_SPAN[0], 0.01, 6 if quick else 11))
-    nl_models = {k: v for k, v in _forced_models(case, True).items() if k != "rigid-linear"}
+    nl_models = {k: v for k, v in _forced_models(case, True)[0].items() if k != "rigid-linear"}
+    nl_ref = next(k for k in nl_models if k != "exudyn-rigid")
     c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
     verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", p_small, k, "rigid-linear")
                 for k in p_small if k != "rigid-linear"]
     verdicts.append(_peak_verdict("peak nu, case's joint: exudyn-rigid", p_nl, "exudyn-rigid",
-                                  "rigid-nonlinear"))
+                                  nl_ref))
+    machines = {"1 deg joint": machine(*small_models.values(), equivalent=AXIS_EQUIVALENT,
+                                       note="; ".join(x for x in (small_note, (
+                                           "a response of a few degrees: the bearing laws "
+                                           "differ by O(angle^2), exudyn-rigid runs the "
+                                           "fixed-axes one")) if x)),
+                "case's joint": machine(*nl_models.values())}
     details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": c_small,
                "peaks_1deg": p_small, "grid_case_joint": grid_nl.tolist(),
                "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
     if not quick:
         grid3 = points.resonance_speed(FlexibleLinear(case, 3), 2) * (
             1 + np.linspace(-0.012, 0.012, 5))
-        c3, p3 = _curves({"flexible": FlexibleLinear(small, 3),
-                          "exudyn-beam": make_multibody("exudyn-beam", small, elements=16)},
-                         grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
+        bending = {k: small_models[k] for k in ("flexible", "exudyn-beam")}
+        c3, p3 = _curves(bending, grid3, g, revs, "U@0.5",
+                         label=f"resonance bending {case.name}")
         verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
                                       "exudyn-beam", "flexible"))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
@@ -1004,7 +1297,8 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
                               0.01, "the paper's candidate nu_n2/2", counts=False,
                               failure=None if p_small["rigid-linear"] else "not bracketed"))
     mb = make_multibody("exudyn-rigid", case)
-    at = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
+    nl = reduced_nonlinear(case)
+    at = {"rigid-linear": RigidLinear(case), nl.name: nl,
           "exudyn-rigid": mb, "flexible": FlexibleLinear(case, 3)}
     pairs = [("off", k) for k in list(at)[:3]] + [("cand", k) for k in at]
     done = simulate_all([Run(at[k], nu_off if w == "off" else nu_c, g, revs) for w, k in pairs],
@@ -1021,6 +1315,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
         name="forced", case=case.name, models=list(c_small),
         metrics={"peak_nu_1deg": p_small, "peak_nu_case_joint": p_nl},
         tolerance="1 % in nu within a class", verdicts=verdicts, details=details,
+        machines=machines,
         summary=("1 deg joint peaks " + ", ".join(f"{k} {_nu(v)}" for k, v in p_small.items())
                  + "; case's joint non-linear peaks " + ", ".join(f"{k} {_nu(v)}"
                                                                  for k, v in p_nl.items())))
@@ -1031,7 +1326,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     for j, (k, v) in enumerate(c_nl.items()):
         ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
                 label=f"case's joint: {k} (peak {_nu(p_nl[k])})")
-    for ref in (p_small["rigid-linear"], p_nl["rigid-nonlinear"]):
+    for ref in (p_small["rigid-linear"], p_nl[nl_ref]):
         if ref is not None:
             ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
     ax.plot([], [], "s", color="0.85", label="tolerance: +-1 % around each reference peak")
@@ -1064,10 +1359,10 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     nu1 = points.rest_frequencies(case)[0]
     nu_s, g_s = 3.0 * nu1, 0.5 * case.gamma_max
     ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
-    m0 = make_multibody("exudyn-rigid", und)
+    m0 = make_multibody("exudyn-rigid", about_the_axis(und))
     corners = [(0.2 * nu1, 0.0), (0.2 * nu1, case.gamma_max), (case.nu_max, 0.0),
                (case.nu_max, case.gamma_max)]
-    m = make_multibody("exudyn-rigid", sc)
+    m = make_multibody("exudyn-rigid", about_the_axis(sc))
     floquet_corners = [float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
                        for nu, gam in corners]
     done = simulate_all(
@@ -1095,6 +1390,10 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                                   counts=False))
     res = CheckResult(
         name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
+        machines={"undamped": machine(RigidLinear(und), m0, note=AXIS_NOTE,
+                                      equivalent=AXIS_EQUIVALENT),
+                  "damped corners": machine(RigidLinear(sc), m, note=AXIS_NOTE,
+                                            equivalent=AXIS_EQUIVALENT)},
         metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
         tolerance="5 % of the undamped rate; sign agreement at the corners", verdicts=verdicts,
         summary=(f"undamped growth {meas if meas is None else f'{meas:.3e}'} against {ref:.3e} "
@@ -1187,6 +1486,8 @@ def not_applicable(name: str, case: Case, reason: str) -> CheckResult:
 
 
 def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
+    """Run one check on one case (not applicable: the reason instead); the result records
+    the case's idealization, and the machines its comparisons ran."""
     name = resolve(name)
     why = applicability(name, case)
     if why is not None:
@@ -1200,6 +1501,7 @@ def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResu
     res.seconds = time.perf_counter() - t
     res.work = sweep.summarize(sweep.HISTORY[start:])
     res.reference = case.reference
+    res.details.setdefault("idealization", case.idealization.as_dict())
     return res
 
 
@@ -1302,12 +1604,32 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def render(results, quick) -> str:
-    """report.md: the one-screen summary first, then each check with its verdicts and figure."""
+def _machine_text(ideal: dict, case_ideal: dict | None) -> str:
+    """An idealization, as the fields that differ from the case's (or in full)."""
+    if case_ideal is None:
+        return "; ".join(f"{k} {v}" for k, v in ideal.items())
+    diff = {k: v for k, v in ideal.items() if case_ideal.get(k) != v}
+    return "the case's" if not diff else "the case's, except " + "; ".join(
+        f"{k} {v}" for k, v in diff.items())
+
+
+def render(results, quick, cases=None) -> str:
+    """report.md: the one-screen summary first, then each check with its verdicts and figure.
+    Each case's idealization heads the report (``cases``: name -> idealization dict, else
+    from the results), and each check says which machine each of its comparisons ran."""
     n = {s: sum(r.status == s for r in results) for s in ("pass", "fail", "error", "not applicable")}
     head = (f"{n['pass']} passed, {n['fail']} failed, {n['error']} could not run, "
             f"{n['not applicable']} not applicable")
-    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "", f"**{head}.**", "",
+    if cases is None:
+        cases = {r.case: r.details.get("idealization") for r in results
+                 if r.details.get("idealization")}
+    ideal_lines = []
+    for name, ideal in cases.items():
+        text = "; ".join(f"{k} {v}" for k, v in ideal.items())
+        ideal_lines.append(f"Idealization of **{name}** (every comparison runs one machine; "
+                           f"where a row runs another, it says so): {text}.")
+    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "", *ideal_lines,
+             "", f"**{head}.**", "",
              "| check | case | verdict | key figure (the verdict closest to failing, or why not run) | the paper |",
              "|---|---|---|---|---|"]
     for r in results:
@@ -1325,6 +1647,15 @@ def render(results, quick) -> str:
         if r.reason:
             lines += [f"**{'Not applicable' if r.status == 'not applicable' else 'Reason'}:** "
                       f"{r.reason}", ""]
+        case_ideal = cases.get(r.case)
+        for group, mach in r.machines.items():
+            note = f" ({mach['note']})" if mach.get("note") else ""
+            lines.append(f"Machine of {group} ({', '.join(mach['models'])}): "
+                         f"{_machine_text(mach['idealization'], case_ideal)}{note}.")
+        for row, why in r.not_run:
+            lines.append(f"Not run, {row}: {why}")
+        if r.machines or r.not_run:
+            lines.append("")
         if r.verdicts:
             lines += ["| metric | value | reference | tolerance | deviation | verdict |",
                       "|---|---|---|---|---|---|"]
@@ -1340,7 +1671,8 @@ def render(results, quick) -> str:
                     f"{100 * v.deviation:.3g} %" if v.comparison == "rel" else f"{v.deviation:.3g}")
                 word = "pass" if v.passed else "**FAIL**"
                 if not v.counts:
-                    word = ("agrees" if v.passed else "differs") + " (paper, not counted)"
+                    word = ("agrees" if v.passed else "differs") + (
+                        " (beside, not counted)" if v.beside else " (paper, not counted)")
                 lines.append(f"| {_cell(v.metric)} | {_cell(val)} | {_cell(refv)} | {tol} | {dev} | "
                              f"{word} |")
             lines.append("")

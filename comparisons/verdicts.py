@@ -17,6 +17,8 @@ Comparisons (``value`` v, ``reference`` r, ``tolerance`` t):
 
 ``counts`` is False for comparisons with the paper: they are reported beside the verdict
 of the check (several of the paper's numbers are known to be off, README), never in it.
+``beside`` marks a comparison that is reported for information and is not the paper's
+either (e.g. a first-order model set beside the exact ones): it never counts.
 """
 
 from __future__ import annotations
@@ -45,8 +47,11 @@ class Verdict:
     unit: str = ""
     counts: bool = True
     failure: str | None = None  # why the value is missing: a model failure
+    beside: bool = False  # for information only (not counted, not the paper's)
 
     def __post_init__(self):
+        if self.beside:
+            object.__setattr__(self, "counts", False)
         if self.comparison not in COMPARISONS:
             raise ValueError(f"comparison must be one of {COMPARISONS}, got {self.comparison!r}")
         if (self.comparison in ("rel", "abs", "same_sign") and not _finite(self.reference)

@@ -16,6 +16,7 @@ system at Gamma = 0 is not reported unstable.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,7 +27,7 @@ from ujoint.cases import check_nu
 from ujoint.errors import InputError
 from ujoint.results import Result
 
-from .frequencies import _first_order, dominant_modes, modes_at_rest
+from .frequencies import _first_order, dominant_modes, lateral_pairs, modes_at_rest
 from .system import LinearModel
 
 TOL = 1e-11
@@ -118,15 +119,18 @@ def flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> Flutter
     )
 
 
-def _pair_margins(model: LinearModel, nu: float, gamma: float, rest, n_pairs: int):
-    """Largest Re lambda minus the round-off allowance, per mode pair (-inf: no member)."""
+def _pair_margins(model: LinearModel, nu: float, gamma: float, rest, pair_of):
+    """Largest Re lambda minus the round-off allowance, per lateral mode pair (-inf: no
+    member); ``pair_of``: :func:`.frequencies.lateral_pairs` of the at-rest modes."""
     M, C, K = model.coefficients(nu, gamma).constant()
     lam, X = np.linalg.eig(_first_order(M, C, K))
     idx, _ = dominant_modes(model, X, nu, rest)
+    n_pairs = int(pair_of.max()) + 1
     out = np.full(n_pairs, -np.inf)
     allowance = TOL * np.max(np.abs(lam))
+    p_of = pair_of[idx]
     for p in range(n_pairs):
-        sel = (idx // 2) == p
+        sel = p_of == p
         if np.any(sel):
             out[p] = np.max(lam.real[sel]) - allowance
     return out
@@ -138,12 +142,13 @@ def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_
     already unstable there), by a logarithmic scan and bisection on the pair's sign (the
     classification can switch between pairs, so no continuity is assumed)."""
     rest = modes_at_rest(model)
-    n_pairs = (len(rest[0]) + 1) // 2
+    pair_of = lateral_pairs(model, rest)
+    n_pairs = int(pair_of.max()) + 1
     grid = np.geomspace(gamma_min, gamma_max, n_scan)
     out = np.full(n_pairs, np.inf)
     prev = None
     for g in grid:
-        m = _pair_margins(model, nu, g, rest, n_pairs)
+        m = _pair_margins(model, nu, g, rest, pair_of)
         for p in np.nonzero((m > 0) & ~np.isfinite(out))[0]:
             if prev is None:
                 out[p] = g
@@ -151,7 +156,7 @@ def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_
             lo, hi = prev, g
             while hi - lo > rtol * hi:
                 mid = np.sqrt(lo * hi)
-                if _pair_margins(model, nu, mid, rest, n_pairs)[p] > 0:
+                if _pair_margins(model, nu, mid, rest, pair_of)[p] > 0:
                     hi = mid
                 else:
                     lo = mid
@@ -162,25 +167,74 @@ def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_
     return out
 
 
+def follower_flutter_limit(case) -> float:
+    """The flutter torque of the n-th bending pair as n -> infinity, without material
+    damping, at low speed (closed form; docs/flutter.md): ``inf`` where there is no limit
+    (material damping, whose rate grows with the mode, or the conservative semitangential
+    load).
+
+    High bending modes see the bearing as a free end (the spring's stiffness is negligible
+    beside theirs): pinned-free shapes, ``phi(l)^2 = 2`` and ``phi'(l)^2 = 2 lambda^2`` against
+    a modal mass ``rho A l / 2``, and the two planes' modes coincide. The bearing dampers then
+    give every pair the decay rates ``sigma_x = 2 cx / (rho A l)``, ``sigma_y = 2 cy /
+    (rho A l)``, the same for all n; the torque's circulatory coupling of the pair, ``(2 f -
+    1) (T0 / 2) phi'(l)^2`` (f the load's tangent share, docs/torque.md), makes the growth
+    ``g = |2 f - 1| T0 / (l sqrt(EI rho A))``, also the same for all n. The pair flutters when
+    ``g^2 = sigma_x sigma_y``: ``T0 = 2 sqrt(cx cy) sqrt(EI / rho A) / |2 f - 1|``, i.e.
+    ``Gamma_inf = sqrt(cx cy) sqrt(EI / rho A) / (|2 f - 1| J Omega0^2)``."""
+    from ujoint.cases import LOAD_TANGENT_SHARE
+
+    share = abs(2.0 * LOAD_TANGENT_SHARE[case.load] - 1.0)
+    if case.material_damping_ratio > 0 or share == 0.0 or case.torque_form == "paper":
+        return float("inf")
+    c = math.sqrt(case.cx * case.cy) * math.sqrt(case.bending_stiffness / case.mass_per_length)
+    return c / (share * case.J * case.omega0**2)
+
+
 @dataclass
 class PairFlutterResult(Result):
-    """Gamma_f per mode pair: ``gamma_f[i, p]`` at ``nu[i]``; pair 0 = the two lowest modes."""
+    """Gamma_f per lateral mode pair: ``gamma_f[i, p]`` at ``nu[i]``; pair 0 = the bearing
+    (rigid-like) pair, pair j the j-th bending pair; ``limit``: the closed-form onset of the
+    pairs as their number grows (:func:`follower_flutter_limit`; inf: none)."""
 
     case: str
     model: str
     nu: np.ndarray
     gamma_f: np.ndarray
     pair_nu_n: np.ndarray  # (pairs, 2): the at-rest frequencies of each pair
-
-    def _view(self):
-        return {"case": self.case, "model": self.model, "nu": [float(x) for x in self.nu],
-                "pair_nu_n": self.pair_nu_n.tolist(),  # null: no second mode in the pair
-                "gamma_f": [[None if not np.isfinite(g) else float(g) for g in row]
-                            for row in self.gamma_f]}
+    box_nu: float = float("nan")
+    box_gamma: float = float("nan")
+    limit: float = float("inf")
 
     def threshold(self):
         """Lowest Gamma_f over the speeds, per pair."""
         return np.min(self.gamma_f, axis=0)
+
+    def where(self):
+        """Speed at which each pair's lowest Gamma_f is reached (nan: no flutter)."""
+        i = np.argmin(self.gamma_f, axis=0)
+        return np.where(np.isfinite(self.threshold()), self.nu[i], np.nan)
+
+    def onset(self) -> dict:
+        """The lowest flutter torque over every pair and speed, and where it is set."""
+        t = self.threshold()
+        if not np.any(np.isfinite(t)):
+            return {"gamma": None, "pair": None, "nu": None, "nu_n": None}
+        p = int(np.argmin(t))
+        return {"gamma": float(t[p]), "pair": p, "nu": float(self.where()[p]),
+                "nu_n": [float(x) for x in self.pair_nu_n[p] if np.isfinite(x)]}
+
+    def _view(self):
+        def num(x):
+            return float(x) if np.isfinite(x) else None
+
+        return {"case": self.case, "model": self.model, "nu": [float(x) for x in self.nu],
+                "pair_nu_n": self.pair_nu_n.tolist(),  # null: no second mode in the pair
+                "gamma_f": [[num(g) for g in row] for row in self.gamma_f],
+                "pairs": [{"pair": p, "nu_n": [num(x) for x in self.pair_nu_n[p]],
+                           "threshold": num(t), "at_nu": num(w)}
+                          for p, (t, w) in enumerate(zip(self.threshold(), self.where()))],
+                "onset": self.onset(), "limit": num(self.limit)}
 
     def plot(self, ax=None):
         from .plotting import plot_pair_flutter
@@ -195,8 +249,11 @@ def _pair_chunk(model, gamma_max, nus):
 def pair_flutter_boundary(model: LinearModel, nus, gamma_max: float = 1.0) -> PairFlutterResult:
     """:func:`pair_flutter_gamma` at every speed of ``nus`` (a sweep, chunks of 4)."""
     nus, rows = _boundary_sweep(_pair_chunk, model, nus, gamma_max, "pair_flutter_boundary", 4)
-    nu_n = modes_at_rest(model)[0]
+    rest = modes_at_rest(model)
+    nu_n = rest[0][lateral_pairs(model, rest) >= 0]
     if len(nu_n) % 2:
         nu_n = np.append(nu_n, np.nan)
     return PairFlutterResult(case=model.case.name, model=model.name, nu=nus,
-                             gamma_f=np.array(rows, dtype=float), pair_nu_n=nu_n.reshape(-1, 2))
+                             gamma_f=np.array(rows, dtype=float), pair_nu_n=nu_n.reshape(-1, 2),
+                             box_nu=model.case.nu_max, box_gamma=model.case.gamma_max,
+                             limit=follower_flutter_limit(model.case))

@@ -41,6 +41,23 @@ def modes_at_rest(model: LinearModel):
     return np.sqrt(np.maximum(w2[order], 0.0)), np.real(V[:, order])
 
 
+def lateral_pairs(model: LinearModel, rest=None) -> np.ndarray:
+    """The lateral mode pair of every at-rest mode (ascending; -1 for a torsional mode):
+    modes whose energy lies mostly in the model's lateral coordinates (the first
+    ``model.n_base``, where a model adds torsional ones, :mod:`.root_spin`) are numbered in
+    pairs, the x- and y-plane modes of one order; the rest are torsional."""
+    nu_n, V = modes_at_rest(model) if rest is None else rest
+    n_base = getattr(model, "n_base", V.shape[0])
+    M = model.constant_physical(0.0, 0.0)[0]
+    # kinetic-energy share of the lateral coordinates (the mass couples them to the twist)
+    e_lat = np.einsum("im,ij,jm->m", V[:n_base], M[:n_base, :n_base], V[:n_base])
+    e_all = np.einsum("im,ij,jm->m", V, M, V)
+    lateral = e_lat >= 0.5 * e_all
+    out = np.full(len(nu_n), -1)
+    out[lateral] = np.arange(int(lateral.sum())) // 2
+    return out
+
+
 def dominant_modes(model: LinearModel, X, nu: float, rest=None):
     """Index and energy share of the at-rest mode that dominates each column of ``X``,
     state vectors ``(q, q')`` with ``'`` = d/dtau at speed ratio ``nu``. The energy of mode k

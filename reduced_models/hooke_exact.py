@@ -149,6 +149,11 @@ class RigidExactHooke:
         rates = np.linalg.lstsq(A, kd - np.cross(self.K, k), rcond=None)[0]
         return np.array([th[0], th[1], rates[0], rates[1]])
 
+    def at_rest(self):
+        """The joint state of the undeflected shaft at tau = 0, its axis at rest (what a
+        response "from rest" starts from; the zero joint state would set the axis moving)."""
+        return self.from_bearing_angles(0.0, 0.0)
+
     def from_bearing_angles(self, gamma0, beta0, tau=0.0):
         """Joint state of the shaft turned rigidly to bearing-end angles (gamma, beta) of
         the paper's moving frame, its axis at rest (the steady rotation's joint rates)."""

@@ -23,7 +23,7 @@ import numpy as np
 from ujoint.cases import check_nu
 from ujoint.results import MultiplierResult  # noqa: F401  (re-exported)
 
-from .frequencies import dominant_modes, modes_at_rest
+from .frequencies import dominant_modes, lateral_pairs, modes_at_rest
 from .stability import floquet
 from .system import LinearModel
 
@@ -64,4 +64,7 @@ def multipliers(model: LinearModel, nu: float, gamma: float, **engine) -> Multip
         settings={"torque_form": getattr(model, "torque_form", None),
                   "load": getattr(model, "load", None), "n_dof": n,
                   "method": engine.get("method", "dop853"),
-                  "steps_per_period": int(r.steps[0])})
+                  "steps_per_period": int(r.steps[0]),
+                  "idealization": model.case.idealization.as_dict()},
+        mode_pair=None if getattr(model, "n_base", n) == n else
+        np.where(idx >= 0, lateral_pairs(model, rest)[np.maximum(idx, 0)], -1))

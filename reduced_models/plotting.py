@@ -108,9 +108,15 @@ def plot_pair_flutter(result, ax=None):
             ax.plot(result.nu, g, "o-", ms=3, lw=1.2,
                     label=f"pair {p} (nu_n {lo:.4g}, {hi:.4g})")
             drawn = True
+    if np.isfinite(getattr(result, "limit", np.inf)):
+        ax.axhline(result.limit, color="k", ls=":", lw=1,
+                   label=f"limit as the pairs grow: {result.limit:.3g} (closed form)")
+    if np.isfinite(getattr(result, "box_gamma", np.nan)):
+        ax.axhline(result.box_gamma, color="0.4", ls="--", lw=0.8,
+                   label=f"practical torque limit {result.box_gamma:g}")
     if drawn:
         ax.set_yscale("log")
-        ax.legend(fontsize=8, loc="best")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_xlabel("speed ratio nu")
     ax.set_ylabel("flutter onset Gamma_f")
     ax.set_title(f"Flutter onset per mode pair, {result.case}, {result.model}", fontsize=9)

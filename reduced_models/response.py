@@ -85,7 +85,9 @@ def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rto
     # states, outputs and the integrator's dense output, all at the sample rate or finer
     check_memory(samples_per_rev * revolutions * (3 * n + 2 * len(stations) + 4) * 8,
                  f"simulate: {revolutions:g} revolutions of {model.name}", "fewer revolutions")
-    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
+    if x0 is None:  # from rest (a model whose zero state is not rest says what rest is)
+        x0 = model.at_rest() if hasattr(model, "at_rest") else np.zeros(n)
+    x0 = np.asarray(x0, dtype=float)
     if x0.shape != (n,):
         raise InputError(f"initial state must have {n} entries for {model.name}, got {x0.shape}")
     if method == "auto":

@@ -1,21 +1,30 @@
-"""The README's Python blocks run as written (in order, one namespace, in a scratch folder)."""
+"""The Python blocks of the README and of docs/ run as written, each block on its own (a
+fresh namespace, in a scratch folder): a reader can copy any one of them."""
 
 import os
 import re
 from pathlib import Path
 
 import matplotlib
+import pytest
 
 matplotlib.use("Agg")
 
-README = Path(__file__).parents[1] / "README.md"
+ROOT = Path(__file__).parents[1]
+FILES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+BLOCKS = [(f, i, code) for f in FILES
+          for i, code in enumerate(re.findall(r"```python\n(.*?)```", f.read_text(), flags=re.S))]
 
 
-def test_readme_python_blocks_run(tmp_path, monkeypatch):
-    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
-    assert len(blocks) >= 2
+def test_the_readme_has_an_example():
+    assert any(f.name == "README.md" for f, _, _ in BLOCKS)
+
+
+@pytest.mark.parametrize("path, index, code", BLOCKS,
+                         ids=[f"{f.relative_to(ROOT)}#{i}" for f, i, _ in BLOCKS])
+def test_python_block_runs_on_its_own(tmp_path, monkeypatch, path, index, code):
     monkeypatch.chdir(tmp_path)
     env = {"__name__": "readme"}
-    for code in blocks:
-        exec(compile(code, str(README), "exec"), env)  # noqa: S102 (our own README)
-    assert os.path.exists("run.npz")
+    exec(compile(code, f"{path}#{index}", "exec"), env)  # noqa: S102 (our own docs)
+    for name in re.findall(r'\.save\("([^"]+)"\)', code):
+        assert os.path.exists(name), name

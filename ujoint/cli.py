@@ -227,22 +227,85 @@ def cmd_frequencies(args):
         for f, w, z in zip(r.nu_n, kinds, r.damping_ratio)])
 
 
+def _refined(args, case, model):
+    """The same model with more coordinates, to see which pairs' thresholds are converged:
+    flexible N + 2 terms, the FE shaft with twice the elements (same modes kept), or None
+    (the rigid model has one pair and nothing to refine)."""
+    from reduced_models import make_model
+
+    if args.model == "flexible":
+        return make_model("flexible", case, terms=model.terms + 2)
+    if args.model == "fe":
+        opts = {"elements": 2 * model.elements}
+        if model.modes is not None:
+            opts["modes"] = model.modes
+        return make_model("fe", case, **opts)
+    return None
+
+
+FLUTTER_CONVERGED = 0.01  # relative change of a pair's threshold with the refined model
+
+
 def cmd_flutter(args):
-    from reduced_models.flutter import flutter_boundary
+    from reduced_models.flutter import pair_flutter_boundary
 
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS)
     nus = parse_range(args.nu, "nu") if args.nu else np.linspace(case.nu_max / 20, case.nu_max, 20)
     if np.any(nus <= 0):
         raise InputError(f"--nu values must be > 0, got {args.nu!r}")
-    r = flutter_boundary(model, nus, gamma_max=args.gamma_max)
-    payload = {"case": case.name, "model": args.model, **{k: v for k, v in r.to_dict().items()
-                                                           if k in ("nu", "gamma_f")},
-               "outside_practical_box": r.outside_box(),
-               "box": {"nu_max": case.nu_max, "gamma_max": case.gamma_max}}
-    lines = [f"{case.name}, {args.model}: flutter onset Gamma_f(nu)"] + [
-        f"  nu = {nu:8.4f}  Gamma_f = " + (f"{g:.6f} ({case.torque(g):.4g} N m)" if np.isfinite(g) else "none")
-        for nu, g in zip(r.nu, r.gamma_f)] + [f"  outside practical box: {r.outside_box()}"]
+    r = pair_flutter_boundary(model, nus, gamma_max=args.gamma_max)
+    refined = _refined(args, case, model)
+    rr = None if refined is None else pair_flutter_boundary(refined, nus, gamma_max=args.gamma_max)
+    pairs = r.to_dict()["pairs"]
+    for row in pairs:
+        p, t = row["pair"], row["threshold"]
+        if rr is None:
+            row["converged"] = None
+            continue
+        t2 = rr.threshold()[p] if p < len(rr.threshold()) else math.nan
+        row["refined_threshold"] = float(t2) if np.isfinite(t2) else None
+        row["converged"] = bool((t is None and not np.isfinite(t2)) or (
+            t is not None and np.isfinite(t2) and abs(t2 / t - 1) <= FLUTTER_CONVERGED))
+    overall = np.min(r.gamma_f, axis=1)
+    onset = r.onset()
+    inside = nus <= case.nu_max
+    outside = bool(np.all(overall[inside] > case.gamma_max))
+    payload = {"case": case.name, "model": args.model, "nu": nus.tolist(),
+               "gamma_f": [float(g) if np.isfinite(g) else None for g in overall],
+               "pairs": pairs, "onset": onset,
+               "limit": r.to_dict()["limit"], "refined_model": None if refined is None else
+               getattr(refined, "terms", None) or f"{refined.elements} elements",
+               "outside_practical_box": outside,
+               "box": {"nu_max": case.nu_max, "gamma_max": case.gamma_max},
+               "idealization": case.idealization.as_dict()}
+
+    def g_txt(g):
+        return "none" if g is None else f"{g:.4g} ({case.torque(g):.3g} N m)"
+
+    lines = [f"{case.name}, {args.model}: flutter onset per mode pair (eqs 35-37), "
+             f"nu = {nus[0]:g}..{nus[-1]:g}; {case.idealization.describe()}"]
+    for row in pairs:
+        name = "bearing pair" if row["pair"] == 0 else f"bending pair {row['pair']}"
+        nun = "/".join(f"{x:.4g}" for x in row["nu_n"] if x is not None)
+        conv = "" if row["converged"] is None else (
+            "  converged" if row["converged"] else
+            f"  NOT converged (refined: {g_txt(row.get('refined_threshold'))})")
+        at = "" if row["at_nu"] is None else f" at nu = {row['at_nu']:.4g}"
+        lines.append(f"  {name:<15} nu_n {nun:<16} Gamma_f = {g_txt(row['threshold'])}{at}{conv}")
+    if onset["gamma"] is not None:
+        top = onset["pair"] == len(pairs) - 1 and len(pairs) > 1
+        lines.append(f"  onset: Gamma = {g_txt(onset['gamma'])}, set by pair {onset['pair']} "
+                     f"at nu = {onset['nu']:.4g}" + (
+                         " -- the highest pair kept: the onset depends on the number of "
+                         "pairs (each pair's threshold is converged on its own)" if top else ""))
+        payload["onset"]["set_by_highest_pair_kept"] = top
+    lim = payload["limit"]
+    lines.append(f"  as the number of pairs grows the onset tends to Gamma = {g_txt(lim)} "
+                 "(closed form, bearing dampers only)" if lim is not None else
+                 "  no limit as the pairs grow (material damping or a conservative load: "
+                 "higher pairs flutter later)")
+    lines.append(f"  outside practical box: {outside}")
     if args.out:
         from .paths import npz_bytes, write_outputs
         from .plotting import figure_bytes

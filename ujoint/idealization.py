@@ -66,13 +66,20 @@ def machine_of(model) -> dict:
     return ideal.as_dict() if hasattr(ideal, "as_dict") else dict(ideal)
 
 
-def same_machine(*models, what: str = "comparison") -> dict:
+def same_machine(*models, what: str = "comparison", equivalent=()) -> dict:
     """The common idealization of ``models``; :class:`MixedComparison` naming the first
-    field in which two of them differ."""
+    field in which two of them differ. ``equivalent``: fields the caller has shown not to
+    matter for this comparison (e.g. the bearing law about a straight joint's axis, where
+    both laws linearize to eq 21); they may differ and are reported as such."""
     ref = machine_of(models[0])
     for m in models[1:]:
         other = machine_of(m)
         for k, v in ref.items():
+            if k in equivalent and other.get(k) != v:
+                ref[k] = f"{v} / {other.get(k)} (equivalent here)"
+                continue
+            if k in equivalent:
+                continue
             if other.get(k) != v:
                 raise MixedComparison(
                     f"{what}: {getattr(models[0], 'name', models[0])} and "

@@ -503,6 +503,9 @@ class MultiplierResult(Result):
     error_estimate: float
     liouville_error: float
     settings: dict
+    # the lateral mode pair of each multiplier's dominant mode (-1: a torsional mode); None:
+    # the at-rest modes are all lateral, pair = mode_index // 2
+    mode_pair: np.ndarray | None = None
 
     @property
     def spectral_radius(self) -> float:
@@ -517,10 +520,15 @@ class MultiplierResult(Result):
         sel = np.asarray(self.mode_index) == index
         return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else -math.inf
 
-    def of_pair(self, pair: int) -> float:
-        """Largest growth per second of mode pair ``pair``: at-rest modes 2 pair and
-        2 pair + 1 (the x- and y-plane modes of one order, ascending)."""
-        return max(self.of_mode(2 * pair), self.of_mode(2 * pair + 1))
+    def of_pair(self, pair: int, per: str = "second") -> float:
+        """Largest growth per second (or per revolution) of lateral mode pair ``pair``: the
+        x- and y-plane modes of one order, ascending (at-rest modes 2 pair and 2 pair + 1
+        when every mode is lateral; ``mode_pair`` where torsional modes are among them)."""
+        if self.mode_pair is None:
+            return max(self.of_mode(2 * pair, per), self.of_mode(2 * pair + 1, per))
+        growth = self.growth_per_second if per == "second" else self.growth_per_revolution
+        sel = np.asarray(self.mode_pair) == pair
+        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else -math.inf
 
     def plot(self, ax=None):
         from .plotting import plot_multipliers
@@ -534,10 +542,14 @@ class MultiplierResult(Result):
         rows = [{"re": float(m.real), "im": float(m.imag), "modulus": float(abs(m)),
                  "growth_per_revolution": float(gr), "growth_per_second": float(gs),
                  "mode_nu_n": num(f), "mode_index": int(i) if i >= 0 else None,
-                 "mode_share": num(s)}
-                for m, gr, gs, f, i, s in zip(self.multipliers, self.growth_per_revolution,
-                                              self.growth_per_second, self.mode_nu_n,
-                                              self.mode_index, self.mode_share)]
+                 "mode_share": num(s),
+                 "mode_pair": (int(i) // 2 if i >= 0 else None) if self.mode_pair is None
+                 else (int(pp) if pp >= 0 else None)}
+                for m, gr, gs, f, i, s, pp in zip(
+                    self.multipliers, self.growth_per_revolution, self.growth_per_second,
+                    self.mode_nu_n, self.mode_index, self.mode_share,
+                    np.full(len(self.multipliers), -1) if self.mode_pair is None
+                    else self.mode_pair)]
         return {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma,
                 "spectral_radius": self.spectral_radius, "error_estimate": self.error_estimate,
                 "liouville_error": self.liouville_error, "settings": self.settings,

@@ -1,11 +1,11 @@
 """The README's headline numbers, computed afresh (shared by tests/test_golden.py and
 regenerate.py).
 
-Each entry: ``key -> (value, printed)``: the number and the text the README prints for it
-(its format). ``regenerate.py`` writes them to ``headline.json``, which is reviewed like
-code; the test recomputes every value and compares it with the file (and the file's
-printed text with the README), so a headline number cannot move without the file, and the
-README cannot drift from the file.
+Each entry: ``key -> (value, printed, file)``: the number, the text printed for it (its
+format) and the page that prints it (the README or a page of docs/). ``regenerate.py``
+writes them to ``headline.json``, which is reviewed like code; the test recomputes every
+value and compares it with the file (and the file's printed text with the page), so a
+headline number cannot move without the file, and no page can drift from the file.
 """
 
 from __future__ import annotations
@@ -17,6 +17,10 @@ import numpy as np
 from comparisons import points
 from comparisons.paper import name_zones
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
+from reduced_models.fe import FiniteElementShaft
+from reduced_models.flutter import follower_flutter_limit, pair_flutter_gamma
+from reduced_models.hooke_exact import RigidExactHooke
+from reduced_models.orbit import orbit_multipliers
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.multipliers import multipliers
 from reduced_models.response import simulate
@@ -28,7 +32,28 @@ def _pct(ours, paper):
     return f"{100 * (ours / paper - 1):+.2f} %"
 
 
+RESULTS, TORQUE, VALIDATE = "docs/results.md", "docs/torque.md", "docs/validate.md"
+IDEAL, FLUTTER, README = "docs/idealization.md", "docs/flutter.md", "README.md"
+
+
 def compute() -> dict:
+    """Every headline number as (value, printed, file)."""
+    return {k: (v, p, _file(k)) for k, (v, p) in _numbers().items()}
+
+
+def _file(key: str) -> str:
+    if key.startswith(("lab exact", "lab tilt-spin")):
+        return IDEAL
+    if key.startswith(("lab flutter", "lab material")):
+        return FLUTTER
+    if "bending pair growth" in key:
+        return TORQUE
+    if "fig15" in key:
+        return VALIDATE
+    return RESULTS
+
+
+def _numbers() -> dict:
     lab, auto = load_case("lab"), load_case("automotive")
     out = {}
     for case, tag, ref in ((lab, "lab", (0.067, 0.121)), (auto, "automotive", (0.036, 0.074))):
@@ -61,4 +86,27 @@ def compute() -> dict:
     nl = simulate(RigidNonlinear(points.straight(lab)), 0.067, 0.0002, 600, x0)
     peak = math.degrees(nl.peak("gamma"))
     out["lab fig15 reduced non-linear peak deg"] = (peak, f"{peak:.3f}")
+    # the load laws at the angled joint (zone I centre, Gamma = 0.0008), each model about its
+    # own steady motion: the exact Hooke joint
+    for bearing, law in (("moving-axes", "driving-torque"), ("fixed-axes", "nominal-power"),
+                         ("fixed-axes", "constant")):
+        c = lab.with_idealization(bearing=bearing, load_law=law)
+        g = float(orbit_multipliers(RigidExactHooke(c), 0.066938, 0.0008).growth_per_revolution[0])
+        out[f"lab exact zone I {bearing} {law}"] = (g, f"| {g:.6f} ")
+    # flutter pair by pair: the closed-form limit and the onset with N = 8 at nu = 0.08
+    lim = follower_flutter_limit(lab)
+    out["lab flutter limit"] = (lim, f"{lim:.4g}")
+    g8 = float(pair_flutter_gamma(FlexibleLinear(lab, 8), 0.08, gamma_max=0.01).min())
+    out["lab flutter onset N=8 nu=0.08"] = (g8, f"{g8:.4g}")
+    # material damping 0.5 %: the first pair just below the first bending critical speed
+    cm = lab.replace(material_damping_ratio=0.005)
+    crit = float(natural_frequencies(FlexibleLinear(cm, 4)).nu_n[2])
+    gm = float(pair_flutter_gamma(FlexibleLinear(cm, 4), 0.999 * crit, gamma_max=1.0)[1])
+    out["lab material damping 0.5 % pair 1 at 0.999 critical"] = (gm, f"{gm:.2g} |")
+    # the tilt-spin coupling: the FE shaft's pair near 18 under the beam's law
+    tc = lab.with_idealization(load_law="nominal-power", bearing="fixed-axes", torsion="elastic")
+    r = multipliers(FiniteElementShaft(tc, elements=16, modes=12), 0.08, 3e-5)
+    sel = (r.mode_nu_n > 17) & (r.mode_nu_n < 19.5)
+    hi, lo = sorted(set(np.round(r.growth_per_revolution[sel], 7)), reverse=True)[:2]
+    out["lab tilt-spin pair 18 fe nominal-power"] = (float(hi), f"| {hi:.5f}, {lo:.5f} |")
     return out
