@@ -28,6 +28,7 @@ import copy
 import math
 from dataclasses import dataclass
 
+from multibody import integrator
 from multibody.modal import lateral_modes, pair_period_map, run_growth
 from multibody.model import ExudynModel
 from multibody.simulate import default_settings
@@ -70,7 +71,18 @@ def measure(run: PairRun):
     model.ramp_revolutions = run.ramp_seconds / t_rev
     modes = lateral_modes(model)
     steps = run.factor * default_settings(model, run.nu).steps_per_rev
-    settings = default_settings(model, run.nu, steps_per_rev=steps, samples_per_rev=steps)
+    # the integrator's damping of the measured pairs below 5 % of their physical damping
+    # (multibody.integrator), so that no measured rate is the integrator's
+    import numpy as np
+    from types import SimpleNamespace
+
+    sel = np.concatenate([modes.pair(k) for k in run.pairs])
+    measured = SimpleNamespace(modes=SimpleNamespace(u=modes.u[sel], v=modes.v[sel],
+                                                     modal_mass=modes.modal_mass[sel]),
+                               omega=modes.omega[sel])
+    rho, steps, estimate = integrator.bounded(measured, case, Omega, steps)
+    settings = default_settings(model, run.nu, steps_per_rev=steps, samples_per_rev=steps,
+                                spectral_radius=rho)
     kick = modes.kick({("pair", k): run.kick for k in run.pairs if k > 0})
     try:
         r = simulate_multibody(model, run.nu, run.gamma, run.seconds / t_rev,
@@ -83,6 +95,7 @@ def measure(run: PairRun):
     for k in run.pairs:
         if k in run.split:
             out[(k, "map")] = pair_period_map(modes, r, model, k, settle=SETTLE)
+    out["integrator"] = estimate
     return out
 
 

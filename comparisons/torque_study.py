@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from reduced_models import FlexibleLinear
-from reduced_models.flutter import follower_flutter_limit, pair_flutter_boundary, pair_flutter_gamma
+from reduced_models.flutter import (flutter_speeds, follower_flutter_limit, pair_flutter_boundary,
+                                    pair_flutter_gamma)
 from reduced_models.multipliers import multipliers
 from reduced_models.plotting import save
 from reduced_models.stability import chart
@@ -45,7 +46,7 @@ def _variants(case: Case):
 
 
 def _speeds(case: Case):
-    return np.geomspace(min(0.003, case.nu_max / 30), case.nu_max, 12)
+    return flutter_speeds(case, 12)
 
 
 def pair_boundaries(case: Case):

@@ -41,7 +41,7 @@ from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.multipliers import multipliers
 from reduced_models.stability import chart, floquet
 from ujoint import sweep
-from ujoint.cases import Case
+from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import InputError, UjointError
 from ujoint.idealization import same_machine
 from ujoint.paths import atomic_write
@@ -463,7 +463,10 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     if not quick:
         bc, note = beam_machine(sc)
         pairs = _beam_pairs(case, bc, gamma)
-        machines["beam pairs"] = {**pairs.pop("_machine"), **({"note": note} if note else {})}
+        found = pairs.pop("_machine")
+        if note:
+            found["note"] = f"{note}; {found['note']}"
+        machines["beam pairs"] = found
         verdicts += [row["verdict"] for row in pairs.values() if row.get("verdict") is not None]
     res = CheckResult(
         name="growth", case=case.name, models=["floquet"] + list(models)
@@ -548,8 +551,10 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
         except NotApplicable:
             continue
         pts.append((tag, 0.5 * (z["nu_lo"] + z["nu_hi"]), g))
-    beam = make_multibody("exudyn-beam", sc, elements=16)
-    found = machine(flex, beam)  # the paper form is shown beside, not compared
+    beam = make_multibody("exudyn-beam", about_the_axis(sc), elements=BEAM_ELEMENTS)
+    # the paper form is shown beside, not compared
+    found = machine(flex, beam, equivalent=AXIS_EQUIVALENT, note=AXIS_NOTE.replace(
+        "exudyn-rigid", "exudyn-beam"))
     ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
     reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
@@ -593,6 +598,8 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
                 row.update(beam=meas, r2=m.r2, roundoff=off)
                 if off:
                     failure = "the pair never left round-off"
+            if not isinstance(res, Failed):
+                row["integrator_share"] = res["integrator"]["largest_share"]
             tol, ok = pair_verdict(ref, meas, resolution(pr), off)
             key = f"{pname}, {_pair_name(order)}"
             row["tolerance"], row["pass"] = tol, ok
@@ -610,6 +617,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
 
 
 BEAM_FLOQUET_MODES = 6  # bearing pair and the first two bending pairs
+BEAM_ELEMENTS = 32  # 16 put the second bending pair 5 % high (mesh); 32: 0.3 %
 
 
 def _beam_floquet_rows(beam, pts, reduced) -> dict:
@@ -637,6 +645,8 @@ def _beam_floquet_rows(beam, pts, reduced) -> dict:
                          "paper form": paper_form.of_pair(order), "beam": meas,
                          "method": "Floquet (perturbed runs of one period)",
                          "outside": None if r is None else r.settings["outside"],
+                         "integrator_share": None if r is None else
+                         r.settings["integrator"]["largest_share"],
                          "tolerance": tol, "pass": ok,
                          "verdict": V.absolute(f"{pname}, {_pair_name(order)}: exudyn-beam "
                                                "Floquet", meas, ref, tol,
@@ -732,7 +742,9 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
 
 
 # ---- 3b. the angled joint: each model about its own deflected steady motion ----------------
-ANGLED_TOLERANCE = 2e-4  # per revolution, mode by mode (measured <= 5e-5 of 0.3)
+# per revolution, mode by mode: twice exudyn-rigid's step error at the sum zone (2e-4, also
+# with a straight joint), a twentieth of the smallest difference between two load laws (1e-2)
+ANGLED_TOLERANCE = 5e-4
 MULTIBODY_LAWS = ("driving-torque", "nominal-power", "constant", "measured-power")
 
 
@@ -778,7 +790,8 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
        measured-power), at the principal nu1 zone's centre: exudyn-rigid against rigid-exact
        under the same law and the case's bearing law.
 
-    Tolerance 2e-4 per revolution, mode by mode. Eq 21 is set beside (not counted): it is the
+    Tolerance 5e-4 per revolution, mode by mode: twice exudyn-rigid's step error in the sum
+    zone, a twentieth of the smallest difference between two laws. Eq 21 is set beside (not counted): it is the
     linearization about the undeflected shaft to first order in the joint angles, and its
     distance from the exact model (3-14 % of the laboratory's zone I growth at 10/10 deg,
     depending on the law) is what the linear models leave out."""
@@ -1010,9 +1023,9 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     1. Roots of its own spectral radius (:func:`floquet_edges`: multipliers from perturbed
        runs of one period, :mod:`multibody.floquet`; Brent's method to 1e-6). Tolerance
        1e-4 in nu.
-    2. Bisection on the sign of its measured growth (40 revolutions per point, 1e-5 rad
-       start, three points per edge per round), the bracket narrowed to 1e-4 and the edge
-       interpolated in it. Tolerance 2e-4 in nu.
+    2. Bisection on the sign of its measured growth (runs of 8 e-folds of the rate inside
+       the zone, 10..40 revolutions, 1e-5 rad start, three points per edge per round), the
+       bracket narrowed to 1e-4 and the edge interpolated in it. Tolerance 2e-4 in nu.
 
     Reference: the monodromy edges of the reduced rigid model (root finding, 1e-7). A run
     that fails, or a start point of the wrong sign, fails the check as a model failure."""
@@ -1023,8 +1036,13 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     ref = {"lower": iv["nu_lo"], "upper": iv["nu_hi"]}
     m = make_multibody("exudyn-rigid", about_the_axis(sc))
 
+    # long enough for the sign (8 e-folds of the growth inside), short enough not to outgrow
+    # the model's sanity bound from the 1e-5 rad start
+    inner_rate = float(floquet(RigidLinear(sc), inner, gamma).growth_per_revolution()[0])
+    revs = int(np.clip(8.0 / max(inner_rate, 1e-9), 10, EDGE_REVOLUTIONS))
+
     def growth_at(nus):
-        done = simulate_all([_growth_run("exudyn-rigid", m, nu, gamma, EDGE_REVOLUTIONS)
+        done = simulate_all([_growth_run("exudyn-rigid", m, nu, gamma, revs)
                              for nu in nus], label=f"zone edge {case.name}")
         return [None if isinstance(r, Failed) else _growth_of(r)[1].growth_per_revolution
                 for r in done]
@@ -1347,10 +1365,12 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
 # ---- 7. flutter ------------------------------------------------------------------------------
 @check("flutter")
 def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
-    """With C = 0 (straight joint) the rigid system flutters at every point; exudyn-rigid
-    must grow at the Floquet rate at a sample point (nu = 3 nu_n1, Gamma = 0.5 gamma_max),
-    tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps per revolution keep the
-    integrator's damping below 1 % of it). With the case's damping, at the four corners of
+    """With C = 0 (straight joint) and a follower or axial load the rigid system flutters at
+    every point; exudyn-rigid must grow at the Floquet rate at a sample point (nu = 3 nu_n1,
+    Gamma = 0.5 gamma_max), tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps
+    per revolution keep the integrator's damping below 1 % of it). A semitangential load has
+    no circulatory term: the undamped system is conservative, and exudyn-rigid's growth there
+    must stay below 1e-4 per revolution in magnitude. With the case's damping, at the four corners of
     the practical box (the low-speed side taken at nu = 0.2 nu_n1) exudyn-rigid must decay
     exactly where the Floquet engine says so (sign agreement); a run that fails is a model
     failure, never "unstable too"."""
@@ -1372,8 +1392,14 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
            for (nu, gam), fq in zip(corners, floquet_corners)], label=f"flutter {case.name}")
     r0 = done[0]
     meas = None if isinstance(r0, Failed) else measured_growth(r0).growth_per_revolution
-    verdicts = [V.rel(f"undamped growth, nu = {nu_s:.4g}, Gamma = {g_s:.3g}: exudyn-rigid", meas,
-                      ref, 0.05, "Floquet rigid", unit="/rev", failure=_failure(r0))]
+    what = f"undamped growth, nu = {nu_s:.4g}, Gamma = {g_s:.3g}: exudyn-rigid"
+    if LOAD_TANGENT_SHARE[case.load] == 0.5:  # conservative: no flutter to measure
+        verdicts = [V.at_most(what + " (magnitude; conservative load)",
+                              None if meas is None else abs(meas), CONSERVATIVE_GROWTH,
+                              unit="/rev", failure=_failure(r0))]
+    else:
+        verdicts = [V.rel(what, meas, ref, 0.05, "Floquet rigid", unit="/rev",
+                          failure=_failure(r0))]
     rows = []
     for (nu, gam), res, fq in zip(corners, done[1:], floquet_corners):
         r, gm = _growth_of(res, start_rev=CORNER_START_REV)
@@ -1402,6 +1428,13 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                      + (f"{r['exudyn-rigid']:+.2e}" if r["exudyn-rigid"] is not None
                         else "run failed") for r in rows)
                  + ("" if not unstable else "; unstable corners lie in parametric zones")))
+    sens = material_damping_sensitivity(case)
+    res.details["material_damping_sensitivity"] = sens
+    res.summary += ("; the flexible shaft's flutter onset (reduced, N = "
+                    f"{MATERIAL_DAMPING_TERMS}, the case's speeds, not a verdict) against "
+                    "material damping: " + ", ".join(
+                        f"{100 * z:g} %: " + ("none" if g is None else f"{g:.3g} (pair {p})")
+                        for z, (g, p) in sens.items()))
     import matplotlib.pyplot as plt
 
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [3, 2]})
@@ -1425,6 +1458,29 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
 
 
 CORNER_START_REV = 1.0  # the fit of a corner run opens after one revolution
+CONSERVATIVE_GROWTH = 1e-4  # per revolution: what a fit resolves of a neutral system
+MATERIAL_DAMPING_SENSITIVITY = (0.0, 0.001, 0.005)  # every report shows these
+MATERIAL_DAMPING_TERMS = 6
+
+
+def material_damping_sensitivity(case: Case) -> dict:
+    """{zeta_m: (lowest flutter Gamma of the flexible model over the case's speeds below its
+    first bending critical speed, the pair that sets it)} for the material damping ratios
+    :data:`MATERIAL_DAMPING_SENSITIVITY` (the case's idealization otherwise): how much the
+    flutter of the bending pairs hangs on a number that cases seldom state."""
+    from reduced_models.flutter import flutter_speeds, pair_flutter_boundary
+
+    nus = flutter_speeds(case, 8)
+    out = {}
+    for z in MATERIAL_DAMPING_SENSITIVITY:
+        m = FlexibleLinear(case.with_idealization(material_damping_ratio=z),
+                           MATERIAL_DAMPING_TERMS)
+        r = pair_flutter_boundary(m, nus, gamma_max=1.0)
+        sub = nus < r.pair_nu_n[1, 0] if len(r.pair_nu_n) > 1 else np.ones(len(nus), bool)
+        t = np.min(r.gamma_f[sub], axis=0)
+        p = int(np.argmin(t))
+        out[z] = (float(t[p]) if np.isfinite(t[p]) else None, p)
+    return out
 
 
 def _corner_run(rate: float):

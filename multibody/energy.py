@@ -66,7 +66,6 @@ def energy_balance(model, result) -> EnergyBalance:
     ke_cross = 0.5 * model.cross_inertia * np.sum(raw["cross_omega"][:, 1:4] ** 2, axis=1)
     p, v = raw["end"][:, 1:4], raw["end_v"][:, 1:4]
     pe = 0.5 * (c.kx * p[:, 0] ** 2 + c.ky * p[:, 1] ** 2)
-    T0 = c.torque(result.gamma)
     p_drive = result.outputs["torque"] * Omega
     # the load's power is T_L times the spin about the load's own axis: the shaft's axis
     # (follower, body-fixed) or the global z axis (axial)

@@ -167,6 +167,25 @@ def pair_flutter_gamma(model: LinearModel, nu: float, gamma_max: float = 1.0, n_
     return out
 
 
+NEAR_CRITICAL = (0.9, 0.99, 0.999)  # fractions of the first bending critical speed
+
+
+def flutter_speeds(case, n: int = 12) -> np.ndarray:
+    """Speeds at which to look for the lowest flutter torque of a case: ``n`` from
+    min(0.003, nu_max / 30) to nu_max, geometrically, and, where the first bending critical
+    speed lies below nu_max, three just below it (:data:`NEAR_CRITICAL`): with material
+    damping the first pair's threshold falls linearly towards that speed (docs/flutter.md),
+    so a coarse grid would miss its lowest value."""
+    from .flexible import FlexibleLinear
+    from .frequencies import natural_frequencies
+
+    nus = np.geomspace(min(0.003, case.nu_max / 30), case.nu_max, n)
+    crit = float(natural_frequencies(FlexibleLinear(case, 2)).nu_n[2])
+    if crit < case.nu_max:
+        nus = np.unique(np.concatenate([nus, crit * np.array(NEAR_CRITICAL)]))
+    return nus
+
+
 def follower_flutter_limit(case) -> float:
     """The flutter torque of the n-th bending pair as n -> infinity, without material
     damping, at low speed (closed form; docs/flutter.md): ``inf`` where there is no limit

@@ -179,3 +179,23 @@ def test_bad_input(lab):
         orbit_multipliers(RigidExactHooke(lab), 0.07, -1.0)
     with pytest.raises(InputError, match="cross_inertia"):
         RigidExactHooke(lab, cross_inertia=-1.0)
+
+
+@pytest.mark.parametrize("key", list(TABLE))
+def test_the_table_from_the_cli(key):
+    """The same numbers through ``ujoint floquet``, rigid-exact under each law, and
+    exudyn-rigid under the fixed-axes nominal-power law (its former default)."""
+    import json
+
+    from cli_inprocess import run_cli
+
+    bearing, law = key
+    args = ["floquet", "--case", "lab", "--nu", str(TABLE_NU), "--gamma", str(TABLE_GAMMA),
+            "--bearing-law", bearing, "--load-law", law, "--json"]
+    models = ["rigid-exact"] + (["exudyn-rigid"] if key == ("fixed-axes", "nominal-power") else [])
+    for model in models:
+        code, out, err = run_cli(*args, "--model", model)
+        assert code == 0, err
+        doc = json.loads(out)
+        assert doc["idealization"]["load_law"] == law and doc["idealization"]["bearing"] == bearing
+        assert doc["multipliers"][0]["growth_per_revolution"] == pytest.approx(TABLE[key], rel=1e-4)

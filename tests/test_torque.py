@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 from reduced_models import FlexibleLinear, RigidLinear
-from reduced_models import galerkin as gk
 from reduced_models.flutter import flutter_eigenvalues, growth_margin
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.multipliers import multipliers

@@ -100,6 +100,49 @@ def test_flutter_check(lab, out):
     assert [v.comparison for v in r.verdicts[1:5]] == ["same_sign"] * 4
 
 
+def test_angled_joint_check(lab, out):
+    """Each model about its own steady motion at the laboratory's 10/10 deg joint: under the
+    case's (the paper's) law eqs 19-20 and exudyn-rigid agree with the exact joint, and under
+    each other law exudyn-rigid agrees with the exact joint under the same law; eq 21 is set
+    beside, not counted."""
+    r = run_check("angled-joint", lab, out, quick=True)
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert {v.tolerance for v in r.verdicts if v.counts} == {5e-4}
+    assert all(v.deviation < 1e-4 for v in r.verdicts if v.counts)  # measured <= 1e-5
+    laws = {k for k in r.machines if k.startswith("load law")}
+    assert laws == {"load law nominal-power", "load law constant", "load law measured-power"}
+    for k in laws:
+        assert r.machines[k]["idealization"]["load_law"] == k.split()[-1]
+    beside = r.beside_verdicts
+    assert beside and not r.paper_verdicts and not any(v.counts for v in beside)
+    assert r.status == "pass" and (out / r.figure).stat().st_size > 0
+
+
+def test_angled_joint_not_applicable_to_a_straight_joint(lab, out):
+    r = run_check("angled-joint", lab.replace(alpha0=0.0, delta0=0.0), out, quick=True)
+    assert r.status == "not applicable" and "straight" in r.reason
+
+
+def test_a_mixed_comparison_is_refused(lab):
+    """Two models of different idealizations are never set side by side: the helper every
+    check builds its comparisons with refuses them, naming the field; only a field shown to
+    be equivalent for the comparison (the bearing law about a straight joint's axis) may
+    differ, and the record says so."""
+    from comparisons.validate import about_the_axis, machine
+    from multibody import make_model
+    from reduced_models import RigidLinear
+    from ujoint.idealization import MixedComparison
+
+    other = make_model("exudyn-rigid", lab.with_idealization(load_law="constant"))
+    with pytest.raises(MixedComparison, match="load_law: 'driving-torque' against 'constant'"):
+        machine(RigidLinear(lab), other)
+    m = machine(RigidLinear(lab), make_model("exudyn-rigid", about_the_axis(lab)),
+                equivalent=("bearing",))
+    assert m["idealization"]["bearing"] == "moving-axes / fixed-axes (equivalent here)"
+    with pytest.raises(MixedComparison, match="bearing"):
+        machine(RigidLinear(lab), make_model("exudyn-rigid", about_the_axis(lab)))
+
+
 def test_forced_not_applicable_to_a_straight_joint(lab, out):
     r = run_check("forced", lab.replace(alpha0=0.0, delta0=0.0), out, quick=True)
     assert r.status == "not applicable" and "straight" in r.reason
@@ -112,7 +155,7 @@ def test_cli_writes_report_and_json(tmp_path):
                        timeout=600)
     assert p.returncode == 0, p.stderr
     doc = json.loads((tmp_path / "results.json").read_text())
-    assert doc["schema"] == "ujoint.validate/2"
+    assert doc["schema"] == "ujoint.validate/3"
     assert [(d["name"], d["case"], d["status"]) for d in doc["checks"]] == [
         ("kinematics", "laboratory", "pass"), ("frequencies", "laboratory", "pass"),
         ("kinematics", "automotive", "not applicable"), ("frequencies", "automotive", "pass")]
@@ -121,6 +164,9 @@ def test_cli_writes_report_and_json(tmp_path):
         assert {"name", "case", "status", "verdicts", "paper", "key_figure", "metrics"} <= set(d)
     text = (tmp_path / "report.md").read_text()
     first = text.split("\n## ")[0]  # the summary screen: every check, its verdict
+    # the idealization of each case heads the report, and each check states its machines
+    assert "Idealization of **laboratory**" in first and "load_law driving-torque" in first
+    assert "Machine of at rest, unloaded" in text
     assert "| kinematics | laboratory | pass |" in first
     assert "| kinematics | automotive | n/a |" in first and "eta" in first
     assert "![kinematics]" in text
