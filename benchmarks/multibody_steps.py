@@ -18,8 +18,8 @@ import sys
 
 import numpy as np
 
-from multibody import make_model
 from comparisons.runs import Failed, Run, simulate_all
+from multibody import make_model
 from multibody.simulate import default_settings, default_steps
 from ujoint.cases import load_case
 

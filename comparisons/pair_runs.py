@@ -73,8 +73,9 @@ def measure(run: PairRun):
     steps = run.factor * default_settings(model, run.nu).steps_per_rev
     # the integrator's damping of the measured pairs below 5 % of their physical damping
     # (multibody.integrator), so that no measured rate is the integrator's
-    import numpy as np
     from types import SimpleNamespace
+
+    import numpy as np
 
     sel = np.concatenate([modes.pair(k) for k in run.pairs])
     measured = SimpleNamespace(modes=SimpleNamespace(u=modes.u[sel], v=modes.v[sel],

@@ -8,6 +8,12 @@ that declares it is one of the paper's machines (``reference = ...``, :mod:`comp
 is looked at where the paper looked (its section 6 torque, Fig 15, section 8), so that its
 results can be set beside the paper's; no other case ever sees a paper number.
 
+The points come from the **reference model** of the case (:func:`reference_model`): the
+rigid model (eq 21) where it describes the shaft (its bearing frequencies within 3 % of the
+flexible shaft's, :mod:`reduced_models.validity`), else the flexible model (Galerkin, 4
+terms), whose two lowest modes are the bearing pair; the checks then compare the flexible
+models and the beam (:func:`rigid_valid`).
+
 Each function returns its points or raises :class:`NotApplicable` with the reason, which
 the report prints in place of the check.
 """
@@ -16,9 +22,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from reduced_models import RigidLinear
+from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.stability import zones
+from reduced_models.validity import rigid_validity
 from ujoint.cases import Case
 
 from . import paper
@@ -39,9 +46,40 @@ def straight(case: Case) -> Case:
     return case.replace(alpha0=0.0, delta0=0.0)
 
 
+REFERENCE_TERMS = 4  # the flexible reference: its bearing pair converged to 1e-5
+
+
+@lru_cache(maxsize=32)
+def _rigid_validity(case: Case):
+    return rigid_validity(case)
+
+
+def rigid_valid(case: Case) -> bool:
+    """Whether the rigid model describes the shaft (:func:`reduced_models.validity.rigid_validity`)."""
+    return _rigid_validity(case).valid
+
+
+def rigid_reason(case: Case) -> str:
+    """The number that decides :func:`rigid_valid`, in words."""
+    return _rigid_validity(case).reason
+
+
+def require_rigid(case: Case, what: str):
+    """NotApplicable unless the rigid model describes the shaft: ``what`` is the check's
+    reason for needing it."""
+    if not rigid_valid(case):
+        raise NotApplicable(f"{rigid_reason(case)}; {what}")
+
+
+def reference_model(case: Case):
+    """The linear model the points come from: the rigid model where it describes the shaft,
+    else the flexible one (module docstring)."""
+    return RigidLinear(case) if rigid_valid(case) else FlexibleLinear(case, REFERENCE_TERMS)
+
+
 def rest_frequencies(case: Case):
-    """nu_n1, nu_n2 of the rigid model at rest (the case's two rigid-like modes)."""
-    return tuple(float(x) for x in natural_frequencies(RigidLinear(case)).nu_n[:2])
+    """nu_n1, nu_n2 at rest of the reference model (the case's bearing pair)."""
+    return tuple(float(x) for x in natural_frequencies(reference_model(case)).nu_n[:2])
 
 
 def growth_gamma(case: Case) -> float:
@@ -79,11 +117,11 @@ def zone_title(case: Case, kind: str, modes) -> str:
 @lru_cache(maxsize=32)
 def _rigid_zones(case: Case, gamma: float):
     n1, n2 = rest_frequencies(case)
-    return zones(RigidLinear(case), gamma, 0.5 * n1, 1.15 * n2, n_scan=2001).intervals
+    return zones(reference_model(case), gamma, 0.5 * n1, 1.15 * n2, n_scan=2001).intervals
 
 
 def rigid_zones(case: Case, gamma: float) -> dict:
-    """The straight-joint rigid model's first-order zones at ``gamma`` between 0.5 nu_n1
+    """The straight-joint reference model's first-order zones at ``gamma`` between 0.5 nu_n1
     and 1.15 nu_n2: ``{(kind, modes): interval}`` (principal 1, sum 1+2, principal 2, as
     far as they are open at this torque)."""
     out = {}
@@ -114,8 +152,11 @@ def growth_points(case: Case, gamma: float) -> dict:
     order = [("principal", (1,)), ("sum", (1, 2)), ("principal", (2,))]
     open_ = [k for k in order if k in z]
     if not open_:
-        raise NotApplicable(f"no parametric zone of the rigid model is open at Gamma = "
-                            f"{gamma:.3g}")
+        # damping keeps every zone closed: the models' decay rates at the emanation points
+        # (where the zones would open) are still a comparison of magnitudes
+        em = emanation_points(case)
+        return {f"stable at the {zone_title(case, *k).split(' (')[0]} emanation point": em[k]
+                for k in order}
     pts = {zone_title(case, *k): 0.5 * (z[k]["nu_lo"] + z[k]["nu_hi"]) for k in open_}
     for a, b in zip(open_, open_[1:]):
         if z[a]["nu_hi"] < z[b]["nu_lo"]:
@@ -189,7 +230,7 @@ def forced_points(case: Case):
     return pts
 
 
-# the speeds the forced check sweeps, as fractions of the resonance speed (validate.forced)
+# the speeds the forced check sweeps, as fractions of the resonance speed (checks/forced.py)
 FORCED_SPAN = (-0.09, 0.015)
 
 
@@ -205,29 +246,14 @@ def _forced_instability(case: Case, gamma: float) -> str | None:
 
     from reduced_models.stability import floquet
 
-    centre = resonance_speed(RigidLinear(case), 1)
+    ref = reference_model(case)
+    centre = resonance_speed(ref, 1)
     nus = centre * (1 + np.linspace(FORCED_SPAN[0], FORCED_SPAN[1], 41))
-    g = floquet(RigidLinear(case), nus, gamma).growth_per_revolution()
+    g = floquet(ref, nus, gamma).growth_per_revolution()
     if not np.any(g > 0):
         return None
     bad = nus[g > 0]
-    return (f"the rigid model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
+    return (f"the {ref.name} model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
             f"(growth up to {g.max():.3g} per revolution at Gamma = {gamma:.3g}), inside the "
             f"speeds swept around the resonance nu = {centre:.4g}: the largest response over "
             "60 revolutions would measure that growth, not the forced resonance")
-
-
-# the kinematics check compares the driven spin with the ratio of the undeflected joint;
-# above this polar inertia ratio the shaft needs a torque to follow the spin fluctuation,
-# tilts on its bearing and the spin moves off that ratio by more than the tolerance
-KINEMATICS_ETA_MAX = 1e-3
-
-
-def kinematics_applies(case: Case):
-    if case.eta > KINEMATICS_ETA_MAX:
-        raise NotApplicable(
-            f"polar inertia ratio eta = {case.eta:.3g} > {KINEMATICS_ETA_MAX:g}: following the "
-            "spin fluctuation takes a torque that tilts the shaft on its bearing, so the "
-            "driven spin is not the undeflected joint's ratio (2.9e-5 off for the automotive "
-            "tube, 15x the 2e-6 tolerance): physics, not error")
-

@@ -25,7 +25,6 @@ from . import paper, section6, torque_study
 from .growth import linear_growth_r2
 from .runs import Run, simulate_all
 
-
 # the parts of a report, in the order run() makes them
 _PARTS = ("frequencies", "campbell", "flutter", "section6", "responses", "torque")
 

@@ -37,9 +37,8 @@ from ujoint.cases import Case, load_case
 from ujoint.errors import InputError
 
 from . import verdicts as V
-from .validate import (CHECKS, _growth_of, _growth_run, growth_revolutions, growth_verdict,
-                       resolve, run_check)
 from .runs import simulate_all
+from .validate import CHECKS, growth_of, growth_revolutions, growth_run, growth_verdict, resolve, run_check
 
 REDUCED = ("rigid-linear", "flexible")
 MULTIBODY = ("exudyn-rigid", "exudyn-beam")
@@ -113,8 +112,8 @@ def assert_growth(case, nu: float, gamma: float, model: str = "exudyn-rigid",
     if revolutions is None:
         revolutions = growth_revolutions(ref)
     m = RigidLinear(case) if model == "rigid-linear" else make_multibody(model, case)
-    (res,) = simulate_all([_growth_run(model, m, nu, gamma, revolutions)], label="assert_growth")
-    r, g = _growth_of(res)
+    (res,) = simulate_all([growth_run(model, m, nu, gamma, revolutions)], label="assert_growth")
+    r, g = growth_of(res)
     v = growth_verdict(f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model}",
                        g.growth_per_revolution, ref, rtol, None if r is not None else g.note)
     _fail_unless([v], f"growth on {case.name}")

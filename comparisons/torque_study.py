@@ -22,8 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from reduced_models import FlexibleLinear
-from reduced_models.flutter import (flutter_speeds, follower_flutter_limit, pair_flutter_boundary,
-                                    pair_flutter_gamma)
+from reduced_models.flutter import (
+    flutter_speeds,
+    follower_flutter_limit,
+    pair_flutter_boundary,
+    pair_flutter_gamma,
+)
 from reduced_models.multipliers import multipliers
 from reduced_models.plotting import save
 from reduced_models.stability import chart

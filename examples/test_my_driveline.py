@@ -9,8 +9,8 @@ pyproject.toml, examples/my_driveline.toml). The points come from the case itsel
 natural frequencies and zones); nothing here knows the paper's numbers.
 """
 
-from comparisons.testing import assert_check, assert_frequencies, assert_growth
 from comparisons.points import growth_gamma, growth_points
+from comparisons.testing import assert_check, assert_frequencies, assert_growth
 
 
 def test_rigid_models_have_the_same_frequencies(ujoint_case):

@@ -59,8 +59,8 @@ from ujoint.results import MultiplierResult, ZonesResult
 
 from . import integrator
 from .frequencies import at_rest_eigen
-from .model import ExudynModel
 from .modal import lateral_modes, modal_coordinates
+from .model import ExudynModel
 from .simulate import default_settings, simulate
 
 SAMPLES_PER_REV = 8  # t_s = 1/8 revolution; the period pi is 4 samples later
@@ -269,7 +269,8 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     fraction of the shaft length; ``step_check``: also the runs at 3/4 of the steps for the
     step error (default: on for exudyn-rigid, where it costs 0.2 s; off for the beam, where
     it doubles two minutes); ``settings``: :class:`.simulate.StepSettings` (default
-    :func:`floquet_settings`)."""
+    :func:`floquet_settings`), or a dict of its fields to change in the default (the CLI's
+    ``--steps-per-rev``, ``--newton-atol``)."""
     check_nu(nu)
     if not (math.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
@@ -284,7 +285,12 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         model.ramp_revolutions = RAMP_REVOLUTIONS
     wall = time.perf_counter()
     basis = basis or lateral_basis(model, n_modes)
-    st = settings or floquet_settings(model, nu, basis)
+    if settings is None or isinstance(settings, dict):
+        base = floquet_settings(model, nu, basis)
+        st = type(base)(**{**base.__dict__, **(settings or {})})
+        st.check()
+    else:
+        st = settings
     st = type(st)(**{**st.__dict__, "samples_per_rev": SAMPLES_PER_REV})
     h = perturbation * model.case.length
     M, X, (b0, b1), M1, outside = _map(model, basis, nu, gamma, st, h)

@@ -118,12 +118,19 @@ def natural_frequencies(model: ExudynModel, nu: float = 0.0,
         lateral = lateral[:n_modes]
     s = np.asarray(evc)
     s = s[s.imag > 0]
-    nu_n, zeta = [], []
+    nu_n, zeta, found, overdamped = [], [], [], []
     for i in lateral:
-        j = int(np.argmin(np.abs(s.imag - omega[i])))
+        # |s| of a damped mode is its undamped frequency (exactly for one degree of freedom);
+        # a mode with no oscillating eigenvalue within 5 % of it is overdamped
+        j = int(np.argmin(np.abs(np.abs(s) - omega[i]))) if len(s) else -1
+        if j < 0 or abs(abs(s[j]) / omega[i] - 1.0) > 0.05:
+            overdamped.append({"undamped_nu_n": float(nu_all[i]), "kind": kinds[i]})
+            continue
+        found.append(i)
         nu_n.append(s[j].imag / c.omega0)
         zeta.append(-s[j].real / abs(s[j]))
-    extras = {"kind": [kinds[i] for i in lateral], **model.describe()}
+    extras = {"kind": [kinds[i] for i in found], **model.describe(),
+              **({"overdamped": overdamped} if overdamped else {})}
     for kind in ("torsion", "axial"):
         first = [nu_all[i] for i in range(len(ev)) if kinds[i] == kind]
         extras[f"{kind}_nu_n"] = float(first[0]) if first else None

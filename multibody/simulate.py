@@ -108,23 +108,23 @@ def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> 
     """Settings chosen by the step and mesh study (docs/multibody.md); ``nu`` sets the step
     (:func:`default_steps`; 256 per revolution without it)."""
     steps = 256 if nu is None else default_steps(model, nu)
-    # The Newton tolerances below are in newtons, set on the laboratory shaft. A lighter
-    # machine has proportionally smaller forces (a 0.6 mm aluminium rod: 1/300 of the
-    # laboratory's force scale J Omega0^2 / l), where 1e-8 N is 10 % of its spring forces
-    # at the 1e-5 rad of a growth run and its measured flutter rate came out 10x low; so
-    # they shrink with the force scale (never grow: the heavier automotive tube was
-    # validated at them).
-    light = min(1.0, model.case.force_scale / LAB_FORCE_SCALE)
+    # The Newton tolerances below are in newtons, set on the laboratory shaft. They scale
+    # with the force scale J Omega0^2 / l (= pi^4 EI / (3 l^2), the beam's own force unit)
+    # both ways: a 0.6 mm aluminium rod (1/300 of the laboratory's) at 1e-8 N has 10 % of
+    # its spring forces at the 1e-5 rad of a growth run in the residual (its measured flutter
+    # rate came out 10x low); a 1.5 m steel tube (1200x) or the automotive shaft (2100x)
+    # never reaches 1e-7 N, the rounding of its 1e6 N internal forces.
+    scale = model.case.force_scale / LAB_FORCE_SCALE
     if model.shaft == "rigid":
         # 1e-8 N: at nu = 2 the inertial residuals leave 1e-10 out of reach (Newton failed)
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-8 * light)
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-8 * scale)
     else:
         # One Jacobian per step: kept across steps, it fails the contraction test and costs
         # 6.6 iterations per step; rebuilt every iteration (full Newton), it costs 1.45x more
         # for the same answer. 1e-7 N is the tightest residual the beam reaches (1e-8 fails
         # under load). Looser tolerances (1e-5) are faster still but cost 25 % in accuracy at
         # the bending resonance.
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7 * light, modified_newton=True,
+        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7 * scale, modified_newton=True,
                             jacobian_every_step=True, sparse=True)
     return StepSettings(**{**base.__dict__, **changes})
 
@@ -354,7 +354,9 @@ def simulate(model: ExudynModel, nu: float, gamma: float, revolutions: float,
         raise SolverError(f"{where}: {trouble[0]} ({rev}); no result")
     if not ok or t_now < t_end * (1.0 - 1e-9):
         raise SolverError(f"{where}: Newton iteration failed at t = {t_now:.6g} s ({rev}){detail};"
-                          f" reduce the step (steps_per_rev) or loosen newton_atol; no result")
+                          f" reduce the step (--steps-per-rev, StepSettings.steps_per_rev: now "
+                          f"{st.steps_per_rev}) or loosen the Newton tolerance (--newton-atol, "
+                          f"StepSettings.newton_atol: now {st.newton_atol:.3g} N); no result")
 
     raw = {k: np.asarray(mbs.GetSensorStoredData(v)) for k, v in built.sensors.items()
            if not k.startswith("_")}

@@ -57,12 +57,12 @@ import numpy as np
 
 from ujoint.errors import InputError, SolverError
 
-from .floquet import FloquetResult, HillSystem, sorted_checked
-
+from ._tableau import N_STAGES as _NS
 from ._tableau import A as _A
 from ._tableau import B as _B
 from ._tableau import C as _C
-from ._tableau import N_STAGES as _NS
+from .floquet import FloquetResult, HillSystem, sorted_checked
+
 ORDER = 8
 EPS_GAP = 0.05  # largest coupling / divisor allowed between clusters
 MAX_PASSES = 12

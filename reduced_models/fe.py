@@ -88,7 +88,12 @@ end terms), Ks, Kc = G1 (joint), forcing G1 (joint): the scaling of :mod:`system
 
 Modal reduction (``modes=m``): the m lowest modes of ``K(Gamma = 0, nu = 0) x = nu_n^2 M x``
 (symmetric, undamped, non-gyroscopic; nu_n in units of Omega0), mass-normalized; every
-matrix is projected on them.
+matrix is projected on them. The default, ``modes="converged"``, keeps the lowest modes whose
+at-rest frequency changes by less than :data:`CONVERGED` (0.1 %) when the mesh is doubled: the
+higher ones are the mesh's, not the shaft's (16 elements: 12 of 64; their frequencies run to
+hundreds of Omega0, where a follower torque makes them flutter at a tenth of the shaft's
+own threshold and a fixed-step engine needs millions of steps per period).
+``modes="all"`` keeps every nodal coordinate.
 """
 
 from __future__ import annotations
@@ -107,6 +112,10 @@ ROOTS = ("hooke", "pinned", "clamped")
 ROOT_TORQUES = LOAD_TYPES  # the same torque types, driving at z = 0
 ENDS = ("bearing", "pinned", "free")
 BEAM_THEORIES = ("rayleigh", "euler-bernoulli")
+# a mode is converged when its at-rest frequency moves by less than this (relative) from
+# the mesh to the mesh of twice the elements (Hermite cubics: the error falls as h^4)
+CONVERGED = 1e-3
+MODE_CHOICES = ("converged", "all")
 
 _GAUSS = np.polynomial.legendre.leggauss(5)
 
@@ -146,7 +155,7 @@ class FiniteElementShaft(LinearModel):
 
     name = "fe"
 
-    def __init__(self, case: Case, elements: int = 16, modes: int | None = None,
+    def __init__(self, case: Case, elements: int = 16, modes: int | str | None = "converged",
                  beam_theory: str = "rayleigh", root: str = "hooke",
                  root_torque: str = "semitangential", end: str = "bearing",
                  speed_ratio: str = "exact"):
@@ -169,12 +178,20 @@ class FiniteElementShaft(LinearModel):
         self.speed_ratio = speed_ratio
         self._assemble()
         n_nodal = len(self._keep)
-        if modes is not None:
+        self.mode_choice = modes if isinstance(modes, str) else "given"
+        if modes == "all":
+            modes = None
+        elif modes == "converged":
+            modes = self.converged_modes()
+        elif modes is not None:
             if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) \
                     or not 1 <= modes <= n_nodal:
-                raise InputError(f"modes must be None or an integer in [1, {n_nodal}] "
-                                 f"(the free nodal dofs of {self.elements} elements), got {modes!r}")
+                raise InputError(f"modes must be 'converged', 'all' or an integer in [1, "
+                                 f"{n_nodal}] (the free nodal dofs of {self.elements} "
+                                 f"elements), got {modes!r}")
             modes = int(modes)
+        else:
+            self.mode_choice = "all"
         self.modes = modes
         self._rest = None  # (shapes, nu_n) of the retained coordinates, on demand
         # the root spin coupling acts at a Hooke joint only
@@ -280,6 +297,24 @@ class FiniteElementShaft(LinearModel):
         Z = np.repeat(np.arange(ne + 1) * h, 4)
         kinds = ("u/l", "u'", "v/l", "v'") * (ne + 1)
         self._nodal_names = tuple(f"{kd}@{z:g}" for kd, z in zip(kinds, Z))
+
+    def converged_modes(self) -> int:
+        """How many of the lowest at-rest modes are converged: their frequency changes by
+        less than :data:`CONVERGED` when the mesh is doubled (all of them contiguous from the
+        lowest). InputError when fewer than two are (too coarse a mesh)."""
+        twin = FiniteElementShaft(self.case, 2 * self.elements, "all", self.beam_theory,
+                                  self.root, self.root_torque, self.end, self.speed_ratio)
+        n = len(self._keep)
+        mine = self._at_rest(n)[1]
+        fine = twin._at_rest(n)[1]
+        ok = np.abs(mine - fine) <= CONVERGED * np.maximum(fine, 1e-300)
+        count = int(np.argmin(ok)) if not ok.all() else n
+        count -= count % 2  # whole pairs: the x- and y-plane modes of an order together
+        if count < 2:
+            raise InputError(f"elements = {self.elements}: fewer than two at-rest modes are "
+                             f"converged (frequency change under {100 * CONVERGED:g} % when the "
+                             "mesh is doubled); use more elements, or modes='all' / an integer")
+        return count
 
     def _at_rest(self, m):
         """Lowest m modes of K(Gamma=0, nu=0) x = nu_n^2 M x in nodal coordinates."""

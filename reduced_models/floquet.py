@@ -40,10 +40,11 @@ import numpy as np
 from ujoint.errors import InputError, SolverError
 from ujoint.results import Result
 
+from ._tableau import N_STAGES as _NS
 from ._tableau import A as _A
 from ._tableau import B as _B
 from ._tableau import C as _C
-from ._tableau import N_STAGES as _NS
+
 ORDER = 8
 MAX_STEPS = 50_000  # per period; beyond this the point is too slow (nu far below the modes)
 CHUNK_BYTES = 16e6  # size of the stored stage accelerations per batch (fits the caches)

@@ -234,9 +234,14 @@ class PairFlutterResult(Result):
         i = np.argmin(self.gamma_f, axis=0)
         return np.where(np.isfinite(self.threshold()), self.nu[i], np.nan)
 
-    def onset(self) -> dict:
-        """The lowest flutter torque over every pair and speed, and where it is set."""
-        t = self.threshold()
+    def onset(self, pairs=None) -> dict:
+        """The lowest flutter torque over every pair (or those of ``pairs``) and speed, and
+        where it is set."""
+        t = self.threshold().copy()
+        if pairs is not None:
+            keep = np.zeros(len(t), bool)
+            keep[[p for p in pairs if p < len(t)]] = True
+            t[~keep] = np.inf
         if not np.any(np.isfinite(t)):
             return {"gamma": None, "pair": None, "nu": None, "nu_n": None}
         p = int(np.argmin(t))

@@ -79,6 +79,12 @@ def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0)
     M, C, K = model.constant_physical(nu, gamma)
     s, vec = np.linalg.eig(_first_order(M, C, K))
     keep = s.imag > 0
+    # a mode at or above critical damping has two real exponents instead of a conjugate
+    # pair: it does not oscillate and has no nu_n, so it is listed apart (never dropped
+    # silently); its undamped frequency is the geometric mean of the two
+    real = np.sort(s[np.abs(s.imag) <= 1e-12 * np.maximum(1.0, np.abs(s))].real)
+    overdamped = [{"exponents": [float(a), float(b)], "undamped_nu_n": float(np.sqrt(a * b))}
+                  for a, b in zip(real[0::2], real[1::2])]
     s, vec = s[keep], vec[: M.shape[0], keep]
     order = np.argsort(s.imag)
     s, vec = s[order], vec[:, order]
@@ -93,7 +99,8 @@ def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0)
         nu_n=s.imag,
         damping_ratio=-s.real / np.abs(s),
         whirl=whirl,
-        extras={"terms": model.terms} if hasattr(model, "terms") else {},
+        extras={**({"terms": model.terms} if hasattr(model, "terms") else {}),
+                **({"overdamped": overdamped} if overdamped else {})},
     )
 
 

@@ -17,7 +17,6 @@ multiplier to be that pair's. Works for every model that implements
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from ujoint.cases import check_nu

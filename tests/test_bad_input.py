@@ -9,10 +9,9 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+from cli_inprocess import run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from cli_inprocess import run_cli
 
 LAB_TEXT = (Path(__file__).parents[1] / "ujoint" / "data" / "lab.toml").read_text()
 LAB = tomllib.loads(LAB_TEXT)

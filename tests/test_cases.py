@@ -1,13 +1,13 @@
 """Cases: loading, validation errors naming file and field, derived groups."""
 
 import math
+from pathlib import Path
 
 import pytest
 
 from ujoint.cases import load_case, parse_case
-from ujoint.errors import CaseError
 from ujoint.data import __file__ as _data_init
-from pathlib import Path
+from ujoint.errors import CaseError
 
 LAB_TEXT = (Path(_data_init).parent / "lab.toml").read_text()
 

@@ -252,4 +252,5 @@ def test_a_range_starting_below_zero_is_a_value_not_a_flag(tmp_path):
 
 def test_messages_carry_no_numpy_reprs():
     r = ujoint("zones", "--model", "rigid", "--gamma", "0.0008", "--nu", "0.05:1e9")
-    assert r.returncode == 2 and "1000000000.0" in r.stderr and "np." not in r.stderr
+    assert r.returncode == 2 and "1e+09" in r.stderr and "np." not in r.stderr
+    assert r.stderr.count("\n") == 1

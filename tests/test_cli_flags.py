@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import pytest
-
 from cli_inprocess import run_cli
 
 
@@ -147,7 +146,7 @@ def test_exudyn_beam_text_names_each_modes_plane():
     code, js, err = run_cli(*base, "--json")
     assert code == 0, err
     kinds = json.loads(js)["kind"]
-    rows = out.splitlines()[1:]
+    rows = [row for row in out.splitlines() if row.lstrip().startswith("nu_n")]
     assert len(rows) == len(kinds) >= 4
     for row, kind in zip(rows, kinds):
         assert kind in ("x-plane", "y-plane") and f"  {kind}  " in row, (row, kind)

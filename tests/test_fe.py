@@ -97,7 +97,7 @@ def test_bending_frequencies_converge_to_eq34_at_fourth_order(lab):
                                     for k in (lab.kx_beam, lab.ky_beam)]))
     err = {}
     for ne in (8, 16, 32):
-        m = FiniteElementShaft(lab, elements=ne, beam_theory="euler-bernoulli")
+        m = FiniteElementShaft(lab, elements=ne, modes="all", beam_theory="euler-bernoulli")
         nu_n = natural_frequencies(m, 0.0).nu_n[:8]
         err[ne] = np.abs(nu_n - exact) / exact
     # the two rigid-like modes are nearly exact at every mesh; the bending modes converge
@@ -128,8 +128,8 @@ def test_greenhill_pinned_pinned_axial_torque(iso, ne):
     # EI w'''' + i T w''' = 0, w = 0 and EI w'' + i T w' = 0 at both ends (w = u + i v):
     # g = w'' + i k w' is linear and vanishes at both ends, so w' = b e^{-ikz} and w(l) = 0
     # needs e^{-ikl} = 1: T = 2 pi EI / l
-    m = FiniteElementShaft(iso.replace(load="axial"), elements=ne, root="pinned", root_torque="axial",
-                           end="pinned")
+    m = FiniteElementShaft(iso.replace(load="axial"), elements=ne, modes="all", root="pinned",
+                           root_torque="axial", end="pinned")
     T_exact = 2 * np.pi * iso.bending_stiffness / iso.length
     T = divergence_torque(m, iso, 0.9 * T_exact, 1.1 * T_exact)
     assert abs(T / T_exact - 1) < 1e-3
@@ -144,7 +144,8 @@ def test_greenhill_pinned_pinned_axial_torque(iso, ne):
 # ---- 3. Nikolai: clamped-free shaft under end torques --------------------------------
 @pytest.mark.parametrize("load", ["follower", "axial"])
 def test_cantilever_flutters_under_any_follower_or_axial_torque(iso, load):
-    m = FiniteElementShaft(iso.replace(load=load), elements=16, root="clamped", end="free")
+    m = FiniteElementShaft(iso.replace(load=load), elements=16, modes="all", root="clamped",
+                           end="free")
     T = 0.05 * np.pi * iso.bending_stiffness / iso.length
     s = np.linalg.eigvals(first_order(*m.constant_physical(0.0, iso.gamma_from_torque(T))))
     assert np.max(s.real / np.abs(s)) > 1e-3
@@ -155,7 +156,8 @@ def test_cantilever_semitangential_is_conservative_and_diverges_at_pi(iso):
     # w'' + i k w' = c, w(0) = w'(0) = 0, so w' = c (1 - e^{-ikz}) / (ik); the
     # semitangential end moment gives w'' + (i k / 2) w' = 0 at l, i.e.
     # c (1 + e^{-ikl}) / 2 = 0: T = pi EI / l (k = T / EI)
-    m = FiniteElementShaft(iso.replace(load="semitangential"), elements=16, root="clamped", end="free")
+    m = FiniteElementShaft(iso.replace(load="semitangential"), elements=16, modes="all",
+                           root="clamped", end="free")
     T_cr = np.pi * iso.bending_stiffness / iso.length
     for f in (0.05, 0.5, 0.9, 0.99):
         M, C, K = m.constant_physical(0.0, iso.gamma_from_torque(f * T_cr))
@@ -249,7 +251,7 @@ def test_first_bending_pair_growth_converges(lab):
     lam = hill_exponents(m8, nu, G, 1j * nu_b / nu)
     assert abs(lam.real.max() * nu * case.omega0 / g[16] - 1) < 1e-6
     # ... and on the full nodal model, which modes=8 matches to 1e-3
-    full = FiniteElementShaft(case, elements=16)
+    full = FiniteElementShaft(case, elements=16, modes="all")
     lam_full = hill_exponents(full, nu, G, 1j * nu_b / nu)
     assert abs(g[16] / (lam_full.real.max() * nu * case.omega0) - 1) < 1e-3
 
@@ -259,8 +261,8 @@ def test_hooke_joint_averages_to_a_semitangential_root_torque(lab):
     # averaged over a revolution, the joint moment is T0 (K + t(0)) / 2 (bisector of the
     # driving axis K = (-a0, d0, 1) in xyz and the end tangent): its slope part is the
     # semitangential torque, its constant part T0 (-a0/2, d0/2) in the fixed frame
-    hooke = FiniteElementShaft(lab, elements=4).coefficients(1.0, 0.001)
-    semi = FiniteElementShaft(lab, elements=4, root="pinned",
+    hooke = FiniteElementShaft(lab, elements=4, modes="all").coefficients(1.0, 0.001)
+    semi = FiniteElementShaft(lab, elements=4, modes="all", root="pinned",
                               root_torque="semitangential").coefficients(1.0, 0.001)
     assert np.allclose(hooke.K0 + hooke.Kp, semi.K0 + semi.Kp, rtol=0, atol=1e-15)
     T0 = lab.torque(0.001) / (lab.mass_per_length * lab.omega0**2 * lab.length**3)
@@ -272,7 +274,7 @@ def test_hooke_joint_averages_to_a_semitangential_root_torque(lab):
 
 
 def test_scaling_and_interface(lab):
-    m = FiniteElementShaft(lab, elements=6)
+    m = FiniteElementShaft(lab, elements=6, modes="all")
     a, b = m.coefficients(1.0, 0.0007), m.coefficients(0.3, 0.0007)
     assert np.allclose(b.M, 0.09 * a.M) and np.allclose(b.C0, 0.3 * a.C0)
     assert np.allclose(b.Cp, 0.09 * a.Cp) and np.allclose(b.K0, a.K0)
@@ -308,3 +310,18 @@ def test_scaling_and_interface(lab):
 def test_bad_arguments_name_themselves(lab, kw, word):
     with pytest.raises(InputError, match=word):
         FiniteElementShaft(lab, **kw)
+
+
+def test_default_keeps_the_converged_modes_only(lab):
+    # each kept mode moves by under 0.1 % when the mesh is doubled, and the first one left out
+    # moves by more: the default excludes the mesh's own modes
+    m = FiniteElementShaft(lab, elements=16)
+    n = m.modes
+    coarse = FiniteElementShaft(lab, elements=16, modes="all").modal_basis(n + 2)[1]
+    fine = FiniteElementShaft(lab, elements=32, modes="all").modal_basis(n + 2)[1]
+    change = np.abs(coarse / fine - 1)
+    assert 2 <= n < 4 * 17 - 4 and n % 2 == 0
+    assert np.all(change[:n] < 1e-3) and np.any(change[n:n + 2] >= 1e-3)
+    assert m.n_base == n and m.mode_choice == "converged"
+    with pytest.raises(InputError, match="modes must be 'converged', 'all' or an integer"):
+        FiniteElementShaft(lab, elements=16, modes="some")

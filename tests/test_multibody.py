@@ -21,6 +21,7 @@ from reduced_models.frequencies import natural_frequencies as reduced_frequencie
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.response import simulate as reduced_simulate
 from tests.test_frequencies import eb_frequencies
+from ujoint.cases import load_case
 from ujoint.errors import InputError, SolverError
 
 
@@ -150,7 +151,8 @@ def test_beam_bending_frequency_converges_to_eq34(case_name, request):
     """Euler-Bernoulli limit of the beam, 8/16/32/64 elements, against the exact root of
     eq 34: errors fall about 4x per doubling (two-node elements; measured 2.24, 0.55, 0.13,
     0.02 % automotive), 64 elements are within 0.05 %, and the Richardson extrapolation of
-    32 and 64 is within 2e-4; the rigid-like modes are within 0.05 % at every mesh. Straight joint, as eq 34
+    32 and 64 is within 2e-4 plus the shear left by the x 100 stiffness; the rigid-like modes
+    are within 0.05 % at every mesh. Straight joint, as eq 34
     assumes: at 10/10 deg the automotive y-plane bending mode is 0.08 % lower (the Hooke
     coupling of root slope and spin, see test_rigid_frequencies_are_sqrt_k). Cross-piece
     inertia 1e-6 of the polar inertia: the default 1 % turns with the root slope of the
@@ -173,7 +175,10 @@ def test_beam_bending_frequency_converges_to_eq34(case_name, request):
     assert np.all((ratios[:2] > 3.5) & (ratios[:2] < 5.0)), (errs, ratios)
     assert errs[-1] < 5e-4
     richardson = (4.0 * freqs[-1] - freqs[-2]) / 3.0
-    assert np.all(np.abs(richardson - 1.0) < 2e-4), richardson
+    # what remains is the shear of the x 100 stiffness: 1/100 of the closed-form Timoshenko
+    # estimate for the first bending pair (2.7e-4 on the automotive tube, Cowper's thin-tube
+    # correction 0.53)
+    assert np.all(np.abs(richardson - 1.0) < 2e-4 + case.shear_error(1) / 100), richardson
 
 
 def test_beam_rayleigh_limit_matches_weak_form_reduced_model(mb_lab, mb_automotive):
@@ -280,7 +285,9 @@ def test_result_saves_and_plots(mb_lab, tmp_path):
 
 def test_newton_tolerance_scales_with_a_light_machine(mb_lab):
     """1e-8 N is the laboratory's; a shaft with 1/300 of its force scale J Omega0^2 / l gets
-    1/300 of it (at 1e-8 N its flutter rate came out 10x low), a heavier one keeps it."""
+    1/300 of it (at 1e-8 N its flutter rate came out 10x low), and a heavy one more: at 1e-7 N
+    the beam's Newton iteration failed on the automotive tube (force scale 4e4 x the
+    laboratory's) in the first step."""
     from multibody.simulate import LAB_FORCE_SCALE
 
     light = mb_lab.replace(length=0.3, youngs_modulus=7e10, density=2700.0, outer_radius=6e-4,
@@ -290,4 +297,7 @@ def test_newton_tolerance_scales_with_a_light_machine(mb_lab):
     for name, base in (("exudyn-rigid", 1e-8), ("exudyn-beam", 1e-7)):
         st = default_settings(make_model(name, light))
         assert st.newton_atol == pytest.approx(base * light.force_scale / LAB_FORCE_SCALE)
-        assert default_settings(make_model(name, mb_lab)).newton_atol == pytest.approx(base)
+        assert default_settings(make_model(name, mb_lab)).newton_atol == pytest.approx(base, rel=1e-4)
+        heavy = load_case("automotive")
+        assert default_settings(make_model(name, heavy)).newton_atol == pytest.approx(
+            base * heavy.force_scale / LAB_FORCE_SCALE)

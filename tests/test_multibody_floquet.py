@@ -103,13 +103,13 @@ def test_mode_growth_names_modes():
 
 
 def test_ranked_growth_counts_a_complex_pair_once():
-    from comparisons.validate import _ranked_growth
+    from comparisons.validate import ranked_growth
 
     class R:
         growth_per_revolution = np.array([0.1, 0.1, -0.2, -0.2])
 
-    assert _ranked_growth(R, 0) == 0.1 and _ranked_growth(R, 1) == -0.2
-    assert _ranked_growth(R, 2) is None
+    assert ranked_growth(R, 0) == 0.1 and ranked_growth(R, 1) == -0.2
+    assert ranked_growth(R, 2) is None
 
 
 def test_stability_lines_mark_zone_one(lab):

@@ -11,10 +11,10 @@ import warnings
 from pathlib import Path
 
 import pytest
+from cli_inprocess import run_cli
 
 from ujoint import paths
 from ujoint.cache import Cache
-from cli_inprocess import run_cli
 from ujoint.errors import CacheWarning, InputError
 
 ROOT = Path(__file__).parents[1]

@@ -15,8 +15,7 @@ import pytest
 from multibody.simulate import MultibodyResult
 from reduced_models import RigidLinear
 from reduced_models.floquet import FloquetResult
-from reduced_models.flutter import FlutterResult, PairFlutterResult, flutter_boundary, \
-    pair_flutter_boundary
+from reduced_models.flutter import FlutterResult, PairFlutterResult, flutter_boundary, pair_flutter_boundary
 from reduced_models.frequencies import CampbellResult, campbell, natural_frequencies
 from reduced_models.multipliers import multipliers
 from reduced_models.response import simulate

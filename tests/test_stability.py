@@ -2,10 +2,9 @@
 
 import numpy as np
 import pytest
-
-from comparisons.paper import name_zones
 from scipy.optimize import brentq
 
+from comparisons.paper import name_zones
 from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.flutter import flutter_gamma
 from reduced_models.response import simulate

@@ -38,29 +38,34 @@ def test_frequencies_check(case_name, request, out):
     assert (out / r.figure).stat().st_size > 0
 
 
-def test_kinematics_check(lab, out):
-    r = run_check("kinematics", lab, out, quick=True)
-    assert r.passed
-    assert r.metrics["exudyn vs exact"] < 2e-6
+@pytest.mark.parametrize("case_name", ["lab", "automotive"])
+def test_kinematics_check_on_any_polar_inertia(case_name, request, out):
+    # the automotive tube's polar inertia tilts it on its bearing (the spin moves 2.8e-5 off
+    # the undeflected joint's ratio, 14x the tolerance): exudyn-rigid is compared with the same
+    # machine's exact joint, which has that physics, so the check runs (it was skipped before)
+    case = request.getfixturevalue(case_name)
+    r = run_check("kinematics", case, out, quick=True)
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert r.metrics["exudyn vs rigid-exact"] < 2e-6
+    if case_name == "automotive":
+        assert r.metrics["rigid-exact vs exact Hooke (tilt)"] > 1e-5
     # eq 6 as printed is off by its constant (alpha0^2 + delta0^2)/2 (the erratum)
     assert r.metrics["exudyn vs eq 6 printed"] == pytest.approx(
         r.metrics["eq 6 mean offset (alpha0^2 + delta0^2)/2"], rel=0.05)
 
 
-def test_kinematics_not_applicable_with_a_large_polar_inertia(automotive, out):
-    r = run_check("kinematics", automotive, out, quick=True)
-    assert r.status == "not applicable" and "eta" in r.reason and not r.failed
-
-
 def test_growth_check(lab, out):
     r = run_check("growth", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
-    assert {(v.comparison, v.tolerance) for v in r.verdicts} == {
-        ("rel", 0.05), ("at_most", 0.0), ("abs", 1e-3)}  # fits; decay; multipliers per mode
+    # every verdict by magnitude: fits within 5 % of the rate (floor 1e-3 /rev), growing or
+    # decaying alike; the multipliers mode by mode within 1e-3 /rev
+    assert {v.comparison for v in r.verdicts} == {"abs"}
+    for v in r.verdicts:
+        assert v.tolerance in (pytest.approx(max(0.05 * abs(v.reference), 1e-3)), 1e-3), v.describe()
     zone1 = r.metrics["zone I (principal nu1)"]
     assert zone1["exudyn-rigid"] == pytest.approx(zone1["floquet rigid"], rel=0.01)
     # exudyn-rigid's own multipliers, both modes at every point (10 verdicts)
-    modal = [v for v in r.verdicts if v.comparison == "abs"]
+    modal = [v for v in r.verdicts if "exudyn-rigid Floquet" in v.metric]
     assert len(modal) == 2 * len(r.metrics) and all(v.deviation < 1e-3 for v in modal)
 
 
@@ -97,7 +102,11 @@ def test_flutter_check(lab, out):
     r = run_check("flutter", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
     assert r.verdicts[0].tolerance == 0.05
-    assert [v.comparison for v in r.verdicts[1:5]] == ["same_sign"] * 4
+    # the corners by magnitude against Floquet, by exudyn-rigid's own multipliers: no sign test
+    assert "same_sign" not in {v.comparison for v in r.verdicts}
+    corners = [v for v in r.verdicts if "corner" in v.metric and v.counts]
+    assert len(corners) == 4 and all(v.comparison == "abs" for v in corners)
+    assert all(v.tolerance >= max(0.05 * abs(v.reference), 1e-3) - 1e-12 for v in corners)
 
 
 def test_angled_joint_check(lab, out):
@@ -158,8 +167,8 @@ def test_cli_writes_report_and_json(tmp_path):
     assert doc["schema"] == "ujoint.validate/3"
     assert [(d["name"], d["case"], d["status"]) for d in doc["checks"]] == [
         ("kinematics", "laboratory", "pass"), ("frequencies", "laboratory", "pass"),
-        ("kinematics", "automotive", "not applicable"), ("frequencies", "automotive", "pass")]
-    assert doc["summary"] == {"pass": 3, "fail": 0, "error": 0, "not applicable": 1}
+        ("kinematics", "automotive", "pass"), ("frequencies", "automotive", "pass")]
+    assert doc["summary"] == {"pass": 4, "fail": 0, "error": 0, "not applicable": 0}
     for d in doc["checks"]:
         assert {"name", "case", "status", "verdicts", "paper", "key_figure", "metrics"} <= set(d)
     text = (tmp_path / "report.md").read_text()
@@ -168,9 +177,9 @@ def test_cli_writes_report_and_json(tmp_path):
     assert "Idealization of **laboratory**" in first and "load_law driving-torque" in first
     assert "Machine of at rest, unloaded" in text
     assert "| kinematics | laboratory | pass |" in first
-    assert "| kinematics | automotive | n/a |" in first and "eta" in first
+    assert "| kinematics | automotive | pass |" in first
     assert "![kinematics]" in text
-    assert "3 of 3 checks passed (1 not applicable)" in p.stdout
+    assert "4 of 4 checks passed" in p.stdout
 
 
 def test_cli_unknown_check_is_one_line_exit_2(tmp_path):

@@ -6,8 +6,8 @@ import math
 import pytest
 
 from comparisons import verdicts as V
-from comparisons.validate import (EDGE_TOLERANCE, CheckResult, bisect_edges, plan,
-                                  run_check)
+from comparisons.checks.zone_edge import EDGE_TOLERANCE
+from comparisons.validate import CheckResult, bisect_edges, plan, run_check
 from ujoint.errors import InputError
 
 
@@ -115,19 +115,31 @@ def test_an_empty_plan_is_an_error(lab):
         plan([lab], only=["nope"])
 
 
-def test_a_check_that_cannot_apply_says_why(automotive, tmp_path):
-    r = run_check("kinematics", automotive, tmp_path)
+def test_a_check_that_cannot_apply_says_why(lab, tmp_path):
+    r = run_check("forced", lab.replace(alpha0=0.0, delta0=0.0), tmp_path)
     assert r.status == "not applicable" and not r.passed and not r.failed
-    assert "eta" in r.reason
+    assert "straight" in r.reason
+
+
+def test_a_decay_of_the_wrong_magnitude_fails(automotive=None):
+    """The flutter corner that passed by its sign (issue finding: a fit of -1.089 /rev
+    against Floquet -4.55): a growth verdict compares magnitudes, so it fails, and the
+    model's own multipliers (-4.5497) pass."""
+    from comparisons.checks.common import growth_verdict
+
+    assert not growth_verdict("corner", -1.089, -4.55, 0.05).passed
+    assert growth_verdict("corner", -4.5497, -4.55, 0.05).passed
+    assert not growth_verdict("stable point", -1.285, -0.973, 0.05).passed
+    assert growth_verdict("near neutral", 2e-4, -5e-4, 0.05).passed  # the 1e-3 /rev floor
 
 
 def test_a_long_check_prints_a_line_at_least_every_period():
     import time
 
-    from comparisons.validate import _Heartbeat
+    from comparisons.validate import Heartbeat
 
     lines = []
-    with _Heartbeat(lines.append, "[validate 1/1] growth on x", every=0.05):
+    with Heartbeat(lines.append, "[validate 1/1] growth on x", every=0.05):
         time.sleep(0.28)
     assert len(lines) >= 4 and all("still running" in x for x in lines)
     n = len(lines)

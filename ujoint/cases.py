@@ -38,6 +38,40 @@ ALIASES = {"laboratory": "lab"}
 NU_MIN, NU_MAX = 1e-6, 1e3
 
 
+# A case's own speeds: a ratio above NU_CASE_LIMIT (20 times the first pinned-pinned
+# critical speed) is a speed in rpm typed as a ratio (4500 rpm of the laboratory shaft is
+# nu = 1.66); the analyses themselves accept up to NU_MAX.
+NU_CASE_LIMIT = 20.0
+# Gamma = T0 / (2 J Omega0^2) is the same multiple of the Greenhill torque 2 pi EI / l on every
+# shaft: Greenhill is Gamma = 3 / pi^3 = 0.097 (J Omega0^2 = pi^4 EI / (3 l)). Above
+# GAMMA_LIMIT (ten times that) a value is a torque in N m typed as the group.
+GREENHILL_GAMMA = 3.0 / math.pi**3
+GAMMA_LIMIT = 1.0
+
+
+def gamma_problem(case: "Case", gamma: float) -> str | None:
+    """None when ``gamma`` is a torque group the shaft can carry, else why not, in the
+    user's terms (its torque in N m, the Greenhill torque, a likely slip)."""
+    if not math.isfinite(gamma) or gamma < 0:
+        return f"must be a finite number >= 0, got {gamma!r}"
+    if gamma <= GAMMA_LIMIT:
+        return None
+    return (f"{gamma:g} is the torque group Gamma = T0 / (2 J Omega0^2), here "
+            f"{case.torque(gamma):.3g} N m, {gamma / GREENHILL_GAMMA:.3g} times the shaft's "
+            f"Greenhill buckling torque 2 pi EI / l = {case.torque(GREENHILL_GAMMA):.3g} N m "
+            f"(Gamma {GREENHILL_GAMMA:.3f}); if {gamma:g} is a torque in N m, it is Gamma = "
+            f"{case.gamma_from_torque(gamma):.3g}")
+
+
+def nu_problem(case: "Case", nu: float) -> str | None:
+    """None for a plausible speed ratio of ``case``, else why not (rpm typed as a ratio)."""
+    if nu <= NU_CASE_LIMIT:
+        return None
+    return (f"{nu:g} is the speed ratio Omega / Omega0 (Omega0 = {case.rpm(1.0):.5g} rpm for this "
+            f"shaft), {case.rpm(nu):.3g} rpm; if {nu:g} is in rpm, it is nu = "
+            f"{case.nu_from_rpm(nu):.4g}")
+
+
 JOINT_LIMIT_DEG = 45.0  # each joint angle, in a case file and on the command line
 
 
@@ -73,8 +107,11 @@ _SCHEMA: dict[str, dict[str, bool]] = {
     },
     "bearing": {"kx": True, "ky": True, "cx": True, "cy": True},
     "joint": {"alpha0_deg": True, "delta0_deg": True},
-    "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True},
+    "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True,
+                        "beyond_yield": False},
 }
+# true / false keys (the rest are numbers)
+_BOOLEAN = {"operating_range.beyond_yield"}
 _TOP = ("name", "description")
 # A case may declare that it is one of the paper's machines (``reference = "..."``); only
 # such a case is compared with the paper's printed numbers (comparisons/paper.py holds them).
@@ -241,10 +278,29 @@ class Case:
 
     @property
     def shear_correction(self) -> float:
-        """Timoshenko factor of a solid circle, 6(1+p)/(7+6p); also used for tubes, since
-        shear moves the bending frequencies of these slender shafts by < 1e-4."""
-        p = self.poisson_ratio
-        return 6.0 * (1.0 + p) / (7.0 + 6.0 * p)
+        """Timoshenko shear coefficient of a hollow circle (Cowper 1966, m = Ri / Ro):
+        ``6 (1 + p) (1 + m^2)^2 / ((7 + 6 p) (1 + m^2)^2 + (20 + 12 p) m^2)``; a solid circle
+        (m = 0) gives 6 (1 + p) / (7 + 6 p) = 0.886, a thin tube about 0.53."""
+        p, m2 = self.poisson_ratio, (self.inner_radius / self.outer_radius) ** 2
+        return 6.0 * (1.0 + p) * (1.0 + m2) ** 2 / ((7.0 + 6.0 * p) * (1.0 + m2) ** 2
+                                                     + (20.0 + 12.0 * p) * m2)
+
+    @property
+    def radius_of_gyration(self) -> float:
+        """sqrt(I / A) of the section, m."""
+        return math.sqrt(self.area_moment / self.area)
+
+    def shear_error(self, pair: int, rotary_inertia: bool = True) -> float:
+        """Estimated relative error of the frequency of bending pair ``pair`` (1, 2, ...) of
+        a beam without shear deformation against a Timoshenko beam: to first order in
+        ``(r lambda)^2`` (r the radius of gyration), ``(r lambda)^2 E / (2 kappa G)``, plus
+        ``(r lambda)^2 / 2`` without rotary inertia (Euler-Bernoulli); lambda =
+        ``(pair + 1/4) pi / l``, the pinned-free wavenumber (an upper bound for a shaft on a
+        bearing spring)."""
+        lam = (pair + 0.25) * math.pi / self.length
+        x = (self.radius_of_gyration * lam) ** 2
+        shear = 0.5 * x * self.youngs_modulus / (self.shear_correction * self.shear_modulus)
+        return shear + (0.0 if rotary_inertia else 0.5 * x)
 
     @property
     def torsional_stiffness(self) -> float:
@@ -522,6 +578,11 @@ def parse_case(text: str, source: str = "<string>") -> Case:
                     fail(dotted, "missing")
                 continue
             value = table[key]
+            if dotted in _BOOLEAN:
+                if not isinstance(value, bool):
+                    fail(dotted, f"must be true or false, got {value!r}")
+                values[dotted] = value
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 fail(dotted, f"must be a number, got {value!r}")
             value = float(value)
@@ -581,6 +642,8 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         source=source,
     )
     _check_groups(case, source)
+    _check_operating_range(case, values, fail)
+    stated_warnings += _check_bearing_modes(case)
     # warnings last: a case that is refused gets its one error line, nothing more
     for fieldname, why in stated_warnings:
         warnings.warn(f"{source}: field '{fieldname}': {why}", CaseWarning, stacklevel=2)
@@ -676,6 +739,42 @@ def _check_stated(values, fail):
             found.append((dotted, f"{said} differs by {100 * (ratio - 1):+.1f} % from "
                           f"{formula} = {geo:.4g} of the radii (more than "
                           f"{100 * CONSISTENCY:g} %); the stated value is used"))
+    return found
+
+
+def _check_operating_range(case: Case, values, fail):
+    """The operating range in the paper's groups: a speed ratio that looks like rpm, a torque
+    group that looks like N m, a range past yield that does not say it means it."""
+    why = nu_problem(case, case.nu_max)
+    if why:
+        fail("operating_range.nu_max", why)
+    for dotted in ("operating_range.gamma_max", "operating_range.gamma_yield"):
+        why = gamma_problem(case, values[dotted])
+        if why:
+            fail(dotted, why)
+    if case.gamma_max > case.gamma_yield and not values.get("operating_range.beyond_yield"):
+        fail("operating_range.gamma_max",
+             f"{case.gamma_max:g} ({case.torque(case.gamma_max):.3g} N m) is above gamma_yield = "
+             f"{case.gamma_yield:g} ({case.torque(case.gamma_yield):.3g} N m): the shaft would "
+             "yield inside its own operating range; state beyond_yield = true in "
+             "[operating_range] to chart past yield on purpose")
+
+
+# a rigid bearing mode at or above critical damping does not oscillate: it has no natural
+# frequency, no parametric zone and no resonance (every analysis that names modes lacks it)
+OVERDAMPED = 1.0
+
+
+def _check_bearing_modes(case: Case):
+    """Warnings (field, why) for a rigid bearing mode that is overdamped."""
+    found = []
+    for plane, zeta, k, c in (("x", case.zeta_beta, "bearing.kx", "bearing.cx"),
+                              ("y", case.zeta_gamma, "bearing.ky", "bearing.cy")):
+        if zeta >= OVERDAMPED:
+            found.append((c, f"the {plane}-plane bearing mode is overdamped (damping ratio "
+                             f"{zeta:.3g} >= 1 with {k} = {getattr(case, k.split('.')[1]):g} N/m): "
+                             "it does not oscillate, so it has no natural frequency, parametric "
+                             "zone or resonance, and the analyses report the other modes only"))
     return found
 
 

@@ -17,22 +17,34 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import (BEARING_LAWS, DRIVERS, JOINT_LIMIT_DEG, LOAD_LAWS, LOAD_TYPES, TORQUE_FORMS,
-                    TORSIONS, builtin_names, joint_angle_ok, load_case)
+from .cases import (
+    BEARING_LAWS,
+    DRIVERS,
+    JOINT_LIMIT_DEG,
+    LOAD_LAWS,
+    LOAD_TYPES,
+    TORQUE_FORMS,
+    TORSIONS,
+    builtin_names,
+    joint_angle_ok,
+    load_case,
+)
+from .errors import InputError, UjointError
 
 # reduced_models.stability.METHODS, spelled out so that a command does not pay the engines'
 # import (1.2 s) before parsing; tests/test_cli.py pins the two equal
 METHODS = ("monodromy", "hill", "dop853")
-from .errors import InputError, UjointError
 
 
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         # no abbreviations: a flag that was renamed must not be read as a prefix of another
         super().__init__(*args, **{"allow_abbrev": False, **kwargs})
-        # a value like -1:0.002:5 (a range from a negative number) is a value, not a flag:
-        # it then gets the range's own error instead of "expected one argument"
-        self._negative_number_matcher = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.eE+-]*[:,]")
+        # a negative number in any form (-1e-4, -.5, -2.) and a value like -1:0.002:5 (a
+        # range from a negative number) are values, not flags: they then get their own error
+        # ("gamma must be finite and >= 0") instead of "expected one argument"
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-[\d.eE+-]*[:,]|^-(inf|nan)$", re.I)
 
     def error(self, message):  # one line, exit 2, no usage dump
         sys.stderr.write(f"ujoint: error: {message}\n")
@@ -100,7 +112,16 @@ _terms = _integer("terms", 1, 40)
 _workers = _integer("workers", 1, 1024)
 _scan = _integer("scan", 3, 1_000_000)
 _elements = _integer("elements", 2, 512, 2, " (a node at mid-span)")
-_modes = _integer("modes", 1, 2000)
+_mode_count = _integer("modes", 1, 2000)
+
+
+def _modes(text):
+    """--modes: an integer, or (fe) converged / all."""
+    if text in ("converged", "all"):
+        return text
+    return _mode_count(text)
+
+
 _steps = _integer("steps-per-rev", 64, 100_000, 64, " (output is 64 samples per revolution)")
 
 
@@ -146,7 +167,37 @@ def _case(args):
             raise InputError(f"--torque-form paper (eqs 23-24 as printed) is the paper's "
                              f"follower-load model only, not load {case.load!r}; use "
                              "--torque-form consistent")
+    _check_values(args, case)
     return case
+
+
+# flags holding a torque group or a speed ratio (one value, or an A:B / A:B:N range), checked
+# against the case in the user's terms: a torque in N m or a speed in rpm typed as the group
+_GAMMA_FLAGS = ("gamma", "gamma_max")
+_NU_FLAGS = ("nu",)
+
+
+def _values_of(value):
+    if isinstance(value, str):  # a range A:B or A:B:N, parsed by the command itself
+        try:
+            parts = [float(x) for x in value.split(":")]
+        except ValueError:
+            return []
+        return parts[:2]
+    if isinstance(value, (int, float)):
+        return [float(value)]
+    return []
+
+
+def _check_values(args, case):
+    from .cases import gamma_problem, nu_problem
+
+    for dests, problem in ((_GAMMA_FLAGS, gamma_problem), (_NU_FLAGS, nu_problem)):
+        for dest in dests:
+            for v in _values_of(getattr(args, dest, None)):
+                why = problem(case, v) if math.isfinite(v) and v >= 0 else None
+                if why:
+                    raise InputError(f"--{dest.replace('_', '-')} {why}")
 
 
 # the idealization flags (every command with --model): argparse dest -> case field
@@ -156,6 +207,7 @@ _IDEALIZATION_FLAGS = {"driver": "driver", "load_law": "load_law", "load_type": 
 
 
 from multibody.model import MODEL_NAMES as EXUDYN_MODELS  # noqa: E402 (cheap: no Exudyn yet)
+
 LINEAR_MODELS = ("rigid", "flexible", "fe")
 # non-linear reduced models whose multipliers come from their periodic steady motion
 ORBIT_MODELS = ("rigid-nonlinear", "rigid-exact")
@@ -181,6 +233,9 @@ def _model(args, case, allowed):
         if getattr(args, flag, None) is not None and args.model not in models:
             raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
                              f"not --model {args.model}")
+    if isinstance(getattr(args, "modes", None), str) and args.model != "fe":
+        raise InputError(f"--modes {args.modes} applies to fe; exudyn-beam takes a number of "
+                         "lateral modes")
     if (getattr(args, "modes", None) is not None and args.model == "exudyn-beam"
             and args.command not in ("floquet", "zones")):
         raise InputError(f"--modes applies to exudyn-beam in floquet and zones only (the "
@@ -219,12 +274,35 @@ def cmd_frequencies(args):
     else:
         from reduced_models.frequencies import natural_frequencies
     r = natural_frequencies(model, args.nu)
-    payload = {**r.to_dict(), "model": args.model}
+    valid, valid_line = _validity(args, case, model, max(0, len(r.nu_n) // 2 - 1))
+    payload = {**r.to_dict(), "model": args.model, "validity": valid}
     # the Exudyn models name each mode's plane (at rest every mode is planar)
     kinds = r.extras.get("kind") or r.whirl
     _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
         f"  nu_n = {f:.6f}  ({case.rpm(f):8.1f} rpm)  {w:<8}  zeta = {z:.2e}"
-        for f, w, z in zip(r.nu_n, kinds, r.damping_ratio)])
+        for f, w, z in zip(r.nu_n, kinds, r.damping_ratio)] + [
+        f"  overdamped (no oscillation, no nu_n): the mode of undamped nu_n = "
+        f"{o['undamped_nu_n']:.6f} ({case.rpm(o['undamped_nu_n']):.1f} rpm)"
+        + (f", real exponents {o['exponents'][0]:.4g}, {o['exponents'][1]:.4g} per Omega0 t"
+           if "exponents" in o else "") for o in r.extras.get("overdamped", [])] + [valid_line])
+
+
+def _validity(args, case, model, bending_pairs=None):
+    """(dict, line) saying whether the model describes the case's shaft, with the number that
+    decides (reduced_models/validity.py, multibody/validity.py); ``bending_pairs``: the beam's
+    pairs the result rests on."""
+    if args.model == "exudyn-beam":
+        from multibody.validity import describe
+
+        ok, text = describe(model.elements, 2 if bending_pairs is None else bending_pairs)
+        d = {"model": args.model, "valid": ok, "reason": text}
+    else:
+        from reduced_models.validity import rigid_validity, validity
+
+        v = (validity(model) if args.model in LINEAR_MODELS
+             else rigid_validity(case, args.model))
+        d, text = v.to_dict(), v.reason
+    return d, f"  validity: {text}"
 
 
 def _refined(args, case, model):
@@ -237,8 +315,10 @@ def _refined(args, case, model):
         return make_model("flexible", case, terms=model.terms + 2)
     if args.model == "fe":
         opts = {"elements": 2 * model.elements}
-        if model.modes is not None:
+        if model.mode_choice == "given":
             opts["modes"] = model.modes
+        else:
+            opts["modes"] = model.mode_choice
         return make_model("fe", case, **opts)
     return None
 
@@ -283,28 +363,57 @@ def cmd_flutter(args):
     def g_txt(g):
         return "none" if g is None else f"{g:.4g} ({case.torque(g):.3g} N m)"
 
+    from reduced_models.validity import validity
+
+    valid = validity(model)
+    status = {p.pair: p for p in valid.pairs}
+    for row in pairs:
+        v = status.get(row["pair"])
+        row["validity"] = None if v is None else v.describe()
+    payload["validity"] = valid.to_dict()
     lines = [f"{case.name}, {args.model}: flutter onset per mode pair (eqs 35-37), "
-             f"nu = {nus[0]:g}..{nus[-1]:g}; {case.idealization.describe()}"]
+             f"nu = {nus[0]:g}..{nus[-1]:g}; {case.idealization.describe()}",
+             f"  validity: {valid.reason}"]
     for row in pairs:
         name = "bearing pair" if row["pair"] == 0 else f"bending pair {row['pair']}"
         nun = "/".join(f"{x:.4g}" for x in row["nu_n"] if x is not None)
         conv = "" if row["converged"] is None else (
-            "  converged" if row["converged"] else
-            f"  NOT converged (refined: {g_txt(row.get('refined_threshold'))})")
+            "  threshold converged" if row["converged"] else
+            f"  threshold NOT converged (refined: {g_txt(row.get('refined_threshold'))})")
         at = "" if row["at_nu"] is None else f" at nu = {row['at_nu']:.4g}"
-        lines.append(f"  {name:<15} nu_n {nun:<16} Gamma_f = {g_txt(row['threshold'])}{at}{conv}")
+        why = "" if row["validity"] in (None, "valid") else f"; {row['validity']}"
+        lines.append(f"  {name:<15} nu_n {nun:<16} Gamma_f = {g_txt(row['threshold'])}{at}"
+                     f"{conv}{why}")
     if onset["gamma"] is not None:
         top = onset["pair"] == len(pairs) - 1 and len(pairs) > 1
         lines.append(f"  onset: Gamma = {g_txt(onset['gamma'])}, set by pair {onset['pair']} "
                      f"at nu = {onset['nu']:.4g}" + (
                          " -- the highest pair kept: the onset depends on the number of "
-                         "pairs (each pair's threshold is converged on its own)" if top else ""))
+                         "pairs" + (" (each pair's threshold is converged on its own)"
+                                    if pairs[onset["pair"]]["converged"] else "")
+                         if top else ""))
         payload["onset"]["set_by_highest_pair_kept"] = top
+    ok_pairs = valid.valid_pairs() if valid.pairs else None
+    if ok_pairs is not None and len(ok_pairs) < len(pairs):
+        ov = r.onset(ok_pairs)
+        payload["onset_valid_pairs"] = {**ov, "pairs": ok_pairs}
+        lines.append(f"  onset over the valid pairs ({', '.join(map(str, ok_pairs))}): " + (
+            f"Gamma = {g_txt(ov['gamma'])}, set by pair {ov['pair']} at nu = {ov['nu']:.4g}"
+            if ov["gamma"] is not None else "none below --gamma-max"))
     lim = payload["limit"]
-    lines.append(f"  as the number of pairs grows the onset tends to Gamma = {g_txt(lim)} "
-                 "(closed form, bearing dampers only)" if lim is not None else
-                 "  no limit as the pairs grow (material damping or a conservative load: "
-                 "higher pairs flutter later)")
+    if lim is None:
+        lines.append("  no limit as the pairs grow (material damping or a conservative load: "
+                     "higher pairs flutter later)")
+    else:
+        lowest = min((row["threshold"] for row in pairs if row["threshold"] is not None),
+                     default=None)
+        falls = lowest is not None and lowest < (1.0 - FLUTTER_CONVERGED) * lim
+        payload["limit_holds"] = not falls
+        lines.append(f"  closed-form onset of high pairs (Euler-Bernoulli, bearing dampers only): "
+                     f"Gamma = {g_txt(lim)}" + (
+                         "; rotary inertia puts this model's pairs below it (lowest "
+                         f"{g_txt(lowest)}), and their thresholds keep falling with the order"
+                         if falls else "; the pairs' onset tends to it as their number grows"))
     lines.append(f"  outside practical box: {outside}")
     if args.out:
         from .paths import npz_bytes, write_outputs
@@ -325,7 +434,7 @@ def _simulate_multibody(args, model):
     if args.rtol is not None:
         raise InputError("--rtol applies to the reduced models; the Exudyn models take "
                          "--steps-per-rev")
-    changes = {"steps_per_rev": args.steps_per_rev} if args.steps_per_rev else {}
+    changes = _step_changes(args)
     initial = np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)
     settings = default_settings(model, args.nu, **changes)
     # refuse a run of days (steps per revolution grow as 1 / nu) before building anything
@@ -344,9 +453,7 @@ def cmd_simulate(args):
     if args.model in EXUDYN_MODELS:
         _finish_simulate(args, case, _simulate_multibody(args, model))
         return
-    if args.steps_per_rev is not None:
-        raise InputError("--steps-per-rev applies to the Exudyn models; the reduced models "
-                         "take --rtol")
+    _exudyn_only(args, "; the reduced models take --rtol")
     x0 = np.zeros(2 * model.n_dof)
     if args.initial_deg is not None:
         g0, b0 = np.radians(args.initial_deg)
@@ -379,17 +486,36 @@ def _finish_simulate(args, case, r):
                           for k, v in summary.items()])
 
 
+def _exudyn_only(args, hint=""):
+    """Refuse the Exudyn models' step flags for a reduced model."""
+    for flag in ("steps_per_rev", "newton_atol"):
+        if getattr(args, flag, None) is not None:
+            raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models, not "
+                             f"{args.model}{hint}")
+
+
+def _step_changes(args) -> dict:
+    """StepSettings fields the flags change (Exudyn models)."""
+    return {k: getattr(args, k) for k in ("steps_per_rev", "newton_atol")
+            if getattr(args, k, None) is not None}
+
+
 def _multibody_floquet_options(args):
     """period_map options from the flags (the Exudyn models have one method: perturbed runs)."""
     if args.method != "monodromy":
         raise InputError(f"--method {args.method} applies to the reduced models; the Exudyn "
                          "models' multipliers come from perturbed runs of one period")
-    return {"n_modes": args.modes} if getattr(args, "modes", None) is not None else {}
+    out = {"n_modes": args.modes} if getattr(args, "modes", None) is not None else {}
+    if _step_changes(args):
+        out["settings"] = _step_changes(args)
+    return out
 
 
 def cmd_floquet(args):
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS)
+    if args.model not in EXUDYN_MODELS:
+        _exudyn_only(args)
     if args.model in EXUDYN_MODELS:
         from multibody.floquet import period_map
 
@@ -410,12 +536,14 @@ def cmd_floquet(args):
     d = r.to_dict()
     # the rigid spans have no torque form; the beam's torque is the physics itself
     form = None if args.model in ("rigid",) + ORBIT_MODELS + EXUDYN_MODELS else case.torque_form
+    valid, valid_line = _validity(args, case, model, (
+        max(0, r.settings.get("n_modes", 6) // 2 - 1) if args.model == "exudyn-beam" else None))
     payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form,
-               "idealization": case.idealization.as_dict()}
+               "idealization": case.idealization.as_dict(), "validity": valid}
     lines = [f"{case.name}, {args.model}, nu = {args.nu:g}, Gamma = {args.gamma:g} "
              f"({case.torque(args.gamma):.4g} N m): spectral radius {r.spectral_radius:.8f} "
              f"(error estimate {r.error_estimate:.1e})",
-             f"  idealization: {case.idealization.describe()}"]
+             f"  idealization: {case.idealization.describe()}", valid_line]
     if args.model in ORBIT_MODELS:
         st = r.settings
         lines.append(f"  steady motion: largest bearing-end angle {st['orbit_deg']:.4g} deg, "
@@ -452,6 +580,8 @@ def _span(text, name):
 def cmd_zones(args):
     case = _case(args)
     model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
+    if args.model not in EXUDYN_MODELS:
+        _exudyn_only(args)
     lo, hi = _span(args.nu, "nu")
     if args.model in EXUDYN_MODELS:
         from multibody.floquet import zones
@@ -553,7 +683,9 @@ def build_parser():
                             help="flexible: Galerkin terms per plane (default 3)")
             if "fe" in model_choices:
                 sp.add_argument("--modes", type=_modes, default=None,
-                                help="fe: keep the m lowest at-rest modes (default: all dofs);"
+                                help="fe: keep the m lowest at-rest modes, 'converged' (the "
+                                     "default: those that move by under 0.1 %% when the mesh is "
+                                     "doubled) or 'all' (every nodal dof);"
                                      " exudyn-beam (floquet, zones): lateral modes of the "
                                      "period map (default 6)")
             if set(model_choices) & set(EXUDYN_MODELS + ("fe",)):
@@ -605,6 +737,15 @@ def build_parser():
         if not any(a.dest == "quiet" for a in sp._actions):
             g.add_argument("--quiet", action="store_true", help="no progress bars")
 
+    def step_flags(sp):
+        g = sp.add_argument_group("Exudyn models' time steps (default: chosen per case and speed, "
+                                  "docs/multibody.md)")
+        g.add_argument("--steps-per-rev", type=_steps, help="time steps per driving revolution")
+        g.add_argument("--newton-atol", type=_positive("newton-atol"), metavar="NEWTONS",
+                       help="absolute Newton tolerance on the residual forces (N; default "
+                            "1e-7 N times the case's force scale J Omega0^2 / l over the "
+                            "laboratory shaft's)")
+
     sp = sub.add_parser("cases", help="list the built-in cases")
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_cases)
@@ -636,8 +777,7 @@ def build_parser():
                          "pinned, or (exudyn-beam) held by a second cardan cross to a load "
                          "shaft on a fixed axis")
     sp.add_argument("--rtol", type=_positive("rtol"), help="reduced models (default 1e-8)")
-    sp.add_argument("--steps-per-rev", type=_steps, help="Exudyn models: time steps per "
-                    "driving revolution (default 256)")
+    step_flags(sp)
     sp.add_argument("--out", help="directory for the .npz and the PNG")
     sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_simulate)
@@ -650,6 +790,7 @@ def build_parser():
     method_flag(sp, ("monodromy", "hill"), "monodromy matrix (the fixed-step reference "
                     "engine: eigenvectors name the modes) or Hill's method (exponents only); "
                     "the Exudyn models: perturbed runs of one period (multibody/floquet.py)")
+    step_flags(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_floquet)
 
@@ -661,6 +802,7 @@ def build_parser():
                     "finding (default 2001; the Exudyn models 41, about 0.3 s each for "
                     "exudyn-rigid)")
     method_flag(sp)
+    step_flags(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_zones)
 

@@ -19,10 +19,10 @@ from comparisons.paper import name_zones
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.fe import FiniteElementShaft
 from reduced_models.flutter import follower_flutter_limit, pair_flutter_gamma
-from reduced_models.hooke_exact import RigidExactHooke
-from reduced_models.orbit import orbit_multipliers
 from reduced_models.frequencies import natural_frequencies
+from reduced_models.hooke_exact import RigidExactHooke
 from reduced_models.multipliers import multipliers
+from reduced_models.orbit import orbit_multipliers
 from reduced_models.response import simulate
 from reduced_models.stability import floquet, zones
 from ujoint.cases import load_case

@@ -1,0 +1,120 @@
+"""The runner: every selected check on every case, results.json and report.md written
+atomically after each check (a killed run keeps what it had finished)."""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from pathlib import Path
+
+import comparisons.checks  # noqa: F401  (registers the checks)
+from comparisons.check import CHECKS, CheckResult, applicability, not_applicable, resolve
+from comparisons.points import NotApplicable
+from comparisons.report import render
+from ujoint import sweep
+from ujoint.cases import Case
+from ujoint.errors import InputError, UjointError
+from ujoint.paths import atomic_write
+from ujoint.results import strict_json
+
+SCHEMA = "ujoint.validate/3"
+
+def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
+    """Run one check on one case (not applicable: the reason instead); the result records
+    the case's idealization, and the machines its comparisons ran."""
+    name = resolve(name)
+    why = applicability(name, case)
+    if why is not None:
+        return not_applicable(name, case, why)
+    out.mkdir(parents=True, exist_ok=True)
+    t, start = time.perf_counter(), len(sweep.HISTORY)
+    try:
+        res = CHECKS[name].run(case, out, quick)
+    except NotApplicable as exc:  # found out only once the check had its numbers
+        res = not_applicable(name, case, str(exc))
+    res.seconds = time.perf_counter() - t
+    res.work = sweep.summarize(sweep.HISTORY[start:])
+    res.reference = case.reference
+    res.details.setdefault("idealization", case.idealization.as_dict())
+    return res
+
+
+def plan(cases, only=None):
+    """[(name, case, reason or None)] for every selected check on every case; InputError
+    when nothing would run (an empty plan is never a pass)."""
+    names = [resolve(n) for n in only] if only else list(CHECKS)
+    items = [(n, c, applicability(n, c)) for c in cases for n in names]
+    if not any(why is None for _, _, why in items):
+        reasons = "; ".join(f"{n} on {c.name}: {why}" for n, c, why in items)
+        raise InputError(f"validate: no check applies ({reasons or 'nothing selected'})")
+    return items
+
+
+class Heartbeat:
+    """A line every ``every`` seconds while a check runs (a CI log must not go silent)."""
+
+    def __init__(self, progress, text, every=30.0):
+        self.progress, self.text, self.every = progress, text, every
+        self.stop = threading.Event()
+        self.t0 = time.perf_counter()
+        self.thread = threading.Thread(target=self._beat, daemon=True)
+
+    def _beat(self):
+        while not self.stop.wait(self.every):
+            self.progress(f"{self.text} still running ({time.perf_counter() - self.t0:.0f} s)")
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.thread.join()
+        return False
+
+
+def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
+              heartbeat: float = 30.0):
+    """Run the checks on every case; writes report.md and results.json after each."""
+    items = plan(cases, only)
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    runnable = [(n, c) for n, c, why in items if why is None]
+    k = 0
+    for n, c, why in items:
+        if why is not None:
+            r = not_applicable(n, c, why)
+            progress(f"[validate] {n} on {c.name}: not applicable ({why})")
+        else:
+            k += 1
+            tag = f"[validate {k}/{len(runnable)}] {n} on {c.name}"
+            progress(f"{tag} ...")
+            try:
+                with Heartbeat(progress, tag, heartbeat):
+                    r = run_check(n, c, out, quick)
+            except UjointError as exc:  # a solver that fails fails the check, loudly
+                r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
+                                status="error", reason=f"the check could not run: {exc}")
+            progress(f"{tag}: {r.status if not r.failed else r.status.upper()} "
+                     f"({r.seconds:.0f} s)")
+        results.append(r)
+        write_results(out, results, quick)
+    return results
+
+
+def write_results(out: Path, results, quick):
+    doc = {"schema": SCHEMA, "quick": quick,
+           "summary": {s: sum(r.status == s for r in results)
+                       for s in ("pass", "fail", "error", "not applicable")},
+           "checks": [r.to_dict() for r in results]}
+    atomic_write(out / "results.json", json.dumps(strict_json(doc, fallback=str), indent=1, allow_nan=False))
+    atomic_write(out / "report.md", render(results, quick))
+
+
+def load_results(path) -> dict:
+    """results.json back as a dict (schema checked)."""
+    doc = json.loads(Path(path).read_text())
+    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
+        raise InputError(f"{path}: not a ujoint validate results file of schema {SCHEMA}")
+    return doc

@@ -1,0 +1,107 @@
+"""Every tolerance of the cross-validation suite, with why it has that value.
+
+One table, read by the checks (:func:`tolerance`), by their tests, and by docs/validate.md,
+whose tolerance table is generated from it (``python -m comparisons.tolerances`` prints it;
+tests/test_docs.py fails when the page and the table differ).
+
+``kind``: "rel" (a fraction of the reference), "abs" (in ``unit``), "at_most" / "at_least"
+(a bound on the value).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    check: str
+    quantity: str
+    value: float
+    kind: str
+    unit: str
+    why: str
+
+    def text(self) -> str:
+        if self.kind == "rel":
+            return f"{100 * self.value:g} %"
+        sign = {"abs": "", "at_most": "<= ", "at_least": ">= "}[self.kind]
+        return f"{sign}{self.value:g}" + (f" {self.unit}" if self.unit else "")
+
+
+TOLERANCES = {t.check + ":" + t.quantity: t for t in (
+    Tolerance("frequencies", "between models", 0.01, "rel", "",
+              "the printed rotary form of the reduced model is 0.6 % above the weak form on "
+              "the automotive tube; the beam's mesh error at 64 elements 0.035 %"),
+    Tolerance("frequencies", "validity of the rigid model", 0.03, "rel", "",
+              "the rigid model's bearing modes against the flexible model's: beyond 3 % the "
+              "shaft's flexibility is part of the bearing modes and the rigid model is not "
+              "the shaft"),
+    Tolerance("kinematics", "spin against the model's own exact joint", 2e-6, "abs", "",
+              "generalized-alpha's velocity error at 1024 steps per revolution is 4.6e-7"),
+    Tolerance("kinematics", "second-order truncation matched", 2e-6, "abs", "",
+              "as above: the closed-form truncation is O(angle^4)"),
+    Tolerance("growth", "time response against Floquet", 0.05, "rel", "",
+              "the one-period map fitted on 6 e-folds: measured agreement 1e-4 to 5e-3"),
+    Tolerance("growth", "time response floor", 1e-3, "abs", "/rev",
+              "what the fitted one-period map resolves of a rate near zero over 40 "
+              "revolutions (the tolerance is 5 % of the rate or this, whichever is larger)"),
+    Tolerance("growth", "multipliers mode by mode", 1e-3, "abs", "/rev",
+              "exudyn-rigid's step error at the default step is 2e-4 per revolution"),
+    Tolerance("growth", "multipliers pair by pair (flexible shaft)", 0.05, "rel", "",
+              "or the multipliers' own error estimate, whichever is larger: the beam's mesh "
+              "error at 32 elements is 0.3 % in the second bending pair's frequency"),
+    Tolerance("growth", "beam pair against the flexible model", 0.05, "rel", "",
+              "or the window's resolution 0.1 / window, whichever is larger; the beam's mesh "
+              "error at 32 elements is 0.3 % in the second bending pair's frequency"),
+    Tolerance("angled-joint", "mode by mode against rigid-exact", 5e-4, "abs", "/rev",
+              "twice exudyn-rigid's step error in the sum zone; a twentieth of the smallest "
+              "difference between two load laws"),
+    Tolerance("angled-joint", "eq 21 beside rigid-exact (not counted)", 0.05, "rel", "",
+              "what the first-order linearization in the joint angles leaves out"),
+    Tolerance("zone-edge", "edge from the multipliers' root", 1e-4, "abs", "nu",
+              "Brent's method to 1e-6 on a spectral radius accurate to 1e-5"),
+    Tolerance("zone-edge", "edge from bisection of fitted growth", 2e-4, "abs", "nu",
+              "the bracket is narrowed to 1e-4; the fit's sign is reliable 1e-4 from the edge"),
+    Tolerance("nonlinear", "peak between the non-linear models", 0.10, "rel", "",
+              "the bearing laws of the two models agree to O(angle^2) at 30-40 deg"),
+    Tolerance("nonlinear", "bounded", 80.0, "at_most", "deg",
+              "a response that stays below 80 deg is bounded by the non-linearity"),
+    Tolerance("nonlinear", "linear growth factor", 100.0, "at_least", "",
+              "the linear model must grow without bound (x100 over its run)"),
+    Tolerance("forced", "peak location", 0.01, "rel", "",
+              "rigid and flexible nu_n2 differ by 0.45 % on the laboratory shaft"),
+    Tolerance("flutter", "undamped growth against Floquet", 0.05, "rel", "",
+              "the rate is ~1e-4 per revolution; 1024 steps per revolution keep the "
+              "integrator's damping below 1 % of it"),
+    Tolerance("flutter", "neutral growth (conservative load)", 1e-4, "at_most", "/rev",
+              "what a fit resolves of a neutral system over 200 revolutions"),
+    Tolerance("flutter", "corner growth against Floquet", 0.05, "rel", "",
+              "exudyn-rigid's own multipliers at the corners against the Floquet engine's, "
+              "by magnitude (or the floor below, whichever is larger)"),
+    Tolerance("flutter", "corner growth floor", 1e-3, "abs", "/rev",
+              "exudyn-rigid's step error in its multipliers, 2e-4 per revolution"),
+    Tolerance("flutter", "corner fit against the model's own multipliers", 0.05, "rel", "",
+              "a time-response fit further than this from the model's own multipliers failed "
+              "as a measurement (reported beside, never as the model's value)"),
+)}
+
+
+def tolerance(check: str, quantity: str) -> float:
+    """The value of one tolerance (KeyError names the missing entry)."""
+    try:
+        return TOLERANCES[f"{check}:{quantity}"].value
+    except KeyError:
+        raise KeyError(f"no tolerance {quantity!r} for check {check!r} in "
+                       "comparisons.tolerances.TOLERANCES") from None
+
+
+def markdown() -> str:
+    """The table of docs/validate.md."""
+    rows = ["| check | quantity | tolerance | why |", "|---|---|---|---|"]
+    rows += [f"| {t.check} | {t.quantity} | {t.text()} | {t.why} |" for t in TOLERANCES.values()]
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    print(markdown())
