@@ -20,6 +20,11 @@ def pytest_addoption(parser):
                   default=[])
 
 
+def pytest_configure(config):
+    # the tier of examples/test_my_driveline.py's two-minute test, known in a user's suite too
+    config.addinivalue_line("markers", "slow: a long cross-model check; deselect with -m 'not slow'")
+
+
 def _specs(config):
     given = list(config.getoption("ujoint_case") or [])
     if given:

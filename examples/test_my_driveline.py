@@ -9,6 +9,8 @@ pyproject.toml, examples/my_driveline.toml). The points come from the case itsel
 natural frequencies and zones); nothing here knows the paper's numbers.
 """
 
+import pytest
+
 from comparisons.points import growth_gamma, growth_points
 from comparisons.testing import assert_check, assert_frequencies, assert_growth
 
@@ -27,5 +29,6 @@ def test_exudyn_grows_at_the_floquet_rate_in_the_first_zone(ujoint_case):
     assert_growth(ujoint_case, nu, gamma, model="exudyn-rigid", rtol=0.05)
 
 
+@pytest.mark.slow  # two minutes per case: run with pytest -m slow
 def test_zone_edges_of_the_multibody_model(ujoint_case, tmp_path):
     assert_check("zone-edge", ujoint_case, out=tmp_path)

@@ -104,6 +104,19 @@ def default_steps(model: ExudynModel, nu: float) -> int:
 LAB_FORCE_SCALE = 803.6  # N, J Omega0^2 / l of the built-in laboratory case
 
 
+# The beam's residual cannot fall below the rounding of its axial forces, EA times the
+# rounding of a node's position over an element: EA eps n (n elements). Newton failed at
+# 2.5x that floor and converged from 3x on a 0.3 m, 2.4 mm aluminium rod and a 3 m, 120 mm
+# steel bar (tests/test_extreme_shafts.py); the laboratory's 1e-7 N is 3.8x its floor.
+ROUNDOFF_MARGIN = 3.5
+
+
+def roundoff_floor(model: ExudynModel) -> float:
+    """The tightest Newton residual (N) the beam can reach: ROUNDOFF_MARGIN x EA eps n."""
+    c = model.case
+    return ROUNDOFF_MARGIN * c.youngs_modulus * c.area * float(np.finfo(float).eps) * model.elements
+
+
 def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> StepSettings:
     """Settings chosen by the step and mesh study (docs/multibody.md); ``nu`` sets the step
     (:func:`default_steps`; 256 per revolution without it)."""
@@ -124,8 +137,8 @@ def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> 
         # for the same answer. 1e-7 N is the tightest residual the beam reaches (1e-8 fails
         # under load). Looser tolerances (1e-5) are faster still but cost 25 % in accuracy at
         # the bending resonance.
-        base = StepSettings(steps_per_rev=steps, newton_atol=1e-7 * scale, modified_newton=True,
-                            jacobian_every_step=True, sparse=True)
+        base = StepSettings(steps_per_rev=steps, newton_atol=max(1e-7 * scale, roundoff_floor(model)),
+                            modified_newton=True, jacobian_every_step=True, sparse=True)
     return StepSettings(**{**base.__dict__, **changes})
 
 

@@ -202,6 +202,7 @@ def test_case_name_as_printed_and_exudyn_mode_planes():
     assert "y-plane" in lines[0] and "x-plane" in lines[1] and "planar" not in r.stdout
 
 
+@pytest.mark.slow  # the engines' agreement is tests/test_engines.py's; this is its CLI path
 def test_methods_agree_from_the_cli():
     """--method on zones and floquet: Hill's method and the monodromy engines give the same
     zone I edges (1e-5 in nu) and the same spectral radius (1e-8)."""

@@ -3,11 +3,13 @@
 Hypothesis draws physically plausible cases (shaft length, radii, modulus, density, spring
 and damper values, joint angles, operating range); ``validate --quick`` must run at least
 five checks on each without crashing, and the rigid models (reduced and Exudyn) must agree.
-Derandomized, so that CI sees the same cases every run; two cases (about 1.5 min each).
+Derandomized, so that CI sees the same case every run: one case (about 4 min); the slow tier
+(``pytest -m slow``) draws four more.
 """
 
 import math
 
+import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -66,12 +68,25 @@ gamma_yield = {2 * gmax!r}
 """
 
 
-# no shrinking: each example costs a minute, and the failing case is saved beside its report
-@settings(max_examples=2, deadline=None, derandomize=True, database=None,
-          phases=[Phase.explicit, Phase.generate],
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+# no shrinking: each example costs minutes, and the failing case is saved beside its report
+_DRAWN = dict(deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
+              suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+
+
+@settings(max_examples=1, **_DRAWN)
 @given(text=drivelines())
 def test_quick_suite_on_drawn_drivelines(text, tmp_path_factory):
+    _quick_suite(text, tmp_path_factory)
+
+
+@pytest.mark.slow
+@settings(max_examples=5, **_DRAWN)
+@given(text=drivelines())
+def test_quick_suite_on_more_drawn_drivelines(text, tmp_path_factory):
+    _quick_suite(text, tmp_path_factory)
+
+
+def _quick_suite(text, tmp_path_factory):
     case = parse_case(text, source="<hypothesis>")
     out = tmp_path_factory.mktemp("holdout")
     (out / "case.toml").write_text(text)
