@@ -23,6 +23,8 @@ def pytest_addoption(parser):
 def pytest_configure(config):
     # the tier of examples/test_my_driveline.py's two-minute test, known in a user's suite too
     config.addinivalue_line("markers", "slow: a long cross-model check; deselect with -m 'not slow'")
+    config._ujoint_specs = _specs(config)
+    config._ujoint_cases = None  # loaded when a test asks for ujoint_case
 
 
 def _specs(config):
@@ -35,18 +37,43 @@ def _specs(config):
     return ini or ["lab"]
 
 
+def _cases(config):
+    """The cases, loaded once; a bad one is a usage error of one line naming the file and
+    the field (pytest prints ``ERROR: --ujoint-case: ...`` and exits 4, no traceback)."""
+    if config._ujoint_cases is None:
+        from ujoint.cases import load_case
+        from ujoint.errors import UjointError
+
+        cases = []
+        for spec in config._ujoint_specs:
+            try:
+                cases.append(load_case(spec))
+            except UjointError as exc:
+                raise _usage(exc) from None
+        config._ujoint_cases = cases
+    return config._ujoint_cases
+
+
+def pytest_report_header(config):
+    specs = config._ujoint_specs
+    if config.getoption("ujoint_case"):
+        return f"ujoint_case: {', '.join(specs)} (--ujoint-case)"
+    if specs == ["lab"]:
+        return ("ujoint_case: the built-in laboratory case 'lab' (no --ujoint-case given and no "
+                "ujoint_cases ini setting; pass --ujoint-case PATH for your own)")
+    return f"ujoint_case: {', '.join(specs)} (the ujoint_cases ini setting)"
+
+
+def pytest_collection(session):
+    # a bad case fails before any test runs, in one line
+    if session.config._ujoint_specs:
+        _cases(session.config)
+
+
 def pytest_generate_tests(metafunc):
     if "ujoint_case" not in metafunc.fixturenames:
         return
-    from ujoint.cases import load_case
-    from ujoint.errors import UjointError
-
-    cases = []
-    for spec in _specs(metafunc.config):
-        try:
-            cases.append(load_case(spec))
-        except UjointError as exc:  # a bad case file is a usage error, named once
-            raise _usage(exc) from None
+    cases = _cases(metafunc.config)
     metafunc.parametrize("ujoint_case", cases, ids=[c.name for c in cases], scope="session")
 
 

@@ -77,9 +77,22 @@ class Heartbeat:
 def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
               heartbeat: float = 30.0):
     """Run the checks on every case; writes report.md and results.json after each."""
+    from comparisons.safety import box_safety
+
     items = plan(cases, only)
     out.mkdir(parents=True, exist_ok=True)
     results = []
+    context = {"safety": {}, "scales": {c.name: (c.rpm(1.0), c.torque(1.0)) for c in cases}}
+    for c in cases:  # the design question first: is the practical box stable?
+        try:
+            context["safety"][c.name] = box_safety(c)
+        except UjointError as exc:
+            context["safety"][c.name] = {"error": str(exc)}
+        sf = context["safety"][c.name]
+        progress(f"[validate] {c.name}: practical box " + (
+            "could not be assessed" if "error" in sf else "stable" if sf["stable"] else
+            f"NOT stable (worst growth {sf['worst']['growth_per_revolution']:+.3g} per revolution "
+            f"at nu = {sf['worst']['nu']:.4g}, Gamma = {sf['worst']['gamma']:.3g})"))
     runnable = [(n, c) for n, c, why in items if why is None]
     k = 0
     for n, c, why in items:
@@ -96,20 +109,25 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
             except UjointError as exc:  # a solver that fails fails the check, loudly
                 r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
                                 status="error", reason=f"the check could not run: {exc}")
-            progress(f"{tag}: {r.status if not r.failed else r.status.upper()} "
+            progress(f"{tag}: {r.status} "
                      f"({r.seconds:.0f} s)")
         results.append(r)
-        write_results(out, results, quick)
+        write_results(out, results, quick, context)
     return results
 
 
-def write_results(out: Path, results, quick):
-    doc = {"schema": SCHEMA, "quick": quick,
+def write_results(out: Path, results, quick, context=None):
+    """results.json and report.md; ``context``: ``{"safety": {case: ...}, "scales": {case:
+    (rpm per nu, N m per Gamma)}}`` of :func:`run_suite`."""
+    context = context or {}
+    doc = {"schema": SCHEMA, "quick": quick, "safety": context.get("safety", {}),
+           "scales": context.get("scales", {}),
            "summary": {s: sum(r.status == s for r in results)
                        for s in ("pass", "fail", "error", "not applicable")},
            "checks": [r.to_dict() for r in results]}
     atomic_write(out / "results.json", json.dumps(strict_json(doc, fallback=str), indent=1, allow_nan=False))
-    atomic_write(out / "report.md", render(results, quick))
+    atomic_write(out / "report.md", render(results, quick, safety=context.get("safety"),
+                                           scales=context.get("scales")))
 
 
 def load_results(path) -> dict:

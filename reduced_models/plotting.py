@@ -92,7 +92,20 @@ def plot_chart(result, ax=None, box=True, points=None):
     top.set_xlabel("driving speed (rpm)")
     right = ax.secondary_yaxis("right", functions=(lambda g: g * torque, lambda t: t / torque))
     right.set_ylabel("driving torque T0 (N m)")
-    ax.set_title(f"{result.case}, {result.model}: unstable hatched (rho > 1)", fontsize=9)
+    if not unstable.any():
+        # nothing to hatch: say so, and show how far from unstable the grid is
+        rho = result.spectral_radius
+        i, j = np.unravel_index(np.argmax(rho), rho.shape)
+        levels = np.unique(np.quantile(rho, [0.1, 0.3, 0.5, 0.7, 0.9, 0.99]))
+        if len(result.nu) > 1 and len(result.gamma) > 1 and len(levels) > 1:
+            cs = ax.contour(result.nu, result.gamma, rho, levels=levels, colors="0.45",
+                            linewidths=0.7)
+            ax.clabel(cs, fmt="%.4g", fontsize=7)
+        ax.plot(result.nu[j], result.gamma[i], "x", color="C3", ms=7)
+        ax.set_title(f"{result.case}, {result.model}: stable at every point; contours of the "
+                     f"spectral radius, largest {rho[i, j]:.5g} (x)", fontsize=9)
+    else:
+        ax.set_title(f"{result.case}, {result.model}: unstable hatched (rho > 1)", fontsize=9)
     return ax
 
 

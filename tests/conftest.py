@@ -12,6 +12,13 @@ os.environ["UJOINT_CACHE_DIR"] = os.path.join(_SANDBOX, "cache")
 os.environ["XDG_CONFIG_HOME"] = os.path.join(_SANDBOX, "config")
 os.environ.pop("UJOINT_CONFIG", None)
 
+# Under pytest-xdist the workers already fill the cores: a sweep inside a test runs in the
+# test's own process (no pool of its own to spawn). Tests of the pools set workers explicitly.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    from ujoint import config as _config
+
+    _config.configure(workers=1)
+
 
 @pytest.fixture(scope="session")
 def lab():

@@ -2,9 +2,9 @@
 
 Hypothesis draws physically plausible cases (shaft length, radii, modulus, density, spring
 and damper values, joint angles, operating range); ``validate --quick`` must run at least
-five checks on each without crashing, and the rigid models (reduced and Exudyn) must agree.
-Derandomized, so that CI sees the same case every run: one case (about 4 min); the slow tier
-(``pytest -m slow``) draws four more.
+four checks (five in the slow tier) on each without crashing, and the rigid models (reduced and Exudyn) must agree.
+Derandomized, so that CI sees the same case every run: one case, the four checks that take
+seconds; the slow tier (``pytest -m slow``) draws five cases and adds zone-edge and forced.
 """
 
 import math
@@ -20,6 +20,8 @@ from ujoint.cases import parse_case
 # zone-edge needs too): at least five apply to any drawn case, since a drawn joint is never
 # straight (forced applies) even where the first zones merge into one band
 ONLY = ["frequencies", "kinematics", "growth", "zone-edge", "forced", "flutter"]
+# the fast tier's share: the checks that take seconds, not minutes, on a drawn case
+FAST = ["frequencies", "kinematics", "growth", "flutter"]
 
 
 @st.composite
@@ -76,24 +78,24 @@ _DRAWN = dict(deadline=None, derandomize=True, database=None, phases=[Phase.expl
 @settings(max_examples=1, **_DRAWN)
 @given(text=drivelines())
 def test_quick_suite_on_drawn_drivelines(text, tmp_path_factory):
-    _quick_suite(text, tmp_path_factory)
+    _quick_suite(text, tmp_path_factory, FAST, 4)
 
 
 @pytest.mark.slow
 @settings(max_examples=5, **_DRAWN)
 @given(text=drivelines())
 def test_quick_suite_on_more_drawn_drivelines(text, tmp_path_factory):
-    _quick_suite(text, tmp_path_factory)
+    _quick_suite(text, tmp_path_factory, ONLY, 5)
 
 
-def _quick_suite(text, tmp_path_factory):
+def _quick_suite(text, tmp_path_factory, only, at_least):
     case = parse_case(text, source="<hypothesis>")
     out = tmp_path_factory.mktemp("holdout")
     (out / "case.toml").write_text(text)
-    res = run_suite([case], out, quick=True, only=ONLY, progress=lambda s: None)
+    res = run_suite([case], out, quick=True, only=only, progress=lambda s: None)
     ran = [r for r in res if r.status in ("pass", "fail")]
     assert not [r for r in res if r.status == "error"], [r.reason for r in res]
-    assert len(ran) >= 5, [(r.name, r.status, r.reason) for r in res]
+    assert len(ran) >= at_least, [(r.name, r.status, r.reason) for r in res]
     bad = [v.describe() for r in ran for v in r.verdicts if v.counts and not v.passed]
     assert not bad, (text, bad)
     assert (out / "report.md").exists() and (out / "results.json").exists()

@@ -15,7 +15,7 @@ from multibody import make_model
 from multibody.energy import energy_balance
 from multibody.frequencies import natural_frequencies
 from multibody.geometry import nominal_speed_ratio
-from multibody.simulate import default_settings, simulate
+from multibody.simulate import default_settings, roundoff_floor, simulate
 from reduced_models import FlexibleLinear, RigidNonlinear
 from reduced_models.frequencies import natural_frequencies as reduced_frequencies
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
@@ -295,8 +295,11 @@ def test_newton_tolerance_scales_with_a_light_machine(mb_lab):
     assert LAB_FORCE_SCALE == pytest.approx(mb_lab.force_scale, rel=1e-4)  # the laboratory's, stated
     assert light.force_scale < LAB_FORCE_SCALE / 100
     for name, base in (("exudyn-rigid", 1e-8), ("exudyn-beam", 1e-7)):
-        st = default_settings(make_model(name, light))
-        assert st.newton_atol == pytest.approx(base * light.force_scale / LAB_FORCE_SCALE)
+        model = make_model(name, light)
+        st = default_settings(model)
+        # the beam's floor: the rounding of its axial forces, EA eps n (here 6x the scaled value)
+        floor = roundoff_floor(model) if name == "exudyn-beam" else 0.0
+        assert st.newton_atol == pytest.approx(max(base * light.force_scale / LAB_FORCE_SCALE, floor))
         assert default_settings(make_model(name, mb_lab)).newton_atol == pytest.approx(base, rel=1e-4)
         heavy = load_case("automotive")
         assert default_settings(make_model(name, heavy)).newton_atol == pytest.approx(

@@ -280,3 +280,26 @@ def test_long_simulation_shows_revolutions(lab, capsys):
         assert "exudyn-rigid nu=0.0605" in capsys.readouterr().err
     simulate(RigidNonlinear(lab), 0.0605, 0.0002, 3)  # not a terminal: no bar
     assert capsys.readouterr().err == ""
+
+
+def test_progress_lines_in_a_log():
+    """Without a terminal (a log, CI) a long command still reports: a plain line with the
+    fraction done and an estimate of the time left, at most every LINE_EVERY seconds."""
+    import time
+
+    from ujoint import progress
+
+    assert progress.LINE_EVERY <= 30.0
+    with config.settings(progress=None):  # stdout is captured here: not a terminal
+        assert isinstance(progress.bar(10, "chart", "chunk"), progress.Lines)
+    with config.settings(progress=False):
+        assert not isinstance(progress.bar(10, "chart", "chunk"), progress.Lines)
+    got = []
+    lines = progress.Lines(40, "zones lab", "chunk", every=0.05, write=got.append)
+    lines.update(4)
+    assert got == []  # not before the first period
+    time.sleep(0.06)
+    lines.update(6)
+    assert len(got) == 1 and got[0].startswith("zones lab: 10/40 chunk (25 %)") and "left" in got[0]
+    lines.update(1)
+    assert len(got) == 1  # at most one line per period

@@ -423,6 +423,19 @@ class Case:
         """A copy with some fields changed (SI units, angles in radians)."""
         return dataclasses.replace(self, **changes)
 
+    @property
+    def digest(self) -> str:
+        """A hash of every parameter that changes a result (not the name, description or
+        source): two cases with the same digest are the same machine, whatever their files."""
+        import hashlib
+        import json
+
+        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                  if f.name not in ("name", "description", "source")}
+        text = json.dumps(values, sort_keys=True, default=repr)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
     # ---- the idealization ---------------------------------------------------------------
     @property
     def idealization(self) -> "Idealization":

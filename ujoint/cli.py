@@ -142,7 +142,44 @@ def _pair(text):
     return a, b
 
 
+# arguments that change how a command runs or where it writes, not what it computes
+_NOT_SETTINGS = {"command", "func", "case", "out", "json", "quiet", "no_cache", "workers",
+                 "scheduler", "cache_dir"}
+
+
+def _provenance(args) -> dict | None:
+    """The case (name, file, digest of every parameter after the command line's changes) and
+    every setting given that changes the result, for every output of the command."""
+    case = getattr(args, "_case_used", None)
+    if case is None:
+        return None
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        ver = version("ujoint")
+    except PackageNotFoundError:  # run from a source tree
+        ver = "source"
+    settings = {"--" + k.replace("_", "-"): (list(v) if isinstance(v, tuple) else v)
+                for k, v in sorted(vars(args).items())
+                if not k.startswith("_") and k not in _NOT_SETTINGS and v is not None
+                and v is not False}
+    return {"case": case.name, "case_source": case.source, "case_digest": case.digest,
+            "idealization": {k: getattr(case, k) for k in
+                             ("driver", "load_law", "load", "bearing_law", "torsion", "torque_form")
+                             if hasattr(case, k)},
+            "command": args.command, "settings": settings, "ujoint": ver}
+
+
+def _stamped(args, result):
+    """``result`` recording the command's provenance (for its .npz / .json)."""
+    prov = _provenance(args)
+    return result.with_provenance(prov) if prov is not None else result
+
+
 def _emit(args, payload, text_lines):
+    prov = _provenance(args)
+    if prov is not None and isinstance(payload, dict) and "provenance" not in payload:
+        payload = {**payload, "provenance": prov}
     if getattr(args, "json", False):
         print(json.dumps(payload))
     else:
@@ -168,6 +205,7 @@ def _case(args):
                              f"follower-load model only, not load {case.load!r}; use "
                              "--torque-form consistent")
     _check_values(args, case)
+    args._case_used = case
     return case
 
 
@@ -419,8 +457,8 @@ def cmd_flutter(args):
         from .paths import npz_bytes, write_outputs
         from .plotting import figure_bytes
 
-        write_outputs(args.out, {"flutter.npz": npz_bytes(r.save),
-                                 "flutter.png": figure_bytes(r.plot())},
+        write_outputs(args.out, {"flutter.npz": npz_bytes(_stamped(args, r).save),
+                                 "flutter.png": figure_bytes(r.plot(), provenance=_provenance(args))},
                       f"the flutter boundary of {case.name}, {args.model}")
     _emit(args, payload, lines)
 
@@ -477,8 +515,8 @@ def _finish_simulate(args, case, r):
     if args.out:
         stem = f"{case.name}_{args.model}_nu{args.nu:g}_G{args.gamma:g}"
         # a long run: if --out fails now, the files are rescued in the temp folder
-        write_outputs(args.out, {f"{stem}.npz": npz_bytes(r.save),
-                                 f"{stem}.png": figure_bytes(r.plot())},
+        write_outputs(args.out, {f"{stem}.npz": npz_bytes(_stamped(args, r).save),
+                                 f"{stem}.png": figure_bytes(r.plot(), provenance=_provenance(args))},
                       f"the {args.revolutions:g}-revolution run of {case.name}, {args.model} "
                       f"at nu = {args.nu:g}, Gamma = {args.gamma:g}")
         summary["files"] = [f"{stem}.npz", f"{stem}.png"]
@@ -622,7 +660,8 @@ def cmd_chart(args):
     out = Path(args.out)
     stem = f"chart_{case.name}_{args.model}"
     # a sweep's worth of work: if --out fails now, the files are rescued in the temp folder
-    write_outputs(out, {f"{stem}.npz": npz_bytes(ch.save), f"{stem}.png": figure_bytes(ch.plot())},
+    write_outputs(out, {f"{stem}.npz": npz_bytes(_stamped(args, ch).save),
+                        f"{stem}.png": figure_bytes(ch.plot(), provenance=_provenance(args))},
                   f"the {len(nus)} x {len(gammas)} chart of {case.name}, {args.model}")
     # the summary keys only: the grid itself is in the .npz (ChartResult.load reads it)
     payload = {**{k: v for k, v in ch.to_dict().items() if k != "fields"},

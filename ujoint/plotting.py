@@ -99,16 +99,47 @@ def plot_multipliers(result, ax=None):
     return ax
 
 
-def figure_bytes(ax, fmt="png") -> bytes:
+def stamp(fig, provenance: dict | None):
+    """A footnote naming the case (its digest) and the settings that made the figure."""
+    if not provenance:
+        return
+    text = f"case {provenance.get('case', '?')} [{provenance.get('case_digest', '?')}]"
+    settings = provenance.get("settings") or {}
+    if settings:
+        text += "; " + ", ".join(f"{k} {v}" for k, v in settings.items())
+    # a strip added below the figure: nothing of the plot moves under the note
+    engine = fig.get_layout_engine()
+    if engine is not None:  # fix the layout first, or it would undo the shift below
+        engine.execute(fig)
+        fig.set_layout_engine("none")
+    h, add = fig.get_figheight(), 0.2
+    for ax in fig.axes:
+        pos = ax.get_position()
+        ax.set_position([pos.x0, (pos.y0 * h + add) / (h + add), pos.width, pos.height * h / (h + add)])
+    for t in fig.texts:
+        x, y = t.get_position()
+        t.set_position((x, (y * h + add) / (h + add)))
+    fig.set_figheight(h + add)
+    fig.text(0.005, 0.004, text, fontsize=6, color="0.35", ha="left", va="bottom")
+
+
+def figure_bytes(ax, fmt="png", provenance: dict | None = None) -> bytes:
     """The figure of ``ax`` rendered to bytes (and closed), for
-    :func:`ujoint.paths.atomic_write`."""
+    :func:`ujoint.paths.atomic_write`; ``provenance`` goes into a footnote and, for PNG,
+    into the file's metadata (a ``ujoint-provenance`` text chunk, JSON)."""
     import io
+    import json
 
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
+    meta = None
+    if provenance:
+        stamp(ax.figure, provenance)
+        if fmt == "png":
+            meta = {"ujoint-provenance": json.dumps(provenance, default=str)}
     try:
-        ax.figure.savefig(buf, format=fmt, dpi=120)
+        ax.figure.savefig(buf, format=fmt, dpi=120, metadata=meta)
     finally:
         plt.close(ax.figure)
     return buf.getvalue()

@@ -34,7 +34,7 @@ def display_unit(name: str):
 # The result protocol
 SCHEMA = "ujoint.result/1"
 NPZ_META = "__result__"  # the .npz entry that holds the JSON document
-_RESERVED = ("type", "schema", "module", "fields")
+_RESERVED = ("type", "schema", "module", "fields", "provenance")
 _MARKERS = ("__float__", "__complex__", "__ndarray__", "__tuple__", "__dict__", "__npz__")
 _REGISTRY: dict[str, type] = {}
 
@@ -71,6 +71,16 @@ class Result:
     batch :class:`FloquetResult`).
     """
 
+    # What produced the result (the case's digest and every setting that changes it, set by
+    # the producer: :func:`ujoint.cli` through :meth:`with_provenance`); not a dataclass
+    # field, so constructors and equality ignore it; saved in JSON and NPZ and read back.
+    provenance: dict | None = None
+
+    def with_provenance(self, provenance: dict):
+        """This result, recording ``provenance`` (returns self)."""
+        self.provenance = dict(provenance)
+        return self
+
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         _REGISTRY[cls.__name__] = cls
@@ -99,8 +109,11 @@ class Result:
             raise ValueError(f"{type(self).__name__}: summary keys {sorted(clash)} are reserved")
         fields = {f.name: _encode(getattr(self, f.name), (f.name,), sink, self._npz_key)
                   for f in dataclasses.fields(self)}
-        return {"type": type(self).__name__, "schema": SCHEMA, "module": type(self).__module__,
-                **view, "fields": fields}
+        doc = {"type": type(self).__name__, "schema": SCHEMA, "module": type(self).__module__,
+               **view, "fields": fields}
+        if self.provenance is not None:
+            doc["provenance"] = strict_json(self.provenance)
+        return doc
 
     def _write_npz(self, file):
         sink: dict = {}
@@ -177,7 +190,12 @@ class Result:
                                             f.type, f"fields.{fname}")
             except _Bad as exc:
                 raise InputError(f"{source}: field '{exc.where}': {exc.what}") from None
-        return target(**values)
+        out = target(**values)
+        prov = doc.get("provenance")
+        if prov is not None and not isinstance(prov, dict):
+            raise InputError(f"{source}: field 'provenance' is not an object")
+        out.provenance = prov
+        return out
 
 
 def load(path) -> Result:

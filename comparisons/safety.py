@@ -1,0 +1,77 @@
+"""Is the case's practical box stable? The first thing a reviewer reads in the report.
+
+The checks compare models with each other; they say nothing about the design. This module
+answers the design question on the reference model of the case (the rigid model where it
+describes the shaft, else the flexible one, :func:`comparisons.points.reference_model`),
+with the case's own joint: a Floquet chart over the practical box (speeds from 0.2 nu_n1, or
+half nu_max where that is lower, to
+nu_max, torques from 0 to gamma_max), its worst growth per revolution, where, and which
+zone holds it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from comparisons import points
+from reduced_models.stability import chart, zones
+from ujoint.cases import Case
+
+# the grid: speeds spaced geometrically (the zones of the low modes are narrow and at low
+# speed: 121 points from 0.2 nu_n1 to 10 nu_n1 are 3.3 % apart), torques evenly; a zone
+# narrower than the spacing may be missed
+N_NU, N_GAMMA = 121, 9
+
+
+def box_safety(case: Case, n_nu: int = N_NU, n_gamma: int = N_GAMMA) -> dict:
+    """``{"model", "nu", "gamma" (the box's ranges), "stable", "unstable_points", "points",
+    "worst": {"growth_per_revolution", "nu", "gamma", "rpm", "torque", "zone"}}``; the zone
+    is the unstable interval at the worst point's torque that holds it (its kind and modes),
+    or None where the box is stable."""
+    model = points.reference_model(case)
+    n1 = points.rest_frequencies(case)[0]
+    nu_lo = min(0.2 * n1, 0.5 * case.nu_max)
+    nus = np.geomspace(nu_lo, case.nu_max, n_nu)
+    gammas = np.linspace(0.0, case.gamma_max, n_gamma)
+    ch = chart(model, nus, gammas)
+    growth = ch.growth_per_revolution
+    i, j = np.unravel_index(np.argmax(growth), growth.shape)
+    nu_w, g_w = float(nus[j]), float(gammas[i])
+    unstable = ch.unstable
+    zone = None
+    if unstable.any():
+        res = zones(model, g_w, nus[0], nus[-1], n_scan=max(401, 5 * n_nu))
+        for iv in res.intervals:
+            if iv["nu_lo"] - 1e-9 <= nu_w <= iv["nu_hi"] + 1e-9:
+                zone = {"kind": iv.get("kind"), "modes": list(iv.get("modes") or ()),
+                        "order": iv.get("order"), "nu_lo": iv["nu_lo"], "nu_hi": iv["nu_hi"],
+                        "title": points.zone_title(case, iv.get("kind"), iv.get("modes") or ())}
+                break
+    return {"case": case.name, "model": model.name,
+            "nu": [float(nus[0]), float(nus[-1])], "gamma": [0.0, float(case.gamma_max)],
+            "rpm": [case.rpm(float(nus[0])), case.rpm(float(nus[-1]))],
+            "torque": [0.0, case.torque(float(case.gamma_max))],
+            "stable": not bool(unstable.any()), "unstable_points": int(unstable.sum()),
+            "points": int(unstable.size),
+            "worst": {"growth_per_revolution": float(growth[i, j]), "nu": nu_w, "gamma": g_w,
+                      "rpm": case.rpm(nu_w), "torque": case.torque(g_w), "zone": zone}}
+
+
+def summary_text(s: dict) -> str:
+    """The safety summary in words (the report's first paragraph)."""
+    w = s["worst"]
+    box = (f"speeds nu {s['nu'][0]:.4g}-{s['nu'][1]:.4g} ({s['rpm'][0]:.0f}-{s['rpm'][1]:.0f} rpm), "
+           f"torques Gamma 0-{s['gamma'][1]:.3g} (0-{s['torque'][1]:.3g} N m)")
+    where = (f"nu = {w['nu']:.4g} ({w['rpm']:.0f} rpm), Gamma = {w['gamma']:.3g} "
+             f"({w['torque']:.3g} N m)")
+    if s["stable"]:
+        return (f"**{s['case']}: the practical box is stable** ({box}; {s['model']}, "
+                f"{s['points']} points): the least decay is {w['growth_per_revolution']:.3g} "
+                f"per revolution, at {where}.")
+    zone = w["zone"]
+    ztxt = "" if not zone else (f", in {zone['title']}" if zone["title"].startswith("zone")
+                                else f", in the {zone['title']} zone")
+    return (f"**{s['case']}: the practical box is NOT stable** ({box}; {s['model']}): "
+            f"{s['unstable_points']} of {s['points']} points grow; the worst grows "
+            f"{w['growth_per_revolution']:+.3g} per revolution at {where}{ztxt}. The checks "
+            "below compare the models with each other; they do not make the box safe.")
