@@ -20,8 +20,17 @@ def mark(ax, passed: bool, text: str = ""):
 
 
 def finish(ax, res, out: Path, stem: str):
-    """PASS / FAIL on the figure, and save it as ``<stem>_<case>.png`` into the result."""
+    """PASS / FAIL on the figure, the verdict closest to failing (or the first failed one)
+    under it, and save it as ``<stem>_<case>.png`` into the result."""
+    from comparisons import verdicts as V
+
     mark(ax, res.passed)
+    w = V.worst(res.verdicts)
+    if w is not None:
+        share = "" if w.ratio is None else f": {100 * w.ratio:.0f} % of its tolerance"
+        text = f"{'failed' if not w.passed else 'closest'}: {w.metric}{share}"
+        ax.figure.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6,
+                       color=colour(w.passed))
     res.figure = f"{stem}_{res.case}.png"
     save(ax, out / res.figure)
 

@@ -40,6 +40,7 @@ def test_rigid_growth_mode_by_mode(case_name, zone_label):
     assert r.settings["orbit_m"] == 0.0  # straight joint: the steady motion is the axis
 
 
+@pytest.mark.slow  # the zone-edge check (tests/test_validate.py) finds the same roots
 def test_rigid_zone_edge_by_root_finding(lab):
     """The lower edge of zone I as the root of exudyn-rigid's own spectral radius, within
     1e-4 of the reduced model's monodromy edge (measured 6e-7)."""

@@ -166,7 +166,9 @@ def reference_chart(tmp_path_factory):
     return np.load(out / "chart_laboratory_flexible.npz"), json.loads(stdout)
 
 
-@pytest.mark.parametrize("how", ["SIGKILL serial", "SIGKILL pool", "SIGINT pool"])
+# the serial kill is the pool's without workers: the slow tier runs it
+@pytest.mark.parametrize("how", [pytest.param("SIGKILL serial", marks=pytest.mark.slow),
+                                 "SIGKILL pool", "SIGINT pool"])
 def test_killed_chart_resumes_to_identical_result(how, tmp_path, reference_chart):
     ref, ref_doc = reference_chart
     cache = tmp_path / "cache"

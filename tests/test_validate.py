@@ -83,6 +83,7 @@ def test_zone_edge_check(lab, out):
     assert min(abs(x - v.reference) for x in nus for v in r.verdicts) > 0  # not placed on it
 
 
+@pytest.mark.slow  # 2-3 min: 150-revolution runs of three models (the slow tier and ujoint validate run it)
 def test_nonlinear_check(lab, out):
     r = run_check("fig15", lab, out, quick=True)  # the former name still works
     assert r.name == "nonlinear" and r.passed
@@ -92,6 +93,7 @@ def test_nonlinear_check(lab, out):
     assert r.paper_verdicts and r.paper_agrees is False  # Fig 15's 43 deg: README
 
 
+@pytest.mark.slow  # 2-4 min: the resonance curves of three models (the slow tier and ujoint validate run it)
 def test_forced_check(lab, out):
     r = run_check("forced", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
