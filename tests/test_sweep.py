@@ -264,9 +264,10 @@ def test_bad_sweep_flags(args, needle, tmp_path):
 
 
 def test_settings_are_checked():
+    before = config.current()
     with pytest.raises(InputError, match="workers"):
         config.configure(workers=-1)
-    assert config.current() == config.DEFAULT
+    assert config.current() == before  # a refused change changes nothing
 
 
 def test_long_simulation_shows_revolutions(lab, capsys):
