@@ -37,10 +37,10 @@ def with_units(text: str, scales) -> str:
     if not scales:
         return text
     rpm, torque = scales
-    text = re.sub(r"\bnu = ([0-9][0-9.eE+-]*[0-9])",
-                  lambda m: f"{m.group(0)} ({float(m.group(1)) * rpm:.4g} rpm)", text)
-    return re.sub(r"\bGamma = ([0-9][0-9.eE+-]*[0-9]|0)\b",
-                  lambda m: f"{m.group(0)} ({float(m.group(1)) * torque:.3g} N m)", text)
+    # one number (not a range "0.0358..0.0363", which is left as it is)
+    num = r"([0-9]+(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)(?![0-9.]|\.\.)"
+    text = re.sub(r"\bnu = " + num, lambda m: f"{m.group(0)} ({float(m.group(1)) * rpm:.4g} rpm)", text)
+    return re.sub(r"\bGamma = " + num, lambda m: f"{m.group(0)} ({float(m.group(1)) * torque:.3g} N m)", text)
 
 
 def _paper_cell(v) -> str:

@@ -145,3 +145,21 @@ def test_a_long_check_prints_a_line_at_least_every_period():
     n = len(lines)
     time.sleep(0.12)
     assert len(lines) == n  # stops with the check
+
+
+def test_the_report_puts_rpm_and_newton_metres_beside_nu_and_gamma():
+    """nu and Gamma in the report carry rpm and N m (the laboratory: 2707.9 rpm and
+    740 N m per unit, from the case); a range such as "nu = 0.0358..0.0363" (the forced
+    check's not-applicable reason on the automotive tube, which crashed the report) is left
+    as it is. Markup roles and private helper names are not the reader's business."""
+    from comparisons.report import plain, with_units
+    from ujoint.cases import load_case
+
+    lab = load_case("lab")
+    scales = (lab.rpm(1.0), lab.torque(1.0))
+    out = with_units("zone I, nu = 0.066938: Gamma = 0.0008", scales)
+    assert f"nu = 0.066938 ({0.066938 * lab.rpm(1.0):.4g} rpm)" in out
+    assert f"Gamma = 0.0008 ({lab.torque(0.0008):.3g} N m)" in out
+    assert with_units("unstable at nu = 0.0358..0.03629 here", scales) == "unstable at nu = 0.0358..0.03629 here"
+    text = plain("See :func:`comparisons.growth.fit` (:func:`_rigid_mode_verdicts`) and ``x``.")
+    assert text == "See comparisons.growth.fit and x."

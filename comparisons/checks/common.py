@@ -117,6 +117,13 @@ BOUNDED = math.sin(math.radians(BOUNDED_DEG))
 
 
 BEAM_FLOQUET_MODES = 6  # bearing pair and the first two bending pairs
+# The beam set beside the flexible and FE shafts runs their beam theory (Rayleigh: rotary
+# inertia, no shear), like with like. Timoshenko's shear is a physical difference, not a
+# model error: on the automotive tube it lowers the torque-flutter rates of the first two
+# bending pairs by 8 % and 12 % (Rayleigh beam 1.109 and 1.550 /s against the flexible
+# model's 1.089 and 1.516; Timoshenko 0.999 and 1.331), where the shear estimate of their
+# frequencies is 2.7 % and 8.9 % (reduced_models/validity.py states it per pair).
+COMPARED_BEAM_THEORY = "rayleigh"
 BEAM_ELEMENTS = 32  # 16 put the second bending pair 5 % high (mesh); 32: 0.3 %
 FLEXIBLE_TOL = tolerance("growth", "multipliers pair by pair (flexible shaft)")
 FLEXIBLE_PAIRS = 3  # the bearing pair and two bending pairs: the beam's six lateral modes
@@ -147,7 +154,7 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
     # small motion about a straight joint's axis: the bearing laws agree (the native one is
     # faster); about an angled joint's deflected motion the case's own law is run
     beam = make_multibody("exudyn-beam", about_the_axis(bc) if straight_joint else bc,
-                          elements=elements)
+                          elements=elements, beam_theory=COMPARED_BEAM_THEORY)
     flex_b = FlexibleLinear(bc, points.REFERENCE_TERMS) if bc is not case else flex
     notes = [x for x in (note, AXIS_NOTE.replace("exudyn-rigid", "exudyn-beam")
                          if straight_joint else None) if x]

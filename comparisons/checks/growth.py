@@ -13,6 +13,7 @@ from comparisons.check import CheckResult, check
 from comparisons.checks.common import (
     BEAM_ELEMENTS,
     BEAM_FLOQUET_MODES,
+    COMPARED_BEAM_THEORY,
     FLEXIBLE_TOL,
     FLOQUET_GROWTH_TOLERANCE,
     failure_of,
@@ -208,7 +209,8 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
         except NotApplicable:
             continue
         pts.append((tag, 0.5 * (z["nu_lo"] + z["nu_hi"]), g))
-    beam = make_multibody("exudyn-beam", about_the_axis(sc), elements=BEAM_ELEMENTS)
+    beam = make_multibody("exudyn-beam", about_the_axis(sc), elements=BEAM_ELEMENTS,
+                          beam_theory=COMPARED_BEAM_THEORY)
     # the paper form is shown beside, not compared
     found = machine(flex, beam, equivalent=AXIS_EQUIVALENT, note=AXIS_NOTE.replace(
         "exudyn-rigid", "exudyn-beam"))
