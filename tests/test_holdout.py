@@ -3,8 +3,9 @@
 Hypothesis draws physically plausible cases (shaft length, radii, modulus, density, spring
 and damper values, joint angles, operating range); ``validate --quick`` must run at least
 four checks (five in the slow tier) on each without crashing, and the rigid models (reduced and Exudyn) must agree.
-Derandomized, so that CI sees the same case every run: one case, the four checks that take
-seconds; the slow tier (``pytest -m slow``) draws five cases and adds zone-edge and forced.
+Derandomized, so that every run sees the same cases. Both tests are in the slow tier
+(``pytest -m slow``): one case with the four checks that take seconds, and five cases with
+zone-edge and forced added; CI's share of drawn shafts is tests/test_extreme_shafts.py.
 """
 
 import math
@@ -75,6 +76,9 @@ _DRAWN = dict(deadline=None, derandomize=True, database=None, phases=[Phase.expl
               suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 
 
+# four minutes on a fresh machine: the slow tier; CI's share of drawn shafts is
+# tests/test_extreme_shafts.py (every model on the family's corners)
+@pytest.mark.slow
 @settings(max_examples=1, **_DRAWN)
 @given(text=drivelines())
 def test_quick_suite_on_drawn_drivelines(text, tmp_path_factory):
