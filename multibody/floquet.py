@@ -75,8 +75,12 @@ DEFAULT_BEAM_MODES = 6
 # laboratory beam at nu = 0.02 (quasi-static)
 RAMP_REVOLUTIONS = 1.0 / 16.0
 SETTLE_TOL = 1e-6  # period residual of the steady motion, relative to its size
-MAX_NEWTON = 12
+MAX_NEWTON = 12  # full Newton steps
 SHOOTING_STEP = 0.02  # longest shooting step, as a fraction of the shaft length
+# Shortened steps travel towards a large steady motion and are not Newton iterations: they
+# have their own budget, a path of one shaft length (the automotive zone I centre at
+# Gamma = 2e-4 needs 107 mm, 6 shortened steps of 17.9 mm, then 9 Newton steps)
+MAX_LONG_STEPS = round(1.0 / SHOOTING_STEP)
 
 
 @dataclass(frozen=True)
@@ -298,10 +302,10 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     # the steady motion: shooting (Newton on z(t_s + T) = z(t_s), with the measured map),
     # each step checked by a run started on its fixed point
     offset, z0, z1 = np.zeros(2 * basis.size), b0, b1
-    periodicity, newton = _periodicity(z0, z1, h), 0
+    periodicity, newton, long_steps = _periodicity(z0, z1, h), 0, 0
     cap = SHOOTING_STEP * model.case.length
     mapped_here = True  # the map in hand was measured about the current start
-    while periodicity > SETTLE_TOL and newton < MAX_NEWTON:
+    while periodicity > SETTLE_TOL and newton < MAX_NEWTON and long_steps < MAX_LONG_STEPS:
         try:
             dz = np.linalg.solve(np.eye(len(z0)) - M, z1 - z0)
         except np.linalg.LinAlgError:
@@ -314,7 +318,10 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         if long_step:
             dz *= cap / size
         offset = offset + np.linalg.solve(X, dz)
-        newton += 1
+        if long_step:
+            long_steps += 1
+        else:
+            newton += 1
         if long_step:
             M, X, (z0, z1), M1, outside = _map(model, basis, nu, gamma, st, h, offset)
             runs += 4 * basis.size + 1
@@ -325,7 +332,8 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         periodicity = _periodicity(z0, z1, h)
     if periodicity > SETTLE_TOL:
         raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}: "
-                          f"the steady motion did not settle in {newton} shooting steps "
+                          f"the steady motion did not settle in {newton} Newton steps and "
+                          f"{long_steps} shortened ones of {1e3 * cap:.3g} mm "
                           f"(period residual {periodicity:.1e} > {SETTLE_TOL:g}, last iterate "
                           f"{1e3 * float(np.linalg.norm(z0[:basis.size])):.3g} mm off the axis: "
                           "a large forced response, as near a forced resonance, has no "
@@ -369,7 +377,8 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
                   "steps_per_rev": st.steps_per_rev, "step_error": step_err,
                   "integrator": integrator.estimate(basis, c, nu * c.omega0, st.steps_per_rev,
                                                     st.spectral_radius),
-                  "periodicity": periodicity, "orbit_m": orbit, "shooting_steps": newton,
+                  "periodicity": periodicity, "orbit_m": orbit,
+                  "shooting_steps": newton + long_steps,
                   "outside": outside,
                   "runs": runs, "wall_seconds": time.perf_counter() - wall})
 

@@ -64,6 +64,27 @@ def test_misaligned_joint_settles_a_periodic_steady_motion(lab):
     assert r.settings["orbit_m"] > 1e-3  # metres: the deflection is real, not round-off
 
 
+def test_large_steady_motion_reached_by_shortened_steps(lab, monkeypatch):
+    """A steady motion farther from the axis than MAX_NEWTON longest steps is reached: the
+    shortened steps have their own budget (the automotive zone I centre at Gamma = 2e-4,
+    107 mm off the axis, failed after 12 steps of 17.9 mm). Here the step is cut to 1.5 mm,
+    so the laboratory's 21.5 mm deflection at nu = 0.0752 needs more than 12 of them; the
+    growth is rigid-exact's about its own orbit (128 steps per revolution: within 2e-4)."""
+    from multibody import floquet as mbf
+    from reduced_models.hooke_exact import RigidExactHooke
+    from reduced_models.orbit import orbit_multipliers
+
+    monkeypatch.setattr(mbf, "SHOOTING_STEP", 1.5e-3 / lab.length)
+    g = growth_gamma(lab)
+    r = period_map(make_model("exudyn-rigid", lab), 0.0752, g, step_check=False,
+                   settings={"steps_per_rev": 128})
+    assert r.settings["orbit_m"] > mbf.MAX_NEWTON * 1.5e-3
+    assert r.settings["periodicity"] <= SETTLE_TOL
+    ref = orbit_multipliers(RigidExactHooke(lab), 0.0752, g)
+    for k in range(2):
+        assert abs(mode_growth(r, k) - mode_growth(ref, k)) < 2e-4
+
+
 def test_beam_bearing_pair_against_flexible(mb_lab):
     """exudyn-beam (8 elements, its two lowest lateral modes) in zone I: the bearing pair's
     growth within 5 % of the consistent flexible model's. Its displacement perturbations go

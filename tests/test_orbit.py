@@ -129,6 +129,28 @@ def test_eqs_19_20_about_their_orbit_are_the_exact_joint_under_the_papers_law(la
     assert abs(_top(other) / _top(nl) - 1) > 0.03
 
 
+def test_eqs_19_20_differ_from_the_exact_joint_by_their_spin_term_alone():
+    """On a large orbit (automotive, zone I centre, Gamma = 2e-4: 12.7 deg) eqs 19-20 and the
+    exact joint differ by 7.8e-4 per revolution. The paper's eqs 7-8 take the spin about the
+    shaft axis as the undeflected joint's Omega p2 (eq 6), where the exact joint has the
+    deflected one's; that term enters with the spin inertia eta alone, so the difference
+    must be proportional to eta (the growth itself hardly moves) and vanish with it."""
+    from ujoint.cases import load_case
+
+    auto, nu, g = load_case("automotive"), 0.0361367, 2e-4
+
+    def gap(f):
+        c = auto.replace(inertia_ratio_given=auto.eta * f)
+        nl = orbit_multipliers(RigidNonlinear(c), nu, g)
+        ex = orbit_multipliers(RigidExactHooke(c), nu, g)
+        return _top(ex) - _top(nl), _top(ex)
+
+    (d1, top1), (d10, top10) = gap(1.0), gap(0.1)
+    assert d1 > 5e-4  # the size that failed the angled-joint check at the case's eta
+    assert d1 / d10 == pytest.approx(10.0, rel=0.05)
+    assert abs(top1 - top10) < 0.01 * top1
+
+
 @pytest.mark.parametrize("law", ["driving-torque", "nominal-power", "constant",
                                  "measured-power"])
 def test_exudyn_rigid_under_each_law_is_the_exact_joint(lab, law):
