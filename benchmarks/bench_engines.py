@@ -1,4 +1,4 @@
-"""Floquet engines at equal accuracy (issue 14): decoupled monodromy (default), Hill's
+"""Floquet engines at equal accuracy: decoupled monodromy (default), Hill's
 method and the fixed-step DOP853 reference, in one run.
 
 Accuracy: on a sample of each chart's points every method is compared with a converged

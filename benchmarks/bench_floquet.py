@@ -1,5 +1,5 @@
 """The fixed-step Floquet engine (method="dop853", reduced_models/floquet.py) against the
-baseline a user would write (issue 3, point 6); the default engine is timed in bench_engines.py.
+baseline a user would write; the default engine is timed in bench_engines.py.
 
 Baseline: scipy solve_ivp, DOP853, rtol 1e-10, atol 1e-12, one grid point at a time,
 integrating the 2n x 2n fundamental matrix over one period. Both are checked against a

@@ -6,7 +6,7 @@ in benchmarks/multibody_steps.py chooses (``default_steps``: 640 per revolution 
 Baseline, measured in the same run: the same model with Exudyn's default solver settings
 (dense linear solver, modified Newton with the Jacobian kept across steps, spectral radius
 0.9, a solution file every 0.01 s, step halving on failure), except the Newton absolute
-tolerance, which must be loosened to 1e-7 for the beam to run at all (notes.md). The tuned
+tolerance, which must be loosened to 1e-7 for the beam to run at all (docs/multibody.md, "Exudyn facts"). The tuned
 settings are ``default_settings``; for the beam: sparse LU, modified Newton with one
 Jacobian per step, spectral radius 0.8, no solution file. Also shown: full Newton (the beam
 default until the rotation-vector cross was replaced, docs/multibody.md) and the tuned

@@ -1,6 +1,6 @@
 """Seconds per multibody Floquet point against a 40-revolution growth run (run by hand).
 
-Issue 15's benchmark. Laboratory case, straight joint, Gamma = 0.0008:
+Laboratory case, straight joint, Gamma = 0.0008:
 
 * exudyn-rigid at the centre of zone I (nu = 0.066938): :func:`multibody.floquet.period_map`
   (9 runs of 5/8 revolution and the same at 3/4 of the steps for the step error) against

@@ -1,4 +1,4 @@
-"""Sweep throughput and overhead (issue 6, point 6), measured against the one-worker run.
+"""Sweep throughput and overhead, measured against the one-worker run.
 
 Chart: the flexible model (N = 3) over the range of Fig 7, sized so that one worker takes
 about a minute on this machine. Runs, each from an empty cache:

@@ -1,6 +1,6 @@
 """The paper's facts: numbers printed in Mazzei, Argento & Scott (1999) and its zone names.
 
-Only values printed in the paper are here; figure contents are not available (notes.md).
+Only values printed in the paper's text are here; its figures' curves are not transcribed.
 They apply only to a case that declares it is one of the paper's machines
 (``reference = "mazzei1999-laboratory"`` or ``"mazzei1999-automotive"`` in its TOML;
 :func:`machine`); a case's ``name`` never decides it. Models and analyses know nothing of

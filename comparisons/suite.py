@@ -28,13 +28,14 @@ def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResu
     if why is not None:
         return not_applicable(name, case, why)
     out.mkdir(parents=True, exist_ok=True)
-    t, start = time.perf_counter(), len(sweep.HISTORY)
-    try:
-        res = CHECKS[name].run(case, out, quick)
-    except NotApplicable as exc:  # found out only once the check had its numbers
-        res = not_applicable(name, case, str(exc))
+    t = time.perf_counter()
+    with sweep.recorded() as stats:
+        try:
+            res = CHECKS[name].run(case, out, quick)
+        except NotApplicable as exc:  # found out only once the check had its numbers
+            res = not_applicable(name, case, str(exc))
     res.seconds = time.perf_counter() - t
-    res.work = sweep.summarize(sweep.HISTORY[start:])
+    res.work = sweep.summarize(stats)
     res.reference = case.reference
     res.details.setdefault("idealization", case.idealization.as_dict())
     return res

@@ -24,7 +24,9 @@ either (e.g. a first-order model set beside the exact ones): it never counts.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
+
+from ujoint import options
 
 COMPARISONS = ("rel", "abs", "at_most", "at_least", "same_sign")
 
@@ -128,24 +130,32 @@ class Verdict:
         return d
 
 
+def _verdict(kind, metric, value, tolerance, reference=None, reference_name="", kw=None):
+    """``kw``: the other fields of :class:`Verdict` (``unit``, ``counts``, ``beside``, ...)."""
+    kw = kw or {}
+    where = {"abs": "absolute"}.get(kind, kind)
+    options.check(f"verdicts.{where}", kw, [f.name for f in fields(Verdict)][6:])
+    return Verdict(metric, value, kind, tolerance, reference, reference_name, **kw)
+
+
 def rel(metric, value, reference, tolerance, reference_name="", **kw) -> Verdict:
-    return Verdict(metric, value, "rel", tolerance, reference, reference_name, **kw)
+    return _verdict("rel", metric, value, tolerance, reference, reference_name, kw)
 
 
 def absolute(metric, value, reference, tolerance, reference_name="", **kw) -> Verdict:
-    return Verdict(metric, value, "abs", tolerance, reference, reference_name, **kw)
+    return _verdict("abs", metric, value, tolerance, reference, reference_name, kw)
 
 
 def at_most(metric, value, tolerance, **kw) -> Verdict:
-    return Verdict(metric, value, "at_most", tolerance, **kw)
+    return _verdict("at_most", metric, value, tolerance, kw=kw)
 
 
 def at_least(metric, value, tolerance, **kw) -> Verdict:
-    return Verdict(metric, value, "at_least", tolerance, **kw)
+    return _verdict("at_least", metric, value, tolerance, kw=kw)
 
 
 def same_sign(metric, value, reference, reference_name="", **kw) -> Verdict:
-    return Verdict(metric, value, "same_sign", None, reference, reference_name, **kw)
+    return _verdict("same_sign", metric, value, None, reference, reference_name, kw)
 
 
 def worst(verdicts):

@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ujoint import options as options_
 from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
@@ -392,6 +393,8 @@ def period_maps(model: ExudynModel, points, **options) -> list[MultiplierResult]
     """:func:`period_map` at every ``(nu, Gamma)`` of ``points``, one point per chunk of the
     sweep interface (parallel, cached, resumable; inside a worker a point's runs are
     sequential). ``options``: those of :func:`period_map`."""
+    options_.check("period_maps", options, options_.keywords(
+        period_map, skip=("model", "nu", "gamma")))
     pts = [(float(nu), float(g)) for nu, g in points]
     for nu, g in pts:
         check_nu(nu)
@@ -406,6 +409,8 @@ def stability_lines(model: ExudynModel, nus, gammas, **options) -> dict:
     ``gammas x nus`` (a few lines of a stability chart: every point is a :func:`period_map`):
     ``{"nu", "gamma", "spectral_radius", "growth_per_revolution", "error_estimate",
     "points"}``, arrays of shape (len(gammas), len(nus))."""
+    options_.check("stability_lines", options, options_.keywords(
+        period_map, skip=("model", "nu", "gamma")))
     nus = np.atleast_1d(np.asarray(nus, dtype=float))
     gammas = np.atleast_1d(np.asarray(gammas, dtype=float))
     res = period_maps(model, [(nu, g) for g in gammas for nu in nus], **options)
@@ -423,6 +428,8 @@ def zone_edge(model: ExudynModel, gamma: float, nu_unstable: float, nu_stable: f
     multibody model's ``spectral radius - 1`` (Brent's method, to ``xtol`` in nu), not an
     interpolation of fitted growth. ``{"nu", "bracket", "evaluations", "error_estimate"}``;
     :class:`InputError` when the two speeds do not bracket a sign change."""
+    options_.check("zone_edge", options, options_.keywords(
+        period_map, skip=("model", "nu", "gamma")))
     from scipy.optimize import brentq
 
     evals = []
@@ -455,6 +462,8 @@ def zones(model: ExudynModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
     largest multiplier at the centre (the multibody model does not know the paper's
     emanation points; :func:`comparisons.paper.name_zones` can name them). Intervals
     narrower than the scan step may be missed."""
+    options_.check("zones", options, options_.keywords(
+        period_map, skip=("model", "nu", "gamma")))
     check_nu([nu_lo, nu_hi], "nu range")
     if not nu_lo < nu_hi:
         raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")

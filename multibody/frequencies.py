@@ -3,7 +3,7 @@
 Exudyn's ``ComputeODE2Eigenvalues`` projects the mass and stiffness matrices on the null
 space of the constraint Jacobian (dense SVD) at the initial state. At rest that state is the
 reference configuration; linearizing a spinning machine depended on the rotation
-parametrization (notes.md), so only nu = 0 is offered.
+parametrization (docs/multibody.md, "Exudyn facts"), so only nu = 0 is offered.
 
 Each mode is classified by its largest share of shaft kinetic energy: lateral in x or y
 (``x-plane``, ``y-plane``), ``axial`` or ``torsion`` (see :func:`_scores_beam`). Frequencies reported are the

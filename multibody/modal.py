@@ -1,7 +1,7 @@
 """Growth per mode pair from multibody time responses (``exudyn-beam``).
 
-The growth of a run used to be one fit of the total bearing-end response, where a bending
-pair starting at 1e-8 m hides behind the decaying bearing mode. Here the recorded lateral
+One fit of the total bearing-end response would hide a bending pair starting at 1e-8 m
+behind the decaying bearing mode. So the recorded lateral
 displacements of every beam node are projected on the at-rest lateral modes, and each pair
 (the x-plane and y-plane modes of one order: the bearing pair, the first bending pair, ...)
 gets its own growth rate.

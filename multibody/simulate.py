@@ -120,6 +120,9 @@ def roundoff_floor(model: ExudynModel) -> float:
 def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> StepSettings:
     """Settings chosen by the step and mesh study (docs/multibody.md); ``nu`` sets the step
     (:func:`default_steps`; 256 per revolution without it)."""
+    from ujoint import options as opts
+
+    opts.check("default_settings", changes, opts.keywords(StepSettings))
     steps = 256 if nu is None else default_steps(model, nu)
     # The Newton tolerances below are in newtons, set on the laboratory shaft. They scale
     # with the force scale J Omega0^2 / l (= pi^4 EI / (3 l^2), the beam's own force unit)

@@ -18,8 +18,13 @@ MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "rigid-exact", "flexi
 
 def make_model(name: str, case, terms: int = 3, **options):
     """Model by CLI name; ``rigid`` is the linear rigid model (eq 21)."""
+    from ujoint import options as opts
     from ujoint.errors import InputError
 
+    if name not in MODEL_NAMES:
+        raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
+    opts.check(f"make_model({name!r})", options, opts.keywords(_model_class(name),
+                                                               skip=("case", "terms")))
     if name in ("rigid", "rigid-linear"):
         return RigidLinear(case, **options)
     if name == "rigid-nonlinear":
@@ -35,3 +40,17 @@ def make_model(name: str, case, terms: int = 3, **options):
 
         return FiniteElementShaft(case, **options)
     raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
+
+
+def _model_class(name: str):
+    """The class :func:`make_model` builds for ``name`` (its options are its keywords)."""
+    if name == "rigid-exact":
+        from .hooke_exact import RigidExactHooke
+
+        return RigidExactHooke
+    if name == "fe":
+        from .fe import FiniteElementShaft
+
+        return FiniteElementShaft
+    return {"rigid": RigidLinear, "rigid-linear": RigidLinear, "rigid-nonlinear": RigidNonlinear,
+            "flexible": FlexibleLinear}[name]

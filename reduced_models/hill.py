@@ -100,12 +100,12 @@ def exponents(Ak, K, N):
 
 def hill_floquet(sys: HillSystem, harmonics: int | None = None, tol: float = 1e-10,
                  max_harmonics: int = 120, liouville_tol: float | None = 1e-8,
-                 keep_matrices: bool = False, **ignored) -> FloquetResult:
+                 keep_matrices: bool = False) -> FloquetResult:
     """Floquet multipliers of every point of ``sys`` by Hill's method (module docstring).
 
     ``harmonics``: fixed N (no convergence loop; the estimate still compares N + dN).
-    Options of the time-stepping engines (``h_omega``, ``n_check``, ...) are accepted and
-    ignored so the engines are interchangeable."""
+    Options of the time-stepping engines (``h_omega``, ``n_check``, ...) passed to
+    :func:`stability.floquet` are dropped there with a warning."""
     if keep_matrices:
         raise InputError("Hill's method has no monodromy matrix; use method='monodromy'")
     P, n = sys.n_points, sys.n_dof

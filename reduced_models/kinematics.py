@@ -15,7 +15,7 @@ Exact results used here:
   hence the speed ratio ``p2 = d psi / d tau = cos(alpha0) cos(delta0) / (a^2 + b^2)``;
 * power through a massless joint: ``p1 = T / T0 = 1 / p2`` (also ``e_n.k / e_n.K``).
 
-Erratum found (not in notes.md): eq 6 as printed has mean ``1 - (alpha0^2 + delta0^2)/2``,
+Erratum found here (docs/errata.md, "New erratum, eq 6"): eq 6 as printed has mean ``1 - (alpha0^2 + delta0^2)/2``,
 but the driven shaft turns once per driving turn, so the exact ratio has mean exactly 1. Its
 second-order expansion is ``1 + (alpha0^2 - delta0^2)/2 cos 2tau - alpha0 delta0 sin 2tau``:
 eq 6 differs from it by the constant ``-(alpha0^2 + delta0^2)/2`` (and eq 28 by the opposite

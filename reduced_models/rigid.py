@@ -5,7 +5,7 @@ then gamma about x1; Fig 2). The bearing end sits at ``l (sin b cos g, -sin g, c
 in the undeflected frame xyz, so the lateral displacement there is ``u = l sin b cos g``,
 ``v = -l sin g``.
 
-Errata applied (notes.md items 1-2): the beta equation's damping is ``C~x`` (eq 20 prints
+Errata applied (docs/errata.md): the beta equation's damping is ``C~x`` (eq 20 prints
 ``C~y``), and eq 21's ``C~y2, C~x2`` are ``C~y, C~x``.
 
 The non-linear model uses the exact joint moment of :func:`kinematics.joint_moment`

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from ujoint import sweep
+from ujoint import options, sweep
 from ujoint.cases import check_nu
 from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
@@ -119,9 +119,20 @@ def engine_for(method: str):
     raise InputError(f"unknown Floquet method {method!r}; choose from {', '.join(METHODS)}")
 
 
+def engine_options(method: str, engine: dict, where: str = "floquet") -> dict:
+    """``engine`` checked against ``method``'s options: a name no method reads is refused
+    (:class:`ujoint.options.UnknownOption`); another method's option (``h_omega`` with
+    ``hill``) is dropped with a warning, so callers may switch methods."""
+    own = options.keywords(engine_for(method), skip=("sys",))
+    others = set().union(*(options.keywords(engine_for(m), skip=("sys",)) for m in METHODS))
+    return options.split(f"{where}(method={method!r})", engine, own, others)
+
+
 def floquet(model: LinearModel, nu, gamma, method: str = DEFAULT_METHOD, **engine) -> FloquetResult:
     """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together), in
-    this process, by ``method`` (see :func:`engine_for`)."""
+    this process, by ``method`` (see :func:`engine_for`); ``engine``: that method's
+    options (:func:`engine_options`)."""
+    engine = engine_options(method, engine)
     return engine_for(method)(hill_system(model, nu, gamma), **engine)
 
 
@@ -144,8 +155,7 @@ def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", method: str = 
     if engine.get("keep_matrices"):
         raise InputError("floquet_sweep does not keep monodromy matrices; use floquet")
     nu, gamma = _points(nu, gamma)  # bad input fails here, not in a worker
-    engine_for(method)  # an unknown method fails here too
-    engine = {"method": method, **engine}
+    engine = {"method": method, **engine_options(method, engine, "floquet_sweep")}
     step = chunk_points(model.n_dof)
     chunks = [(nu[a:a + step].copy(), gamma[a:a + step].copy()) for a in range(0, len(nu), step)]
     parts = sweep.run(_floquet_chunk, chunks, common=(model, engine), label=label)
@@ -201,15 +211,17 @@ class ChartResult(Result):
                 "steps_max": self.steps_max,
                 "labels": [{"label": l, "nu": n, "gamma": g} for l, n, g in self.labels]}
 
-    def plot(self, ax=None, **kw):
+    def plot(self, ax=None, box=True, points=None):
+        """:func:`reduced_models.plotting.plot_chart` of this chart."""
         from .plotting import plot_chart
 
-        return plot_chart(self, ax=ax, **kw)
+        return plot_chart(self, ax=ax, box=box, points=points)
 
 
 def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
           method: str = DEFAULT_METHOD, **engine) -> ChartResult:
     """Stability chart over the grid ``gammas x nus`` (one batched Floquet run)."""
+    engine = engine_options(method, engine, "chart")
     nus = np.asarray(nus, dtype=float)
     gammas = np.asarray(gammas, dtype=float)
     if nus.ndim != 1 or gammas.ndim != 1 or len(nus) < 2 or len(gammas) < 2:
@@ -323,6 +335,7 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
 
     Intervals narrower than the scan step ``(nu_hi - nu_lo) / (n_scan - 1)`` may be missed.
     """
+    engine = engine_options(method, engine, "zones")
     check_nu([nu_lo, nu_hi], "nu range")
     if not nu_lo < nu_hi:
         raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")
@@ -335,11 +348,15 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
     tol = unstable_tolerance(scan.error_estimate)
     excess = scan.spectral_radius - 1.0 - tol
 
+    # the edges need no step check (n_check) where the method has one
+    quiet = {**engine, **({"n_check": 0} if "n_check" in options.keywords(
+        engine_for(method)) else {})}
+
     def f(nu):
-        return floquet(model, nu, gamma, method, n_check=0, **engine).spectral_radius[0] - 1.0 - tol
+        return floquet(model, nu, gamma, method, **quiet).spectral_radius[0] - 1.0 - tol
 
     def multiplier_type(nu):
-        s = floquet(model, nu, gamma, method, n_check=0, **engine).multipliers[0, 0]
+        s = floquet(model, nu, gamma, method, **quiet).multipliers[0, 0]
         if abs(s.imag) > 1e-3 * abs(s):
             return "complex"
         return "+1" if s.real > 0 else "-1"

@@ -161,7 +161,7 @@ def test_closed_form_is_eq34_in_the_paper_limit(automotive, lab):
 
 
 CASES = [  # (case, beam theory, joint override in degrees or None, cross inertia / Jz or None)
-    ("automotive", "euler-bernoulli", None, None),   # the number of issue 16: 1.5633 at 64
+    ("automotive", "euler-bernoulli", None, None),   # measured 1.5633 at 64 elements
     ("automotive", "timoshenko", None, None),        # the default model
     ("automotive", "euler-bernoulli", (20.0, 5.0), 0.05),  # both terms larger, other ratio
     ("lab", "timoshenko", None, None),

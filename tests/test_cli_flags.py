@@ -1,4 +1,4 @@
-"""Command-line details of issue 16: a closed pipe ends quietly, flags that do not apply to
+"""Command-line details: a closed pipe ends quietly, flags that do not apply to
 the chosen model are refused in one line, and the Exudyn modes name their plane in text."""
 
 import json

@@ -1,4 +1,4 @@
-"""The Floquet engines against each other (issue 14): the decoupled monodromy engine, Hill's
+"""The Floquet engines against each other: the decoupled monodromy engine, Hill's
 method and the fixed-step DOP853 reference."""
 
 import numpy as np
@@ -33,7 +33,7 @@ def mathieu(a, q):
 def test_decoupled_matches_reference(case_name, terms, request):
     case = request.getfixturevalue(case_name if case_name == "lab" else "automotive")
     hs = hill_system(FlexibleLinear(case, terms), NUS, GAMMAS)
-    # the reference at its own default fails its Liouville check at N >= 4 (issue 14)
+    # the reference at its own default fails its Liouville check at N >= 4
     ref = monodromy(hs, h_omega=0.25, liouville_tol=None)
     new = dc.monodromy_decoupled(hs)
     assert np.max(np.abs(new.spectral_radius - ref.spectral_radius)) < 1e-8
@@ -53,7 +53,7 @@ def test_decoupled_flutter_and_low_speed(lab):
 
 
 def test_default_settings_pass_liouville_n8_low_speed(lab, automotive):
-    """Issue 14: the defaults never fail their Liouville check for N <= 8, nu >= 0.003."""
+    """The defaults never fail their Liouville check for N <= 8, nu >= 0.003."""
     r = floquet(FlexibleLinear(lab, 8), [0.003, 0.003, 2.0], [0.0008, 0.0, 0.0012])
     assert r.liouville_error.max() < 1e-8
     assert r.error_estimate < 1e-8
@@ -212,7 +212,7 @@ def test_hill_matches_monodromy_engines(case_name, make, request):
 
 
 def test_zone_edges_hill_vs_monodromy(lab, automotive):
-    """Issue 14: the two methods agree on zone edges to 1e-5 in nu. The automotive shaft
+    """The two methods agree on zone edges to 1e-5 in nu. The automotive shaft
     with the consistent torque flutters at every speed of its box (no edges there), so its
     parametric zones V and VI are taken with the paper's torque form; every edge must lie
     inside the scanned range (an interval clipped by the range would compare nothing)."""

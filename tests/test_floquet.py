@@ -1,4 +1,4 @@
-"""Floquet engine against published functions and closed forms (issue 3, point 2)."""
+"""Floquet engine against published functions and closed forms."""
 
 import numpy as np
 import pytest

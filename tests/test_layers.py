@@ -99,3 +99,60 @@ def test_core_modules_import_without_the_models(module):
             "('reduced_models', 'multibody', 'comparisons')]; print(bad); assert not bad")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def _import_graph():
+    """module -> the project modules it imports (``from pkg import mod`` counts as ``pkg.mod``
+    alone: the package is already being initialized)."""
+    mods = dict(_modules())
+    graph = {m: set() for m in mods}
+    for m, p in mods.items():
+        by_line = {}
+        for line, t in _imports(m, p):
+            by_line.setdefault(line, []).append(t)
+        for targets in by_line.values():
+            for t in targets:
+                submodule = any(u.startswith(t + ".") and u in mods for u in targets)
+                if t in mods and t != m and not submodule:
+                    graph[m].add(t)
+    return graph
+
+
+def _cycles(graph):
+    """Strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_circles():
+    """No two modules import each other, even lazily (results and plotting once did)."""
+    assert _cycles(_import_graph()) == []
+
+
+def test_the_circle_check_can_fail():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == [["a", "b", "c"]]

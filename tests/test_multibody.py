@@ -41,7 +41,7 @@ def test_geometry_speed_ratio_is_the_exact_hooke_formula(lab):
 
 def test_driven_spin_matches_exact_hooke_joint_ratio(mb_lab):
     # 1024 steps per revolution, tight Newton: the generalized-alpha velocity error (second
-    # order; 6.8e-6 at 256, 4.6e-7 at 1024 measured) is below the issue's 1e-6.
+    # order; 6.8e-6 at 256, 4.6e-7 at 1024 measured) is below the required 1e-6.
     assert _spin_error(mb_lab, p2_exact) <= 1e-6
 
 
@@ -136,7 +136,7 @@ def test_rigid_frequencies_are_sqrt_k(case_name, request):
     zeta^2 / 2 (1.5e-5 automotive) and the cross-piece (1 % of the polar inertia) turns with
     a tilt about the driving arm (2.3e-5 automotive); laboratory < 1e-6. At the 10/10 deg
     joint a tilt also turns the shaft about its axis (Hooke coupling), adding polar inertia:
-    -1e-4 for the automotive tube (eta = 4.6e-3). The issue asks 0.5 %."""
+    -1e-4 for the automotive tube (eta = 4.6e-3). Required: 0.5 %."""
     case = request.getfixturevalue(case_name)
     expect = sorted([math.sqrt(case.Kx_t), math.sqrt(case.Ky_t)])
     straight = natural_frequencies(make_model("exudyn-rigid", case.replace(alpha0=0.0, delta0=0.0)))
@@ -249,7 +249,7 @@ def test_spin_outside_kinematic_band_stops_the_run(mb_lab):
 
 def test_newton_failure_is_reported_not_returned(mb_lab):
     """Exudyn's default absolute tolerance (1e-10 N) is below the beam's round-off residual
-    (EA ~ 3.7e6 N): Newton fails, and the run says so (notes.md)."""
+    (EA ~ 3.7e6 N): Newton fails, and the run says so (docs/multibody.md, "Exudyn facts")."""
     m = make_model("exudyn-beam", mb_lab, elements=8)
     with pytest.raises(SolverError, match=r"exudyn-beam.*Newton iteration failed at t = "):
         simulate(m, 0.067, 0.0008, 1, settings=default_settings(m, newton_atol=1e-10,

@@ -27,7 +27,7 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "my_driveline.toml"
     (str(EXAMPLE), "principal nu2"),
 ])
 def test_rigid_growth_mode_by_mode(case_name, zone_label):
-    """Done-when of the issue: growth per revolution within 1e-3 of the rigid Floquet rate,
+    """Growth per revolution within 1e-3 of the rigid Floquet rate,
     mode by mode, in the laboratory's zones and in a case that is not the paper's."""
     c = load_case(case_name)
     sc, g = straight(c), growth_gamma(c)

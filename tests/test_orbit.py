@@ -5,9 +5,9 @@ bearing law of the idealization.
 References from outside the code under test: Hooke's speed ratio (closed form), scipy's
 adaptive DOP853 for the compiled fixed-step flow, eq 21 (RigidLinear's Floquet) for a straight
 joint, where every law linearizes to it; for the angled joint the table of an independent
-check (its own exact Hooke-joint model from a Lagrangian, quoted in the issue that asked for
-the laws, five digits), eqs 19-20 about their own orbit (the paper's law), and the Exudyn
-model (its own Floquet multipliers, multibody/floquet.py) under each law."""
+check (its own exact Hooke-joint model from a Lagrangian, five digits), eqs 19-20 about their
+own orbit (the paper's law), and the Exudyn model (its own Floquet multipliers,
+multibody/floquet.py) under each law."""
 
 import math
 

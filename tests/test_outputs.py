@@ -313,3 +313,18 @@ def test_reproduce_part_that_cannot_be_saved_says_so(tmp_path, monkeypatch):
     with pytest.raises(InputError, match=r"part 'frequencies' was computed but not saved .*"
                                          r"No space left.*nothing was saved"):
         reproduce.run(load_case("lab"), tmp_path / "out", progress=lambda s: None)
+
+
+def test_plotting_leaves_the_users_backend_alone():
+    """A notebook's inline backend survives a plot: the library never calls
+    ``matplotlib.use`` (a fresh interpreter on the pdf backend, a chart and a response
+    plotted, the backend still pdf)."""
+    code = ("import matplotlib; matplotlib.use('pdf'); import numpy as np\n"
+            "from ujoint.cases import load_case\n"
+            "from reduced_models import RigidLinear\n"
+            "from reduced_models.stability import chart\n"
+            "ch = chart(RigidLinear(load_case('lab')), np.linspace(0.05, 0.07, 3), [0, 8e-4])\n"
+            "ch.plot()\n"
+            "assert matplotlib.get_backend() == 'pdf', matplotlib.get_backend()\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]

@@ -41,10 +41,23 @@ def _boom(xs):
 
 
 def test_map_keeps_order_and_chunks(tmp_path):
-    with config.settings(workers=2):
+    with config.settings(workers=2), sweep.recorded() as stats:
         out = sweep.map(_square, range(10), common=(2,), chunk=3)
     assert out == [2 * x * x for x in range(10)]
-    assert sweep.HISTORY[-1].chunks == 4 and sweep.HISTORY[-1].backend == "local"
+    assert len(stats) == 1 and stats[0].chunks == 4 and stats[0].backend == "local"
+
+
+def test_recorded_blocks_nest():
+    """Each open block sees the sweeps run inside it and none from before or after."""
+    with config.settings(workers=1):
+        sweep.map(_square, range(3), common=(1,))
+        with sweep.recorded() as outer:
+            sweep.map(_square, range(3), common=(1,), label="a")
+            with sweep.recorded() as inner:
+                sweep.map(_square, range(3), common=(1,), label="b")
+        sweep.map(_square, range(3), common=(1,))
+    assert [s.label for s in outer] == ["a", "b"] and [s.label for s in inner] == ["b"]
+    assert sweep.summarize(outer)["sweeps"] == 2
 
 
 def test_error_in_a_worker_reaches_the_caller_unchanged():
@@ -74,9 +87,10 @@ def test_dask_local_cluster_matches_local_pool(lab):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         try:
-            with config.settings(scheduler=cluster.scheduler_address):
+            with config.settings(scheduler=cluster.scheduler_address), \
+                    sweep.recorded() as stats:
                 remote = chart(m, NUS, GAMMAS)
-                assert sweep.HISTORY[-1].backend == "dask"
+                assert stats[-1].backend == "dask"
                 remote_runs = simulate_all(runs)
         finally:
             sweep.close_clients()
@@ -89,13 +103,14 @@ def test_dask_local_cluster_matches_local_pool(lab):
 def test_cache_reuses_and_detects_corrupt_entries(lab, tmp_path):
     m = RigidLinear(lab)
     nus, gammas = np.linspace(0.02, 0.15, 300), np.linspace(0, 0.0012, 30)
-    with config.settings(workers=1, cache=True, cache_dir=str(tmp_path)):
+    with config.settings(workers=1, cache=True, cache_dir=str(tmp_path)), \
+            sweep.recorded() as history:
         first = chart(m, nus, gammas)
-        assert sweep.HISTORY[-1].cached == 0
+        assert history[-1].cached == 0
         entries = sorted(tmp_path.glob("??/*.pkl"))
-        assert len(entries) == sweep.HISTORY[-1].chunks == 3
+        assert len(entries) == history[-1].chunks == 3
         again = chart(m, nus, gammas)
-        assert sweep.HISTORY[-1].cached == 3
+        assert history[-1].cached == 3
         assert np.array_equal(first.spectral_radius, again.spectral_radius)
         # damage one entry in each way a killed or faulty disk could
         blob = entries[0].read_bytes()
@@ -105,7 +120,7 @@ def test_cache_reuses_and_detects_corrupt_entries(lab, tmp_path):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             third = chart(m, nus, gammas)
-        assert sweep.HISTORY[-1].cached == 0
+        assert history[-1].cached == 0
         assert sum("corrupt" in str(w.message) for w in caught) == 3
         assert np.array_equal(first.spectral_radius, third.spectral_radius)
         assert all(Cache(tmp_path).get(p.stem)[0] for p in entries)  # rewritten whole

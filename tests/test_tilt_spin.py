@@ -85,7 +85,7 @@ def test_torsional_rods_have_the_dynamic_inertia_of_a_free_ended_rod(beam_machin
 @pytest.mark.parametrize("make", [lambda c: FiniteElementShaft(c, elements=16, modes=12),
                                   lambda c: FlexibleLinear(c, 5)])
 def test_pair_near_18_agrees_with_the_beam_under_its_law(beam_machine, make):
-    """The issue's point: under the beam's law (a prescribed load torque) the reduced models
+    """Under the beam's law (a prescribed load torque) the reduced models
     with the tilt-spin coupling give the beam's halves of the pair near nu_n = 18.4 within
     0.001 per revolution (measured 2e-4); under the paper's law (the load absorbs the spin)
     the pair is as with a straight joint, flutter and all."""

@@ -80,7 +80,7 @@ def test_bending_pair_growth_both_forms(lab):
     g_cons = max(cons.of_mode(2), cons.of_mode(3))
     g_paper = max(paper.of_mode(2), paper.of_mode(3))
     assert g_cons == pytest.approx(1.188, rel=0.01)
-    assert g_paper == pytest.approx(0.0069, rel=0.02)  # the issue's "as built 0.007"
+    assert g_paper == pytest.approx(0.0069, rel=0.02)  # the paper's sign: 0.007
     undamped = _straight(lab.replace(cx=0.0, cy=0.0))
     p0 = multipliers(FlexibleLinear(undamped.with_idealization(torque_form="paper", load="follower"), 3), 0.02, 0.0008)
     assert max(p0.of_mode(2), p0.of_mode(3)) == pytest.approx(0.006, rel=0.15)  # README value
@@ -216,7 +216,7 @@ def test_galerkin_and_finite_elements_agree_pair_by_pair(case_name, load, zeta_m
     case = request.getfixturevalue(case_name).replace(load=load, material_damping_ratio=zeta_m)
     gamma = 0.0008 if case_name == "lab" else 0.0002
     # with material damping the high modes decay by e^-60 and more per period, so det S is
-    # round-off and the engine's relative Liouville check cannot be met (issue 14)
+    # round-off and the engine's relative Liouville check cannot be met
     tol = None if zeta_m else 1e-8
     rg = multipliers(FlexibleLinear(case, 4), 0.02, gamma, liouville_tol=tol)
     rf = multipliers(make_model("fe", case, elements=16, modes=8), 0.02, gamma, liouville_tol=tol)

@@ -4,7 +4,7 @@ This module is the single source of truth for parameters. Every model (reduced o
 multibody) reads a :class:`Case`; every dimensionless group of the paper is a property of
 :class:`Case` computed here and nowhere else.
 
-Choices where the paper is inconsistent (``shared/reference/notes.md`` items 3-5):
+Choices where the paper is inconsistent (docs/errata.md):
 
 * ``I``: the stated ``area_moment`` is used when given (laboratory: 2.53e-11 m^4). It makes
   Omega0 = 283.6 rad/s, which reproduces the paper's own rpm conversions.
@@ -186,7 +186,7 @@ PLAUSIBLE = {
                       "is 7830)", [(1e3, "g/cm^3")]),
 }  # field -> (low, high, unit, the rule with an example, [(factor, slipped unit), ...])
 # A stated area_moment or inertia_ratio may differ from its geometric value (the paper's
-# laboratory values are 3 % off, on purpose: notes.md item 3): beyond CONSISTENCY it is
+# laboratory values are 3 % off, on purpose: docs/errata.md): beyond CONSISTENCY it is
 # worth a warning, beyond a factor SLIP_FACTOR it is a unit slip (mm^4 for m^4 is 1e12).
 CONSISTENCY = 0.05
 SLIP_FACTOR = 10.0
@@ -327,7 +327,9 @@ class Case:
 
     def rpm(self, nu):
         """Driving speed in rpm for the speed ratio nu = Omega / Omega0."""
-        return nu * self.omega0 * 60.0 / (2.0 * math.pi)
+        from .units import rpm
+
+        return rpm(nu * self.omega0)
 
     def nu_from_rpm(self, rpm):
         return rpm * 2.0 * math.pi / 60.0 / self.omega0
@@ -421,6 +423,9 @@ class Case:
 
     def replace(self, **changes) -> "Case":
         """A copy with some fields changed (SI units, angles in radians)."""
+        from . import options
+
+        options.check("Case.replace", changes, [f.name for f in dataclasses.fields(self)])
         return dataclasses.replace(self, **changes)
 
     @property

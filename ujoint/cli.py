@@ -651,12 +651,12 @@ def cmd_chart(args):
     nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
     if np.any(nus <= 0) or np.any(gammas < 0):
         raise InputError("--nu values must be > 0 and --gamma values >= 0")
-    from . import sweep
-
-    start = len(sweep.HISTORY)
     from comparisons.paper import name_chart
 
-    ch = name_chart(case, chart(model, nus, gammas, method=args.method))
+    from . import sweep
+
+    with sweep.recorded() as stats:
+        ch = name_chart(case, chart(model, nus, gammas, method=args.method))
     out = Path(args.out)
     stem = f"chart_{case.name}_{args.model}"
     # a sweep's worth of work: if --out fails now, the files are rescued in the temp folder
@@ -667,7 +667,7 @@ def cmd_chart(args):
     payload = {**{k: v for k, v in ch.to_dict().items() if k != "fields"},
                "case": case.name, "model": args.model,
                "files": [f"{stem}.npz", f"{stem}.png"],
-               "sweep": sweep.summarize(sweep.HISTORY[start:])}
+               "sweep": sweep.summarize(stats)}
     _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
                           f"unstable fraction {payload['unstable_fraction']:.3f}, "
                           f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
@@ -914,6 +914,9 @@ def main(argv=None) -> int:
     Python's documentation gives for SIGPIPE: stdout is flushed here, so that a closed pipe
     raises inside this handler rather than at interpreter exit ("Exception ignored ...
     BrokenPipeError")."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; the library leaves the user's backend alone
     try:
         try:
             return _main(argv)

@@ -90,6 +90,9 @@ def current() -> SweepConfig:
 
 def configure(**changes) -> SweepConfig:
     """Change the process-wide sweep settings; returns the previous ones."""
+    from . import options
+
+    options.check("configure", changes, [f.name for f in dataclasses.fields(SweepConfig)])
     global _current
     previous = _current
     _current = dataclasses.replace(_current, **changes).check()

@@ -30,7 +30,7 @@ class CaseWarning(UserWarning):
 
 class CacheWarning(RuntimeWarning):
     """A cache entry that is corrupt, unreadable or cannot be stored; the run goes on
-    (recomputing, or without caching). A RuntimeWarning, as these always were."""
+    (recomputing, or without caching)."""
 
 
 # warnings meant for the user, not the developer: the CLI prints them as one line each

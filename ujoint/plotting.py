@@ -1,7 +1,7 @@
 """Plotting helpers shared by every model family (degrees and millimetres only here).
 
-matplotlib is imported lazily with the non-interactive Agg backend, so the package works
-headless and the models never pay for it. Each function takes a result and an optional
+matplotlib is imported lazily, so the models never pay for it, and its backend is left as
+the user has it (a notebook's inline backend stays); the command line selects Agg. Each function takes a result and an optional
 Axes and returns the Axes.
 """
 
@@ -11,9 +11,6 @@ import numpy as np
 
 
 def _axes(ax, figsize=(7.0, 3.6)):
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -22,7 +19,7 @@ def _axes(ax, figsize=(7.0, 3.6)):
 
 
 def _scaled(name, y):
-    from .results import display_unit
+    from .units import display_unit
 
     scale, unit = display_unit(name)
     return scale * np.asarray(y), f"{name.replace('@', ' at Z = ')} ({unit})"

@@ -37,7 +37,29 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
-class Lines:
+class _Null:
+    """The bar's interface (tqdm's ``update``, ``set_postfix_str``, ``close``, a context
+    manager), doing nothing but count."""
+
+    n = 0
+
+    def update(self, k=1):
+        self.n += k
+
+    def set_postfix_str(self, s="", refresh=True):
+        pass
+
+    def close(self):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+class Lines(_Null):
     """The bar's interface, printing ``desc: 12/40 task (30 %), 1.2 min so far, about 2.8 min
     left`` at most every ``every`` seconds (the first after ``every`` seconds)."""
 
@@ -66,37 +88,6 @@ class Lines:
         if now - self.last >= self.every:
             self.last = now
             self.write(self.line(now))
-
-    def set_postfix_str(self, *a, **k):
-        pass
-
-    def close(self):
-        pass
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
-
-
-class _Null:
-    n = 0
-
-    def update(self, k=1):
-        self.n += k
-
-    def set_postfix_str(self, *a, **k):
-        pass
-
-    def close(self):
-        pass
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
 
 
 def bar(total, desc: str, unit: str = "task"):

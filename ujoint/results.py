@@ -3,7 +3,7 @@ protocol every analysis result implements (:class:`Result`: ``to_dict``, ``save`
 ``load``, ``from_dict``; :func:`load` reads any result file).
 
 Outputs are kept in SI (angles in rad, displacements in m, torques in N m, speed ratios
-dimensionless); :func:`display_unit` gives the scale and unit used in reports and plots.
+dimensionless); :func:`ujoint.units.display_unit` gives the scale and unit used in reports and plots.
 """
 
 from __future__ import annotations
@@ -18,17 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
-
-# output name (or name before '@') -> (display scale, display unit)
-_UNITS = {"gamma": (np.degrees(1.0), "deg"), "beta": (np.degrees(1.0), "deg"),
-          "U": (1e3, "mm"), "V": (1e3, "mm"), "spin": (1.0, "ratio"),
-          "torque": (1.0, "N m"), "load_torque": (1.0, "N m")}
-
-
-def display_unit(name: str):
-    """(scale, unit) that turns output ``name`` from SI into its report unit."""
-    return _UNITS.get(name.split("@")[0], (1.0, "SI"))
-
+from .units import display_unit
 
 # ---------------------------------------------------------------------------------------
 # The result protocol
@@ -62,7 +52,7 @@ class Result:
 
     ``save(path)`` writes ``.json`` (that document) or ``.npz`` (every array an entry of its
     own, named by :meth:`_npz_key`: the field name, ``out_NAME`` for a response's outputs;
-    every scalar field also as a 0-d entry, as the files always had; the document, with the
+    every scalar field also as a 0-d entry, readable without the document; the document, with the
     arrays as ``{"__npz__": entry}``, in the entry ``__result__``), atomically
     (:func:`ujoint.paths.atomic_write`); a file object gets the ``.npz`` bytes
     (:func:`ujoint.paths.npz_bytes`). ``Class.load(path)`` reads both; a file that is missing,
@@ -118,7 +108,7 @@ class Result:
     def _write_npz(self, file):
         sink: dict = {}
         doc = self._document(sink)
-        for f in dataclasses.fields(self):  # scalars as 0-d entries, as the files always had
+        for f in dataclasses.fields(self):  # scalars as 0-d entries too
             v = getattr(self, f.name)
             if isinstance(v, (str, bool, int, float, complex, np.generic)) and f.name not in sink:
                 sink[f.name] = np.asarray(v)
@@ -245,8 +235,19 @@ def _floats(a):
     return values if np.all(np.isfinite(a)) else [_float(v) for v in values]
 
 
-def _encode(x, path, sink, key):
-    """``x`` in the lossless JSON form of :class:`Result` (arrays into ``sink`` when given)."""
+def _encode(x, path, sink, key, lossless=True, fallback=None):
+    """``x`` as JSON: the one encoder of results. ``lossless`` (the ``fields`` of
+    :class:`Result`): every value restorable, arrays into ``sink`` when given; otherwise
+    (summaries, validate's results.json, :func:`strict_json`): plain JSON, arrays as lists
+    and a value that is not finite as null. A complex number is ``{"__complex__": [re, im]}``
+    in both. Another type goes to ``fallback`` (summaries only) or raises ``TypeError``."""
+    def go(v, k):
+        return _encode(v, path + (k,), sink, key, lossless, fallback)
+
+    def num(v):
+        v = float(v)
+        return _float(v) if lossless else (v if math.isfinite(v) else None)
+
     if x is None or isinstance(x, (bool, str)):
         return x
     if isinstance(x, np.bool_):
@@ -254,9 +255,11 @@ def _encode(x, path, sink, key):
     if isinstance(x, (int, np.integer)):
         return int(x)
     if isinstance(x, (float, np.floating)):
-        return _float(x)
+        return num(x)
     if isinstance(x, (complex, np.complexfloating)):
-        return {"__complex__": [_float(x.real), _float(x.imag)]}
+        return {"__complex__": [num(x.real), num(x.imag)]}
+    if isinstance(x, np.ndarray) and not lossless:
+        return [go(v, str(i)) for i, v in enumerate(x.tolist())] if x.ndim else go(x.item(), "")
     if isinstance(x, np.ndarray):
         if x.dtype.kind not in "biufcU":
             raise TypeError(f"{'.'.join(path)}: cannot encode an array of dtype {x.dtype}")
@@ -273,16 +276,22 @@ def _encode(x, path, sink, key):
         else:
             body["data"] = _floats(flat) if x.dtype.kind == "f" else flat.tolist()
         return {"__ndarray__": body}
-    if isinstance(x, tuple):
-        return {"__tuple__": [_encode(v, path + (str(i),), sink, key) for i, v in enumerate(x)]}
-    if isinstance(x, list):
-        return [_encode(v, path + (str(i),), sink, key) for i, v in enumerate(x)]
+    if isinstance(x, tuple) and lossless:
+        return {"__tuple__": [go(v, str(i)) for i, v in enumerate(x)]}
+    if isinstance(x, (list, tuple)):
+        return [go(v, str(i)) for i, v in enumerate(x)]
     if isinstance(x, dict):
+        if not lossless:
+            return {str(k): go(v, str(k)) for k, v in x.items()}
         if not all(isinstance(k, str) for k in x):
             raise TypeError(f"{'.'.join(path)}: dict keys must be strings")
-        out = {k: _encode(v, path + (k,), sink, key) for k, v in x.items()}
+        out = {k: go(v, k) for k, v in x.items()}
         return {"__dict__": out} if len(out) == 1 and next(iter(out)) in _MARKERS else out
-    raise TypeError(f"{'.'.join(path)}: cannot encode a {type(x).__name__}")
+    if fallback is not None and not lossless:
+        return fallback(x)
+    where = f"{'.'.join(path)}: " if path else ""
+    raise TypeError(f"{where}cannot encode a {type(x).__name__}" + (
+        "" if lossless else " in a result summary"))
 
 
 def _decode_float(v, where):
@@ -383,32 +392,12 @@ def _check_type(value, annotation, where):
 
 
 def strict_json(x, fallback=None):
-    """``x`` as strict JSON: numpy scalars and arrays as Python values, a value that is not
-    finite as null, a complex number as ``{"re", "im"}``. Any other type is passed to
-    ``fallback`` (e.g. ``str``), or raises ``TypeError`` without one. Shared by the result
-    summaries and validate's results.json."""
-    def go(v):
-        return strict_json(v, fallback)
-
-    if isinstance(x, dict):
-        return {str(k): go(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [go(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return go(x.tolist())
-    if isinstance(x, (bool, np.bool_)):
-        return bool(x)
-    if isinstance(x, (int, np.integer)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        return float(x) if math.isfinite(x) else None
-    if isinstance(x, (complex, np.complexfloating)):
-        return {"re": go(x.real), "im": go(x.imag)}
-    if x is None or isinstance(x, str):
-        return x
-    if fallback is not None:
-        return fallback(x)
-    raise TypeError(f"cannot put a {type(x).__name__} in a result summary")
+    """``x`` as strict JSON (:func:`_encode` without ``lossless``): numpy scalars and arrays
+    as Python values, a value that is not finite as null, a complex number as
+    ``{"__complex__": [re, im]}``. Any other type is passed to ``fallback`` (e.g. ``str``),
+    or raises ``TypeError`` without one. Used by the result summaries and validate's
+    results.json."""
+    return _encode(x, (), None, None, lossless=False, fallback=fallback)
 
 
 # ---------------------------------------------------------------------------------------
@@ -465,7 +454,7 @@ class ResponseResult(Result):
         return {"case": self.case, "model": self.model, "nu": self.nu, "gamma": self.gamma}
 
     def _npz_key(self, path):
-        if len(path) == 2 and path[0] == "outputs":  # out_NAME, as the files always had
+        if len(path) == 2 and path[0] == "outputs":  # out_NAME: one entry per output
             return f"out_{path[1]}"
         return super()._npz_key(path)
 

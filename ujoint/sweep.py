@@ -52,7 +52,22 @@ class SweepStats:
                 "backend": self.backend, "workers": self.workers, "wall_s": round(self.wall, 3)}
 
 
-HISTORY: list[SweepStats] = []  # every sweep of this process, for reports and the CLI
+_RECORDERS: list[list[SweepStats]] = []  # the open recorded() blocks, innermost last
+
+
+@contextlib.contextmanager
+def recorded():
+    """``with recorded() as stats:`` collects the :class:`SweepStats` of every sweep run
+    inside the block (nested blocks each collect theirs), for reports and the CLI."""
+    stats: list[SweepStats] = []
+    _RECORDERS.append(stats)
+    try:
+        yield stats
+    finally:
+        for i in range(len(_RECORDERS) - 1, -1, -1):  # by identity: empty lists are equal
+            if _RECORDERS[i] is stats:
+                del _RECORDERS[i]
+                break
 
 
 def _limit_threads(threads: int):
@@ -171,7 +186,7 @@ atexit.register(close_clients)
 # ---- the sweep -----------------------------------------------------------------------------
 def run(fn, chunks, *, common=(), label="sweep") -> list:
     """``[fn(*common, c) for c in chunks]``, cached, in parallel, with a progress bar; its
-    :class:`SweepStats` are appended to :data:`HISTORY`.
+    :class:`SweepStats` go to every open :func:`recorded` block.
 
     ``fn`` must be a module-level function and ``common`` and the chunks picklable (they
     travel to worker processes) and describable by :func:`ujoint.cache.fingerprint`
@@ -212,8 +227,10 @@ def run(fn, chunks, *, common=(), label="sweep") -> list:
             _run_local(fn, common, chunks, keys, todo, out, cache, cfg, bar, label)
         else:
             workers = _run_dask(fn, common, chunks, keys, todo, out, cache, cfg, bar)
-    HISTORY.append(SweepStats(label, len(chunks), cached, backend, workers or 1,
-                              time.perf_counter() - t0))
+    stats = SweepStats(label, len(chunks), cached, backend, workers or 1,
+                       time.perf_counter() - t0)
+    for rec in _RECORDERS:
+        rec.append(stats)
     return out
 
 
