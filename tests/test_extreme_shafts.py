@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+import shafts
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -27,41 +28,15 @@ from ujoint.cases import parse_case
 
 def case_text(length, outer, wall, E, rho, nu_bearing, zeta=2e-3):
     """A case file for a shaft; the bearing springs put the rigid bearing mode at
-    ``nu_bearing`` Omega0 (y) and 1.6x it (x), damped ``zeta`` (Case.with_damping_ratio's
-    relation)."""
+    ``nu_bearing`` Omega0 (y) and 1.6x it (x), damped ``zeta``; the box's torque is half the
+    one at which the wall (or the rod) yields in shear at 150 MPa."""
     inner = 0.0 if wall is None else outer - wall
-    area, moment = math.pi * (outer**2 - inner**2), math.pi / 4 * (outer**4 - inner**4)
-    omega0 = (math.pi / length) ** 2 * math.sqrt(E * moment / (rho * area))
-    J = rho * area * length**3 / 3
-    ky = nu_bearing**2 * J * omega0**2 / length**2
-    kx = 2.56 * ky
-    c = [2 * zeta * math.sqrt(k * length**2 / (J * omega0**2)) * J * omega0 / length**2 for k in (kx, ky)]
-    # the torque at which the wall (or the rod) yields in shear at 150 MPa
-    polar = 2 * moment
-    yield_torque = 150e6 * polar / outer
-    gamma_yield = yield_torque / (2 * J * omega0**2)
-    return f"""
-name = "shaft"
-description = "a plausible shaft"
-[shaft]
-length = {length!r}
-youngs_modulus = {E!r}
-density = {rho!r}
-outer_radius = {outer!r}
-inner_radius = {inner!r}
-[bearing]
-kx = {kx!r}
-ky = {ky!r}
-cx = {c[0]!r}
-cy = {c[1]!r}
-[joint]
-alpha0_deg = 6.0
-delta0_deg = 4.0
-[operating_range]
-nu_max = 1.0
-gamma_max = {0.5 * gamma_yield!r}
-gamma_yield = {gamma_yield!r}
-"""
+    kx, ky, cx, cy, omega0, J = shafts.bearings(length, outer, inner, E, rho, nu_bearing, 2.56,
+                                                zeta)
+    polar = math.pi / 2 * (outer**4 - inner**4)
+    gamma_yield = 150e6 * polar / outer / (2 * J * omega0**2)
+    return shafts.case_text("shaft", "a plausible shaft", length, outer, inner, E, rho,
+                            (kx, ky, cx, cy), (6.0, 4.0), 1.0, 0.5 * gamma_yield, gamma_yield)
 
 
 @st.composite

@@ -8,9 +8,9 @@ Derandomized, so that every run sees the same cases. Both tests are in the slow 
 zone-edge and forced added; CI's share of drawn shafts is tests/test_extreme_shafts.py.
 """
 
-import math
 
 import pytest
+import shafts
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -36,39 +36,11 @@ def drivelines(draw):
     nu_y = draw(st.floats(0.05, 0.09))
     ratio = draw(st.floats(2.5, 4.0))
     zeta = draw(st.floats(5e-4, 2e-3))
-    area, moment = math.pi * (ro**2 - ri**2), math.pi / 4 * (ro**4 - ri**4)
-    omega0 = (math.pi / length) ** 2 * math.sqrt(E * moment / (rho * area))
-    J = rho * area * length**3 / 3
-    ky = nu_y**2 * J * omega0**2 / length**2
-    kx = ratio * ky
-    # c for damping ratio zeta on each rigid mode (Case.with_damping_ratio's relation)
-    scale = J * omega0 / length**2
-    cx = 2 * zeta * math.sqrt(kx * length**2 / (J * omega0**2)) * scale
-    cy = 2 * zeta * math.sqrt(ky * length**2 / (J * omega0**2)) * scale
+    kx, ky, cx, cy, _, _ = shafts.bearings(length, ro, ri, E, rho, nu_y, ratio, zeta)
     a0, d0 = draw(st.floats(2.0, 15.0)), draw(st.floats(0.0, 15.0))
     gmax = draw(st.floats(0.0015, 0.003))
-    return f"""
-name = "holdout"
-description = "drawn by hypothesis"
-[shaft]
-length = {length!r}
-youngs_modulus = {E!r}
-density = {rho!r}
-outer_radius = {ro!r}
-inner_radius = {ri!r}
-[bearing]
-kx = {kx!r}
-ky = {ky!r}
-cx = {cx!r}
-cy = {cy!r}
-[joint]
-alpha0_deg = {a0!r}
-delta0_deg = {d0!r}
-[operating_range]
-nu_max = 2.0
-gamma_max = {gmax!r}
-gamma_yield = {2 * gmax!r}
-"""
+    return shafts.case_text("holdout", "drawn by hypothesis", length, ro, ri, E, rho,
+                            (kx, ky, cx, cy), (a0, d0), 2.0, gmax, 2 * gmax)
 
 
 # no shrinking: each example costs minutes, and the failing case is saved beside its report
