@@ -411,6 +411,18 @@ class ExudynModel:
         end = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, l]))
         return end, np.array([0.0, 0.0, 1.0]), body, ()
 
+    def section_stiffness(self) -> tuple[float, float, float, float]:
+        """(EA, kGA, GJ, EI) of the beam's section (N, N, N m^2, N m^2) under the model's
+        beam theory: Rayleigh's shear removed by a stiff kGA, the paper's rigid torsion by a
+        stiff GJ. The Newton floor (:func:`multibody.simulate.roundoff_floor`) reads it."""
+        c = self.case
+        shear, _ = _THEORY[self.beam_theory]
+        EA = c.youngs_modulus * c.area
+        kGA = shear * c.shear_correction * c.shear_modulus * c.area
+        # "rigid" torsion (the paper's): GJ x RIGID_TORSION_FACTOR, the torsion mode 10 x higher
+        GJ = c.torsional_stiffness * (RIGID_TORSION_FACTOR if c.torsion == "rigid" else 1.0)
+        return EA, kGA, GJ, c.bending_stiffness
+
     def _beam_shaft(self, mbs, eu, exu, S, omega_shaft, cross, a2):
         c = self.case
         n, l = self.elements, c.length
@@ -425,12 +437,8 @@ class ExudynModel:
                 referenceCoordinates=list(p) + rotvec,
                 initialVelocities=list(v) + w_local)))
         sec = exu.BeamSection()
-        shear, rotary = _THEORY[self.beam_theory]
-        EA = c.youngs_modulus * c.area
-        kGA = shear * c.shear_correction * c.shear_modulus * c.area
-        EI = c.bending_stiffness
-        # "rigid" torsion (the paper's): GJ x RIGID_TORSION_FACTOR, the torsion mode 10 x higher
-        GJ = c.torsional_stiffness * (RIGID_TORSION_FACTOR if c.torsion == "rigid" else 1.0)
+        _, rotary = _THEORY[self.beam_theory]
+        EA, kGA, GJ, EI = self.section_stiffness()
         sec.stiffnessMatrix = np.diag([EA, kGA, kGA, GJ, EI, EI])
         jp = c.polar_inertia_per_length
         sec.inertia = np.diag([jp, 0.5 * jp * rotary, 0.5 * jp * rotary])

@@ -112,9 +112,11 @@ ROUNDOFF_MARGIN = 3.5
 
 
 def roundoff_floor(model: ExudynModel) -> float:
-    """The tightest Newton residual (N) the beam can reach: ROUNDOFF_MARGIN x EA eps n."""
-    c = model.case
-    return ROUNDOFF_MARGIN * c.youngs_modulus * c.area * float(np.finfo(float).eps) * model.elements
+    """The tightest Newton residual (N) the beam can reach: ROUNDOFF_MARGIN x k eps n, k the
+    section's largest force stiffness (EA; kGA where Rayleigh's shear penalty makes it
+    larger: 34 EA on a steel shaft, where 1e-7 N failed the laboratory beam's first step)."""
+    EA, kGA, _, _ = model.section_stiffness()
+    return ROUNDOFF_MARGIN * max(EA, kGA) * float(np.finfo(float).eps) * model.elements
 
 
 def default_settings(model: ExudynModel, nu: float | None = None, **changes) -> StepSettings:

@@ -118,3 +118,22 @@ def test_the_beam_runs_on_the_built_in_heavy_shaft():
     case = load_case("automotive").with_idealization(load_law="nominal-power")
     r = multibody_simulate(make_multibody("exudyn-beam", case), 0.3, 0.0002, 1.0)
     assert r.tau[-1] == pytest.approx(2 * math.pi, rel=1e-3)
+
+
+def test_the_rayleigh_beam_runs_on_the_laboratory_shaft():
+    """Rayleigh's beam removes shear with a shear stiffness 100x Timoshenko's (34 EA on a
+    steel rod), whose rounding the Newton floor must take: at the laboratory's 1e-7 N (set
+    from EA alone) the 32-element Rayleigh beam failed its first step, in the growth check
+    that sets it beside the flexible model. Timoshenko's floor stays that of EA."""
+    from comparisons.machines import about_the_axis, beam_machine
+    from comparisons.points import straight
+    from multibody.simulate import default_settings
+    from ujoint.cases import load_case
+
+    case = about_the_axis(beam_machine(straight(load_case("lab")))[0])
+    ray = make_multibody("exudyn-beam", case, elements=32, beam_theory="rayleigh")
+    assert default_settings(ray, 0.0669).newton_atol > 1e-6
+    tim = make_multibody("exudyn-beam", case, elements=32, beam_theory="timoshenko")
+    assert default_settings(tim, 0.0669).newton_atol == pytest.approx(1e-7, rel=1e-3)
+    r = multibody_simulate(ray, 0.0669, 0.0008, 0.1, initial=(1e-5, 0.0))
+    assert r.tau[-1] == pytest.approx(0.2 * math.pi, rel=1e-2)
