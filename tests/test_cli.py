@@ -229,10 +229,10 @@ def test_cli_choices_are_the_model_packages_own():
     """The CLI's engine and Exudyn model names are the packages' constants."""
     from multibody.model import MODEL_NAMES
     from reduced_models.stability import METHODS as ENGINE_METHODS
-    from ujoint import cli
+    from ujoint.cli import args, common
 
-    assert cli.METHODS == ENGINE_METHODS
-    assert cli.EXUDYN_MODELS == MODEL_NAMES
+    assert args.METHODS == ENGINE_METHODS
+    assert common.EXUDYN_MODELS == MODEL_NAMES
 
 
 def test_a_diverging_solve_is_one_line_without_warnings():

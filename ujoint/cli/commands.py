@@ -1,0 +1,431 @@
+"""The commands: one ``cmd_NAME(args)`` each."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..cases import (
+    builtin_names,
+    load_case,
+)
+from ..errors import InputError
+from .args import parse_range
+from .common import EXUDYN_MODELS, LINEAR_MODELS, ORBIT_MODELS, _case, _emit, _model, _provenance, _stamped
+
+
+# ---------------------------------------------------------------------------------------
+def cmd_cases(args):
+    rows = []
+    for name in builtin_names():
+        c = load_case(name)
+        rows.append({"name": name, "title": c.name, "description": c.description,
+                     "omega0_rad_s": c.omega0})
+    _emit(args, {"cases": rows},
+          [f"{r['name']:<11} {r['description']} (Omega0 = {r['omega0_rad_s']:.1f} rad/s)" for r in rows])
+
+
+def cmd_frequencies(args):
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
+    if args.model in EXUDYN_MODELS:
+        from multibody.frequencies import natural_frequencies
+    else:
+        from reduced_models.frequencies import natural_frequencies
+    r = natural_frequencies(model, args.nu)
+    valid, valid_line = _validity(args, case, model, max(0, len(r.nu_n) // 2 - 1))
+    payload = {**r.to_dict(), "model": args.model, "validity": valid}
+    # the Exudyn models name each mode's plane (at rest every mode is planar)
+    kinds = r.extras.get("kind") or r.whirl
+    _emit(args, payload, [f"{case.name}, {args.model}, nu = {args.nu:g}:"] + [
+        f"  nu_n = {f:.6f}  ({case.rpm(f):8.1f} rpm)  {w:<8}  zeta = {z:.2e}"
+        for f, w, z in zip(r.nu_n, kinds, r.damping_ratio)] + [
+        f"  overdamped (no oscillation, no nu_n): the mode of undamped nu_n = "
+        f"{o['undamped_nu_n']:.6f} ({case.rpm(o['undamped_nu_n']):.1f} rpm)"
+        + (f", real exponents {o['exponents'][0]:.4g}, {o['exponents'][1]:.4g} per Omega0 t"
+           if "exponents" in o else "") for o in r.extras.get("overdamped", [])] + [valid_line])
+
+
+def _validity(args, case, model, bending_pairs=None):
+    """(dict, line) saying whether the model describes the case's shaft, with the number that
+    decides (reduced_models/validity.py, multibody/validity.py); ``bending_pairs``: the beam's
+    pairs the result rests on."""
+    if args.model == "exudyn-beam":
+        from multibody.validity import describe
+
+        ok, text = describe(model.elements, 2 if bending_pairs is None else bending_pairs)
+        d = {"model": args.model, "valid": ok, "reason": text}
+    else:
+        from reduced_models.validity import rigid_validity, validity
+
+        v = (validity(model) if args.model in LINEAR_MODELS
+             else rigid_validity(case, args.model))
+        d, text = v.to_dict(), v.reason
+    return d, f"  validity: {text}"
+
+
+def _refined(args, case, model):
+    """The same model with more coordinates, to see which pairs' thresholds are converged:
+    flexible N + 2 terms, the FE shaft with twice the elements (same modes kept), or None
+    (the rigid model has one pair and nothing to refine)."""
+    from reduced_models import make_model
+
+    if args.model == "flexible":
+        return make_model("flexible", case, terms=model.terms + 2)
+    if args.model == "fe":
+        opts = {"elements": 2 * model.elements}
+        if model.mode_choice == "given":
+            opts["modes"] = model.modes
+        else:
+            opts["modes"] = model.mode_choice
+        return make_model("fe", case, **opts)
+    return None
+
+
+FLUTTER_CONVERGED = 0.01  # relative change of a pair's threshold with the refined model
+
+
+def cmd_flutter(args):
+    from reduced_models.flutter import pair_flutter_boundary
+
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS)
+    nus = parse_range(args.nu, "nu") if args.nu else np.linspace(case.nu_max / 20, case.nu_max, 20)
+    if np.any(nus <= 0):
+        raise InputError(f"--nu values must be > 0, got {args.nu!r}")
+    r = pair_flutter_boundary(model, nus, gamma_max=args.gamma_max)
+    refined = _refined(args, case, model)
+    rr = None if refined is None else pair_flutter_boundary(refined, nus, gamma_max=args.gamma_max)
+    pairs = r.to_dict()["pairs"]
+    for row in pairs:
+        p, t = row["pair"], row["threshold"]
+        if rr is None:
+            row["converged"] = None
+            continue
+        t2 = rr.threshold()[p] if p < len(rr.threshold()) else math.nan
+        row["refined_threshold"] = float(t2) if np.isfinite(t2) else None
+        row["converged"] = bool((t is None and not np.isfinite(t2)) or (
+            t is not None and np.isfinite(t2) and abs(t2 / t - 1) <= FLUTTER_CONVERGED))
+    overall = np.min(r.gamma_f, axis=1)
+    onset = r.onset()
+    inside = nus <= case.nu_max
+    outside = bool(np.all(overall[inside] > case.gamma_max))
+    payload = {"case": case.name, "model": args.model, "nu": nus.tolist(),
+               "gamma_f": [float(g) if np.isfinite(g) else None for g in overall],
+               "pairs": pairs, "onset": onset,
+               "limit": r.to_dict()["limit"], "refined_model": None if refined is None else
+               getattr(refined, "terms", None) or f"{refined.elements} elements",
+               "outside_practical_box": outside,
+               "box": {"nu_max": case.nu_max, "gamma_max": case.gamma_max},
+               "idealization": case.idealization.as_dict()}
+
+    def g_txt(g):
+        return "none" if g is None else f"{g:.4g} ({case.torque(g):.3g} N m)"
+
+    from reduced_models.validity import validity
+
+    valid = validity(model)
+    status = {p.pair: p for p in valid.pairs}
+    for row in pairs:
+        v = status.get(row["pair"])
+        row["validity"] = None if v is None else v.describe()
+    payload["validity"] = valid.to_dict()
+    lines = [f"{case.name}, {args.model}: flutter onset per mode pair (eqs 35-37), "
+             f"nu = {nus[0]:g}..{nus[-1]:g}; {case.idealization.describe()}",
+             f"  validity: {valid.reason}"]
+    for row in pairs:
+        name = "bearing pair" if row["pair"] == 0 else f"bending pair {row['pair']}"
+        nun = "/".join(f"{x:.4g}" for x in row["nu_n"] if x is not None)
+        conv = "" if row["converged"] is None else (
+            "  threshold converged" if row["converged"] else
+            f"  threshold NOT converged (refined: {g_txt(row.get('refined_threshold'))})")
+        at = "" if row["at_nu"] is None else f" at nu = {row['at_nu']:.4g}"
+        why = "" if row["validity"] in (None, "valid") else f"; {row['validity']}"
+        lines.append(f"  {name:<15} nu_n {nun:<16} Gamma_f = {g_txt(row['threshold'])}{at}"
+                     f"{conv}{why}")
+    if onset["gamma"] is not None:
+        top = onset["pair"] == len(pairs) - 1 and len(pairs) > 1
+        lines.append(f"  onset: Gamma = {g_txt(onset['gamma'])}, set by pair {onset['pair']} "
+                     f"at nu = {onset['nu']:.4g}" + (
+                         " -- the highest pair kept: the onset depends on the number of "
+                         "pairs" + (" (each pair's threshold is converged on its own)"
+                                    if pairs[onset["pair"]]["converged"] else "")
+                         if top else ""))
+        payload["onset"]["set_by_highest_pair_kept"] = top
+    ok_pairs = valid.valid_pairs() if valid.pairs else None
+    if ok_pairs is not None and len(ok_pairs) < len(pairs):
+        ov = r.onset(ok_pairs)
+        payload["onset_valid_pairs"] = {**ov, "pairs": ok_pairs}
+        lines.append(f"  onset over the valid pairs ({', '.join(map(str, ok_pairs))}): " + (
+            f"Gamma = {g_txt(ov['gamma'])}, set by pair {ov['pair']} at nu = {ov['nu']:.4g}"
+            if ov["gamma"] is not None else "none below --gamma-max"))
+    lim = payload["limit"]
+    if lim is None:
+        lines.append("  no limit as the pairs grow (material damping or a conservative load: "
+                     "higher pairs flutter later)")
+    else:
+        lowest = min((row["threshold"] for row in pairs if row["threshold"] is not None),
+                     default=None)
+        falls = lowest is not None and lowest < (1.0 - FLUTTER_CONVERGED) * lim
+        payload["limit_holds"] = not falls
+        lines.append(f"  closed-form onset of high pairs (Euler-Bernoulli, bearing dampers only): "
+                     f"Gamma = {g_txt(lim)}" + (
+                         "; rotary inertia puts this model's pairs below it (lowest "
+                         f"{g_txt(lowest)}), and their thresholds keep falling with the order"
+                         if falls else "; the pairs' onset tends to it as their number grows"))
+    lines.append(f"  outside practical box: {outside}")
+    if args.out:
+        from ..paths import npz_bytes, write_outputs
+        from ..plotting import figure_bytes
+
+        write_outputs(args.out, {"flutter.npz": npz_bytes(_stamped(args, r).save),
+                                 "flutter.png": figure_bytes(r.plot(), provenance=_provenance(args))},
+                      f"the flutter boundary of {case.name}, {args.model}")
+    _emit(args, payload, lines)
+
+
+def _simulate_multibody(args, model):
+    from multibody.simulate import check_run_length, default_settings, simulate
+
+    if args.stations:
+        raise InputError("--stations is not available for the Exudyn models "
+                         "(outputs at Z = 0.5 and 1)")
+    if args.rtol is not None:
+        raise InputError("--rtol applies to the reduced models; the Exudyn models take "
+                         "--steps-per-rev")
+    changes = _step_changes(args)
+    initial = np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)
+    settings = default_settings(model, args.nu, **changes)
+    # refuse a run of days (steps per revolution grow as 1 / nu) before building anything
+    check_run_length(model, settings, args.revolutions,
+                     "raise --nu, lower --revolutions or set a smaller --steps-per-rev")
+    return simulate(model, args.nu, args.gamma, args.revolutions, initial=tuple(initial),
+                    settings=settings)
+
+
+def cmd_simulate(args):
+    from reduced_models.response import simulate
+
+    case = _case(args)
+    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "rigid-exact", "flexible")
+                   + EXUDYN_MODELS)
+    if args.model in EXUDYN_MODELS:
+        _finish_simulate(args, case, _simulate_multibody(args, model))
+        return
+    _exudyn_only(args, "; the reduced models take --rtol")
+    x0 = np.zeros(2 * model.n_dof)
+    if args.initial_deg is not None:
+        g0, b0 = np.radians(args.initial_deg)
+        if args.model == "flexible":  # rigid-like start: first function in each plane
+            x0[0], x0[model.terms] = b0, -g0
+        elif args.model == "rigid-exact":  # joint angles of that bearing-end position
+            x0 = model.from_bearing_angles(g0, b0)
+        else:
+            x0[0], x0[1] = g0, b0
+    stations = tuple(args.stations) if args.stations else (0.5, 1.0)
+    r = simulate(model, args.nu, args.gamma, args.revolutions, x0,
+                 rtol=1e-8 if args.rtol is None else args.rtol, stations=stations)
+    _finish_simulate(args, case, r)
+
+
+def _finish_simulate(args, case, r):
+    from ..paths import npz_bytes, write_outputs
+    from ..plotting import figure_bytes
+
+    summary = r.summary()
+    if args.out:
+        stem = f"{case.name}_{args.model}_nu{args.nu:g}_G{args.gamma:g}"
+        # a long run: if --out fails now, the files are rescued in the temp folder
+        write_outputs(args.out, {f"{stem}.npz": npz_bytes(_stamped(args, r).save),
+                                 f"{stem}.png": figure_bytes(r.plot(), provenance=_provenance(args))},
+                      f"the {args.revolutions:g}-revolution run of {case.name}, {args.model} "
+                      f"at nu = {args.nu:g}, Gamma = {args.gamma:g}")
+        summary["files"] = [f"{stem}.npz", f"{stem}.png"]
+    _emit(args, summary, [f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}"
+                          for k, v in summary.items()])
+
+
+def _exudyn_only(args, hint=""):
+    """Refuse the Exudyn models' step flags for a reduced model."""
+    for flag in ("steps_per_rev", "newton_atol"):
+        if getattr(args, flag, None) is not None:
+            raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models, not "
+                             f"{args.model}{hint}")
+
+
+def _step_changes(args) -> dict:
+    """StepSettings fields the flags change (Exudyn models)."""
+    return {k: getattr(args, k) for k in ("steps_per_rev", "newton_atol")
+            if getattr(args, k, None) is not None}
+
+
+def _multibody_floquet_options(args):
+    """period_map options from the flags (the Exudyn models have one method: perturbed runs)."""
+    if args.method != "monodromy":
+        raise InputError(f"--method {args.method} applies to the reduced models; the Exudyn "
+                         "models' multipliers come from perturbed runs of one period")
+    out = {"n_modes": args.modes} if getattr(args, "modes", None) is not None else {}
+    if _step_changes(args):
+        out["settings"] = _step_changes(args)
+    return out
+
+
+def cmd_floquet(args):
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS)
+    if args.model not in EXUDYN_MODELS:
+        _exudyn_only(args)
+    if args.model in EXUDYN_MODELS:
+        from multibody.floquet import period_map
+
+        r = period_map(model, args.nu, args.gamma, **_multibody_floquet_options(args))
+    elif args.model in ORBIT_MODELS:
+        from reduced_models.orbit import orbit_multipliers
+
+        if args.method != "monodromy":
+            raise InputError(f"--method {args.method} applies to the linear models; "
+                             f"{args.model}'s multipliers come from its period map about its "
+                             "steady motion (shooting)")
+        r = orbit_multipliers(model, args.nu, args.gamma)
+    else:
+        from reduced_models.multipliers import multipliers
+
+        r = multipliers(model, args.nu, args.gamma,
+                        method="hill" if args.method == "hill" else "dop853")
+    d = r.to_dict()
+    # the rigid spans have no torque form; the beam's torque is the physics itself
+    form = None if args.model in ("rigid",) + ORBIT_MODELS + EXUDYN_MODELS else case.torque_form
+    valid, valid_line = _validity(args, case, model, (
+        max(0, r.settings.get("n_modes", 6) // 2 - 1) if args.model == "exudyn-beam" else None))
+    payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form,
+               "idealization": case.idealization.as_dict(), "validity": valid}
+    lines = [f"{case.name}, {args.model}, nu = {args.nu:g}, Gamma = {args.gamma:g} "
+             f"({case.torque(args.gamma):.4g} N m): spectral radius {r.spectral_radius:.8f} "
+             f"(error estimate {r.error_estimate:.1e})",
+             f"  idealization: {case.idealization.describe()}", valid_line]
+    if args.model in ORBIT_MODELS:
+        st = r.settings
+        lines.append(f"  steady motion: largest bearing-end angle {st['orbit_deg']:.4g} deg, "
+                     f"period residual {st['periodicity']:.1e}, {st['newton_steps']} Newton steps")
+    if args.model in EXUDYN_MODELS:
+        st = r.settings
+        lines.append(f"  {st['runs']} runs of one period, {st['steps_per_rev']} steps/rev, "
+                     f"{st['n_modes']} lateral modes"
+                     + (f", {100 * st['outside']:.2g} % of the motion outside them"
+                        if args.model == "exudyn-beam" else "")
+                     + f"; steady motion {1e3 * st['orbit_m']:.3g} mm off the axis (modal "
+                     f"displacement at 1/8 rev), period residual {st['periodicity']:.1e}; "
+                     f"{st['wall_seconds']:.1f} s")
+    lines += [f"  |sigma| = {m['modulus']:.8f}  {m['growth_per_revolution']:+.5f} /rev  "
+              f"{m['growth_per_second']:+.5f} /s  " + (
+                  f"mode nu_n = {m['mode_nu_n']:.5f} ({100 * m['mode_share']:.0f} %)"
+                  if m["mode_nu_n"] is not None else "(Hill: no eigenvectors)")
+              for m in d["multipliers"]]
+    _emit(args, payload, lines)
+
+
+def _span(text, name):
+    """``A:B`` -> (A, B) with 0 < A < B."""
+    parts = text.split(":")
+    try:
+        a, b = (float(x) for x in parts)
+    except ValueError:
+        raise InputError(f"--{name} must be A:B with numbers, got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b) and 0 < a < b):
+        raise InputError(f"--{name}: need 0 < A < B, got {text!r}")
+    return a, b
+
+
+def cmd_zones(args):
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
+    if args.model not in EXUDYN_MODELS:
+        _exudyn_only(args)
+    lo, hi = _span(args.nu, "nu")
+    if args.model in EXUDYN_MODELS:
+        from multibody.floquet import zones
+
+        z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 41,
+                  **_multibody_floquet_options(args))
+    else:
+        from comparisons.paper import name_zones
+        from reduced_models.stability import zones
+
+        z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 2001, method=args.method)
+        z.intervals = name_zones(case, z.intervals)
+    payload = {**z.to_dict(), "case": case.name, "model": args.model}
+    lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
+             f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [
+        f"  {iv['label']:<28} nu = {iv['nu_lo']:.5f} .. {iv['nu_hi']:.5f}   width {iv['width_rpm']:7.2f} rpm"
+        for iv in z.intervals]
+    _emit(args, payload, lines)
+
+
+def cmd_chart(args):
+    from reduced_models.stability import chart
+
+    from ..paths import npz_bytes, write_outputs
+    from ..plotting import figure_bytes
+
+    case = _case(args)
+    model = _model(args, case, LINEAR_MODELS)
+    nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
+    if np.any(nus <= 0) or np.any(gammas < 0):
+        raise InputError("--nu values must be > 0 and --gamma values >= 0")
+    from comparisons.paper import name_chart
+
+    from .. import sweep
+
+    with sweep.recorded() as stats:
+        ch = name_chart(case, chart(model, nus, gammas, method=args.method))
+    out = Path(args.out)
+    stem = f"chart_{case.name}_{args.model}"
+    # a sweep's worth of work: if --out fails now, the files are rescued in the temp folder
+    write_outputs(out, {f"{stem}.npz": npz_bytes(_stamped(args, ch).save),
+                        f"{stem}.png": figure_bytes(ch.plot(), provenance=_provenance(args))},
+                  f"the {len(nus)} x {len(gammas)} chart of {case.name}, {args.model}")
+    # the summary keys only: the grid itself is in the .npz (ChartResult.load reads it)
+    payload = {**{k: v for k, v in ch.to_dict().items() if k != "fields"},
+               "case": case.name, "model": args.model,
+               "files": [f"{stem}.npz", f"{stem}.png"],
+               "sweep": sweep.summarize(stats)}
+    _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
+                          f"unstable fraction {payload['unstable_fraction']:.3f}, "
+                          f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
+
+
+def _progress_lines(args):
+    """One line per part or check, start and end, on a terminal or not (CI logs, tee,
+    nohup: a long run must not be silent); ``--quiet`` silences them. Bars stay
+    terminal-only."""
+    if args.quiet:
+        return lambda text: None
+    return lambda text: print(text, flush=True)
+
+
+def cmd_reproduce(args):
+    from comparisons.reproduce import run
+
+    case = _case(args)
+    res = run(case, Path(args.out), revolutions=args.revolutions, progress=_progress_lines(args))
+    print(f"wrote {Path(args.out) / 'report.md'} and {Path(args.out) / 'results.json'}"
+          f" ({len(res) - 2} parts)")
+
+
+def cmd_validate(args):
+    from comparisons.validate import plan, run_suite
+
+    cases = [load_case(c) for c in (args.case or ["lab"])]
+    plan(cases, args.only)  # unknown names and an empty plan fail before any work
+    res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
+                    progress=_progress_lines(args))
+    failed = [f"{r.name} ({r.case})" for r in res if r.failed]
+    ran = [r for r in res if r.status != "not applicable"]
+    na = len(res) - len(ran)
+    print(f"wrote {Path(args.out) / 'report.md'} and results.json: {len(ran) - len(failed)} of "
+          f"{len(ran)} checks passed" + (f" ({na} not applicable)" if na else "")
+          + (f"; failed: {', '.join(failed)}" if failed else ""))
+    if failed:
+        raise SystemExit(1)

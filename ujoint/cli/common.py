@@ -1,0 +1,162 @@
+"""What every command shares: its case, its model, the check of its values, provenance and output."""
+
+from __future__ import annotations
+
+import json
+import math
+
+from ..cases import (
+    JOINT_LIMIT_DEG,
+    joint_angle_ok,
+    load_case,
+)
+from ..errors import InputError
+
+_NOT_SETTINGS = {"command", "func", "case", "out", "json", "quiet", "no_cache", "workers",
+                 "scheduler", "cache_dir"}
+
+
+def _provenance(args) -> dict | None:
+    """The case (name, file, digest of every parameter after the command line's changes) and
+    every setting given that changes the result, for every output of the command."""
+    case = getattr(args, "_case_used", None)
+    if case is None:
+        return None
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        ver = version("ujoint")
+    except PackageNotFoundError:  # run from a source tree
+        ver = "source"
+    settings = {"--" + k.replace("_", "-"): (list(v) if isinstance(v, tuple) else v)
+                for k, v in sorted(vars(args).items())
+                if not k.startswith("_") and k not in _NOT_SETTINGS and v is not None
+                and v is not False}
+    return {"case": case.name, "case_source": case.source, "case_digest": case.digest,
+            "idealization": {k: getattr(case, k) for k in
+                             ("driver", "load_law", "load", "bearing_law", "torsion", "torque_form")
+                             if hasattr(case, k)},
+            "command": args.command, "settings": settings, "ujoint": ver}
+
+
+def _stamped(args, result):
+    """``result`` recording the command's provenance (for its .npz / .json)."""
+    prov = _provenance(args)
+    return result.with_provenance(prov) if prov is not None else result
+
+
+def _emit(args, payload, text_lines):
+    prov = _provenance(args)
+    if prov is not None and isinstance(payload, dict) and "provenance" not in payload:
+        payload = {**payload, "provenance": prov}
+    if getattr(args, "json", False):
+        print(json.dumps(payload))
+    else:
+        print("\n".join(text_lines))
+
+
+def _case(args):
+    case = load_case(args.case)
+    if getattr(args, "joint_deg", None) is not None:
+        a, d = args.joint_deg
+        if not (joint_angle_ok(a) and joint_angle_ok(d)):
+            raise InputError(f"--joint-deg angles must lie in (-{JOINT_LIMIT_DEG:g}, "
+                             f"{JOINT_LIMIT_DEG:g}), got {a}, {d}")
+        case = case.replace(alpha0=math.radians(a), delta0=math.radians(d))
+    if getattr(args, "damping_ratio", None) is not None:
+        case = case.with_damping_ratio(args.damping_ratio)
+    changes = {field: getattr(args, dest) for dest, field in _IDEALIZATION_FLAGS.items()
+               if getattr(args, dest, None) is not None}
+    if changes:
+        case = case.with_idealization(**changes)
+        if case.torque_form == "paper" and case.load != "follower":
+            raise InputError(f"--torque-form paper (eqs 23-24 as printed) is the paper's "
+                             f"follower-load model only, not load {case.load!r}; use "
+                             "--torque-form consistent")
+    _check_values(args, case)
+    args._case_used = case
+    return case
+
+
+# flags holding a torque group or a speed ratio (one value, or an A:B / A:B:N range), checked
+# against the case in the user's terms: a torque in N m or a speed in rpm typed as the group
+_GAMMA_FLAGS = ("gamma", "gamma_max")
+_NU_FLAGS = ("nu",)
+
+
+def _values_of(value):
+    if isinstance(value, str):  # a range A:B or A:B:N, parsed by the command itself
+        try:
+            parts = [float(x) for x in value.split(":")]
+        except ValueError:
+            return []
+        return parts[:2]
+    if isinstance(value, (int, float)):
+        return [float(value)]
+    return []
+
+
+def _check_values(args, case):
+    from ..cases import gamma_problem, nu_problem
+
+    for dests, problem in ((_GAMMA_FLAGS, gamma_problem), (_NU_FLAGS, nu_problem)):
+        for dest in dests:
+            for v in _values_of(getattr(args, dest, None)):
+                why = problem(case, v) if math.isfinite(v) and v >= 0 else None
+                if why:
+                    raise InputError(f"--{dest.replace('_', '-')} {why}")
+
+
+# the idealization flags (every command with --model): argparse dest -> case field
+_IDEALIZATION_FLAGS = {"driver": "driver", "load_law": "load_law", "load_type": "load",
+                       "bearing_law": "bearing", "torsion": "torsion",
+                       "torque_form": "torque_form", "material_damping": "material_damping_ratio"}
+
+
+from multibody.model import MODEL_NAMES as EXUDYN_MODELS  # noqa: E402 (cheap: no Exudyn yet)
+
+LINEAR_MODELS = ("rigid", "flexible", "fe")
+# non-linear reduced models whose multipliers come from their periodic steady motion
+ORBIT_MODELS = ("rigid-nonlinear", "rigid-exact")
+
+
+# model flags and the models they apply to (anything else refuses them)
+_MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"),
+                "modes": (("fe", "exudyn-beam"), "fe and exudyn-beam (floquet, zones)"),
+                "terms": (("flexible",), "flexible (Galerkin terms per plane)"),
+                "end": (("fe", "exudyn-beam"), "fe and exudyn-beam"),
+                "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
+                # case overrides that only some models read: elsewhere they would do nothing
+                "torque_form": (("flexible",), "flexible (the span torque of eqs 23-24; the "
+                                "other shafts' torque follows from their own physics)"),
+                "material_damping": (("flexible", "fe", "exudyn-beam"),
+                                     "the flexible shafts (flexible, fe, exudyn-beam)")}
+
+
+def _model(args, case, allowed):
+    if args.model not in allowed:
+        raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
+    for flag, (models, where) in _MODEL_FLAGS.items():
+        if getattr(args, flag, None) is not None and args.model not in models:
+            raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
+                             f"not --model {args.model}")
+    if isinstance(getattr(args, "modes", None), str) and args.model != "fe":
+        raise InputError(f"--modes {args.modes} applies to fe; exudyn-beam takes a number of "
+                         "lateral modes")
+    if (getattr(args, "modes", None) is not None and args.model == "exudyn-beam"
+            and args.command not in ("floquet", "zones")):
+        raise InputError(f"--modes applies to exudyn-beam in floquet and zones only (the "
+                         f"lateral modes of its period map), not in {args.command}")
+    if args.model in EXUDYN_MODELS:
+        from multibody import make_model as make_multibody
+
+        options = {k: getattr(args, k) for k in ("end", "beam_theory")
+                   if getattr(args, k, None) is not None}
+        return make_multibody(args.model, case, elements=args.elements, **options)
+    from reduced_models import make_model
+
+    if args.model == "fe":
+        options = {k: getattr(args, k) for k in ("elements", "modes", "end")
+                   if getattr(args, k, None) is not None}
+        return make_model("fe", case, **options)
+    return make_model(args.model, case, terms=3 if args.terms is None else args.terms)
