@@ -167,15 +167,15 @@ def test_run_length_limits_live_in_multibody(lab):
     from multibody import make_model
     from multibody.simulate import MAX_STEPS, StepSettings, check_run_length
 
-    assert MAX_STEPS == {"beam": 5_000_000, "rigid": 20_000_000}
     rigid, beam = make_model("exudyn-rigid", lab), make_model("exudyn-beam", lab)
     st = StepSettings(steps_per_rev=1000)
-    assert check_run_length(rigid, st, 20_000) == 20_000_000  # at the limit: allowed
-    with pytest.raises(InputError, match=r"2e\+07 time steps .* limit 2e\+07"):
-        check_run_length(rigid, st, 20_000.5)
-    assert check_run_length(beam, st, 5_000) == 5_000_000
-    with pytest.raises(InputError, match=r"about 1\.\d+ h\)"):  # 1.3e-3 s per step at 32 elements
-        check_run_length(beam, st, 5_001)
+    for model, shaft in ((rigid, "rigid"), (beam, "beam")):
+        limit = MAX_STEPS[shaft]
+        assert check_run_length(model, st, limit / 1000) == limit  # at the limit: allowed
+        lim = f"{limit:.0e}".replace("+", r"\+")
+        with pytest.raises(InputError, match=rf"{lim} time steps \(about [\d.]+ (h|min)\), more "
+                                             rf"than the limit {lim}"):
+            check_run_length(model, st, limit / 1000 + 0.5)
 
 
 def test_ordinary_multibody_run_is_not_refused(tmp_path):

@@ -192,8 +192,14 @@ def test_cli_unknown_check_is_one_line_exit_2(tmp_path):
 
 
 def test_every_check_states_its_tolerance():
-    for name, chk in CHECKS.items():
-        assert chk.doc and "olerance" in chk.doc, name
+    """Each check has its rows in the one tolerance table (with why), and every row belongs
+    to a check: a tolerance is never an inline number of a check alone."""
+    from comparisons.tolerances import TOLERANCES
+
+    tabled = {t.check for t in TOLERANCES.values()}
+    assert tabled <= set(CHECKS)
+    assert set(CHECKS) <= tabled, set(CHECKS) - tabled
+    assert all(t.why.strip() for t in TOLERANCES.values())
 
 
 def test_pair_verdict_fails_where_it_should():
