@@ -22,6 +22,8 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import numpy as np
+
 from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.stability import zones
@@ -211,6 +213,37 @@ def resonance_speed(model, mode: int) -> float:
             return new
         nu = new
     return nu
+
+
+def plane_mode(model, pair: int, plane: str = "x") -> int:
+    """Index (ascending at rest) of the ``plane`` ("x": U, "y": V) mode of lateral pair
+    ``pair`` of a reduced model: at rest the planes decouple, so each mode lies in one. The
+    order is not fixed: the laboratory's x-plane bending mode is the upper of its pair, the
+    automotive tube's the lower (kx < ky), and on stiff bearings the pair splits by 6 %
+    (the tube example: 1.660 y, 1.768 x), so a sweep that watches U must follow the x mode."""
+    from reduced_models.frequencies import lateral_pairs, modes_at_rest
+
+    nu, V = modes_at_rest(model)
+    half = getattr(model, "n_base", V.shape[0]) // 2  # F (x) coordinates, then G (y)
+    pairs = lateral_pairs(model, (nu, V))
+    for k in np.flatnonzero(pairs == pair):
+        x_share = np.linalg.norm(V[:half, k]) / np.linalg.norm(V[:2 * half, k])
+        if (x_share > 0.5) == (plane == "x"):
+            return int(k)
+    raise ValueError(f"{model.name} has no {plane}-plane mode in lateral pair {pair}")
+
+
+def bending_grid(model):
+    """Speeds around the resonance 2 nu = nu_n of the first bending mode in the x plane (the
+    sweep watches U at mid-span): +-1.2 % in 5 speeds, or +-2.5 damping ratios of that mode
+    in 9 where that is wider (the tube example's bending mode, damped 6.4 % by its stiff
+    bearings, peaks broadly)."""
+    k = plane_mode(model, 1, "x")
+    centre = resonance_speed(model, k)
+    zeta = float(natural_frequencies(model, centre).damping_ratio[k])
+    span = 2.5 * zeta
+    return centre * (1 + (np.linspace(-0.012, 0.012, 5) if span <= 0.012
+                          else np.linspace(-span, span, 9)))
 
 
 def forced_points(case: Case):

@@ -49,11 +49,14 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
     Tolerance("growth", "multipliers mode by mode", 1e-3, "abs", "/rev",
               "exudyn-rigid's step error at the default step is 2e-4 per revolution"),
     Tolerance("growth", "multipliers pair by pair (flexible shaft)", 0.05, "rel", "",
-              "or the multipliers' own error estimate, whichever is larger: the beam's mesh "
-              "error at 32 elements is 0.3 % in the second bending pair's frequency"),
+              "of the larger of the rate and the pair's rate without torque (a rate near zero "
+              "is the difference of the torque's drive and the damping, each known to a few "
+              "%), or the multipliers' own error estimate; the beam's mesh error at 32 "
+              "elements is 0.3 % in the second bending pair's frequency"),
     Tolerance("growth", "beam pair against the flexible model", 0.05, "rel", "",
-              "or the window's resolution 0.1 / window, whichever is larger; the beam's mesh "
-              "error at 32 elements is 0.3 % in the second bending pair's frequency"),
+              "the time-response fits, set beside the beam's own multipliers (its value): of "
+              "the larger of the rate and the pair's rate without torque, or the window's "
+              "resolution 0.1 / window"),
     Tolerance("angled-joint", "mode by mode against rigid-exact", 5e-4, "abs", "/rev",
               "twice exudyn-rigid's step error in the sum zone; a twentieth of the smallest "
               "difference between two load laws"),

@@ -100,6 +100,32 @@ class RootSpin:
         x = (2 * np.arange(1, self.torsion_modes + 1) - 1) * math.pi / 2.0
         return (np.full(len(x), 0.5 * Ip * l), 0.5 * GJ * x**2 / l, Ip * l / x)
 
+    def torsion_nu(self, count: int = 3) -> np.ndarray:
+        """At-rest frequencies (units of Omega0) of the rod's lowest ``count`` fixed-free
+        twist modes, ``x_j sqrt(GJ / I_p) / l`` with ``x_j = (2j - 1) pi / 2``."""
+        c = self.case
+        x = (2 * np.arange(1, count + 1) - 1) * math.pi / 2.0
+        return x * math.sqrt(c.torsional_stiffness / c.polar_inertia_per_length) / (
+            c.length * c.omega0)
+
+    def averaging_problem(self, nu: float, pair_nu: float) -> str | None:
+        """None where the mean tilt-spin tensor describes a lateral mode of frequency
+        ``pair_nu`` (units of Omega0) at speed ``nu``; otherwise why not, with the numbers.
+        The tensor's harmonics 2 and 4 tau carry the mode's motion to ``pair_nu +- 2 nu``
+        and ``+- 4 nu``; the elastic rod answers it with a dynamic inertia that must not
+        change over that band, so no torsion mode may lie inside it. Measured on the tube
+        example at its 6 / 4 deg joint: the second bending pair (5.03) against the torsion
+        mode (5.66) at nu = 0.45 decays 5.8 % faster in the beam than in the averaged model,
+        and agrees to 0.4 % when both have rigid torsion."""
+        if not self.elastic:
+            return None
+        for nt in self.torsion_nu():
+            if abs(nt - pair_nu) < 4.0 * nu:
+                return (f"the torsion mode at nu_n = {nt:.4g} lies within 4 nu = {4 * nu:.3g} "
+                        f"of the pair's {pair_nu:.4g}: the averaged tilt-spin coupling of the "
+                        "linear models does not describe it at an angled joint")
+        return None
+
     def augment(self, pc: PeriodicCoefficients, nu: float, B: np.ndarray,
                 unit: float) -> PeriodicCoefficients:
         """``pc`` with the coupling added. ``B`` (2 x n): the model's root slopes (u0', v0')

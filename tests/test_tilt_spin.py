@@ -121,3 +121,25 @@ def test_rigid_model_takes_the_quasi_static_spin(lab):
     R = tilt_spin_mean(lab.alpha0, lab.delta0)
     B = np.array([[0.0, 1.0], [-1.0, 0.0]])
     assert np.allclose(dM, lab.eta * B.T @ R @ B, rtol=1e-8, atol=0)  # M - I: round-off 1e-16
+
+
+def test_the_averaged_coupling_states_where_it_does_not_apply():
+    """The linear models average the tilt-spin coupling over a turn; a lateral pair within
+    4 nu of a torsion mode is outside that (the rod's response changes over the band the
+    harmonics carry it to). The tube example's torsion mode (fixed-free rod, sqrt(G / rho)
+    pi / 2 l: nu_n 5.66) sits 0.63 above its second bending pair: flagged at nu = 0.45;
+    the bearing and first bending pairs are not; a straight joint or the paper's absorbing
+    law never is."""
+    from ujoint.cases import load_case
+
+    tube = load_case("examples/tube.toml")
+    spin = RootSpin(tube)
+    closed = math.pi / 2 * math.sqrt(tube.shear_modulus / tube.density) / tube.length / tube.omega0
+    assert spin.torsion_nu()[0] == pytest.approx(closed, rel=1e-12)
+    assert spin.averaging_problem(0.45, 5.05) and "5.657" in spin.averaging_problem(0.45, 5.05)
+    assert spin.averaging_problem(0.45, 1.7) is None and spin.averaging_problem(0.45, 0.52) is None
+    assert spin.averaging_problem(0.1, 5.05) is None  # 4 nu = 0.4 < 0.61
+    straight = RootSpin(tube.replace(alpha0=0.0, delta0=0.0))
+    assert straight.averaging_problem(0.45, 5.05) is None
+    absorbing = RootSpin(tube.with_idealization(load_law="driving-torque"))
+    assert absorbing.averaging_problem(0.45, 5.05) is None

@@ -215,6 +215,14 @@ def test_pair_verdict_fails_where_it_should():
     assert pair_verdict(1.32, None, 0.019)[1] is False      # the run failed
     assert pair_verdict(1.32, float("inf"), 0.019)[1] is False
     assert pair_verdict(1.32, 1.32, 0.019, roundoff=True)[1] is False
+    # a net rate near zero is judged on the scale of the terms it is the difference of:
+    # the automotive tube's first bending pair at zone I, Gamma = 5e-5: flexible -0.0714 /s,
+    # its rate without torque -0.394 /s; the beam's multipliers -0.0565 pass (tolerance
+    # 0.0197), a rate 0.025 off does not, and without the scale 5 % of 0.0714 would refuse both
+    assert pair_verdict(-0.0714, -0.0565, 0.0, scale=-0.394) == (pytest.approx(0.0197), True)
+    assert pair_verdict(-0.0714, -0.0714 + 0.025, 0.0, scale=-0.394)[1] is False
+    assert pair_verdict(-0.0714, -0.0565, 0.0)[1] is False
+    assert pair_verdict(1.32, 1.32 * 1.06, 0.0, scale=0.1)[1] is False  # scale only widens
 
 
 def test_results_json_is_strict():

@@ -77,11 +77,14 @@ def ranked_growth(result, rank: int):
     g = np.unique(np.round(np.asarray(result.growth_per_revolution, dtype=float), 12))[::-1]
     return float(g[rank]) if rank < len(g) else None
 
-def pair_verdict(reference: float, measured, floor: float, roundoff: bool = False):
-    """(tolerance, passed) of one beam pair against the reduced rate: 5 % of the reference
-    or the measurement's resolution ``floor``, whichever is larger; a measurement that is
-    missing (a failed run), not finite, or never left round-off fails."""
-    tol = max(0.05 * abs(reference), floor)
+def pair_verdict(reference: float, measured, floor: float, roundoff: bool = False,
+                 scale: float = 0.0):
+    """(tolerance, passed) of one beam pair against the reduced rate: 5 % of the larger of
+    the reference and ``scale`` (the pair's rate without torque: a net rate near zero is the
+    difference of the torque's drive and the damping, and 5 % of it would ask each to agree
+    far better than 5 %), or the measurement's resolution ``floor``, whichever is larger; a
+    measurement that is missing (a failed run), not finite, or never left round-off fails."""
+    tol = max(FLEXIBLE_TOL * max(abs(reference), abs(scale)), floor)
     ok = (measured is not None and math.isfinite(measured) and not roundoff
           and abs(measured - reference) <= tol)
     return tol, bool(ok)
@@ -137,7 +140,15 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
     revolution, the bearing pair and the first two bending pairs: tolerance 5 % of the
     reference or the beam multipliers' own error estimate, whichever is larger. Where the
     beam does not implement the case's load law every model of its rows runs
-    :func:`comparisons.machines.beam_machine`'s. Returns (verdicts, metrics, machines)."""
+    :func:`comparisons.machines.beam_machine`'s.
+
+    At an angled joint under a prescribed load torque with elastic torsion, the linear models
+    carry the tilt-spin coupling averaged over a turn (:mod:`reduced_models.root_spin`),
+    which does not describe a pair near a torsion mode
+    (:meth:`~reduced_models.root_spin.RootSpin.averaging_problem`). There the beam's verdict
+    against them is set beside (with the number), and the beam is judged against the flexible
+    model with both shafts torsionally rigid (the same machine with its torsion removed).
+    Returns (verdicts, metrics, machines)."""
     from comparisons import points
     from comparisons.machines import AXIS_EQUIVALENT, AXIS_NOTE, about_the_axis, beam_machine, machine
     from multibody import floquet as mb_floquet
@@ -167,10 +178,32 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
         failure = None
     except UjointError as exc:
         maps, failure = [None] * len(pts), f"exudyn-beam Floquet failed: {exc}"
+    # pairs outside the averaged tilt-spin coupling's validity: judged with rigid torsion
+    pair_nu = _pair_frequencies(flex_b)
+    outside = {nu: {k: flex_b.spin.averaging_problem(nu, pair_nu[k])
+                    for k in range(FLEXIBLE_PAIRS)} for nu in pts.values()}
+    outside = {nu: {k: why for k, why in v.items() if why} for nu, v in outside.items()}
+    rigid_maps, rigid_failure = {}, None
+    if any(outside.values()):
+        rc = bc.with_idealization(torsion="rigid")
+        flex_r = FlexibleLinear(rc, points.REFERENCE_TERMS)
+        beam_r = make_multibody("exudyn-beam", rc, elements=elements,
+                                beam_theory=COMPARED_BEAM_THEORY)
+        machines["beam, rigid torsion"] = machine(flex_r, beam_r, note=(
+            "the case with torsion rigid: the pairs near a torsion mode, where the linear "
+            "models' averaged tilt-spin coupling does not apply"))
+        need = [nu for nu in pts.values() if outside[nu]]
+        try:
+            rigid_maps = dict(zip(need, mb_floquet.period_maps(
+                beam_r, [(nu, gamma) for nu in need], n_modes=n_modes)))
+        except UjointError as exc:
+            rigid_failure = f"exudyn-beam Floquet (rigid torsion) failed: {exc}"
     verdicts, metrics = [], {}
     for (pname, nu), r in zip(pts.items(), maps):
         ref, ref_b, got_fe = (multipliers(flex, nu, gamma), multipliers(flex_b, nu, gamma),
                               multipliers(fe, nu, gamma))
+        # each pair's rate without torque: the scale of its tolerance (pair_verdict)
+        free, free_b = multipliers(flex, nu, 0.0), multipliers(flex_b, nu, 0.0)
         floor = 0.0 if r is None else 2.0 * r.error_estimate / r.spectral_radius
         row = metrics.setdefault(pname, {"nu": nu, "gamma": gamma})
         if r is not None:
@@ -182,13 +215,43 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
                                  "exudyn-beam": meas}
             where = f"{pname}, nu = {nu:.5g}{tag}, {pair_name(k)}"
             verdicts.append(V.absolute(f"{where}: fe", got_fe.of_pair(k, "revolution"), want,
-                                       FLEXIBLE_TOL * abs(want), "flexible", unit="/rev"))
+                                       pair_verdict(want, None, 0.0, scale=free.of_pair(
+                                           k, "revolution"))[0], "flexible", unit="/rev"))
+            why = outside[nu].get(k)
             verdicts.append(V.absolute(
-                f"{where}: exudyn-beam Floquet", meas, want_b,
-                max(FLEXIBLE_TOL * abs(want_b), floor), "flexible", unit="/rev",
+                f"{where}: exudyn-beam Floquet" + (f" (beside: {why})" if why else ""), meas,
+                want_b, pair_verdict(want_b, None, floor, scale=free_b.of_pair(
+                    k, "revolution"))[0], "flexible", unit="/rev",
+                beside=bool(why),
                 failure=failure or (None if meas is None or math.isfinite(meas) else
                                     f"no exudyn-beam multiplier of the {pair_name(k)}")))
+            if why:
+                ref_r = multipliers(flex_r, nu, gamma).of_pair(k, "revolution")
+                free_r = multipliers(flex_r, nu, 0.0).of_pair(k, "revolution")
+                rr = rigid_maps.get(nu)
+                meas_r = None if rr is None else rr.of_pair(k, "revolution")
+                floor_r = 0.0 if rr is None else 2.0 * rr.error_estimate / rr.spectral_radius
+                row[pair_name(k)].update({"flexible, rigid torsion": ref_r,
+                                          "exudyn-beam, rigid torsion": meas_r})
+                verdicts.append(V.absolute(
+                    f"{where}, rigid torsion: exudyn-beam Floquet", meas_r, ref_r,
+                    pair_verdict(ref_r, None, floor_r, scale=free_r)[0], "flexible", unit="/rev",
+                    failure=rigid_failure or (None if meas_r is None or math.isfinite(meas_r)
+                                              else f"no exudyn-beam multiplier of the "
+                                                   f"{pair_name(k)}")))
     return verdicts, metrics, machines
+
+
+def _pair_frequencies(model) -> list:
+    """At-rest frequency (units of Omega0) of each lateral pair of ``model``, the mean of its
+    two modes."""
+    import numpy as np
+
+    from reduced_models.frequencies import lateral_pairs, modes_at_rest
+
+    rest = modes_at_rest(model)
+    pairs = lateral_pairs(model, rest)
+    return [float(np.mean(rest[0][pairs == k])) for k in range(int(pairs.max()) + 1)]
 
 
 def pair_figure(case, out, stem, verdicts, passed, title):

@@ -119,7 +119,7 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
                "peaks_1deg": peaks, "zeta_of_the_mode": zeta,
                "rigid model": points.rigid_reason(case)}
     if not quick:
-        grid3 = points.resonance_speed(flex, 2) * (1 + np.linspace(-0.012, 0.012, 5))
+        grid3 = points.bending_grid(flex)
         bending = {k: models[k] for k in ("flexible", "exudyn-beam")}
         c3, p3 = _curves(bending, grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
         verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
@@ -209,8 +209,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
                "peaks_1deg": p_small, "grid_case_joint": grid_nl.tolist(),
                "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
     if not quick:
-        grid3 = points.resonance_speed(FlexibleLinear(case, 3), 2) * (
-            1 + np.linspace(-0.012, 0.012, 5))
+        grid3 = points.bending_grid(FlexibleLinear(case, 3))
         bending = {k: small_models[k] for k in ("flexible", "exudyn-beam")}
         c3, p3 = _curves(bending, grid3, g, revs, "U@0.5",
                          label=f"resonance bending {case.name}")

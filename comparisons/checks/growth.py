@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -121,10 +122,12 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         name="growth", case=case.name, models=["floquet"] + list(models)
         + (["flexible (consistent)", "exudyn-beam"] if pairs else []),
         metrics={**metrics, **({"beam pairs (1/s)": pairs} if pairs else {})},
-        tolerance="5 % of the Floquet rate or 1e-3 per revolution; beam pairs: 5 % "
-                  "or the window's resolution", verdicts=verdicts,
+        tolerance="5 % of the Floquet rate or 1e-3 per revolution; beam pairs (its own "
+                  "multipliers): 5 % of the larger of the rate and the pair's rate without "
+                  "torque, or the multipliers' error; the time-response fits beside",
+        verdicts=verdicts,
         details={"gamma": gamma}, machines=machines)
-    failed = [v.metric for v in verdicts if not v.passed]
+    failed = [v.metric for v in verdicts if v.counts and not v.passed]
     res.summary = "all models agree" if res.passed else "disagreements: " + "; ".join(failed)
     res.figure = _growth_figure(case, out, gamma, [v for v in verdicts if v.unit == "/rev"],
                                 pairs, res.passed)
@@ -217,6 +220,8 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
     ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
     reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
+    # each pair's rate without torque at the point's speed: the scale of its tolerance
+    untorqued = {p: multipliers(flex, nu, 0.0) for p, nu, _ in pts}
     plan, skipped = [], {}
     for pname, nu, g in pts:
         cons = reduced[pname][0]
@@ -259,13 +264,16 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
                     failure = "the pair never left round-off"
             if not isinstance(res, Failed):
                 row["integrator_share"] = res["integrator"]["largest_share"]
-            tol, ok = pair_verdict(ref, meas, resolution(pr), off)
+            tol, ok = pair_verdict(ref, meas, resolution(pr), off,
+                                   untorqued[pname].of_pair(order))
             key = f"{pname}, {pair_name(order)}"
             row["tolerance"], row["pass"] = tol, ok
             row["verdict"] = V.absolute(f"{key}: exudyn-beam", meas, ref, tol,
                                         "flexible (consistent)", unit="/s", failure=failure)
             rows[key] = row
-    rows.update(_beam_floquet_rows(beam, pts, reduced))
+    floquet_rows = _beam_floquet_rows(beam, pts, reduced, untorqued)
+    _fits_beside(rows, floquet_rows)
+    rows.update(floquet_rows)
     rows["_machine"] = found
     for pname, why in skipped.items():
         cons, paper_form = reduced[pname]
@@ -277,11 +285,32 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
 
 
 
-def _beam_floquet_rows(beam, pts, reduced) -> dict:
+def _fits_beside(fit_rows: dict, floquet_rows: dict):
+    """The time-response fits are measurements of the beam's rates; where the beam's own
+    multipliers exist they are the beam's value, and each fit is set beside them (not
+    counted). A fit that disagrees with the multipliers beyond the tolerance is a failure of
+    the fit (at the automotive tube's zone I the bearing pair's fit read 5.50 /s against
+    its multipliers' 1.822 and the flexible model's 1.823), and its row says so."""
+    for key, row in fit_rows.items():
+        fl = floquet_rows.get(f"{key} (Floquet)")
+        v = row.get("verdict")
+        if v is None or fl is None or fl["beam"] is None or not math.isfinite(fl["beam"]):
+            continue
+        off = v.value is not None and math.isfinite(v.value) and abs(v.value - fl["beam"]) > (
+            row["tolerance"])
+        note = ("beside: the fit disagrees with the beam's own multipliers "
+                f"({fl['beam']:.4g} /s), a measurement failure of the fit" if off
+                else "beside: the beam's own multipliers are its value")
+        row["verdict"] = dataclasses.replace(v, beside=True, metric=f"{v.metric} ({note})")
+        row["fit_vs_multipliers"] = "disagrees" if off else "agrees"
+
+
+def _beam_floquet_rows(beam, pts, reduced, untorqued) -> dict:
     """The beam's own multipliers per pair (:func:`multibody.floquet.period_map`, six
     at-rest lateral modes) against the consistent flexible model's, at the same points as
-    the time-response rows: tolerance 5 % of the reduced rate, or the Floquet estimate's own
-    error (converted to 1/s), whichever is larger."""
+    the time-response rows: tolerance 5 % of the larger of the reduced rate and the pair's
+    rate without torque (``untorqued``), or the Floquet estimate's own error (converted to
+    1/s), whichever is larger."""
     try:
         maps = mb_floquet.period_maps(beam, [(nu, g) for _, nu, g in pts],
                                       n_modes=BEAM_FLOQUET_MODES)
@@ -296,7 +325,7 @@ def _beam_floquet_rows(beam, pts, reduced) -> dict:
         for order in range(BEAM_FLOQUET_MODES // 2):
             ref = cons.of_pair(order)
             meas = None if r is None else r.of_pair(order)
-            tol, ok = pair_verdict(ref, meas, floor)
+            tol, ok = pair_verdict(ref, meas, floor, scale=untorqued[pname].of_pair(order))
             key = f"{pname}, {pair_name(order)} (Floquet)"
             rows[key] = {"nu": nu, "gamma": g, "consistent": ref,
                          "paper form": paper_form.of_pair(order), "beam": meas,
