@@ -233,6 +233,9 @@ def test_cli_choices_are_the_model_packages_own():
 
     assert args.METHODS == ENGINE_METHODS
     assert common.EXUDYN_MODELS == MODEL_NAMES
+    from comparisons.validate import CHECKS
+
+    assert args.CHECK_NAMES == tuple(CHECKS)
 
 
 def test_a_diverging_solve_is_one_line_without_warnings():

@@ -14,6 +14,9 @@ from ..errors import InputError
 # reduced_models.stability.METHODS, spelled out so that a command does not pay the engines'
 # import (1.2 s) before parsing; tests/test_cli.py pins the two equal
 METHODS = ("monodromy", "hill", "dop853")
+# comparisons.validate.CHECKS' names, likewise (its import loads every model)
+CHECK_NAMES = ("frequencies", "kinematics", "growth", "angled-joint", "zone-edge", "nonlinear",
+               "forced", "flutter")
 
 
 class _Parser(argparse.ArgumentParser):

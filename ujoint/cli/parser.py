@@ -10,7 +10,21 @@ from ..cases import (
     TORQUE_FORMS,
     TORSIONS,
 )
-from .args import METHODS, _address, _elements, _modes, _non_negative, _pair, _Parser, _positive, _scan, _steps, _terms, _workers
+from .args import (
+    CHECK_NAMES,
+    METHODS,
+    _address,
+    _elements,
+    _modes,
+    _non_negative,
+    _pair,
+    _Parser,
+    _positive,
+    _scan,
+    _steps,
+    _terms,
+    _workers,
+)
 from .commands import (
     cmd_cases,
     cmd_chart,
@@ -183,8 +197,7 @@ def build_parser():
     sp.add_argument("--case", action="append", help="built-in name or TOML path (repeatable; "
                     "default lab)")
     sp.add_argument("--only", action="append", metavar="NAME", help="run only this check "
-                    "(repeatable): frequencies, kinematics, growth, zone-edge, nonlinear (or fig15), "
-                    "forced, flutter")
+                    f"(repeatable): {', '.join(CHECK_NAMES)} (nonlinear also as fig15)")
     sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
     sp.add_argument("--out", required=True)
     sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
