@@ -249,3 +249,27 @@ def test_cli_progress_lines_without_a_terminal(tmp_path):
     assert any("kinematics on laboratory: pass (" in x and " s)" in x for x in lines)
     q = subprocess.run(args + ["--quiet"], capture_output=True, text=True, timeout=600)
     assert len(q.stdout.strip().splitlines()) == 1 and "checks passed" in q.stdout
+
+
+def test_beam_fits_are_set_beside_the_beams_own_multipliers():
+    """A time-response fit is a measurement: where the beam's multipliers exist, the fit is
+    not counted, and one that disagrees with them is named a measurement failure of the fit
+    (the automotive tube's bearing pair at zone I: fit 5.50 /s, multipliers 1.822, flexible
+    1.823); where the multipliers are missing, the fit still counts."""
+    from comparisons import verdicts as V
+    from comparisons.checks.growth import _fits_beside
+
+    def fit(value, ref):
+        return {"tolerance": 0.09, "verdict": V.absolute("zone I, bearing pair: exudyn-beam",
+                                                         value, ref, 0.09, "flexible")}
+
+    rows = {"zone I, bearing pair": fit(5.50, 1.823), "zone I, bending pair 1": fit(1.30, 1.25),
+            "zone I, bending pair 2": fit(1.60, 1.54)}
+    floquet = {"zone I, bearing pair (Floquet)": {"beam": 1.822},
+               "zone I, bending pair 1 (Floquet)": {"beam": 1.28},
+               "zone I, bending pair 2 (Floquet)": {"beam": None}}
+    _fits_beside(rows, floquet)
+    bad, good, alone = (rows[k]["verdict"] for k in rows)
+    assert bad.beside and not bad.counts and "measurement failure of the fit" in bad.metric
+    assert good.beside and "measurement failure" not in good.metric
+    assert alone.counts and not alone.beside
