@@ -10,7 +10,7 @@ import numpy as np
 from comparisons import paper, points
 from comparisons import verdicts as V
 from comparisons.check import CheckResult, check
-from comparisons.checks.common import BOUNDED
+from comparisons.checks.common import BOUNDED, COMPARED_BEAM_THEORY
 from comparisons.figures import colour, finish
 from comparisons.growth import linear_growth_r2
 from comparisons.machines import AXIS_EQUIVALENT, about_the_axis, beam_machine, machine, reduced_nonlinear
@@ -82,7 +82,8 @@ def _forced_models(case, quick, small=False):
                                         about_the_axis(case))}
     if not quick:
         m["flexible"] = FlexibleLinear(case, 3)
-        m["exudyn-beam"] = make_multibody("exudyn-beam", case, elements=16)
+        m["exudyn-beam"] = make_multibody("exudyn-beam", case, elements=FORCED_ELEMENTS,
+                                          beam_theory=COMPARED_BEAM_THEORY)
     return m, note
 
 
@@ -92,7 +93,9 @@ PEAK_TOL = tolerance("forced", "peak location")
 
 def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     """Resonance curves on a shaft the rigid model does not describe: the flexible model (3
-    terms, the reference), the FE shaft (converged modes) and exudyn-beam (16 elements) at a
+    terms, the reference), the FE shaft (converged modes) and exudyn-beam (16 elements,
+    the flexible model's beam theory: Rayleigh; Timoshenko's shear put the tube example's
+    bending resonance 1.2 % low) at a
     1/1 deg joint (the linear regime), around the resonance 2 nu = nu_n2(nu) of the flexible
     model; the grid spans +-1.5 % or +-2.5 damping ratios of that mode, whichever is wider (a
     heavily damped bearing's peak lies up to 2 zeta^2 below the resonance and is broad).
@@ -111,7 +114,8 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     span = max(0.015, 2.5 * zeta)
     grid = centre * (1 + np.linspace(-span, span, 7 if quick else 9))
     models = {"flexible": flex, "fe": FiniteElementShaft(bc),
-              "exudyn-beam": make_multibody("exudyn-beam", bc, elements=FORCED_ELEMENTS)}
+              "exudyn-beam": make_multibody("exudyn-beam", bc, elements=FORCED_ELEMENTS,
+                                            beam_theory=COMPARED_BEAM_THEORY)}
     curves, peaks = _curves(models, grid, g, revs, label=f"resonance 1 deg {case.name}")
     verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", peaks, k, "flexible")
                 for k in models if k != "flexible"]
