@@ -90,8 +90,8 @@ def _calls():
             lambda: mbf.zones(exudyn(), 0.0, 0.05, 0.06, perturbaton=1e-5),
         "ujoint.config.configure": lambda: config.configure(wokers=1),
         "ujoint.config.settings": ctx,
-        "ujoint.cases.Case.replace": lambda: lab.replace(alpha=0.1),
-        "ujoint.cases.Case.with_idealization":
+        "ujoint.case.Case.replace": lambda: lab.replace(alpha=0.1),
+        "ujoint.case.Case.with_idealization":
             lambda: lab.with_idealization(load_lw="constant"),
         "comparisons.verdicts.rel": lambda: V.rel("m", 1.0, 1.0, 0.1, unt="/rev"),
         "comparisons.verdicts.absolute": lambda: V.absolute("m", 1.0, 1.0, 0.1, beside_=True),
