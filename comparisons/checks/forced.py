@@ -94,8 +94,8 @@ PEAK_TOL = tolerance("forced", "peak location")
 def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     """Resonance curves on a shaft the rigid model does not describe: the flexible model (3
     terms, the reference), the FE shaft (converged modes) and exudyn-beam (16 elements,
-    the flexible model's beam theory: Rayleigh; Timoshenko's shear put the tube example's
-    bending resonance 1.2 % low) at a
+    the flexible model's beam theory: Rayleigh; on the tube example Timoshenko's peaked
+    1.24 % below the flexible model's bending resonance, Rayleigh's 0.75 %) at a
     1/1 deg joint (the linear regime), around the resonance 2 nu = nu_n2(nu) of the flexible
     model; the grid spans +-1.5 % or +-2.5 damping ratios of that mode, whichever is wider (a
     heavily damped bearing's peak lies up to 2 zeta^2 below the resonance and is broad).
