@@ -80,7 +80,7 @@ MAX_NEWTON = 12  # full Newton steps
 SHOOTING_STEP = 0.02  # longest shooting step, as a fraction of the shaft length
 # Shortened steps travel towards a large steady motion and are not Newton iterations: they
 # have their own budget, a path of one shaft length (the automotive zone I centre at
-# Gamma = 2e-4 needs 107 mm, 6 shortened steps of 17.9 mm, then 9 Newton steps)
+# Gamma = 2e-4 is 107 mm off the axis, steps of at most 17.9 mm: 15 steps in all)
 MAX_LONG_STEPS = round(1.0 / SHOOTING_STEP)
 
 
