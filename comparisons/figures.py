@@ -10,6 +10,7 @@ import numpy as np
 from ujoint.plotting import save
 
 PASS_COLOUR, FAIL_COLOUR = "C2", "C3"
+BESIDE_COLOUR = "0.55"  # a verdict reported for information, not counted
 
 def mark(ax, passed: bool, text: str = ""):
     """PASS / FAIL in the corner of a figure."""
@@ -40,6 +41,7 @@ def colour(ok):
 
 def tick(metric: str) -> str:
     """A short two-line tick label from a verdict's metric ``"<point>, nu = x: <model>"``."""
+    metric = metric.split(" (beside")[0]  # the reason is in the report, not on the axis
     point, _, model = metric.rpartition(": ")
     point = point.split(", nu =")[0].split(" (")[0]
     point = point.replace("stable between ", "stable ").replace(" and zone ", "-").replace(
@@ -62,7 +64,8 @@ def verdict_panel(ax, verdicts, ylabel, title):
         if v.model_failure:
             ax.annotate("model\nfailed", (i, 0), fontsize=6, ha="center", color=FAIL_COLOUR)
         else:
-            ax.plot(i + 0.12, v.value, "s", color=colour(v.passed), mfc="none", mew=1.6, ms=6)
+            ax.plot(i + 0.12, v.value, "s", color=BESIDE_COLOUR if v.beside else colour(v.passed),
+                    mfc="none", mew=1.6, ms=6)
     ax.axhline(0.0, color="k", lw=0.5)
     # symlog: the decay at stable points (1e-3 /rev) is visible beside zone growth (0.3 /rev)
     vals = [abs(v.value) for v in verdicts if not v.model_failure and v.value != 0]
@@ -73,5 +76,7 @@ def verdict_panel(ax, verdicts, ylabel, title):
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
     ax.plot([], [], "s", color=PASS_COLOUR, mfc="none", label="model (green pass, red fail)")
+    if any(v.beside for v in verdicts):
+        ax.plot([], [], "s", color=BESIDE_COLOUR, mfc="none", label="beside (not counted)")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3, axis="y")
