@@ -385,6 +385,12 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
 
 
 # ---- speeds and torques -------------------------------------------------------------------
+def _check_map_options(where: str, options: dict):
+    """Refuse an option :func:`period_map` does not take (every function below passes its
+    options on to it)."""
+    options_.check(where, options, options_.keywords(period_map, skip=("model", "nu", "gamma")))
+
+
 def _point_chunk(model, options, points):
     return [period_map(model, nu, g, **options) for nu, g in points]
 
@@ -393,8 +399,7 @@ def period_maps(model: ExudynModel, points, **options) -> list[MultiplierResult]
     """:func:`period_map` at every ``(nu, Gamma)`` of ``points``, one point per chunk of the
     sweep interface (parallel, cached, resumable; inside a worker a point's runs are
     sequential). ``options``: those of :func:`period_map`."""
-    options_.check("period_maps", options, options_.keywords(
-        period_map, skip=("model", "nu", "gamma")))
+    _check_map_options("period_maps", options)
     pts = [(float(nu), float(g)) for nu, g in points]
     for nu, g in pts:
         check_nu(nu)
@@ -409,8 +414,7 @@ def stability_lines(model: ExudynModel, nus, gammas, **options) -> dict:
     ``gammas x nus`` (a few lines of a stability chart: every point is a :func:`period_map`):
     ``{"nu", "gamma", "spectral_radius", "growth_per_revolution", "error_estimate",
     "points"}``, arrays of shape (len(gammas), len(nus))."""
-    options_.check("stability_lines", options, options_.keywords(
-        period_map, skip=("model", "nu", "gamma")))
+    _check_map_options("stability_lines", options)
     nus = np.atleast_1d(np.asarray(nus, dtype=float))
     gammas = np.atleast_1d(np.asarray(gammas, dtype=float))
     res = period_maps(model, [(nu, g) for g in gammas for nu in nus], **options)
@@ -428,8 +432,7 @@ def zone_edge(model: ExudynModel, gamma: float, nu_unstable: float, nu_stable: f
     multibody model's ``spectral radius - 1`` (Brent's method, to ``xtol`` in nu), not an
     interpolation of fitted growth. ``{"nu", "bracket", "evaluations", "error_estimate"}``;
     :class:`InputError` when the two speeds do not bracket a sign change."""
-    options_.check("zone_edge", options, options_.keywords(
-        period_map, skip=("model", "nu", "gamma")))
+    _check_map_options("zone_edge", options)
     from scipy.optimize import brentq
 
     evals = []
@@ -462,8 +465,7 @@ def zones(model: ExudynModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
     largest multiplier at the centre (the multibody model does not know the paper's
     emanation points; :func:`comparisons.paper.name_zones` can name them). Intervals
     narrower than the scan step may be missed."""
-    options_.check("zones", options, options_.keywords(
-        period_map, skip=("model", "nu", "gamma")))
+    _check_map_options("zones", options)
     check_nu([nu_lo, nu_hi], "nu range")
     if not nu_lo < nu_hi:
         raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")

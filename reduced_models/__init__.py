@@ -23,23 +23,11 @@ def make_model(name: str, case, terms: int = 3, **options):
 
     if name not in MODEL_NAMES:
         raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
-    opts.check(f"make_model({name!r})", options, opts.keywords(_model_class(name),
-                                                               skip=("case", "terms")))
-    if name in ("rigid", "rigid-linear"):
-        return RigidLinear(case, **options)
-    if name == "rigid-nonlinear":
-        return RigidNonlinear(case, **options)
-    if name == "rigid-exact":  # the exact Hooke joint, every load and bearing law
-        from .hooke_exact import RigidExactHooke
-
-        return RigidExactHooke(case, **options)
-    if name == "flexible":
-        return FlexibleLinear(case, terms=terms, **options)
-    if name == "fe":  # the finite-element shaft: a third model, no equations shared
-        from .fe import FiniteElementShaft
-
-        return FiniteElementShaft(case, **options)
-    raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
+    cls = _model_class(name)
+    opts.check(f"make_model({name!r})", options, opts.keywords(cls, skip=("case", "terms")))
+    # fe: the finite-element shaft, a third model, no equations shared; rigid-exact: the
+    # exact Hooke joint, every load and bearing law
+    return cls(case, terms=terms, **options) if name == "flexible" else cls(case, **options)
 
 
 def _model_class(name: str):

@@ -11,6 +11,7 @@ that each one refuses a misspelling.
 from __future__ import annotations
 
 import difflib
+import functools
 import inspect
 import warnings
 from collections.abc import Callable, Iterable, Mapping
@@ -28,14 +29,14 @@ class IgnoredOptionWarning(UserWarning):
     it is ignored, and the message names it."""
 
 
-def keywords(func: Callable, skip: Iterable[str] = ()) -> set[str]:
-    """The names ``func`` takes by keyword (a dataclass: its fields through ``__init__``)."""
-    skip = set(skip)
-    out = set()
-    for p in inspect.signature(func).parameters.values():
-        if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and p.name not in skip:
-            out.add(p.name)
-    return out
+@functools.lru_cache(maxsize=None)
+def keywords(func: Callable, skip: tuple[str, ...] = ()) -> frozenset[str]:
+    """The names ``func`` takes by keyword (a dataclass: its fields through ``__init__``).
+    Cached: :func:`reduced_models.stability.floquet` asks on every call, inside root
+    finding."""
+    return frozenset(p.name for p in inspect.signature(func).parameters.values()
+                     if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+                     and p.name not in skip)
 
 
 def check(where: str, given: Mapping, allowed: Iterable[str]) -> None:

@@ -46,6 +46,7 @@ MULTIBODY_LAWS = ("driving-torque", "nominal-power", "constant", "measured-power
 # 19-20 are judged against rigid-exact with 1 % of the spin inertia (the rest of them: the
 # exact joint moment, the bearing law, the orbit), and at the case's eta beside.
 SPIN_INERTIA_FACTOR = 0.01
+LIGHT = f"spin inertia x {SPIN_INERTIA_FACTOR:g}"  # the metrics and machine key of that run
 
 
 def _angled_applies(case):
@@ -95,6 +96,14 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
     if case.load_law == "driving-torque" and case.load == "follower":
         rigid["rigid-nonlinear"] = RigidNonlinear(case)
     machines = {"the case's": machine(ref_model, *rigid.values())}
+    if "rigid-nonlinear" in rigid:
+        light = case.replace(inertia_ratio_given=case.eta * SPIN_INERTIA_FACTOR)
+        light_exact, light_nl = RigidExactHooke(light), RigidNonlinear(light)
+        machines[LIGHT] = machine(
+            light_exact, light_nl,
+            note=f"the case with {100 * SPIN_INERTIA_FACTOR:g} % of its spin inertia: eqs "
+                 "19-20 take the spin about the shaft axis as the undeflected joint's (eq 6), "
+                 "an approximation whose part of the growth is proportional to eta")
     verdicts, metrics, not_run = [], {}, []
     exact = {nu: orbit_multipliers(ref_model, nu, g) for nu in pts.values()}
     try:
@@ -120,18 +129,12 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
                          for v in mode_verdicts(f"{pname}, nu = {nu:.5g}", nl, ref,
                                                 ANGLED_TOLERANCE,
                                                 "rigid-nonlinear (eqs 19-20)", "rigid-exact")]
-            light = case.replace(inertia_ratio_given=case.eta * SPIN_INERTIA_FACTOR)
-            nl_l = orbit_multipliers(RigidNonlinear(light), nu, g)
-            ex_l = orbit_multipliers(RigidExactHooke(light), nu, g)
-            machines.setdefault("spin inertia x 0.01", machine(
-                RigidExactHooke(light), RigidNonlinear(light),
-                note="the case with 1 % of its spin inertia: eqs 19-20 take the spin about "
-                     "the shaft axis as the undeflected joint's (eq 6), an approximation "
-                     "whose part of the growth is proportional to eta"))
-            verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}, spin inertia x "
-                                      f"{SPIN_INERTIA_FACTOR:g}", nl_l, ex_l, ANGLED_TOLERANCE,
-                                      "rigid-nonlinear (eqs 19-20)", "rigid-exact")
-            row["spin inertia x 0.01"] = {
+            nl_l = orbit_multipliers(light_nl, nu, g)
+            ex_l = orbit_multipliers(light_exact, nu, g)
+            verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}, {LIGHT}", nl_l, ex_l,
+                                      ANGLED_TOLERANCE, "rigid-nonlinear (eqs 19-20)",
+                                      "rigid-exact")
+            row[LIGHT] = {
                 "rigid-exact": ex_l.growth_per_revolution[:2].tolist(),
                 "rigid-nonlinear": nl_l.growth_per_revolution[:2].tolist()}
         eq21 = multipliers(RigidLinear(case), nu, g)
@@ -235,13 +238,13 @@ def _angled_figure(case, out, gamma, metrics, passed):
                                   if name == "eq 21" else ""))
         if name in ("exudyn-rigid", "rigid-nonlinear"):
             # eqs 19-20 are judged with 1 % of the spin inertia; at the case's, beside
-            judged = [metrics[k].get("spin inertia x 0.01", metrics[k])
+            judged = [metrics[k].get(LIGHT, metrics[k])
                       if name == "rigid-nonlinear" else metrics[k] for k in keys]
             dev = [max(abs(a - b) for a, b in zip(m[name], m["rigid-exact"]))
                    if m.get(name) else np.nan for m in judged]
             ax2.semilogy(x + 0.08 * j, np.maximum(dev, 1e-9), mk, color=col, ms=6, mfc="none",
                          mew=1.5, ls="none", label=f"{name} against rigid-exact" + (
-                             ", spin inertia x 0.01" if name == "rigid-nonlinear" else ""))
+                             f", {LIGHT}" if name == "rigid-nonlinear" else ""))
             if name == "rigid-nonlinear":
                 dev = [max(abs(a - b) for a, b in zip(metrics[k][name],
                                                       metrics[k]["rigid-exact"]))

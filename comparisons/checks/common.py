@@ -77,14 +77,20 @@ def ranked_growth(result, rank: int):
     g = np.unique(np.round(np.asarray(result.growth_per_revolution, dtype=float), 12))[::-1]
     return float(g[rank]) if rank < len(g) else None
 
+def pair_tolerance(reference: float, floor: float = 0.0, scale: float = 0.0) -> float:
+    """5 % of the larger of the reference rate and ``scale`` (the pair's rate without
+    torque: a net rate near zero is the difference of the torque's drive and the damping,
+    and 5 % of it would ask each to agree far better than 5 %), or the measurement's
+    resolution ``floor``, whichever is larger."""
+    return max(FLEXIBLE_TOL * max(abs(reference), abs(scale)), floor)
+
+
 def pair_verdict(reference: float, measured, floor: float, roundoff: bool = False,
                  scale: float = 0.0):
-    """(tolerance, passed) of one beam pair against the reduced rate: 5 % of the larger of
-    the reference and ``scale`` (the pair's rate without torque: a net rate near zero is the
-    difference of the torque's drive and the damping, and 5 % of it would ask each to agree
-    far better than 5 %), or the measurement's resolution ``floor``, whichever is larger; a
-    measurement that is missing (a failed run), not finite, or never left round-off fails."""
-    tol = max(FLEXIBLE_TOL * max(abs(reference), abs(scale)), floor)
+    """(tolerance, passed) of one beam pair against the reduced rate (:func:`pair_tolerance`);
+    a measurement that is missing (a failed run), not finite, or never left round-off
+    fails."""
+    tol = pair_tolerance(reference, floor, scale)
     ok = (measured is not None and math.isfinite(measured) and not roundoff
           and abs(measured - reference) <= tol)
     return tol, bool(ok)
@@ -193,6 +199,8 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
             "the case with torsion rigid: the pairs near a torsion mode, where the linear "
             "models' averaged tilt-spin coupling does not apply"))
         need = [nu for nu in pts.values() if outside[nu]]
+        rigid_ref = {nu: (multipliers(flex_r, nu, gamma), multipliers(flex_r, nu, 0.0))
+                     for nu in need}
         try:
             rigid_maps = dict(zip(need, mb_floquet.period_maps(
                 beam_r, [(nu, gamma) for nu in need], n_modes=n_modes)))
@@ -200,10 +208,11 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
             rigid_failure = f"exudyn-beam Floquet (rigid torsion) failed: {exc}"
     verdicts, metrics = [], {}
     for (pname, nu), r in zip(pts.items(), maps):
-        ref, ref_b, got_fe = (multipliers(flex, nu, gamma), multipliers(flex_b, nu, gamma),
-                              multipliers(fe, nu, gamma))
-        # each pair's rate without torque: the scale of its tolerance (pair_verdict)
-        free, free_b = multipliers(flex, nu, 0.0), multipliers(flex_b, nu, 0.0)
+        ref, got_fe = multipliers(flex, nu, gamma), multipliers(fe, nu, gamma)
+        # each pair's rate without torque: the scale of its tolerance (pair_tolerance)
+        free = multipliers(flex, nu, 0.0)
+        ref_b, free_b = ((ref, free) if flex_b is flex else
+                         (multipliers(flex_b, nu, gamma), multipliers(flex_b, nu, 0.0)))
         floor = 0.0 if r is None else 2.0 * r.error_estimate / r.spectral_radius
         row = metrics.setdefault(pname, {"nu": nu, "gamma": gamma})
         if r is not None:
@@ -215,19 +224,18 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
                                  "exudyn-beam": meas}
             where = f"{pname}, nu = {nu:.5g}{tag}, {pair_name(k)}"
             verdicts.append(V.absolute(f"{where}: fe", got_fe.of_pair(k, "revolution"), want,
-                                       pair_verdict(want, None, 0.0, scale=free.of_pair(
-                                           k, "revolution"))[0], "flexible", unit="/rev"))
+                                       pair_tolerance(want, scale=free.of_pair(k, "revolution")),
+                                       "flexible", unit="/rev"))
             why = outside[nu].get(k)
             verdicts.append(V.absolute(
                 f"{where}: exudyn-beam Floquet" + (f" (beside: {why})" if why else ""), meas,
-                want_b, pair_verdict(want_b, None, floor, scale=free_b.of_pair(
-                    k, "revolution"))[0], "flexible", unit="/rev",
+                want_b, pair_tolerance(want_b, floor, free_b.of_pair(k, "revolution")),
+                "flexible", unit="/rev",
                 beside=bool(why),
                 failure=failure or (None if meas is None or math.isfinite(meas) else
                                     f"no exudyn-beam multiplier of the {pair_name(k)}")))
             if why:
-                ref_r = multipliers(flex_r, nu, gamma).of_pair(k, "revolution")
-                free_r = multipliers(flex_r, nu, 0.0).of_pair(k, "revolution")
+                ref_r, free_r = (x.of_pair(k, "revolution") for x in rigid_ref[nu])
                 rr = rigid_maps.get(nu)
                 meas_r = None if rr is None else rr.of_pair(k, "revolution")
                 floor_r = 0.0 if rr is None else 2.0 * rr.error_estimate / rr.spectral_radius
@@ -235,7 +243,7 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
                                           "exudyn-beam, rigid torsion": meas_r})
                 verdicts.append(V.absolute(
                     f"{where}, rigid torsion: exudyn-beam Floquet", meas_r, ref_r,
-                    pair_verdict(ref_r, None, floor_r, scale=free_r)[0], "flexible", unit="/rev",
+                    pair_tolerance(ref_r, floor_r, free_r), "flexible", unit="/rev",
                     failure=rigid_failure or (None if meas_r is None or math.isfinite(meas_r)
                                               else f"no exudyn-beam multiplier of the "
                                                    f"{pair_name(k)}")))
@@ -245,8 +253,6 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
 def _pair_frequencies(model) -> list:
     """At-rest frequency (units of Omega0) of each lateral pair of ``model``, the mean of its
     two modes."""
-    import numpy as np
-
     from reduced_models.frequencies import lateral_pairs, modes_at_rest
 
     rest = modes_at_rest(model)
