@@ -65,6 +65,7 @@ from multibody.simulate import default_settings, simulate
 from reduced_models import make_model as make_reduced
 from reduced_models.multipliers import multipliers
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM, FE
 
 NU = 0.02
 GAMMAS = (0.0008, 0.0002)
@@ -85,7 +86,7 @@ RUNS = {
 
 def reduced_growth(case, equivalent, gamma):
     """{beam order: FE growth per second} of the bending pairs (and the bearing pair)."""
-    fe = make_reduced("fe", case, elements=FE_ELEMENTS, modes=FE_MODES, end=equivalent["end"],
+    fe = make_reduced(FE, case, elements=FE_ELEMENTS, modes=FE_MODES, end=equivalent["end"],
                       load=equivalent["load"])
     # with material damping the highest retained modes decay by ~e^-60 per period: the
     # monodromy's determinant underflows the Liouville check, the multipliers are unaffected
@@ -101,7 +102,7 @@ def reduced_growth(case, equivalent, gamma):
 
 def beam_growth(case, bearing, load_type, ramp_s, seconds, kick, tilt, gamma):
     t_rev = 2.0 * math.pi / (NU * case.omega0)
-    m = make_model("exudyn-beam", case, elements=ELEMENTS, bearing=bearing, load_type=load_type,
+    m = make_model(EXUDYN_BEAM, case, elements=ELEMENTS, bearing=bearing, load_type=load_type,
                    ramp_revolutions=ramp_s / t_rev)
     modes = lateral_modes(m)
     steps = FACTOR * default_settings(m, NU).steps_per_rev

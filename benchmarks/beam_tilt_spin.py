@@ -29,6 +29,7 @@ from reduced_models import FlexibleLinear
 from reduced_models.fe import FiniteElementShaft
 from reduced_models.multipliers import multipliers
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM, FE, FLEXIBLE
 
 NU, GAMMA = 0.08, 3e-5
 
@@ -48,17 +49,17 @@ def main():
     case = load_case("lab").with_idealization(load_law="nominal-power", bearing="fixed-axes",
                                               torsion="elastic")
     t = time.perf_counter()
-    beam = period_map(make_model("exudyn-beam", case, elements=elements), NU, GAMMA, n_modes=10)
+    beam = period_map(make_model(EXUDYN_BEAM, case, elements=elements), NU, GAMMA, n_modes=10)
     wall = time.perf_counter() - t
     nu_beam = sorted(set(np.round(beam.mode_nu_n, 4)))[::2]
     print(f"## exudyn-beam, {elements} elements ({wall:.0f} s): integrator "
           f"rho_inf {beam.settings['integrator']['rho_inf']}, {beam.settings['steps_per_rev']}"
           f" steps/rev, largest numerical / physical decay "
           f"{beam.settings['integrator']['largest_share']:.2g}\n")
-    rows = {"exudyn-beam": pairs(beam, nu_beam)}
-    for name, model in (("fe 16 el / 12 modes", lambda c: FiniteElementShaft(c, elements=16,
+    rows = {EXUDYN_BEAM: pairs(beam, nu_beam)}
+    for name, model in ((f"{FE} 16 el / 12 modes", lambda c: FiniteElementShaft(c, elements=16,
                                                                               modes=12)),
-                        ("flexible N = 5", lambda c: FlexibleLinear(c, 5))):
+                        (f"{FLEXIBLE} N = 5", lambda c: FlexibleLinear(c, 5))):
         for tag, c in (("", case),
                        (", paper's law", case.with_idealization(load_law="driving-torque")),
                        (", straight joint", case.replace(alpha0=0.0, delta0=0.0))):

@@ -41,6 +41,7 @@ from multibody.frequencies import natural_frequencies
 from multibody.modal import lateral_modes, run_growth
 from multibody.simulate import default_settings, simulate
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM
 
 ELEMENTS = 16
 RAMP_SECONDS, SECONDS = 2.2, 8.0
@@ -64,7 +65,7 @@ def modes_of(model):
 def run(case, nu, gamma, load_type="follower", elements=ELEMENTS, factor=TABLE_FACTOR):
     """Growth per pair ({order: PairGrowth}), the steps per revolution and the wall time."""
     t_rev = 2.0 * math.pi / (nu * case.omega0)
-    m = make_model("exudyn-beam", case, elements=elements, load_type=load_type,
+    m = make_model(EXUDYN_BEAM, case, elements=elements, load_type=load_type,
                    ramp_revolutions=RAMP_SECONDS / t_rev)
     modes = modes_of(m)
     n0 = default_settings(m, nu).steps_per_rev
@@ -91,7 +92,7 @@ def main():
     start = time.perf_counter()
 
     print("## 1. Numerical damping: Gamma = 0, nu = 0.02, follower, 16 elements\n")
-    fr = natural_frequencies(make_model("exudyn-beam", lab, elements=ELEMENTS), n_modes=6)
+    fr = natural_frequencies(make_model(EXUDYN_BEAM, lab, elements=ELEMENTS), n_modes=6)
     decay = -fr.damping_ratio * fr.nu_n * lab.omega0
     print("physical decay -zeta omega (1/s) of the at-rest damped modes, x/y: "
           + ", ".join(f"{d:+.4f}" for d in decay) + "\n")
@@ -125,7 +126,7 @@ def main():
         if factor == TABLE_FACTOR:
             g, steps, wall = table["follower", 0.02, 0.0008], None, float("nan")
             steps = TABLE_FACTOR * default_settings(
-                make_model("exudyn-beam", lab, elements=ELEMENTS), 0.02).steps_per_rev
+                make_model(EXUDYN_BEAM, lab, elements=ELEMENTS), 0.02).steps_per_rev
         else:
             g, steps, wall = run(lab, 0.02, 0.0008, factor=factor)
         wh = max(g[2].nu_n) * lab.omega0 * 2.0 * math.pi / (0.02 * lab.omega0 * steps)

@@ -23,6 +23,7 @@ from reduced_models.hill import hill_floquet
 from reduced_models.stability import chart, hill_system
 from ujoint.cases import load_case
 from ujoint.config import settings
+from ujoint.models import FE
 
 
 def grid(nu_range, g_range, m):
@@ -83,7 +84,7 @@ def main():
     for terms, ns, nh in ((3, 40, 12), (6, 24, 6), (8, 16, 4)):
         chart_row(f"lab chart N = {terms}", FlexibleLinear(lab, terms), (0.02, 0.14),
                   (0.0, 0.0012), m40, ns, nh, rows)
-    chart_row("lab chart FE 16 el / 8 modes", make_model("fe", lab, elements=16, modes=8),
+    chart_row("lab chart FE 16 el / 8 modes", make_model(FE, lab, elements=16, modes=8),
               (0.02, 0.14), (0.0, 0.0012), m40, 24, 6, rows)
 
     m = 100 if args.quick else 300

@@ -31,6 +31,7 @@ import numpy as np
 from multibody import make_model
 from multibody.simulate import default_settings, simulate
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID
 
 NU, GAMMA = 0.0605, 0.0002
 
@@ -66,7 +67,7 @@ def main(argv=None):
     print("| model | settings | steps/rev | fastest s/rev | speed-up (fastest) |"
           " speed-up (median per round) | deviation displacement / spin / torque |")
     print("|---|---|---|---|---|---|---|")
-    for name, el in (("exudyn-rigid", None), ("exudyn-beam", 16), ("exudyn-beam", 32)):
+    for name, el in ((EXUDYN_RIGID, None), (EXUDYN_BEAM, 16), (EXUDYN_BEAM, 32)):
         m = make_model(name, case, elements=el)
         runs = variants(m, el is not None)
         steps = runs["tuned"].steps_per_rev

@@ -34,6 +34,7 @@ from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.multipliers import multipliers
 from ujoint import config
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID
 
 
 def timed(fn):
@@ -52,15 +53,15 @@ def main(argv=None):
     nu1 = 0.5 * (z["nu_lo"] + z["nu_hi"])
     rows = []
     with config.settings(cache=False):
-        rigid = make_model("exudyn-rigid", sc)
+        rigid = make_model(EXUDYN_RIGID, sc)
         ref = multipliers(RigidLinear(sc), nu1, g).growth_per_revolution[0]
         fl, t_fl = timed(lambda: period_map(rigid, nu1, g))
         run, t_run = timed(lambda: simulate(rigid, nu1, g, 40, initial=(1e-5, 1e-5)))
         fit = measured_growth(run)
-        rows.append(("exudyn-rigid, zone I", "per rev", ref,
+        rows.append((f"{EXUDYN_RIGID}, zone I", "per rev", ref,
                      fl.growth_per_revolution[0], t_fl, fit.growth_per_revolution, t_run))
 
-        beam = make_model("exudyn-beam", sc, elements=16)
+        beam = make_model(EXUDYN_BEAM, sc, elements=16)
         nu_f = 0.3 * rest_frequencies(sc)[0]
         ref_b = multipliers(FlexibleLinear(sc, 3), nu_f, g).of_pair(1)
         fb, t_fb = timed(lambda: period_map(beam, nu_f, g, n_modes=6))
@@ -68,7 +69,7 @@ def main(argv=None):
         _, t_rb = timed(lambda: simulate(beam, nu_f, g, args.beam_revolutions,
                                          initial=(1e-10, 1e-10), settings=st))
         t_rb *= 40.0 / args.beam_revolutions
-        rows.append(("exudyn-beam 16 el, m = 6, torque flutter, bending pair 1", "per s",
+        rows.append((f"{EXUDYN_BEAM} 16 el, m = 6, torque flutter, bending pair 1", "per s",
                      ref_b, fb.of_pair(1), t_fb, float("nan"), t_rb))
     print(f"{'point':<58} {'reference':>10} {'Floquet':>10} {'s':>7} {'40-rev fit':>10} "
           f"{'s':>7} {'ratio':>6}")

@@ -16,10 +16,11 @@ from reduced_models import FlexibleLinear
 from reduced_models.frequencies import natural_frequencies as reduced_frequencies
 from reduced_models.galerkin import spring_roots
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM
 
 
 def bending(case, theory, n, cross_inertia=None):
-    r = natural_frequencies(make_model("exudyn-beam", case, elements=n, beam_theory=theory,
+    r = natural_frequencies(make_model(EXUDYN_BEAM, case, elements=n, beam_theory=theory,
                                        cross_inertia=cross_inertia), n_modes=4)
     kinds = r.extras["kind"][2:]
     return {k: f for k, f in zip(kinds, r.nu_n[2:])}

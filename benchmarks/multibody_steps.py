@@ -22,6 +22,7 @@ from comparisons.runs import Failed, Run, simulate_all
 from multibody import make_model
 from multibody.simulate import default_settings, default_steps
 from ujoint.cases import load_case
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID
 
 
 def study(model, nu, gamma, revolutions, steps, **changes):
@@ -48,9 +49,9 @@ def main(argv=None):
     a = p.parse_args(argv)
     case = load_case("lab")
     steps = [128, 256, 512, 1024] if a.quick else [128, 256, 512, 1024, 2048, 4096]
-    plan = [("exudyn-rigid", None, 0.04), ("exudyn-rigid", None, 0.0605),
-            ("exudyn-beam", 16, 0.0605), ("exudyn-beam", 32, 0.0605),
-            ("exudyn-beam", 16, 0.78), ("exudyn-beam", 32, 0.78)]
+    plan = [(EXUDYN_RIGID, None, 0.04), (EXUDYN_RIGID, None, 0.0605),
+            (EXUDYN_BEAM, 16, 0.0605), (EXUDYN_BEAM, 32, 0.0605),
+            (EXUDYN_BEAM, 16, 0.78), (EXUDYN_BEAM, 32, 0.78)]
     print("| model | elements | nu | steps/rev (default) | max dev of U(1), V(1) / peak | wall s |")
     print("|---|---|---|---|---|---|")
     for name, el, nu in plan:
@@ -65,7 +66,7 @@ def main(argv=None):
               f" | {rows[-1][2]:.2f} |")
         sys.stdout.flush()
     # Newton absolute tolerance of the beam (residuals in N; EA ~ 3.7e6 N)
-    model = make_model("exudyn-beam", case, elements=16)
+    model = make_model(EXUDYN_BEAM, case, elements=16)
     print("\n| beam newton_atol | max dev / peak vs 3e-8 | wall s |\n|---|---|---|")
     atols = (1e-5, 1e-6, 1e-7, 3e-8)
     *runs, ref = simulate_all([Run(model, 0.0605, 0.0002, 20, settings=default_settings(

@@ -19,16 +19,6 @@ def reduced_nonlinear(case: Case):
     return RigidExactHooke(case)
 
 
-def start_state(model, gamma0: float, beta0: float):
-    """A run's start for bearing-end angles (gamma0, beta0): the state vector of a reduced
-    model (the exact joint's joint angles), the angles themselves for a multibody model."""
-    if isinstance(model, RigidExactHooke):
-        return tuple(model.from_bearing_angles(gamma0, beta0))
-    if hasattr(model, "build"):
-        return (gamma0, beta0)
-    return (gamma0, beta0, 0.0, 0.0)
-
-
 def beam_machine(case: Case):
     """(case, note): the machine of the rows that set exudyn-beam beside the flexible
     models: the case's own, unless its load law is one the beam does not implement under

@@ -19,6 +19,7 @@ from reduced_models.frequencies import campbell, natural_frequencies
 from reduced_models.plotting import plot_response, save
 from ujoint.cases import Case
 from ujoint.errors import InputError
+from ujoint.models import FLEXIBLE, RIGID_LINEAR, RIGID_NONLINEAR
 from ujoint.paths import atomic_write
 
 from . import paper, section6, torque_study
@@ -38,7 +39,7 @@ def frequency_table(case: Case, terms=(1, 2, 3, 4, 5, 6)):
     """nu_n at nu = 0 for the rigid model and the flexible model with N terms."""
     rows = {"rigid": natural_frequencies(RigidLinear(case)).nu_n[:2].tolist()}
     for n in terms:
-        rows[f"flexible N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
+        rows[f"{FLEXIBLE} N={n}"] = natural_frequencies(FlexibleLinear(case, n)).nu_n[:4].tolist()
     return {"paper": list(paper.NATURAL_FREQUENCIES.get(paper.machine(case), ())), "models": rows}
 
 
@@ -88,7 +89,7 @@ def closed_form_error(case: Case) -> float:
 def response_part(case: Case, out: Path, revolutions: int):
     res = {}
     homog = case.replace(alpha0=0.0, delta0=0.0)
-    x0 = tuple(np.radians([1.0, 1.0, 0.0, 0.0]))
+    x0 = tuple(np.radians([1.0, 1.0]))  # bearing-end angles
     g = paper.FIG15["gamma"]
 
     # Fig 15: parametric zone I, linear unbounded, non-linear bounded; and a speed sweep.
@@ -116,8 +117,8 @@ def response_part(case: Case, out: Path, revolutions: int):
     forced = {}
     points = (("paper_nu_0.0605", paper.FORCED["nu_candidate"]),
               ("model_nu_n2_over_2", nu_n2 / 2), ("off_resonance_0.04", paper.FORCED["nu_off"]))
-    models = {"rigid-linear": RigidLinear(case), "rigid-nonlinear": RigidNonlinear(case),
-              "flexible": FlexibleLinear(case, 3)}
+    models = {RIGID_LINEAR: RigidLinear(case), RIGID_NONLINEAR: RigidNonlinear(case),
+              FLEXIBLE: FlexibleLinear(case, 3)}
     done = iter(simulate_all([Run(m, nu, g, revolutions) for _, nu in points
                               for m in models.values()], label="forced response"))
     for label, nu in points:
@@ -133,10 +134,10 @@ def response_part(case: Case, out: Path, revolutions: int):
                 "midspan_U_mean_mm": 1e3 * r.mean("U@0.5"),
                 "midspan_V_mean_mm": 1e3 * r.mean("V@0.5"),
             }
-        r2, slope = linear_growth_r2(runs["rigid-linear"], ("beta",), 30)
+        r2, slope = linear_growth_r2(runs[RIGID_LINEAR], ("beta",), 30)
         entry["linear_growth_r2_first_30rev"] = r2
-        ax = plot_response(runs["rigid-linear"], ["beta"], label="linear")
-        plot_response(runs["rigid-nonlinear"], ["beta"], ax=ax, label="non-linear")
+        ax = plot_response(runs[RIGID_LINEAR], ["beta"], label="linear")
+        plot_response(runs[RIGID_NONLINEAR], ["beta"], ax=ax, label="non-linear")
         fname = f"forced_{label}.png"
         save(ax, out / fname)
         entry["figure"] = fname
@@ -150,8 +151,8 @@ def response_part(case: Case, out: Path, revolutions: int):
 def static_midspan(case: Case, gamma: float):
     """Mid-span deflection (mm) under the constant part of the joint moments (K0 q = f0)."""
     out = {}
-    for label, model in (("rigid", RigidLinear(case)), ("flexible N=1", FlexibleLinear(case, 1)),
-                         ("flexible N=3", FlexibleLinear(case, 3))):
+    for label, model in (("rigid", RigidLinear(case)), (f"{FLEXIBLE} N=1", FlexibleLinear(case, 1)),
+                         (f"{FLEXIBLE} N=3", FlexibleLinear(case, 3))):
         pc = model.coefficients(1.0, gamma)
         q = np.linalg.solve(pc.K0 + pc.Kp, pc.f0)
         obs = model.observe(np.concatenate([q, 0 * q])[:, None], stations=(0.5,))
@@ -226,7 +227,7 @@ def render(results) -> str:
         fl = results["flutter"]
         lines += ["## Flutter (eqs 35-37)", "", "| model | min Gamma_f over the speed range | "
                   "outside practical box |", "|---|---|---|"]
-        for name in ("rigid-linear", "flexible"):
+        for name in (RIGID_LINEAR, FLEXIBLE):
             lines.append(f"| {name} | {fl[name]['min_gamma_f_in_speed_range']:.5f} | "
                          f"{fl[name]['outside_box']} |")
         lines += ["", f"Zero damping: unstable at every sampled point: "
@@ -255,7 +256,7 @@ def render(results) -> str:
         for label, e in r["forced"].items():
             if not isinstance(e, dict) or "nu" not in e:
                 continue
-            for m in ("rigid-linear", "rigid-nonlinear", "flexible"):
+            for m in (RIGID_LINEAR, RIGID_NONLINEAR, FLEXIBLE):
                 v = e[m]
                 lines.append(f"| {label} | {e['nu']:.5f} | {m} | {v['beta_final_amplitude_deg']:.2f} | "
                              f"{v['gamma_final_amplitude_deg']:.2f} | "

@@ -17,6 +17,7 @@ from reduced_models.plotting import save
 from reduced_models.stability import chart, floquet
 from reduced_models.stability import zones as _unnamed_zones
 from ujoint.cases import Case
+from ujoint.models import FLEXIBLE
 
 from . import paper
 
@@ -73,7 +74,7 @@ def laboratory(case: Case, out: Path):
     nr, nf = _by_name(zr), _by_name(zf)
     res["gamma_0.0008"] = {
         "paper_width_rpm": paper.LAB_WIDTHS_0_0008,
-        "rigid": _zone_rows(zr), "flexible N=2": _zone_rows(zf),
+        "rigid": _zone_rows(zr), f"{FLEXIBLE} N=2": _zone_rows(zf),
         "edge_difference_percent": {
             k: [100 * (nf[k]["nu_lo"] - nr[k]["nu_lo"]) / nr[k]["nu_lo"],
                 100 * (nf[k]["nu_hi"] - nr[k]["nu_hi"]) / nr[k]["nu_hi"]]
@@ -110,14 +111,14 @@ def automotive(case: Case, out: Path):
     res["widths_by_gamma_rigid"] = widths
     res["paper_width_rpm"] = paper.AUTO_WIDTHS_0_0002
     res["gamma_0.0002"] = {"rigid": _zone_rows(zones(rigid, 0.0002, 0.01, 0.12, n_scan=1101)),
-                           "flexible N=2": _zone_rows(zones(flex, 0.0002, 0.01, 0.12, n_scan=1101))}
+                           f"{FLEXIBLE} N=2": _zone_rows(zones(flex, 0.0002, 0.01, 0.12, n_scan=1101))}
     res["fig13_gamma_0.0006"] = _zone_rows(zones(flex, 0.0006, 0.3, 1.0, n_scan=1401))
     res["fig13_gamma_0.00075"] = _zone_rows(zones(flex, 0.00075, 0.3, 1.0, n_scan=1401))
     strong = case.replace(cx=5.0, cy=5.0)
     res["fig14"] = {
         "rigid": _chart(RigidLinear(strong), out, "fig14_rigid_C5", (0.01, 0.1, 181), (0.0, 0.001, 101),
                         " (Cx = Cy = 5 N s/m)"),
-        "flexible": _chart(FlexibleLinear(strong, 2), out, "fig14_flexible_C5", (0.01, 0.1, 91),
+        FLEXIBLE: _chart(FlexibleLinear(strong, 2), out, "fig14_flexible_C5", (0.01, 0.1, 91),
                            (0.0, 0.001, 51), " (Cx = Cy = 5 N s/m)"),
     }
     res["flutter_vs_monodromy"] = flutter_vs_monodromy(flex, [0.3, 0.5, 0.7, 1.0])
@@ -150,7 +151,7 @@ def render(s6: dict, machine: str) -> list[str]:
         g = s6["gamma_0.0008"]
         L += [f"Paper widths at Gamma = 0.0008 (rpm): {g['paper_width_rpm']}", ""]
         L += zone_table(g["rigid"], "Rigid, Gamma = 0.0008")
-        L += zone_table(g["flexible N=2"], "Flexible N = 2, Gamma = 0.0008")
+        L += zone_table(g[f"{FLEXIBLE} N=2"], "Flexible N = 2, Gamma = 0.0008")
         L += ["Edge difference flexible vs rigid (%, lo / hi): " + ", ".join(
             f"{k}: {v[0]:+.2f} / {v[1]:+.2f}" for k, v in g["edge_difference_percent"].items()), ""]
         for key, rows in s6["flexible_zones"].items():
@@ -164,7 +165,7 @@ def render(s6: dict, machine: str) -> list[str]:
             L.append(f"| {g} | " + " | ".join(f"{w[k]:.1f}" if k in w else "-" for k in ("I", "III", "II", "IV")) + " |")
         L.append("")
         L += zone_table(s6["gamma_0.0002"]["rigid"], "Rigid, Gamma = 0.0002")
-        L += zone_table(s6["gamma_0.0002"]["flexible N=2"], "Flexible N = 2, Gamma = 0.0002")
+        L += zone_table(s6["gamma_0.0002"][f"{FLEXIBLE} N=2"], "Flexible N = 2, Gamma = 0.0002")
         for g in ("0.0006", "0.00075"):
             L += zone_table(s6[f"fig13_gamma_{g}"], f"Flexible N = 2, Gamma = {g}, nu 0.3..1 (Fig 13)")
         for k, v in s6["fig14"].items():

@@ -28,20 +28,18 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from multibody import make_model as make_multibody
-from multibody.frequencies import natural_frequencies as multibody_frequencies
-from reduced_models import FlexibleLinear, RigidLinear
-from reduced_models.frequencies import natural_frequencies
+import numpy as np
+
+from reduced_models import RigidLinear
 from reduced_models.stability import floquet
+from ujoint import models
 from ujoint.cases import Case, load_case
 from ujoint.errors import InputError
 
 from . import verdicts as V
+from .checks.frequencies import compared_options
 from .runs import simulate_all
 from .validate import CHECKS, growth_of, growth_revolutions, growth_run, growth_verdict, resolve, run_check
-
-REDUCED = ("rigid-linear", "flexible")
-MULTIBODY = ("exudyn-rigid", "exudyn-beam")
 
 
 def _case(case) -> Case:
@@ -76,25 +74,28 @@ def assert_check(name: str, case, quick: bool = True, out=None, skip_not_applica
     return r
 
 
-def _frequencies(case, label, modes, terms=4, elements=64):
-    if label == "rigid-linear":
-        return natural_frequencies(RigidLinear(case)).nu_n[:modes]
-    if label == "flexible":
-        return natural_frequencies(FlexibleLinear(case, terms)).nu_n[:modes]
-    if label == "exudyn-rigid":
-        return multibody_frequencies(make_multibody(label, case)).nu_n[:modes]
-    if label == "exudyn-beam":
-        return multibody_frequencies(make_multibody(label, case, elements=elements,
-                                                    beam_theory="rayleigh"), n_modes=modes).nu_n
-    raise InputError(f"model must be one of {', '.join(REDUCED + MULTIBODY)}, got {label!r}")
+def _frequencies(case, name, modes, options=None):
+    """The lowest ``modes`` nu_n at rest of the registered model ``name``; ``options``: its
+    factory's (default: those its registry row compares with, see
+    :func:`comparisons.checks.frequencies.compared_options`)."""
+    spec = models.get(name)
+    if not spec.supports("frequencies"):
+        raise InputError(f"model must be one of {', '.join(models.names('frequencies'))}, "
+                         f"got {name!r}")
+    m = models.make(spec.name, case, **(compared_options(spec.name) if options is None else options))
+    return spec.analysis("frequencies")(m).nu_n[:modes]
 
 
-def assert_frequencies(case, model: str, reference: str, modes: int = 2, rtol: float = 0.01):
-    """Natural frequencies at rest of ``model`` against ``reference``, mode by mode (the
-    lowest ``modes``), relative tolerance ``rtol``. Returns the verdicts."""
+def assert_frequencies(case, model: str, reference: str, modes: int = 2, rtol: float = 0.01,
+                       model_options=None, reference_options=None):
+    """Natural frequencies at rest of ``model`` against ``reference`` (any registered models
+    with frequencies), mode by mode (the lowest ``modes``), relative tolerance ``rtol``;
+    ``*_options``: the models' factory options (default: the ``frequencies`` check's, e.g.
+    the beam at 64 Rayleigh elements, the flexible model at 4 terms). Returns the verdicts."""
     __tracebackhide__ = True
     case = _case(case)
-    a, b = _frequencies(case, model, modes), _frequencies(case, reference, modes)
+    a = _frequencies(case, model, modes, model_options)
+    b = _frequencies(case, reference, modes, reference_options)
     if len(a) < modes or len(b) < modes:
         raise AssertionError(f"{model} / {reference}: fewer than {modes} modes")
     vs = [V.rel(f"nu_n{i + 1}: {model}", float(a[i]), float(b[i]), rtol, reference)
@@ -103,12 +104,13 @@ def assert_frequencies(case, model: str, reference: str, modes: int = 2, rtol: f
     return vs
 
 
-def assert_growth(case, nu: float, gamma: float, model: str = "exudyn-rigid",
+def assert_growth(case, nu: float, gamma: float, model: str = models.EXUDYN_RIGID,
                   rtol: float = 0.05, revolutions: float | None = None, straight: bool = True):
-    """The largest growth per revolution of ``model`` (exudyn-rigid or rigid-linear) at
-    (nu, gamma) against the rigid model's Floquet rate, by magnitude (within ``rtol`` of it
-    or 1e-3 per revolution, growing or decaying alike). The model's value is its own
-    multipliers (exudyn-rigid: perturbed runs of one period, :mod:`multibody.floquet`). A
+    """The largest growth per revolution of ``model`` (any registered model with multipliers
+    and time responses; default exudyn-rigid) at (nu, gamma) against the rigid model's
+    Floquet rate, by magnitude (within ``rtol`` of it or 1e-3 per revolution, growing or
+    decaying alike). The model's value is its own multipliers (its registry row's
+    ``floquet``; exudyn-rigid: perturbed runs of one period, :mod:`multibody.floquet`). A
     time response (1e-5 rad start, one-period map fitted) is measured beside: where its fit
     disagrees with the same model's multipliers it is a measurement failure of the fit,
     reported by a :class:`MeasurementWarning` naming both numbers, never as the model's value.
@@ -117,21 +119,21 @@ def assert_growth(case, nu: float, gamma: float, model: str = "exudyn-rigid",
     __tracebackhide__ = True
     import warnings
 
-    from multibody.floquet import period_map
-
     case = _case(case)
     if straight:
         case = case.replace(alpha0=0.0, delta0=0.0)
-    if model not in ("rigid-linear", "exudyn-rigid"):
-        raise InputError(f"assert_growth: model must be rigid-linear or exudyn-rigid, got {model!r}")
+    spec = models.get(model)
+    if not (spec.supports("floquet") and spec.supports("simulate")):
+        have = [n for n in models.names("floquet") if models.get(n).supports("simulate")]
+        raise InputError(f"assert_growth: model must be one of {', '.join(have)}, got {model!r}")
     ref = float(floquet(RigidLinear(case), nu, gamma).growth_per_revolution()[0])
-    m = RigidLinear(case) if model == "rigid-linear" else make_multibody(model, case)
-    own = ref if model == "rigid-linear" else float(period_map(m, nu, gamma).growth_per_revolution[0])
+    m = models.make(spec.name, case)
+    own = float(np.max(spec.analysis("floquet")(m, nu, gamma).growth_per_revolution))
     v = growth_verdict(f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model} (its multipliers)",
                        own, ref, rtol)
     if revolutions is None:
         revolutions = growth_revolutions(ref)
-    (res,) = simulate_all([growth_run(model, m, nu, gamma, revolutions)], label="assert_growth")
+    (res,) = simulate_all([growth_run(m, nu, gamma, revolutions)], label="assert_growth")
     r, g = growth_of(res)
     fit = growth_verdict(f"growth at nu = {nu:g}, Gamma = {gamma:g}: {model} (time-response fit)",
                          g.growth_per_revolution, own, rtol, None if r is not None else g.note,

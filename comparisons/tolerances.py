@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ujoint.models import EXUDYN_RIGID
+
 
 @dataclass(frozen=True)
 class Tolerance:
@@ -47,7 +49,7 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "what the fitted one-period map resolves of a rate near zero over 40 "
               "revolutions (the tolerance is 5 % of the rate or this, whichever is larger)"),
     Tolerance("growth", "multipliers mode by mode", 1e-3, "abs", "/rev",
-              "exudyn-rigid's step error at the default step is 2e-4 per revolution"),
+              f"{EXUDYN_RIGID}'s step error at the default step is 2e-4 per revolution"),
     Tolerance("growth", "multipliers pair by pair (flexible shaft)", 0.05, "rel", "",
               "of the larger of the rate and the pair's rate without torque (a rate near zero "
               "is the difference of the torque's drive and the damping, each known to a few "
@@ -80,10 +82,10 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
     Tolerance("flutter", "neutral growth (conservative load)", 1e-4, "at_most", "/rev",
               "what a fit resolves of a neutral system over 200 revolutions"),
     Tolerance("flutter", "corner growth against Floquet", 0.05, "rel", "",
-              "exudyn-rigid's own multipliers at the corners against the Floquet engine's, "
+              f"{EXUDYN_RIGID}'s own multipliers at the corners against the Floquet engine's, "
               "by magnitude (or the floor below, whichever is larger)"),
     Tolerance("flutter", "corner growth floor", 1e-3, "abs", "/rev",
-              "exudyn-rigid's step error in its multipliers, 2e-4 per revolution"),
+              f"{EXUDYN_RIGID}'s step error in its multipliers, 2e-4 per revolution"),
     Tolerance("flutter", "corner fit against the model's own multipliers", 0.05, "rel", "",
               "a time-response fit further than this from the model's own multipliers failed "
               "as a measurement (reported beside, never as the model's value)"),

@@ -4,23 +4,17 @@
 :func:`frequencies.natural_frequencies` linearizes it at rest.
 """
 
-from .model import DEFAULT_ELEMENTS, MODEL_NAMES, ExudynModel
+from .model import ExudynModel
 
-__all__ = ["ExudynModel", "MODEL_NAMES", "make_model"]
+__all__ = ["ExudynModel", "make_model"]
 
 
 def make_model(name: str, case, elements: int | None = None, **options) -> ExudynModel:
-    """Model by CLI name: ``exudyn-rigid`` or ``exudyn-beam`` (``elements``: beam only,
-    default :data:`DEFAULT_ELEMENTS`)."""
-    from ujoint import options as opts
-    from ujoint.errors import InputError
+    """An Exudyn model by its registry name (:mod:`ujoint.models`): ``exudyn-rigid`` or
+    ``exudyn-beam`` (``elements``: beam only, None the default
+    :data:`model.DEFAULT_ELEMENTS`)."""
+    from ujoint import models
 
-    if name not in MODEL_NAMES:
-        raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
-    opts.check(f"make_model({name!r})", options,
-               opts.keywords(ExudynModel, skip=("case", "shaft", "elements")))
-    shaft = name.split("-", 1)[1]
-    if elements is not None and shaft != "beam":
-        raise InputError(f"elements applies to exudyn-beam only, not {name}")
-    return ExudynModel(case, shaft=shaft, elements=DEFAULT_ELEMENTS if elements is None
-                       else elements, **options)
+    if elements is not None:
+        options["elements"] = elements
+    return models.make(name, case, family=models.MULTIBODY, **options)

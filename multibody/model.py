@@ -93,6 +93,7 @@ import numpy as np
 from ujoint.cases import IDEALIZATION_FIELDS, Case
 from ujoint.errors import InputError
 from ujoint.idealization import Implements, refuse
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID
 
 from . import geometry as geo
 
@@ -118,7 +119,6 @@ BEAM_THEORIES = ("timoshenko", "rayleigh", "euler-bernoulli")
 # x 100 shear leaves 1e-4 of the automotive shear shift; x 1e-3 rotary inertia leaves 4e-6.
 # Larger factors (1e4, 1e-6) made the eigenproblem ill-conditioned (spurious lab modes).
 _THEORY = {"timoshenko": (1.0, 1.0), "rayleigh": (100.0, 1.0), "euler-bernoulli": (100.0, 1e-3)}
-MODEL_NAMES = ("exudyn-rigid", "exudyn-beam")
 DEFAULT_ELEMENTS = 32  # first bending frequency +0.14 % against the converged mesh
 # Node of the spinning rigid bodies (cross, rigid shaft): Tait-Bryan angles with the spin as
 # the last (body z) angle, which grows without bound while the first two stay within the
@@ -249,7 +249,7 @@ class ExudynModel:
 
     @property
     def name(self) -> str:
-        return f"exudyn-{self.shaft}"
+        return EXUDYN_RIGID if self.shaft == "rigid" else EXUDYN_BEAM
 
     def idealization(self):
         """The machine this model runs: the case's (with a pinned end there is no bearing,
@@ -688,3 +688,8 @@ class ExudynModel:
                                                        outputVariableType=ovt.AngularVelocity))
         s["_spin_axis"] = spin_axis
         return s
+
+
+def start_state(model, gamma0: float, beta0: float) -> tuple:
+    """A run starts from the bearing-end angles themselves (:func:`.simulate.simulate`)."""
+    return (float(gamma0), float(beta0))

@@ -44,3 +44,10 @@ def describe(elements: int, up_to: int) -> tuple[bool, str]:
     if not ok:
         text += "; raise --elements"
     return ok, text
+
+
+def describe_model(model, pairs=None) -> tuple[dict, str]:
+    """(dict, line) of :func:`describe` for a beam model resolving ``pairs`` bending pairs
+    (default 2)."""
+    ok, text = describe(model.elements, 2 if pairs is None else pairs)
+    return {"model": model.name, "valid": ok, "reason": text}, text

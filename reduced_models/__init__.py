@@ -11,34 +11,12 @@ Analyses (take any model through :mod:`system`): :mod:`frequencies`, :mod:`flutt
 from .flexible import FlexibleLinear
 from .rigid import RigidLinear, RigidNonlinear
 
-__all__ = ["FlexibleLinear", "RigidLinear", "RigidNonlinear", "make_model", "MODEL_NAMES"]
-
-MODEL_NAMES = ("rigid", "rigid-linear", "rigid-nonlinear", "rigid-exact", "flexible", "fe")
+__all__ = ["FlexibleLinear", "RigidLinear", "RigidNonlinear", "make_model"]
 
 
-def make_model(name: str, case, terms: int = 3, **options):
-    """Model by CLI name; ``rigid`` is the linear rigid model (eq 21)."""
-    from ujoint import options as opts
-    from ujoint.errors import InputError
+def make_model(name: str, case, **options):
+    """A reduced model by its registry name (:mod:`ujoint.models`); ``options``: its
+    factory's keywords (e.g. ``terms`` of the flexible model, default 3)."""
+    from ujoint import models
 
-    if name not in MODEL_NAMES:
-        raise InputError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}")
-    cls = _model_class(name)
-    opts.check(f"make_model({name!r})", options, opts.keywords(cls, skip=("case", "terms")))
-    # fe: the finite-element shaft, a third model, no equations shared; rigid-exact: the
-    # exact Hooke joint, every load and bearing law
-    return cls(case, terms=terms, **options) if name == "flexible" else cls(case, **options)
-
-
-def _model_class(name: str):
-    """The class :func:`make_model` builds for ``name`` (its options are its keywords)."""
-    if name == "rigid-exact":
-        from .hooke_exact import RigidExactHooke
-
-        return RigidExactHooke
-    if name == "fe":
-        from .fe import FiniteElementShaft
-
-        return FiniteElementShaft
-    return {"rigid": RigidLinear, "rigid-linear": RigidLinear, "rigid-nonlinear": RigidNonlinear,
-            "flexible": FlexibleLinear}[name]
+    return models.make(name, case, family=models.REDUCED, **options)

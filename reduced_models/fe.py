@@ -103,6 +103,7 @@ from scipy.linalg import eigh
 
 from ujoint.cases import LOAD_TANGENT_SHARE, LOAD_TYPES, Case
 from ujoint.errors import InputError
+from ujoint.models import FE
 
 from .kinematics import SPEED_RATIO_FORMS
 from .root_spin import LINEAR_IMPLEMENTS, RootSpin
@@ -153,7 +154,7 @@ def _check_choice(value, name, choices):
 class FiniteElementShaft(LinearModel):
     """Linear FE model of the driven shaft (see module docstring)."""
 
-    name = "fe"
+    name = FE
 
     def __init__(self, case: Case, elements: int = 16, modes: int | str | None = "converged",
                  beam_theory: str = "rayleigh", root: str = "hooke",
@@ -297,6 +298,15 @@ class FiniteElementShaft(LinearModel):
         Z = np.repeat(np.arange(ne + 1) * h, 4)
         kinds = ("u/l", "u'", "v/l", "v'") * (ne + 1)
         self._nodal_names = tuple(f"{kd}@{z:g}" for kd, z in zip(kinds, Z))
+
+    def refined(self) -> "FiniteElementShaft":
+        """The same shaft with twice the elements and the same choice of modes (to see which
+        results are converged)."""
+        modes = self.modes if self.mode_choice == "given" else self.mode_choice
+        return FiniteElementShaft(self.case, elements=2 * self.elements, modes=modes,
+                                  beam_theory=self.beam_theory, root=self.root,
+                                  root_torque=self.root_torque, end=self.end,
+                                  speed_ratio=self.speed_ratio)
 
     def converged_modes(self) -> int:
         """How many of the lowest at-rest modes are converged: their frequency changes by

@@ -49,6 +49,7 @@ import numpy as np
 
 from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import InputError
+from ujoint.models import FLEXIBLE
 
 from .galerkin import Coefficients, coefficients, mode_shape
 from .kinematics import SPEED_RATIO_FORMS
@@ -61,7 +62,7 @@ ROTARY_FORMS = ("paper", "consistent")
 class FlexibleLinear(LinearModel):
     """Eq 31 with ``terms`` Galerkin functions per plane."""
 
-    name = "flexible"
+    name = FLEXIBLE
 
     def __init__(self, case: Case, terms: int = 3, speed_ratio: str = "exact",
                  rotary: str | None = None):
@@ -90,6 +91,12 @@ class FlexibleLinear(LinearModel):
         self.dof_names = tuple(f"F{i + 1}" for i in range(terms)) + tuple(
             f"G{i + 1}" for i in range(terms)
         ) + self.spin.dof_names()
+
+    def refined(self) -> "FlexibleLinear":
+        """The same model with two more Galerkin terms per plane (to see which results are
+        converged)."""
+        return FlexibleLinear(self.case, self.terms + 2, speed_ratio=self.speed_ratio,
+                              rotary=self.rotary)
 
     def _lambdas(self):
         k = self.coef
@@ -163,3 +170,11 @@ class FlexibleLinear(LinearModel):
             out[f"U@{z:g}"] = self.case.length * U[j]
             out[f"V@{z:g}"] = self.case.length * V[j]
         return out
+
+
+def start_state(model, gamma0: float, beta0: float) -> tuple:
+    """A rigid-like start at rest: the first function of each plane carries the bearing-end
+    angles (U's with beta, V's with -gamma, the rigid model's convention)."""
+    x0 = np.zeros(2 * model.n_dof)
+    x0[0], x0[model.terms] = beta0, -gamma0
+    return tuple(x0)

@@ -59,6 +59,7 @@ from scipy.integrate import solve_ivp
 from ujoint.cases import BEARING_LAWS, LOAD_LAWS, LOAD_TYPES, Case
 from ujoint.errors import InputError, SolverError
 from ujoint.idealization import Implements
+from ujoint.models import RIGID_EXACT
 from ujoint.rotations import rot_x as _rx
 from ujoint.rotations import rot_y as _ry
 from ujoint.rotations import rot_z as _rz
@@ -80,7 +81,7 @@ class RigidExactHooke:
     """The rigid shaft of eqs 19-20 on an exact Hooke joint (module docstring), under the
     case's idealization."""
 
-    name = "rigid-exact"
+    name = RIGID_EXACT
     n_dof = 2
     dof_names = ("theta1", "theta2")
 
@@ -269,3 +270,8 @@ def reference_solution(model: RigidExactHooke, nu, gamma, x0, t1, rtol=1e-12):
     if not sol.success:
         raise SolverError(f"reference integration failed: {sol.message}")
     return sol.y[:, -1]
+
+
+def start_state(model, gamma0: float, beta0: float) -> tuple:
+    """The joint angles (at rest) of the bearing-end position (gamma0, beta0)."""
+    return tuple(float(x) for x in model.from_bearing_angles(gamma0, beta0))

@@ -20,6 +20,7 @@ import numpy as np
 from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import InputError
 from ujoint.idealization import Implements
+from ujoint.models import RIGID_LINEAR, RIGID_NONLINEAR
 
 from .kinematics import SPEED_RATIO_FORMS, joint_cosine, joint_moment, speed_ratios
 from .root_spin import LINEAR_IMPLEMENTS, RootSpin
@@ -59,7 +60,7 @@ class RigidLinear(LinearModel):
     vanishes for the conservative semitangential load and changes sign for the axial one.
     """
 
-    name = "rigid-linear"
+    name = RIGID_LINEAR
     n_dof = 2
     dof_names = ("gamma", "beta")
 
@@ -113,7 +114,7 @@ class RigidNonlinear:
     the spin of the deflected joint (``rigid-exact``).
     """
 
-    name = "rigid-nonlinear"
+    name = RIGID_NONLINEAR
     n_dof = 2
     gamma_limit = np.radians(89.0)  # eq 20 divides by cos(gamma)
     joint_limit = np.radians(85.0)  # M = T0 / (e_n . K) grows without bound at 90 deg
@@ -181,3 +182,8 @@ class RigidNonlinear:
 
     def observe(self, x, stations=(0.5, 1.0)):
         return _observe_rigid(self.case, x, stations)
+
+
+def start_state(model, gamma0: float, beta0: float) -> tuple:
+    """The state (gamma, beta, gamma', beta') of eqs 19-21 at rest at the bearing-end angles."""
+    return (float(gamma0), float(beta0), 0.0, 0.0)

@@ -159,3 +159,16 @@ def validity(model) -> Validity:
     if hasattr(model, "terms") or hasattr(model, "elements"):
         return flexible_validity(model)
     return rigid_validity(model.case, model.name)
+
+
+def describe(model, pairs=None) -> tuple[dict, str]:
+    """(dict, line) of :func:`validity` (the registry's validity of a reduced model)."""
+    v = validity(model)
+    return v.to_dict(), v.reason
+
+
+def describe_rigid_shaft(model, pairs=None) -> tuple[dict, str]:
+    """(dict, line): whether any model of a rigid shaft (here the multibody one) suits the
+    case's shaft, by the rigid model's bearing frequencies against the flexible shaft's."""
+    v = rigid_validity(model.case, model.name)
+    return v.to_dict(), v.reason

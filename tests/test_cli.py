@@ -225,17 +225,27 @@ def test_methods_agree_from_the_cli():
     assert rho["hill"] == pytest.approx(rho["monodromy"], rel=1e-8)
 
 
-def test_cli_choices_are_the_model_packages_own():
-    """The CLI's engine and Exudyn model names are the packages' constants."""
-    from multibody.model import MODEL_NAMES
+def test_cli_choices_are_the_registry_and_packages_own():
+    """The CLI's engine names are the engine package's constants, its checks the suite's, and
+    every command's --model choices the registry's models with that analysis."""
     from reduced_models.stability import METHODS as ENGINE_METHODS
-    from ujoint.cli import args, common
+    from ujoint import models
+    from ujoint.cli import args
+    from ujoint.cli.parser import build_parser
 
     assert args.METHODS == ENGINE_METHODS
-    assert common.EXUDYN_MODELS == MODEL_NAMES
     from comparisons.validate import CHECKS
 
     assert args.CHECK_NAMES == tuple(CHECKS)
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    seen = set()
+    for command, sp in sub.choices.items():
+        action = next((a for a in sp._actions if a.dest == "model"), None)
+        if action is None:
+            continue
+        seen.add(command)
+        assert action.help == " | ".join(models.names(command, aliases=True)), command
+    assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart"}
 
 
 def test_a_diverging_solve_is_one_line_without_warnings():

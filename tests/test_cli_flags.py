@@ -115,7 +115,8 @@ def test_renamed_flags_are_not_taken_for_abbreviations():
 
 def test_exudyn_floquet_refuses_hill_and_beam_modes_outside_floquet():
     code, _, err = run_cli("floquet", "--model", "exudyn-rigid", "--method", "hill", *PT)
-    assert code == 2 and "--method hill applies to the reduced models" in err
+    assert code == 2 and "--method hill applies to rigid-linear, flexible, fe;" in err \
+        and "exudyn-rigid's multipliers come from perturbed runs" in err
     code, _, err = run_cli("frequencies", "--model", "exudyn-beam", "--modes", "3")
     assert code == 2 and "--modes applies to exudyn-beam in floquet and zones only" in err
 

@@ -62,6 +62,6 @@ def test_a_long_exudyn_run_in_a_principal_zone():
     case = straight(load_case(str(Path(__file__).parents[1] / "examples" / "my_driveline.toml")))
     nu, g = 0.17403, growth_gamma(case)
     ref = float(floquet(RigidLinear(case), nu, g).growth_per_revolution()[0])
-    r = simulate_run(growth_run("exudyn-rigid", make_model("exudyn-rigid", case), nu, g,
+    r = simulate_run(growth_run(make_model("exudyn-rigid", case), nu, g,
                                  growth_revolutions(ref)))
     assert measured_growth(r).growth_per_revolution == pytest.approx(ref, rel=0.01)

@@ -259,7 +259,7 @@ def test_newton_failure_is_reported_not_returned(mb_lab):
 def test_bad_arguments(mb_lab):
     with pytest.raises(InputError, match="elements"):
         make_model("exudyn-beam", mb_lab, elements=7)
-    with pytest.raises(InputError, match="elements applies to exudyn-beam"):
+    with pytest.raises(InputError, match="exudyn-rigid: unknown option 'elements'"):
         make_model("exudyn-rigid", mb_lab, elements=8)
     with pytest.raises(InputError, match="end must be one of"):
         make_model("exudyn-rigid", mb_lab, end="soft")

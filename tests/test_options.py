@@ -47,7 +47,7 @@ def _calls():
     from reduced_models import make_model as rm_make
     from reduced_models import stability as st
     from reduced_models.multipliers import multipliers
-    from ujoint import config
+    from ujoint import config, models
     from ujoint.cases import load_case
 
     lab = load_case("lab")
@@ -78,6 +78,7 @@ def _calls():
         "reduced_models.make_model":
             lambda: rm_make("rigid-linear", lab, speed_ration="exact"),
         "multibody.make_model": lambda: mb_make("exudyn-rigid", lab, ramp_revolution=0.1),
+        "ujoint.models.make": lambda: models.make("flexible", lab, term=4),
         "multibody.simulate.default_settings":
             lambda: default_settings(exudyn(), 0.06, steps_per_revs=64),
         "multibody.floquet.period_maps":
@@ -123,7 +124,7 @@ def test_a_misspelled_option_is_refused(name):
     assert any(f"'{w}'" in msg for w in ("h_omgea", "n_chek", "liouvile_tol", "max_step",
                                          "speed_ration", "ramp_revolution", "steps_per_revs",
                                          "perturbaton", "wokers", "alpha", "load_lw", "unt",
-                                         "beside_", "count", "failur", "unitt")), msg
+                                         "beside_", "count", "failur", "unitt", "term")), msg
 
 
 def test_the_suggestion_and_the_list():

@@ -31,6 +31,7 @@ from reduced_models.multipliers import multipliers
 from reduced_models.orbit import orbit_multipliers
 from ujoint.cases import Case
 from ujoint.errors import InputError, UjointError
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE, RIGID_EXACT, RIGID_NONLINEAR
 from ujoint.plotting import save
 
 # ---- 3b. the angled joint: each model about its own deflected steady motion ----------------
@@ -92,11 +93,11 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
         pts = dict(list(pts.items())[:1])
     zone1_name, zone1 = next(iter(pts.items()))
     ref_model = RigidExactHooke(case)
-    rigid = {"exudyn-rigid": make_multibody("exudyn-rigid", case)}
+    rigid = {EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, case)}
     if case.load_law == "driving-torque" and case.load == "follower":
-        rigid["rigid-nonlinear"] = RigidNonlinear(case)
+        rigid[RIGID_NONLINEAR] = RigidNonlinear(case)
     machines = {"the case's": machine(ref_model, *rigid.values())}
-    if "rigid-nonlinear" in rigid:
+    if RIGID_NONLINEAR in rigid:
         light = case.replace(inertia_ratio_given=case.eta * SPIN_INERTIA_FACTOR)
         light_exact, light_nl = RigidExactHooke(light), RigidNonlinear(light)
         machines[LIGHT] = machine(
@@ -107,43 +108,43 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
     verdicts, metrics, not_run = [], {}, []
     exact = {nu: orbit_multipliers(ref_model, nu, g) for nu in pts.values()}
     try:
-        mb = dict(zip(pts.values(), mb_floquet.period_maps(rigid["exudyn-rigid"],
+        mb = dict(zip(pts.values(), mb_floquet.period_maps(rigid[EXUDYN_RIGID],
                                                            [(nu, g) for nu in pts.values()],
                                                            step_check=False)))
         mb_failure = None
     except UjointError as exc:
-        mb, mb_failure = {}, f"exudyn-rigid Floquet failed: {exc}"
+        mb, mb_failure = {}, f"{EXUDYN_RIGID} Floquet failed: {exc}"
     for pname, nu in pts.items():
         ref = exact[nu]
         row = metrics.setdefault(pname, {"nu": nu, "gamma": g, "orbit_deg": ref.settings[
-            "orbit_deg"], "rigid-exact": ref.growth_per_revolution[:2].tolist()})
+            "orbit_deg"], RIGID_EXACT: ref.growth_per_revolution[:2].tolist()})
         verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}", mb.get(nu), ref, ANGLED_TOLERANCE,
-                                  "exudyn-rigid", "rigid-exact", mb_failure)
-        row["exudyn-rigid"] = None if nu not in mb else mb[nu].growth_per_revolution[:2].tolist()
-        if "rigid-nonlinear" in rigid:
-            nl = orbit_multipliers(rigid["rigid-nonlinear"], nu, g)
-            row["rigid-nonlinear"] = nl.growth_per_revolution[:2].tolist()
+                                  EXUDYN_RIGID, RIGID_EXACT, mb_failure)
+        row[EXUDYN_RIGID] = None if nu not in mb else mb[nu].growth_per_revolution[:2].tolist()
+        if RIGID_NONLINEAR in rigid:
+            nl = orbit_multipliers(rigid[RIGID_NONLINEAR], nu, g)
+            row[RIGID_NONLINEAR] = nl.growth_per_revolution[:2].tolist()
             # beside: eqs 19-20 at the case's spin inertia (their spin approximation)
             verdicts += [dataclasses.replace(v, beside=True, metric=v.metric + " (beside: "
                                              "the spin of the undeflected joint)")
                          for v in mode_verdicts(f"{pname}, nu = {nu:.5g}", nl, ref,
                                                 ANGLED_TOLERANCE,
-                                                "rigid-nonlinear (eqs 19-20)", "rigid-exact")]
+                                                f"{RIGID_NONLINEAR} (eqs 19-20)", RIGID_EXACT)]
             nl_l = orbit_multipliers(light_nl, nu, g)
             ex_l = orbit_multipliers(light_exact, nu, g)
             verdicts += mode_verdicts(f"{pname}, nu = {nu:.5g}, {LIGHT}", nl_l, ex_l,
-                                      ANGLED_TOLERANCE, "rigid-nonlinear (eqs 19-20)",
-                                      "rigid-exact")
+                                      ANGLED_TOLERANCE, f"{RIGID_NONLINEAR} (eqs 19-20)",
+                                      RIGID_EXACT)
             row[LIGHT] = {
-                "rigid-exact": ex_l.growth_per_revolution[:2].tolist(),
-                "rigid-nonlinear": nl_l.growth_per_revolution[:2].tolist()}
+                RIGID_EXACT: ex_l.growth_per_revolution[:2].tolist(),
+                RIGID_NONLINEAR: nl_l.growth_per_revolution[:2].tolist()}
         eq21 = multipliers(RigidLinear(case), nu, g)
         row["eq 21"] = eq21.growth_per_revolution[:2].tolist()
         verdicts.append(V.rel(f"{pname}: eq 21 (first order in the joint angles)",
                               float(np.max(eq21.growth_per_revolution)),
                               float(np.max(ref.growth_per_revolution)),
                               tolerance("angled-joint", "eq 21 beside rigid-exact (not counted)"),
-                              "rigid-exact",
+                              RIGID_EXACT,
                               unit="/rev", beside=True))
     laws = {}
     for law in MULTIBODY_LAWS:
@@ -151,7 +152,7 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
         if law == case.load_law:
             continue
         try:
-            em, rm = make_multibody("exudyn-rigid", c), RigidExactHooke(c)
+            em, rm = make_multibody(EXUDYN_RIGID, c), RigidExactHooke(c)
         except InputError as exc:  # a law one of them does not implement: not a comparison
             not_run.append((f"load law {law}", str(exc)))
             continue
@@ -164,20 +165,20 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
                 laws[law][1], [(zone1, g)], step_check=False)]))
             law_failure = None
         except UjointError as exc:
-            law_failure = f"exudyn-rigid Floquet failed: {exc}"
+            law_failure = f"{EXUDYN_RIGID} Floquet failed: {exc}"
     for law, (rm, em) in laws.items():
         ref = orbit_multipliers(rm, zone1, g)
         meas = law_mb.get(law)
         verdicts += mode_verdicts(f"{zone1_name}, load law {law}", meas, ref, ANGLED_TOLERANCE,
-                                  "exudyn-rigid", "rigid-exact",
+                                  EXUDYN_RIGID, RIGID_EXACT,
                                   None if meas is not None else law_failure)
-        metrics[f"load law {law}"] = {"nu": zone1, "rigid-exact":
+        metrics[f"load law {law}"] = {"nu": zone1, RIGID_EXACT:
                                       ref.growth_per_revolution[:2].tolist(),
-                                      "exudyn-rigid": None if meas is None else
+                                      EXUDYN_RIGID: None if meas is None else
                                       meas.growth_per_revolution[:2].tolist()}
     res = CheckResult(
         name="angled-joint", case=case.name,
-        models=["rigid-exact", *rigid, "eq 21 (beside)"], metrics=metrics,
+        models=[RIGID_EXACT, *rigid, "eq 21 (beside)"], metrics=metrics,
         tolerance=f"{ANGLED_TOLERANCE:g} per revolution, mode by mode", verdicts=verdicts,
         details={"gamma": g, "joint_deg": [math.degrees(case.alpha0),
                                            math.degrees(case.delta0)]},
@@ -203,7 +204,7 @@ def _flexible_angled(case: Case, out: Path, quick: bool) -> CheckResult:
     verdicts, metrics, machines = flexible_pair_verdicts(case, pts, g, BEAM_ELEMENTS,
                                                          BEAM_FLOQUET_MODES, ", case's joint")
     res = CheckResult(
-        name="angled-joint", case=case.name, models=["flexible", "fe", "exudyn-beam"],
+        name="angled-joint", case=case.name, models=[FLEXIBLE, FE, EXUDYN_BEAM],
         metrics=metrics, tolerance=f"{100 * FLEXIBLE_TOL:g} % per pair (or the multipliers' "
         "error estimate)", verdicts=verdicts, machines=machines,
         details={"gamma": g, "joint_deg": [math.degrees(case.alpha0), math.degrees(case.delta0)],
@@ -228,26 +229,26 @@ def _angled_figure(case, out, gamma, metrics, passed):
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(max(7.5, 1.5 * len(keys)), 6.2), sharex=True,
                                   gridspec_kw={"height_ratios": [3, 2]})
     x = np.arange(len(keys))
-    styles = {"rigid-exact": ("o", "C0"), "exudyn-rigid": ("s", "C1"),
-              "rigid-nonlinear": ("^", "C2"), "eq 21": ("x", "0.4")}
+    styles = {RIGID_EXACT: ("o", "C0"), EXUDYN_RIGID: ("s", "C1"),
+              RIGID_NONLINEAR: ("^", "C2"), "eq 21": ("x", "0.4")}
     for j, (name, (mk, col)) in enumerate(styles.items()):
         ys = [max(metrics[k][name]) if metrics[k].get(name) else np.nan for k in keys]
         if np.any(np.isfinite(ys)):
             ax.plot(x + 0.08 * j, ys, mk, color=col, ms=6, mfc="none", mew=1.5, ls="none",
                     label=name + (" (beside: first order in the joint angles)"
                                   if name == "eq 21" else ""))
-        if name in ("exudyn-rigid", "rigid-nonlinear"):
+        if name in (EXUDYN_RIGID, RIGID_NONLINEAR):
             # eqs 19-20 are judged with 1 % of the spin inertia; at the case's, beside
             judged = [metrics[k].get(LIGHT, metrics[k])
-                      if name == "rigid-nonlinear" else metrics[k] for k in keys]
-            dev = [max(abs(a - b) for a, b in zip(m[name], m["rigid-exact"]))
+                      if name == RIGID_NONLINEAR else metrics[k] for k in keys]
+            dev = [max(abs(a - b) for a, b in zip(m[name], m[RIGID_EXACT]))
                    if m.get(name) else np.nan for m in judged]
             ax2.semilogy(x + 0.08 * j, np.maximum(dev, 1e-9), mk, color=col, ms=6, mfc="none",
                          mew=1.5, ls="none", label=f"{name} against rigid-exact" + (
-                             f", {LIGHT}" if name == "rigid-nonlinear" else ""))
-            if name == "rigid-nonlinear":
+                             f", {LIGHT}" if name == RIGID_NONLINEAR else ""))
+            if name == RIGID_NONLINEAR:
                 dev = [max(abs(a - b) for a, b in zip(metrics[k][name],
-                                                      metrics[k]["rigid-exact"]))
+                                                      metrics[k][RIGID_EXACT]))
                        if metrics[k].get(name) else np.nan for k in keys]
                 ax2.semilogy(x + 0.08 * j, np.maximum(dev, 1e-9), mk, color="0.6", ms=5,
                              ls="none", label="eqs 19-20 at the case's eta (beside)")

@@ -11,6 +11,8 @@ from comparisons import verdicts as V
 from comparisons.growth import MeasuredGrowth, measured_growth
 from comparisons.runs import Failed, Run
 from comparisons.tolerances import tolerance
+from ujoint import models
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE
 
 
 def failure_of(res):
@@ -19,17 +21,12 @@ def failure_of(res):
 PERTURBATION = 1e-5  # rad: small-amplitude regime (growth factors <= 1e4 keep it < 0.1 rad)
 
 
-def growth_run(label, model, nu, gamma, revolutions, amplitude=PERTURBATION) -> Run:
-    """A run from a small start (1e-5 rad); multibody runs that outgrow their sanity bound
-    are reported, not fatal."""
-    a = amplitude
-    if label == "rigid-linear":
-        return Run(model, nu, gamma, revolutions, (a, a, 0.0, 0.0))
-    if label.startswith("flexible"):
-        x0 = np.zeros(2 * model.n_dof)
-        x0[0], x0[model.terms] = a, -a
-        return Run(model, nu, gamma, revolutions, tuple(x0))
-    return Run(model, nu, gamma, revolutions, (a, a), allow_failure=True)
+def growth_run(model, nu, gamma, revolutions, amplitude=PERTURBATION) -> Run:
+    """A run from a small start (bearing-end angles of 1e-5 rad, mapped to the model's own
+    start by its registry row); multibody runs that outgrow their sanity bound are
+    reported, not fatal."""
+    return Run(model, nu, gamma, revolutions, (amplitude, amplitude),
+               allow_failure=models.spec_of(model).multibody)
 
 
 def growth_revolutions(rate: float) -> int:
@@ -170,10 +167,10 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
     bc, note = beam_machine(case)
     # small motion about a straight joint's axis: the bearing laws agree (the native one is
     # faster); about an angled joint's deflected motion the case's own law is run
-    beam = make_multibody("exudyn-beam", about_the_axis(bc) if straight_joint else bc,
+    beam = make_multibody(EXUDYN_BEAM, about_the_axis(bc) if straight_joint else bc,
                           elements=elements, beam_theory=COMPARED_BEAM_THEORY)
     flex_b = FlexibleLinear(bc, points.REFERENCE_TERMS) if bc is not case else flex
-    notes = [x for x in (note, AXIS_NOTE.replace("exudyn-rigid", "exudyn-beam")
+    notes = [x for x in (note, AXIS_NOTE.replace(EXUDYN_RIGID, EXUDYN_BEAM)
                          if straight_joint else None) if x]
     machines = {"reduced": machine(flex, fe),
                 "beam": machine(flex_b, beam, equivalent=AXIS_EQUIVALENT if straight_joint
@@ -183,7 +180,7 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
                                       n_modes=n_modes)
         failure = None
     except UjointError as exc:
-        maps, failure = [None] * len(pts), f"exudyn-beam Floquet failed: {exc}"
+        maps, failure = [None] * len(pts), f"{EXUDYN_BEAM} Floquet failed: {exc}"
     # pairs outside the averaged tilt-spin coupling's validity: judged with rigid torsion
     pair_nu = _pair_frequencies(flex_b)
     outside = {nu: {k: flex_b.spin.averaging_problem(nu, pair_nu[k])
@@ -193,7 +190,7 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
     if any(outside.values()):
         rc = bc.with_idealization(torsion="rigid")
         flex_r = FlexibleLinear(rc, points.REFERENCE_TERMS)
-        beam_r = make_multibody("exudyn-beam", rc, elements=elements,
+        beam_r = make_multibody(EXUDYN_BEAM, rc, elements=elements,
                                 beam_theory=COMPARED_BEAM_THEORY)
         machines["beam, rigid torsion"] = machine(flex_r, beam_r, note=(
             "the case with torsion rigid: the pairs near a torsion mode, where the linear "
@@ -205,7 +202,7 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
             rigid_maps = dict(zip(need, mb_floquet.period_maps(
                 beam_r, [(nu, gamma) for nu in need], n_modes=n_modes)))
         except UjointError as exc:
-            rigid_failure = f"exudyn-beam Floquet (rigid torsion) failed: {exc}"
+            rigid_failure = f"{EXUDYN_BEAM} Floquet (rigid torsion) failed: {exc}"
     verdicts, metrics = [], {}
     for (pname, nu), r in zip(pts.items(), maps):
         ref, got_fe = multipliers(flex, nu, gamma), multipliers(fe, nu, gamma)
@@ -220,17 +217,17 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
         for k in range(FLEXIBLE_PAIRS):
             want, want_b = ref.of_pair(k, "revolution"), ref_b.of_pair(k, "revolution")
             meas = None if r is None else r.of_pair(k, "revolution")
-            row[pair_name(k)] = {"flexible": want, "fe": got_fe.of_pair(k, "revolution"),
-                                 "exudyn-beam": meas}
+            row[pair_name(k)] = {FLEXIBLE: want, FE: got_fe.of_pair(k, "revolution"),
+                                 EXUDYN_BEAM: meas}
             where = f"{pname}, nu = {nu:.5g}{tag}, {pair_name(k)}"
             verdicts.append(V.absolute(f"{where}: fe", got_fe.of_pair(k, "revolution"), want,
                                        pair_tolerance(want, scale=free.of_pair(k, "revolution")),
-                                       "flexible", unit="/rev"))
+                                       FLEXIBLE, unit="/rev"))
             why = outside[nu].get(k)
             verdicts.append(V.absolute(
                 f"{where}: exudyn-beam Floquet" + (f" (beside: {why})" if why else ""), meas,
                 want_b, pair_tolerance(want_b, floor, free_b.of_pair(k, "revolution")),
-                "flexible", unit="/rev",
+                FLEXIBLE, unit="/rev",
                 beside=bool(why),
                 failure=failure or (None if meas is None or math.isfinite(meas) else
                                     f"no exudyn-beam multiplier of the {pair_name(k)}")))
@@ -239,11 +236,11 @@ def flexible_pair_verdicts(case, pts, gamma, elements, n_modes, tag=""):
                 rr = rigid_maps.get(nu)
                 meas_r = None if rr is None else rr.of_pair(k, "revolution")
                 floor_r = 0.0 if rr is None else 2.0 * rr.error_estimate / rr.spectral_radius
-                row[pair_name(k)].update({"flexible, rigid torsion": ref_r,
-                                          "exudyn-beam, rigid torsion": meas_r})
+                row[pair_name(k)].update({f"{FLEXIBLE}, rigid torsion": ref_r,
+                                          f"{EXUDYN_BEAM}, rigid torsion": meas_r})
                 verdicts.append(V.absolute(
                     f"{where}, rigid torsion: exudyn-beam Floquet", meas_r, ref_r,
-                    pair_tolerance(ref_r, floor_r, free_r), "flexible", unit="/rev",
+                    pair_tolerance(ref_r, floor_r, free_r), FLEXIBLE, unit="/rev",
                     failure=rigid_failure or (None if meas_r is None or math.isfinite(meas_r)
                                               else f"no exudyn-beam multiplier of the "
                                                    f"{pair_name(k)}")))

@@ -35,6 +35,7 @@ from reduced_models.flutter import growth_margin
 from reduced_models.stability import floquet
 from ujoint.cases import LOAD_TANGENT_SHARE, Case
 from ujoint.errors import UjointError
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE
 from ujoint.plotting import save
 
 # ---- 7. flutter ------------------------------------------------------------------------------
@@ -74,21 +75,21 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     nu1 = points.rest_frequencies(case)[0]
     nu_s, g_s = 3.0 * nu1, 0.5 * case.gamma_max
     ref = float(floquet(RigidLinear(und), nu_s, g_s).growth_per_revolution()[0])
-    m0 = make_multibody("exudyn-rigid", about_the_axis(und))
+    m0 = make_multibody(EXUDYN_RIGID, about_the_axis(und))
     box = corners(case)
-    m = make_multibody("exudyn-rigid", about_the_axis(sc))
+    m = make_multibody(EXUDYN_RIGID, about_the_axis(sc))
     floquet_corners = [float(floquet(RigidLinear(sc), nu, gam).growth_per_revolution()[0])
                        for nu, gam in box]
     done = simulate_all(
         [Run(m0, nu_s, g_s, 200, (PERTURBATION, PERTURBATION),
              default_settings(m0, steps_per_rev=1024), allow_failure=True)]
-        + [growth_run("exudyn-rigid", m, nu, gam, *_corner_run(fq))
+        + [growth_run(m, nu, gam, *_corner_run(fq))
            for (nu, gam), fq in zip(box, floquet_corners)], label=f"flutter {case.name}")
     try:
         own = mb_floquet.period_maps(m, box)
         own_failure = None
     except UjointError as exc:
-        own, own_failure = [None] * len(box), f"exudyn-rigid Floquet failed: {exc}"
+        own, own_failure = [None] * len(box), f"{EXUDYN_RIGID} Floquet failed: {exc}"
     r0 = done[0]
     meas = None if isinstance(r0, Failed) else measured_growth(r0).growth_per_revolution
     what = f"undamped growth, nu = {nu_s:.4g}, Gamma = {g_s:.3g}: exudyn-rigid"
@@ -115,7 +116,7 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                                max(FIT_TOL * abs(value), CORNER_FLOOR), "its multipliers",
                                unit="/rev", beside=True, failure=failure_of(res))
             fits.append(fit_v)
-        rows.append({"nu": nu, "gamma": gam, "floquet": fq, "exudyn-rigid": value,
+        rows.append({"nu": nu, "gamma": gam, "floquet": fq, EXUDYN_RIGID: value,
                      "time-response fit": fit,
                      "fit status": None if fit_v is None else (
                          "agrees with the multipliers" if fit_v.passed else
@@ -129,23 +130,23 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                                   "(paper: no flutter in the practical box)", margin, 0.0,
                                   counts=False))
     res = CheckResult(
-        name="flutter", case=case.name, models=["floquet", "exudyn-rigid"],
+        name="flutter", case=case.name, models=["floquet", EXUDYN_RIGID],
         machines={"undamped": machine(RigidLinear(und), m0, note=AXIS_NOTE,
                                       equivalent=AXIS_EQUIVALENT),
                   "damped corners": machine(RigidLinear(sc), m, note=AXIS_NOTE,
                                             equivalent=AXIS_EQUIVALENT)},
-        metrics={"undamped growth": {"floquet": ref, "exudyn-rigid": meas}, "corners": rows},
+        metrics={"undamped growth": {"floquet": ref, EXUDYN_RIGID: meas}, "corners": rows},
         tolerance=f"{100 * UNDAMPED_TOL:g} % of the undamped rate; corners "
                   f"{100 * CORNER_TOL:g} % or {CORNER_FLOOR:g} per revolution", verdicts=verdicts,
         summary=(f"undamped growth {meas if meas is None else f'{meas:.3e}'} against {ref:.3e} "
                  "per revolution; corners (exudyn-rigid's multipliers) " + ", ".join(
                      f"({r['nu']:.3g}, {r['gamma']:g}): "
-                     + (f"{r['exudyn-rigid']:+.3g}" if r["exudyn-rigid"] is not None
+                     + (f"{r[EXUDYN_RIGID]:+.3g}" if r[EXUDYN_RIGID] is not None
                         else "failed") for r in rows)
                  + ("" if not unstable else "; unstable corners lie in parametric zones")
                  + "".join(f"; the fit at ({r['nu']:.3g}, {r['gamma']:g}) failed as a "
                            f"measurement ({r['time-response fit']:+.3g} against "
-                           f"{r['exudyn-rigid']:+.3g})" for r in rows
+                           f"{r[EXUDYN_RIGID]:+.3g})" for r in rows
                            if r["fit status"] and r["fit status"].startswith("measurement")
                            and r["time-response fit"] is not None)))
     _sensitivity(case, res)
@@ -159,7 +160,7 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     ax.set_yscale("linear")
     lo, hi = sorted((0.0, 1.3 * max(abs(ref), abs(meas or 0.0))))
     ax.set_ylim(-0.3 * hi if ref >= 0 else -hi, hi if ref >= 0 else 0.3 * hi)
-    ax.set_xticklabels(["exudyn-rigid, C = 0"], fontsize=8, rotation=0, ha="center")
+    ax.set_xticklabels([f"{EXUDYN_RIGID}, C = 0"], fontsize=8, rotation=0, ha="center")
     _verdict_corners(ax2, rows, verdicts[1:5])
     mark(ax, res.passed)
     fig.tight_layout()
@@ -202,7 +203,7 @@ def _flexible_flutter(case: Case, out: Path, quick: bool) -> CheckResult:
         metrics.update(mtr)
         machines = mach
     res = CheckResult(
-        name="flutter", case=case.name, models=["flexible", "fe", "exudyn-beam"],
+        name="flutter", case=case.name, models=[FLEXIBLE, FE, EXUDYN_BEAM],
         metrics=metrics, tolerance=f"{100 * FLEXIBLE_TOL:g} % per pair (or the multipliers' "
         "error estimate)", verdicts=verdicts, machines=machines,
         details={"rigid model": points.rigid_reason(case)},
@@ -212,7 +213,7 @@ def _flexible_flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                     + "; ".join(v.metric for v in verdicts if not v.passed))))
     _sensitivity(case, res)
     res.figure = pair_figure(case, out, "flutter", verdicts, res.passed,
-                             "flexible shafts at the sample point and the box's corners")
+                             f"{FLEXIBLE} shafts at the sample point and the box's corners")
     return res
 
 

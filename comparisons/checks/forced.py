@@ -19,6 +19,7 @@ from comparisons.tolerances import tolerance
 from multibody import make_model as make_multibody
 from reduced_models import FlexibleLinear, RigidLinear
 from ujoint.cases import Case
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE, RIGID_LINEAR
 from ujoint.plotting import _axes
 
 
@@ -77,12 +78,12 @@ def _forced_models(case, quick, small=False):
     if not quick:
         case, note = beam_machine(case)
     nl = reduced_nonlinear(case)
-    m = {"rigid-linear": RigidLinear(case), nl.name: nl,
-         "exudyn-rigid": make_multibody("exudyn-rigid", case if not small else
+    m = {RIGID_LINEAR: RigidLinear(case), nl.name: nl,
+         EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, case if not small else
                                         about_the_axis(case))}
     if not quick:
-        m["flexible"] = FlexibleLinear(case, 3)
-        m["exudyn-beam"] = make_multibody("exudyn-beam", case, elements=FORCED_ELEMENTS,
+        m[FLEXIBLE] = FlexibleLinear(case, 3)
+        m[EXUDYN_BEAM] = make_multibody(EXUDYN_BEAM, case, elements=FORCED_ELEMENTS,
                                           beam_theory=COMPARED_BEAM_THEORY)
     return m, note
 
@@ -113,21 +114,21 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     zeta = float(natural_frequencies(flex, centre).damping_ratio[1])
     span = max(0.015, 2.5 * zeta)
     grid = centre * (1 + np.linspace(-span, span, 7 if quick else 9))
-    models = {"flexible": flex, "fe": FiniteElementShaft(bc),
-              "exudyn-beam": make_multibody("exudyn-beam", bc, elements=FORCED_ELEMENTS,
+    models = {FLEXIBLE: flex, FE: FiniteElementShaft(bc),
+              EXUDYN_BEAM: make_multibody(EXUDYN_BEAM, bc, elements=FORCED_ELEMENTS,
                                             beam_theory=COMPARED_BEAM_THEORY)}
     curves, peaks = _curves(models, grid, g, revs, label=f"resonance 1 deg {case.name}")
-    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", peaks, k, "flexible")
-                for k in models if k != "flexible"]
+    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", peaks, k, FLEXIBLE)
+                for k in models if k != FLEXIBLE]
     details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": curves,
                "peaks_1deg": peaks, "zeta_of_the_mode": zeta,
                "rigid model": points.rigid_reason(case)}
     if not quick:
         grid3 = points.bending_grid(flex)
-        bending = {k: models[k] for k in ("flexible", "exudyn-beam")}
+        bending = {k: models[k] for k in (FLEXIBLE, EXUDYN_BEAM)}
         c3, p3 = _curves(bending, grid3, g, revs, "U@0.5", label=f"resonance bending {case.name}")
         verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
-                                      "exudyn-beam", "flexible"))
+                                      EXUDYN_BEAM, FLEXIBLE))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
     res = CheckResult(
         name="forced", case=case.name, models=list(models), metrics={"peak_nu_1deg": peaks},
@@ -138,8 +139,8 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     ax = _axes(None, figsize=(7.5, 4.2))
     for j, (k, v) in enumerate(curves.items()):
         ax.plot(grid, v, "o-", ms=3, lw=1, color=f"C{j}", label=f"{k} (peak {_nu(peaks[k])})")
-    if peaks["flexible"] is not None:
-        ref = peaks["flexible"]
+    if peaks[FLEXIBLE] is not None:
+        ref = peaks[FLEXIBLE]
         ax.axvspan((1 - PEAK_TOL) * ref, (1 + PEAK_TOL) * ref, color="0.85", zorder=0,
                    label=f"tolerance: +-{100 * PEAK_TOL:g} % around the flexible model's peak")
     for v in verdicts:
@@ -196,12 +197,12 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     c_small, p_small = _curves(small_models, grid, g, revs,
                                label=f"resonance 1 deg {case.name}")
     grid_nl = centre * (1 + np.linspace(points.FORCED_SPAN[0], 0.01, 6 if quick else 11))
-    nl_models = {k: v for k, v in _forced_models(case, True)[0].items() if k != "rigid-linear"}
-    nl_ref = next(k for k in nl_models if k != "exudyn-rigid")
+    nl_models = {k: v for k, v in _forced_models(case, True)[0].items() if k != RIGID_LINEAR}
+    nl_ref = next(k for k in nl_models if k != EXUDYN_RIGID)
     c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
-    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", p_small, k, "rigid-linear")
-                for k in p_small if k != "rigid-linear"]
-    verdicts.append(_peak_verdict("peak nu, case's joint: exudyn-rigid", p_nl, "exudyn-rigid",
+    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", p_small, k, RIGID_LINEAR)
+                for k in p_small if k != RIGID_LINEAR]
+    verdicts.append(_peak_verdict("peak nu, case's joint: exudyn-rigid", p_nl, EXUDYN_RIGID,
                                   nl_ref))
     machines = {"1 deg joint": machine(*small_models.values(), equivalent=AXIS_EQUIVALENT,
                                        note="; ".join(x for x in (small_note, (
@@ -214,20 +215,20 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
                "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
     if not quick:
         grid3 = points.bending_grid(FlexibleLinear(case, 3))
-        bending = {k: small_models[k] for k in ("flexible", "exudyn-beam")}
+        bending = {k: small_models[k] for k in (FLEXIBLE, EXUDYN_BEAM)}
         c3, p3 = _curves(bending, grid3, g, revs, "U@0.5",
                          label=f"resonance bending {case.name}")
         verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
-                                      "exudyn-beam", "flexible"))
+                                      EXUDYN_BEAM, FLEXIBLE))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
     if paper.machine(case) == "laboratory":
-        verdicts.append(V.rel("peak nu, 1 deg joint: rigid-linear", p_small["rigid-linear"], nu_c,
+        verdicts.append(V.rel("peak nu, 1 deg joint: rigid-linear", p_small[RIGID_LINEAR], nu_c,
                               0.01, "the paper's candidate nu_n2/2", counts=False,
-                              failure=None if p_small["rigid-linear"] else "not bracketed"))
-    mb = make_multibody("exudyn-rigid", case)
+                              failure=None if p_small[RIGID_LINEAR] else "not bracketed"))
+    mb = make_multibody(EXUDYN_RIGID, case)
     nl = reduced_nonlinear(case)
-    at = {"rigid-linear": RigidLinear(case), nl.name: nl,
-          "exudyn-rigid": mb, "flexible": FlexibleLinear(case, 3)}
+    at = {RIGID_LINEAR: RigidLinear(case), nl.name: nl,
+          EXUDYN_RIGID: mb, FLEXIBLE: FlexibleLinear(case, 3)}
     pairs = [("off", k) for k in list(at)[:3]] + [("cand", k) for k in at]
     done = simulate_all([Run(at[k], nu_off if w == "off" else nu_c, g, revs) for w, k in pairs],
                         label=f"forced points {case.name}")
@@ -254,7 +255,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     for j, (k, v) in enumerate(c_nl.items()):
         ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
                 label=f"case's joint: {k} (peak {_nu(p_nl[k])})")
-    for ref in (p_small["rigid-linear"], p_nl[nl_ref]):
+    for ref in (p_small[RIGID_LINEAR], p_nl[nl_ref]):
         if ref is not None:
             ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
     ax.plot([], [], "s", color="0.85", label="tolerance: +-1 % around each reference peak")

@@ -12,14 +12,48 @@ from comparisons.check import CheckResult, check
 from comparisons.figures import colour, finish
 from comparisons.machines import machine
 from comparisons.tolerances import tolerance
-from multibody import make_model as make_multibody
-from multibody.frequencies import natural_frequencies as multibody_frequencies
 from reduced_models import FlexibleLinear, RigidLinear
 from reduced_models.frequencies import natural_frequencies
+from ujoint import models
 from ujoint.cases import Case
+from ujoint.errors import SolverError
 from ujoint.plotting import _axes
 
 TOL = tolerance("frequencies", "between models")
+
+
+def compared() -> list:
+    """(row, reference row, modes, options, reference options) of every registered model
+    whose row declares a ``frequency_reference``, in table order."""
+    out = []
+    for spec in models.MODELS.values():
+        if spec.frequency_reference is not None and spec.supports("frequencies"):
+            ref, modes, own, ref_options = spec.frequency_reference
+            out.append((spec, models.get(ref), modes, dict(own), dict(ref_options)))
+    return out
+
+
+def compared_options(name: str) -> dict:
+    """The factory options this check runs model ``name`` with (as a compared model, else
+    as a reference; none where it is neither)."""
+    for spec, ref, _, own, ref_options in compared():
+        if spec.name == name:
+            return own
+    for spec, ref, _, own, ref_options in compared():
+        if ref.name == name:
+            return ref_options
+    return {}
+
+
+def _label(spec, options) -> str:
+    """``flexible N=4``, ``exudyn-beam (Rayleigh, 64 el)``: the model and its options."""
+    options = dict(options)
+    name = spec.name + (f" N={options.pop('terms')}" if "terms" in options else "")
+    order = sorted(options, key=lambda k: (k != "beam_theory", k != "elements", k))
+    text = ", ".join(str(options[k]).capitalize() if k == "beam_theory" else
+                     f"{options[k]:g} el" if k == "elements" else f"{k}={options[k]}"
+                     for k in order)
+    return f"{name} ({text})" if text else name
 
 
 @check("frequencies")
@@ -42,31 +76,41 @@ def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
     at most on the automotive tube's y-plane mode)."""
     unloaded = case.with_idealization(load_law="constant")
     rigid = RigidLinear(unloaded)
-    m = {"rigid": natural_frequencies(rigid).nu_n[:2].tolist()}
+    m = {rigid.name: natural_frequencies(rigid).nu_n[:2].tolist()}
     flex = {n: FlexibleLinear(unloaded, n) for n in (1, 2, 3, 4)}
     for n, f in flex.items():
-        m[f"flexible N={n}"] = natural_frequencies(f).nu_n[:4].tolist()
-    mb_rigid = make_multibody("exudyn-rigid", unloaded)
-    m["exudyn-rigid"] = multibody_frequencies(mb_rigid).nu_n[:2].tolist()
-    beams = {theory: make_multibody("exudyn-beam", unloaded, elements=64, beam_theory=theory)
-             for theory in ("rayleigh", "timoshenko")}
-    for theory, beam in beams.items():
-        r = multibody_frequencies(beam, n_modes=4)
-        m[f"exudyn-beam {theory}"] = r.nu_n.tolist()
-    verdicts = [V.rel(f"nu_n{i + 1}: exudyn-rigid", m["exudyn-rigid"][i], m["rigid"][i], TOL,
-                      "rigid-linear") for i in range(2)]
-    verdicts += [V.rel(f"nu_n{i + 1}: exudyn-beam (Rayleigh, 64 el)", m["exudyn-beam rayleigh"][i],
-                       m["flexible N=4"][i], TOL, "flexible N=4") for i in range(4)]
+        m[f"{f.name} N={n}"] = natural_frequencies(f).nu_n[:4].tolist()
+    built, verdicts = [rigid, *flex.values()], []
+    # every registered model that declares its reference, against it (the registry's rows)
+    for spec, ref, modes, own, ref_options in compared():
+        pair = []
+        for row, options in ((spec, own), (ref, ref_options)):
+            label = _label(row, options)
+            if label not in m:
+                model = models.make(row.name, unloaded, **options)
+                built.append(model)
+                m[label] = row.analysis("frequencies")(model).nu_n[:modes].tolist()
+            pair.append(label)
+        a, b = (m[k] for k in pair)
+        if min(len(a), len(b)) < modes:
+            raise SolverError(f"{pair[0]} / {pair[1]}: fewer than {modes} modes at rest")
+        verdicts += [V.rel(f"nu_n{i + 1}: {pair[0]}", a[i], b[i], TOL, pair[1])
+                     for i in range(modes)]
+    # reported, not compared: shear, absent from the paper's models
+    beam = models.make(models.EXUDYN_BEAM, unloaded, elements=64, beam_theory="timoshenko")
+    built.append(beam)
+    m[_label(models.get(beam.name), {"elements": 64, "beam_theory": "timoshenko"})] = \
+        models.get(beam.name).analysis("frequencies")(beam).nu_n[:4].tolist()
     ref = paper.NATURAL_FREQUENCIES.get(paper.machine(case))
     if ref:
         verdicts += [V.rel(f"nu_n{i + 1}: {k}", m[k][i], ref[i], 0.01, "paper", counts=False)
-                     for k, n in (("exudyn-rigid", 2), ("flexible N=4", 4)) for i in range(n)]
+                     for k, n in ((models.EXUDYN_RIGID, 2), (f"{models.FLEXIBLE} N=4", 4))
+                     for i in range(n)]
     res = CheckResult(name="frequencies", case=case.name, models=list(m), metrics=m,
                       tolerance="1 % between models (rigid-like and bending modes)",
                       verdicts=verdicts,
                       machines={"at rest, unloaded": machine(
-                          rigid, *flex.values(), mb_rigid, *beams.values(),
-                          note="at rest and unloaded: the load law does not act")})
+                          *built, note="at rest and unloaded: the load law does not act")})
     ax = _axes(None, figsize=(9.5, 3.8))
     series = {}
     for v in verdicts:

@@ -40,6 +40,7 @@ from reduced_models.multipliers import multipliers
 from reduced_models.stability import floquet
 from ujoint.cases import Case
 from ujoint.errors import UjointError
+from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE, RIGID_LINEAR
 from ujoint.plotting import save
 
 
@@ -89,8 +90,8 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     gamma = points.growth_gamma(case)
     rigid = RigidLinear(sc)
     pts = points.growth_points(case, gamma)
-    models = {"rigid-linear": rigid,
-              "exudyn-rigid": make_multibody("exudyn-rigid", about_the_axis(sc))}
+    models = {RIGID_LINEAR: rigid,
+              EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, about_the_axis(sc))}
     machines = {"rigid models": machine(*models.values(), note=AXIS_NOTE,
                                         equivalent=AXIS_EQUIVALENT)}
     metrics, plan, verdicts = {}, [], []
@@ -98,7 +99,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         ref_r = float(floquet(rigid, nu, gamma).growth_per_revolution()[0])
         metrics[pname] = {"nu": nu, "gamma": gamma, "floquet rigid": ref_r}
         for label, model in models.items():
-            plan.append((pname, label, ref_r, growth_run(label, model, nu, gamma,
+            plan.append((pname, label, ref_r, growth_run(model, nu, gamma,
                                                           growth_revolutions(ref_r))))
     done = simulate_all([p[3] for p in plan], label=f"growth {case.name}")
     for (pname, label, ref, _), res in zip(plan, done):
@@ -107,7 +108,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         metric = f"{pname}, nu = {metrics[pname]['nu']:.5g}: {label}"
         verdicts.append(growth_verdict(metric, g.growth_per_revolution, ref, 0.05,
                                        failure_of(res)))
-    modal = _rigid_mode_verdicts(case, sc, gamma, pts, metrics, models["exudyn-rigid"])
+    modal = _rigid_mode_verdicts(case, sc, gamma, pts, metrics, models[EXUDYN_RIGID])
     verdicts += modal
     pairs = {}
     if not quick:
@@ -120,7 +121,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         verdicts += [row["verdict"] for row in pairs.values() if row.get("verdict") is not None]
     res = CheckResult(
         name="growth", case=case.name, models=["floquet"] + list(models)
-        + (["flexible (consistent)", "exudyn-beam"] if pairs else []),
+        + ([f"{FLEXIBLE} (consistent)", EXUDYN_BEAM] if pairs else []),
         metrics={**metrics, **({"beam pairs (1/s)": pairs} if pairs else {})},
         tolerance="5 % of the Floquet rate or 1e-3 per revolution; beam pairs (its own "
                   "multipliers): 5 % of the larger of the rate and the pair's rate without "
@@ -149,7 +150,7 @@ def _flexible_growth(case: Case, out: Path, quick: bool) -> CheckResult:
     verdicts, metrics, machines = flexible_pair_verdicts(sc, pts, gamma, BEAM_ELEMENTS,
                                                          BEAM_FLOQUET_MODES)
     res = CheckResult(
-        name="growth", case=case.name, models=["flexible", "fe", "exudyn-beam"],
+        name="growth", case=case.name, models=[FLEXIBLE, FE, EXUDYN_BEAM],
         metrics=metrics, tolerance=f"{100 * FLEXIBLE_TOL:g} % per pair (or the multipliers' "
         "error estimate)", verdicts=verdicts, machines=machines,
         details={"gamma": gamma, "rigid model": points.rigid_reason(case)})
@@ -158,7 +159,7 @@ def _flexible_growth(case: Case, out: Path, quick: bool) -> CheckResult:
                    + ("all agree" if res.passed else "disagreements: " + "; ".join(
                        v.metric for v in verdicts if not v.passed)))
     res.figure = pair_figure(case, out, "growth", verdicts, res.passed,
-                             f"flexible shafts pair by pair against the flexible model, "
+                             f"{FLEXIBLE} shafts pair by pair against the flexible model, "
                              f"Gamma = {gamma:.3g}")
     return res
 
@@ -173,18 +174,18 @@ def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
         mb = mb_floquet.period_maps(model, [(nu, gamma) for nu in pts.values()])
         failure = None
     except UjointError as exc:
-        mb, failure = [None] * len(pts), f"exudyn-rigid Floquet failed: {exc}"
+        mb, failure = [None] * len(pts), f"{EXUDYN_RIGID} Floquet failed: {exc}"
     out = []
     for (pname, nu), r in zip(pts.items(), mb):
         ref = multipliers(rigid, nu, gamma)
         vs = mode_verdicts(f"{pname}, nu = {nu:.5g}", r, ref, FLOQUET_GROWTH_TOLERANCE,
-                           "exudyn-rigid Floquet", "Floquet rigid", failure)
+                           f"{EXUDYN_RIGID} Floquet", "Floquet rigid", failure)
         rows = metrics[pname].setdefault("per mode (Floquet, /rev)", {})
         for k, v in enumerate(vs):
             key = (f"mode {k + 1} (nu_n {rest[k]:.4g})"
                    if v.metric.rsplit(", ", 1)[1].startswith("mode")
                    else f"rank {k + 1} (modes mixed)")
-            rows[key] = {"floquet rigid": v.reference, "exudyn-rigid": v.value,
+            rows[key] = {"floquet rigid": v.reference, EXUDYN_RIGID: v.value,
                          "error_estimate": None if r is None else r.error_estimate}
         out += vs
     return out
@@ -212,11 +213,11 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
         except NotApplicable:
             continue
         pts.append((tag, 0.5 * (z["nu_lo"] + z["nu_hi"]), g))
-    beam = make_multibody("exudyn-beam", about_the_axis(sc), elements=BEAM_ELEMENTS,
+    beam = make_multibody(EXUDYN_BEAM, about_the_axis(sc), elements=BEAM_ELEMENTS,
                           beam_theory=COMPARED_BEAM_THEORY)
     # the paper form is shown beside, not compared
     found = machine(flex, beam, equivalent=AXIS_EQUIVALENT, note=AXIS_NOTE.replace(
-        "exudyn-rigid", "exudyn-beam"))
+        EXUDYN_RIGID, EXUDYN_BEAM))
     ramp = PairRun.ramp_seconds + SETTLE  # the runs' default ramp and settling time
 
     reduced = {p: (multipliers(flex, nu, g), multipliers(flex_paper, nu, g)) for p, nu, g in pts}
@@ -269,7 +270,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
             key = f"{pname}, {pair_name(order)}"
             row["tolerance"], row["pass"] = tol, ok
             row["verdict"] = V.absolute(f"{key}: exudyn-beam", meas, ref, tol,
-                                        "flexible (consistent)", unit="/s", failure=failure)
+                                        f"{FLEXIBLE} (consistent)", unit="/s", failure=failure)
             rows[key] = row
     floquet_rows = _beam_floquet_rows(beam, pts, reduced, untorqued)
     _fits_beside(rows, floquet_rows)
@@ -316,7 +317,7 @@ def _beam_floquet_rows(beam, pts, reduced, untorqued) -> dict:
                                       n_modes=BEAM_FLOQUET_MODES)
         failure = None
     except UjointError as exc:
-        maps, failure = [None] * len(pts), f"exudyn-beam Floquet failed: {exc}"
+        maps, failure = [None] * len(pts), f"{EXUDYN_BEAM} Floquet failed: {exc}"
     rows = {}
     for (pname, nu, g), r in zip(pts, maps):
         cons, paper_form = reduced[pname]
@@ -336,7 +337,7 @@ def _beam_floquet_rows(beam, pts, reduced, untorqued) -> dict:
                          "tolerance": tol, "pass": ok,
                          "verdict": V.absolute(f"{pname}, {pair_name(order)}: exudyn-beam "
                                                "Floquet", meas, ref, tol,
-                                               "flexible (consistent)", unit="/s",
+                                               f"{FLEXIBLE} (consistent)", unit="/s",
                                                failure=failure)}
     return rows
 
@@ -360,7 +361,7 @@ def _growth_figure(case, out, gamma, rigid_verdicts, pairs, passed):
                        f"{case.name}: beam pairs against the consistent flexible model")
         measured = [k for k in keys if pairs[k].get("verdict")]
         ax.plot(range(len(measured)), [pairs[k]["paper form"] for k in measured], "x",
-                color="0.4", ms=7, label="flexible, paper form (not a reference)")
+                color="0.4", ms=7, label=f"{FLEXIBLE}, paper form (not a reference)")
         skipped = [k for k in keys if not pairs[k].get("verdict")]
         if skipped:
             ax.text(0.01, 0.02, "not measured (see the report): " + "; ".join(skipped),

@@ -20,6 +20,7 @@ from reduced_models.hooke_exact import RigidExactHooke
 from reduced_models.kinematics import p2_exact, p2_paper, p2_second_order
 from reduced_models.response import simulate as simulate_reduced
 from ujoint.cases import Case
+from ujoint.models import EXUDYN_RIGID, RIGID_EXACT
 from ujoint.plotting import _axes
 
 TOL = tolerance("kinematics", "spin against the model's own exact joint")
@@ -44,7 +45,7 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     (the shaft stays near its axis, where the bearing laws agree)."""
     c = case.with_idealization(load_law="constant", bearing="fixed-axes")
     exact_model = RigidExactHooke(c)
-    m = make_multibody("exudyn-rigid", c)
+    m = make_multibody(EXUDYN_RIGID, c)
     st = default_settings(m, steps_per_rev=1024, newton_rtol=1e-10,
                           newton_atol=1e-12 * c.force_scale / LAB_FORCE_SCALE)
     r = simulate_multibody(m, SPEED, 0.0, REVOLUTIONS, settings=st)
@@ -62,18 +63,18 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
     e6 = float(np.max(np.abs(spin - p2_paper(tau, a0, d0))))
     offset = 0.5 * (a0**2 + d0**2)
     verdicts = [
-        V.at_most("exudyn-rigid spin vs rigid-exact's (max difference)", own, TOL),
-        V.absolute("rigid-exact spin vs the undeflected joint's exact ratio (the tilt)",
+        V.at_most(f"{EXUDYN_RIGID} spin vs rigid-exact's (max difference)", own, TOL),
+        V.absolute(f"{RIGID_EXACT} spin vs the undeflected joint's exact ratio (the tilt)",
                    tilt, 0.0, max(TOL, tilt), "the exact Hooke ratio", beside=True),
-        V.absolute("exudyn-rigid spin vs the second-order ratio (max error)", e_so, trunc,
+        V.absolute(f"{EXUDYN_RIGID} spin vs the second-order ratio (max error)", e_so, trunc,
                    TOL + tilt, "its closed-form truncation", beside=True)]
     if case.reference:
-        verdicts.append(V.absolute("exudyn-rigid spin vs eq 6 as printed (max error)", e6, offset,
+        verdicts.append(V.absolute(f"{EXUDYN_RIGID} spin vs eq 6 as printed (max error)", e6, offset,
                                    TOL + tilt, "the erratum's offset (alpha0^2+delta0^2)/2",
                                    counts=False))
     res = CheckResult(
-        name="kinematics", case=case.name, models=["exudyn-rigid", "rigid-exact", "closed forms"],
-        metrics={"exudyn vs rigid-exact": own, "rigid-exact vs exact Hooke (tilt)": tilt,
+        name="kinematics", case=case.name, models=[EXUDYN_RIGID, RIGID_EXACT, "closed forms"],
+        metrics={"exudyn vs rigid-exact": own, f"{RIGID_EXACT} vs exact Hooke (tilt)": tilt,
                  "exudyn vs exact Hooke": e_exact, "exudyn vs second order": e_so,
                  "second-order truncation (closed form)": trunc, "exudyn vs eq 6 printed": e6,
                  "eq 6 mean offset (alpha0^2 + delta0^2)/2": offset},
@@ -86,8 +87,8 @@ def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
                     "(erratum)" if case.reference else "")))
     ax = _axes(None, figsize=(9.0, 3.6))
     rev = r.revolutions
-    ax.plot(rev, spin, "k-", lw=2.0, alpha=0.4, label="exudyn-rigid")
-    ax.plot(ref.revolutions, ref.outputs["spin"], "C1-", lw=0.8, label="rigid-exact")
+    ax.plot(rev, spin, "k-", lw=2.0, alpha=0.4, label=EXUDYN_RIGID)
+    ax.plot(ref.revolutions, ref.outputs["spin"], "C1-", lw=0.8, label=RIGID_EXACT)
     ax.plot(rev, hooke, "C0--", lw=1, label="exact Hooke ratio, undeflected joint")
     if case.reference:
         ax.plot(rev, p2_paper(tau, a0, d0), "C3:", lw=1.2, label="eq 6 as printed")

@@ -13,13 +13,14 @@ from comparisons.check import CheckResult, check
 from comparisons.checks.common import BOUNDED, BOUNDED_DEG, failure_of
 from comparisons.figures import finish
 from comparisons.growth import envelope
-from comparisons.machines import machine, reduced_nonlinear, start_state
+from comparisons.machines import machine, reduced_nonlinear
 from comparisons.points import NotApplicable, straight
 from comparisons.runs import Failed, Run, simulate_all
 from multibody import make_model as make_multibody
 from reduced_models import RigidLinear
 from reduced_models.stability import floquet
 from ujoint.cases import Case
+from ujoint.models import EXUDYN_RIGID, RIGID_LINEAR
 from ujoint.plotting import _axes
 
 
@@ -53,35 +54,35 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
         revs = int(np.clip(15.0 / rate, revs, 1200))
     one = math.radians(1.0)
     lin_m, nl_m = RigidLinear(sc), reduced_nonlinear(sc)
-    mb_m = make_multibody("exudyn-rigid", sc, ramp_revolutions=0.0)
+    mb_m = make_multibody(EXUDYN_RIGID, sc, ramp_revolutions=0.0)
     lin, nl, mb = simulate_all([
-        Run(lin_m, nu, g, lin_revs, start_state(lin_m, one, one)),
-        Run(nl_m, nu, g, revs, start_state(nl_m, one, one)),
-        Run(mb_m, nu, g, revs, start_state(mb_m, one, one), allow_failure=True,
+        Run(lin_m, nu, g, lin_revs, (one, one)),
+        Run(nl_m, nu, g, revs, (one, one)),
+        Run(mb_m, nu, g, revs, (one, one), allow_failure=True,
             max_deflection=BOUNDED * case.length)],
         label=f"nonlinear {case.name}")
     ref_name = nl_m.name
     peaks = {ref_name: math.degrees(nl.peak("gamma")),
-             "exudyn-rigid": None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
+             EXUDYN_RIGID: None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
     # unbounded: the final per-revolution peak over the smallest one (the start's stable
     # part decays first, so the peak over the start's 1 deg would understate it)
     _, env_lin = envelope(lin, ("gamma",))
     growth_lin = float(env_lin[-1] / env_lin.min())
-    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks["exudyn-rigid"], peaks[ref_name],
+    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks[EXUDYN_RIGID], peaks[ref_name],
                       0.10, ref_name, unit="deg", failure=failure_of(mb)),
-                V.at_least(f"rigid-linear growth factor over {lin_revs} rev", growth_lin, 100.0),
+                V.at_least(f"{RIGID_LINEAR} growth factor over {lin_revs} rev", growth_lin, 100.0),
                 *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
-                            failure=failure_of(mb) if k == "exudyn-rigid" else None)
+                            failure=failure_of(mb) if k == EXUDYN_RIGID else None)
                   for k, v in peaks.items()]]
     if paper.machine(case) == "laboratory":
         verdicts += [V.rel(f"peak |gamma|: {k}", v, paper.FIG15["amplitude_deg"], 0.10,
                            "the paper's Fig 15", unit="deg", counts=False,
-                           failure=failure_of(mb) if k == "exudyn-rigid" else None)
+                           failure=failure_of(mb) if k == EXUDYN_RIGID else None)
                      for k, v in peaks.items()]
     res = CheckResult(
-        name="nonlinear", case=case.name, models=["rigid-linear", ref_name, "exudyn-rigid"],
+        name="nonlinear", case=case.name, models=[RIGID_LINEAR, ref_name, EXUDYN_RIGID],
         machines={"all": machine(lin_m, nl_m, mb_m)},
-        metrics={f"rigid-linear growth factor ({lin_revs} rev)": growth_lin,
+        metrics={f"{RIGID_LINEAR} growth factor ({lin_revs} rev)": growth_lin,
                  **{f"{k} peak gamma deg": v for k, v in peaks.items()}},
         tolerance="10 % between the non-linear models", verdicts=verdicts,
         details={"nu": nu, "gamma": g, "revolutions": revs, "floquet_rate_per_rev": rate},
@@ -91,7 +92,7 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
                      for k, v in peaks.items())
                  + (" (paper 43)" if paper.machine(case) == "laboratory" else "")))
     ax = _axes(None)
-    for r, style, tag in ((nl, "C0-", "reduced non-linear"), (mb, "C1--", "exudyn-rigid")):
+    for r, style, tag in ((nl, "C0-", "reduced non-linear"), (mb, "C1--", EXUDYN_RIGID)):
         if isinstance(r, Failed):
             continue
         rev, env = envelope(r, ("gamma",))

@@ -21,6 +21,7 @@ from reduced_models import RigidLinear
 from reduced_models.stability import chart, floquet
 from ujoint.cases import Case
 from ujoint.errors import UjointError
+from ujoint.models import EXUDYN_RIGID
 
 # ---- 4. a zone edge from simulation ---------------------------------------------------------
 EDGE_XTOL = 1e-4     # bisection stops when the bracket is this narrow (in nu)
@@ -102,7 +103,7 @@ def floquet_edges(model, gamma, inner, lower, upper, xtol=FLOQUET_EDGE_XTOL):
         return None, 0, f"a multibody Floquet point failed: {exc}"
     rho = [r.spectral_radius for r in maps]
     if not rho[0] > 1.0:
-        return None, len(first), (f"exudyn-rigid is stable at the inner start nu = "
+        return None, len(first), (f"{EXUDYN_RIGID} is stable at the inner start nu = "
                                   f"{inner:.5g} (spectral radius {rho[0]:.6f})")
     edges, evals = {}, len(first)
     for side, cands, rs in (("lower", lower, rho[1:1 + len(lower)]),
@@ -139,7 +140,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     inner, lower, upper = points.edge_brackets(case, gamma)
     iv = points.zone(case, gamma)
     ref = {"lower": iv["nu_lo"], "upper": iv["nu_hi"]}
-    m = make_multibody("exudyn-rigid", about_the_axis(sc))
+    m = make_multibody(EXUDYN_RIGID, about_the_axis(sc))
 
     # long enough for the sign (8 e-folds of the growth inside), short enough not to outgrow
     # the model's sanity bound from the 1e-5 rad start
@@ -147,7 +148,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     revs = int(np.clip(8.0 / max(inner_rate, 1e-9), 10, EDGE_REVOLUTIONS))
 
     def growth_at(nus):
-        done = simulate_all([growth_run("exudyn-rigid", m, nu, gamma, revs)
+        done = simulate_all([growth_run(m, nu, gamma, revs)
                              for nu in nus], label=f"zone edge {case.name}")
         return [None if isinstance(r, Failed) else growth_of(r)[1].growth_per_revolution
                 for r in done]
@@ -162,11 +163,11 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
                             None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
                             "rigid monodromy", failure=failure) for k in ("lower", "upper")]
     res = CheckResult(
-        name="zone-edge", case=case.name, models=["rigid monodromy", "exudyn-rigid"],
-        machines={"exudyn-rigid against eq 21": machine(RigidLinear(sc), m, note=AXIS_NOTE,
+        name="zone-edge", case=case.name, models=["rigid monodromy", EXUDYN_RIGID],
+        machines={f"{EXUDYN_RIGID} against eq 21": machine(RigidLinear(sc), m, note=AXIS_NOTE,
                                                         equivalent=AXIS_EQUIVALENT)},
-        metrics={"monodromy": ref, "exudyn-rigid (Floquet root)": f_edges,
-                 "exudyn-rigid (bisection)": edges},
+        metrics={"monodromy": ref, f"{EXUDYN_RIGID} (Floquet root)": f_edges,
+                 f"{EXUDYN_RIGID} (bisection)": edges},
         tolerance=f"{FLOQUET_EDGE_TOLERANCE:g} in nu (Floquet root), {EDGE_TOLERANCE:g} "
                   "(bisection of fitted growth)",
         verdicts=verdicts,
@@ -180,16 +181,16 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     good = [(a, gamma, b > 0) for a, b in samples if b is not None]
     ax = ch.plot(points=good)
     ax.axhline(gamma, color="k", lw=0.5, ls=":")
-    ax.plot([], [], "ko", ms=4, label=f"exudyn-rigid runs ({len(good)}): dots grew, open squares decayed")
+    ax.plot([], [], "ko", ms=4, label=f"{EXUDYN_RIGID} runs ({len(good)}): dots grew, open squares decayed")
     for k, v, vf in zip(("lower", "upper"), verdicts[2:], verdicts[:2]):
         ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if k == "lower" else None)
         if edges is not None:
             ax.axvline(edges[k], color=colour(v.passed), lw=1.2,
-                       label="exudyn-rigid edge (bisection)" if k == "lower" else None)
+                       label=f"{EXUDYN_RIGID} edge (bisection)" if k == "lower" else None)
         if f_edges is not None:
             ax.plot([f_edges[k]], [gamma], marker="D", ms=7, mfc="none",
                     mec=colour(vf.passed), ls="none",
-                    label="exudyn-rigid edge (Floquet root)" if k == "lower" else None)
+                    label=f"{EXUDYN_RIGID} edge (Floquet root)" if k == "lower" else None)
         ax.axvspan(ref[k] - EDGE_TOLERANCE, ref[k] + EDGE_TOLERANCE, color="C0", alpha=0.15,
                    label=f"tolerance +-{EDGE_TOLERANCE:g}" if k == "lower" else None)
     ax.legend(fontsize=7, loc="upper left")

@@ -7,13 +7,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import models
 from ..cases import (
     builtin_names,
     load_case,
 )
 from ..errors import InputError
 from .args import parse_range
-from .common import EXUDYN_MODELS, LINEAR_MODELS, ORBIT_MODELS, _case, _emit, _model, _provenance, _stamped
+from .common import _case, _emit, _model, _provenance, _stamped
 
 
 # ---------------------------------------------------------------------------------------
@@ -29,12 +30,8 @@ def cmd_cases(args):
 
 def cmd_frequencies(args):
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
-    if args.model in EXUDYN_MODELS:
-        from multibody.frequencies import natural_frequencies
-    else:
-        from reduced_models.frequencies import natural_frequencies
-    r = natural_frequencies(model, args.nu)
+    model = _model(args, case, "frequencies")
+    r = models.spec_of(model).analysis("frequencies")(model, args.nu)
     valid, valid_line = _validity(args, case, model, max(0, len(r.nu_n) // 2 - 1))
     payload = {**r.to_dict(), "model": args.model, "validity": valid}
     # the Exudyn models name each mode's plane (at rest every mode is planar)
@@ -50,53 +47,26 @@ def cmd_frequencies(args):
 
 def _validity(args, case, model, bending_pairs=None):
     """(dict, line) saying whether the model describes the case's shaft, with the number that
-    decides (reduced_models/validity.py, multibody/validity.py); ``bending_pairs``: the beam's
-    pairs the result rests on."""
-    if args.model == "exudyn-beam":
-        from multibody.validity import describe
-
-        ok, text = describe(model.elements, 2 if bending_pairs is None else bending_pairs)
-        d = {"model": args.model, "valid": ok, "reason": text}
-    else:
-        from reduced_models.validity import rigid_validity, validity
-
-        v = (validity(model) if args.model in LINEAR_MODELS
-             else rigid_validity(case, args.model))
-        d, text = v.to_dict(), v.reason
+    decides (the registry row's validity); ``bending_pairs``: the beam's pairs the result
+    rests on."""
+    d, text = models.spec_of(model).validity_of(model, bending_pairs)
     return d, f"  validity: {text}"
-
-
-def _refined(args, case, model):
-    """The same model with more coordinates, to see which pairs' thresholds are converged:
-    flexible N + 2 terms, the FE shaft with twice the elements (same modes kept), or None
-    (the rigid model has one pair and nothing to refine)."""
-    from reduced_models import make_model
-
-    if args.model == "flexible":
-        return make_model("flexible", case, terms=model.terms + 2)
-    if args.model == "fe":
-        opts = {"elements": 2 * model.elements}
-        if model.mode_choice == "given":
-            opts["modes"] = model.modes
-        else:
-            opts["modes"] = model.mode_choice
-        return make_model("fe", case, **opts)
-    return None
 
 
 FLUTTER_CONVERGED = 0.01  # relative change of a pair's threshold with the refined model
 
 
 def cmd_flutter(args):
-    from reduced_models.flutter import pair_flutter_boundary
-
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS)
+    model = _model(args, case, "flutter")
+    pair_flutter_boundary = models.spec_of(model).analysis("flutter")
     nus = parse_range(args.nu, "nu") if args.nu else np.linspace(case.nu_max / 20, case.nu_max, 20)
     if np.any(nus <= 0):
         raise InputError(f"--nu values must be > 0, got {args.nu!r}")
     r = pair_flutter_boundary(model, nus, gamma_max=args.gamma_max)
-    refined = _refined(args, case, model)
+    # the same model with more coordinates, to see which pairs' thresholds are converged
+    # (the rigid model has one pair and nothing to refine)
+    refined = model.refined() if hasattr(model, "refined") else None
     rr = None if refined is None else pair_flutter_boundary(refined, nus, gamma_max=args.gamma_max)
     pairs = r.to_dict()["pairs"]
     for row in pairs:
@@ -187,8 +157,9 @@ def cmd_flutter(args):
 
 
 def _simulate_multibody(args, model):
-    from multibody.simulate import check_run_length, default_settings, simulate
+    from multibody.simulate import check_run_length, default_settings
 
+    simulate = models.spec_of(model).analysis("simulate")
     if args.stations:
         raise InputError("--stations is not available for the Exudyn models "
                          "(outputs at Z = 0.5 and 1)")
@@ -196,7 +167,8 @@ def _simulate_multibody(args, model):
         raise InputError("--rtol applies to the reduced models; the Exudyn models take "
                          "--steps-per-rev")
     changes = _step_changes(args)
-    initial = np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)
+    initial = models.spec_of(model).start_state(model, *(
+        np.radians(args.initial_deg) if args.initial_deg is not None else (0.0, 0.0)))
     settings = default_settings(model, args.nu, **changes)
     # refuse a run of days (steps per revolution grow as 1 / nu) before building anything
     check_run_length(model, settings, args.revolutions,
@@ -206,24 +178,17 @@ def _simulate_multibody(args, model):
 
 
 def cmd_simulate(args):
-    from reduced_models.response import simulate
-
     case = _case(args)
-    model = _model(args, case, ("rigid-linear", "rigid-nonlinear", "rigid-exact", "flexible")
-                   + EXUDYN_MODELS)
-    if args.model in EXUDYN_MODELS:
+    model = _model(args, case, "simulate")
+    spec = models.spec_of(model)
+    if spec.multibody:
         _finish_simulate(args, case, _simulate_multibody(args, model))
         return
     _exudyn_only(args, "; the reduced models take --rtol")
-    x0 = np.zeros(2 * model.n_dof)
-    if args.initial_deg is not None:
-        g0, b0 = np.radians(args.initial_deg)
-        if args.model == "flexible":  # rigid-like start: first function in each plane
-            x0[0], x0[model.terms] = b0, -g0
-        elif args.model == "rigid-exact":  # joint angles of that bearing-end position
-            x0 = model.from_bearing_angles(g0, b0)
-        else:
-            x0[0], x0[1] = g0, b0
+    simulate = spec.analysis("simulate")
+    # the model's own start for the bearing-end angles (its registry row's mapping)
+    x0 = None if args.initial_deg is None else np.asarray(
+        spec.start_state(model, *np.radians(args.initial_deg)))
     stations = tuple(args.stations) if args.stations else (0.5, 1.0)
     r = simulate(model, args.nu, args.gamma, args.revolutions, x0,
                  rtol=1e-8 if args.rtol is None else args.rtol, stations=stations)
@@ -248,7 +213,7 @@ def _finish_simulate(args, case, r):
 
 
 def _exudyn_only(args, hint=""):
-    """Refuse the Exudyn models' step flags for a reduced model."""
+    """Refuse the multibody family's step flags for a reduced model."""
     for flag in ("steps_per_rev", "newton_atol"):
         if getattr(args, flag, None) is not None:
             raise InputError(f"--{flag.replace('_', '-')} applies to the Exudyn models, not "
@@ -261,11 +226,17 @@ def _step_changes(args) -> dict:
             if getattr(args, k, None) is not None}
 
 
+def _check_method(args, spec):
+    """Refuse a --method the model's Floquet analysis does not have (its row's ``methods``)."""
+    if args.method != "monodromy" and args.method not in spec.methods:
+        have = [s.name for s in models.MODELS.values() if args.method in s.methods]
+        raise InputError(f"--method {args.method} applies to {', '.join(have)}; "
+                         f"{spec.name}'s multipliers come from {spec.multipliers_from}")
+
+
 def _multibody_floquet_options(args):
-    """period_map options from the flags (the Exudyn models have one method: perturbed runs)."""
-    if args.method != "monodromy":
-        raise InputError(f"--method {args.method} applies to the reduced models; the Exudyn "
-                         "models' multipliers come from perturbed runs of one period")
+    """period_map options from the flags (the multibody models have one method: perturbed
+    runs)."""
     out = {"n_modes": args.modes} if getattr(args, "modes", None) is not None else {}
     if _step_changes(args):
         out["settings"] = _step_changes(args)
@@ -274,47 +245,39 @@ def _multibody_floquet_options(args):
 
 def cmd_floquet(args):
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS)
-    if args.model not in EXUDYN_MODELS:
-        _exudyn_only(args)
-    if args.model in EXUDYN_MODELS:
-        from multibody.floquet import period_map
-
-        r = period_map(model, args.nu, args.gamma, **_multibody_floquet_options(args))
-    elif args.model in ORBIT_MODELS:
-        from reduced_models.orbit import orbit_multipliers
-
-        if args.method != "monodromy":
-            raise InputError(f"--method {args.method} applies to the linear models; "
-                             f"{args.model}'s multipliers come from its period map about its "
-                             "steady motion (shooting)")
-        r = orbit_multipliers(model, args.nu, args.gamma)
+    model = _model(args, case, "floquet")
+    spec = models.spec_of(model)
+    _check_method(args, spec)
+    floquet = spec.analysis("floquet")
+    if spec.multibody:
+        r = floquet(model, args.nu, args.gamma, **_multibody_floquet_options(args))
     else:
-        from reduced_models.multipliers import multipliers
-
-        r = multipliers(model, args.nu, args.gamma,
-                        method="hill" if args.method == "hill" else "dop853")
+        _exudyn_only(args)
+        # monodromy: the fixed-step reference engine (eigenvectors name the modes)
+        options = {"method": "hill" if args.method == "hill" else "dop853"} if spec.methods else {}
+        r = floquet(model, args.nu, args.gamma, **options)
     d = r.to_dict()
-    # the rigid spans have no torque form; the beam's torque is the physics itself
-    form = None if args.model in ("rigid",) + ORBIT_MODELS + EXUDYN_MODELS else case.torque_form
+    # only a model reading the case's torque form has one (the rigid spans have none; the
+    # beam's torque is the physics itself)
+    form = case.torque_form if "torque_form" in spec.reads else None
     valid, valid_line = _validity(args, case, model, (
-        max(0, r.settings.get("n_modes", 6) // 2 - 1) if args.model == "exudyn-beam" else None))
+        max(0, r.settings.get("n_modes", 6) // 2 - 1) if spec.multibody else None))
     payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form,
                "idealization": case.idealization.as_dict(), "validity": valid}
     lines = [f"{case.name}, {args.model}, nu = {args.nu:g}, Gamma = {args.gamma:g} "
              f"({case.torque(args.gamma):.4g} N m): spectral radius {r.spectral_radius:.8f} "
              f"(error estimate {r.error_estimate:.1e})",
              f"  idealization: {case.idealization.describe()}", valid_line]
-    if args.model in ORBIT_MODELS:
+    if "orbit_deg" in r.settings:  # multipliers about a periodic steady motion
         st = r.settings
         lines.append(f"  steady motion: largest bearing-end angle {st['orbit_deg']:.4g} deg, "
                      f"period residual {st['periodicity']:.1e}, {st['newton_steps']} Newton steps")
-    if args.model in EXUDYN_MODELS:
+    if spec.multibody:
         st = r.settings
         lines.append(f"  {st['runs']} runs of one period, {st['steps_per_rev']} steps/rev, "
                      f"{st['n_modes']} lateral modes"
                      + (f", {100 * st['outside']:.2g} % of the motion outside them"
-                        if args.model == "exudyn-beam" else "")
+                        if "outside" in st else "")
                      + f"; steady motion {1e3 * st['orbit_m']:.3g} mm off the axis (modal "
                      f"displacement at 1/8 rev), period residual {st['periodicity']:.1e}; "
                      f"{st['wall_seconds']:.1f} s")
@@ -340,19 +303,18 @@ def _span(text, name):
 
 def cmd_zones(args):
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS + EXUDYN_MODELS)
-    if args.model not in EXUDYN_MODELS:
-        _exudyn_only(args)
+    model = _model(args, case, "zones")
+    spec = models.spec_of(model)
+    zones = spec.analysis("zones")
     lo, hi = _span(args.nu, "nu")
-    if args.model in EXUDYN_MODELS:
-        from multibody.floquet import zones
-
+    if spec.multibody:
+        _check_method(args, spec)
         z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 41,
                   **_multibody_floquet_options(args))
     else:
         from comparisons.paper import name_zones
-        from reduced_models.stability import zones
 
+        _exudyn_only(args)
         z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 2001, method=args.method)
         z.intervals = name_zones(case, z.intervals)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
@@ -364,13 +326,12 @@ def cmd_zones(args):
 
 
 def cmd_chart(args):
-    from reduced_models.stability import chart
-
     from ..paths import npz_bytes, write_outputs
     from ..plotting import figure_bytes
 
     case = _case(args)
-    model = _model(args, case, LINEAR_MODELS)
+    model = _model(args, case, "chart")
+    chart = models.spec_of(model).analysis("chart")
     nus, gammas = parse_range(args.nu, "nu"), parse_range(args.gamma, "gamma")
     if np.any(nus <= 0) or np.any(gammas < 0):
         raise InputError("--nu values must be > 0 and --gamma values >= 0")

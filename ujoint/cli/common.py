@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 
+from .. import models
 from ..cases import (
     JOINT_LIMIT_DEG,
     joint_angle_ok,
@@ -113,50 +114,51 @@ _IDEALIZATION_FLAGS = {"driver": "driver", "load_law": "load_law", "load_type": 
                        "torque_form": "torque_form", "material_damping": "material_damping_ratio"}
 
 
-from multibody.model import MODEL_NAMES as EXUDYN_MODELS  # noqa: E402 (cheap: no Exudyn yet)
-
-LINEAR_MODELS = ("rigid", "flexible", "fe")
-# non-linear reduced models whose multipliers come from their periodic steady motion
-ORBIT_MODELS = ("rigid-nonlinear", "rigid-exact")
+# case overrides that only some models read (their rows' ``reads``): elsewhere they would
+# do nothing. argparse dest -> case field
+_READ_FLAGS = {"torque_form": "torque_form", "material_damping": "material_damping_ratio"}
 
 
-# model flags and the models they apply to (anything else refuses them)
-_MODEL_FLAGS = {"elements": (EXUDYN_MODELS + ("fe",), "the Exudyn models and fe"),
-                "modes": (("fe", "exudyn-beam"), "fe and exudyn-beam (floquet, zones)"),
-                "terms": (("flexible",), "flexible (Galerkin terms per plane)"),
-                "end": (("fe", "exudyn-beam"), "fe and exudyn-beam"),
-                "beam_theory": (EXUDYN_MODELS, "the Exudyn models"),
-                # case overrides that only some models read: elsewhere they would do nothing
-                "torque_form": (("flexible",), "flexible (the span torque of eqs 23-24; the "
-                                "other shafts' torque follows from their own physics)"),
-                "material_damping": (("flexible", "fe", "exudyn-beam"),
-                                     "the flexible shafts (flexible, fe, exudyn-beam)")}
+def _takers(flag, command) -> list[str]:
+    """Names of the models (of ``command``'s analysis) that take ``flag``."""
+    return [s.name for s in models.MODELS.values() if s.supports(command) and _takes(s, flag, command)]
 
 
-def _model(args, case, allowed):
+def _takes(spec, flag, command) -> bool:
+    if flag in _READ_FLAGS:
+        return _READ_FLAGS[flag] in spec.reads
+    return flag in spec.flags or command in spec.analysis_flags.get(flag, ())
+
+
+def model_flags() -> set:
+    """Every model flag some row declares (the CLI refuses each where its model lacks it)."""
+    out = set(_READ_FLAGS)
+    for s in models.MODELS.values():
+        out |= set(s.flags) | set(s.analysis_flags)
+    return out
+
+
+def _model(args, case, analysis):
+    """The model of ``--model`` for ``analysis`` (the command), built through its registry
+    row; a flag the row does not take is refused with the models that do."""
+    allowed = models.names(analysis, aliases=True)
     if args.model not in allowed:
         raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
-    for flag, (models, where) in _MODEL_FLAGS.items():
-        if getattr(args, flag, None) is not None and args.model not in models:
-            raise InputError(f"--{flag.replace('_', '-')} applies to {where} only, "
-                             f"not --model {args.model}")
-    if isinstance(getattr(args, "modes", None), str) and args.model != "fe":
-        raise InputError(f"--modes {args.modes} applies to fe; exudyn-beam takes a number of "
-                         "lateral modes")
-    if (getattr(args, "modes", None) is not None and args.model == "exudyn-beam"
-            and args.command not in ("floquet", "zones")):
-        raise InputError(f"--modes applies to exudyn-beam in floquet and zones only (the "
-                         f"lateral modes of its period map), not in {args.command}")
-    if args.model in EXUDYN_MODELS:
-        from multibody import make_model as make_multibody
-
-        options = {k: getattr(args, k) for k in ("end", "beam_theory")
-                   if getattr(args, k, None) is not None}
-        return make_multibody(args.model, case, elements=args.elements, **options)
-    from reduced_models import make_model
-
-    if args.model == "fe":
-        options = {k: getattr(args, k) for k in ("elements", "modes", "end")
-                   if getattr(args, k, None) is not None}
-        return make_model("fe", case, **options)
-    return make_model(args.model, case, terms=3 if args.terms is None else args.terms)
+    spec = models.get(args.model)
+    for flag in sorted(model_flags()):
+        if getattr(args, flag, None) is None or _takes(spec, flag, analysis):
+            continue
+        name = f"--{flag.replace('_', '-')}"
+        own = spec.analysis_flags.get(flag)
+        if own:  # the row takes it, in other analyses
+            raise InputError(f"{name} applies to {spec.name} in {' and '.join(own)} only, "
+                             f"not in {analysis}")
+        raise InputError(f"{name} applies to {', '.join(_takers(flag, analysis)) or 'no model'} "
+                         f"only, not --model {args.model}")
+    if isinstance(getattr(args, "modes", None), str) and "modes" not in spec.flags:
+        raise InputError(f"--modes {args.modes} applies to "
+                         f"{', '.join(n for n in models.names() if 'modes' in models.get(n).flags)}; "
+                         f"{spec.name} takes a number of lateral modes")
+    options = {kw: getattr(args, dest) for dest, kw in spec.flags.items()
+               if getattr(args, dest, None) is not None}
+    return models.make(spec.name, case, **options)

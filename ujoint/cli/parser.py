@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .. import models
 from ..cases import (
     BEARING_LAWS,
     DRIVERS,
@@ -36,7 +37,6 @@ from .commands import (
     cmd_validate,
     cmd_zones,
 )
-from .common import EXUDYN_MODELS, LINEAR_MODELS, ORBIT_MODELS
 
 
 # ---------------------------------------------------------------------------------------
@@ -44,21 +44,27 @@ def build_parser():
     p = _Parser(prog="ujoint", description="Stability of a shaft driven through a universal joint.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    def common(sp, model_choices=None, default_model=None):
+    def takes(choices, flag):
+        return any(flag in s.flags or flag in s.analysis_flags
+                   for s in map(models.get, choices))
+
+    def common(sp, analysis=None, default_model=None):
+        # the models of the command's analysis, from the registry (aliases too)
+        model_choices = models.names(analysis, aliases=True) if analysis else None
         sp.add_argument("--case", default="lab", help="built-in name (lab, automotive) or TOML path")
         sp.add_argument("--json", action="store_true", help="print one JSON document")
         if model_choices:
             sp.add_argument("--model", default=default_model, help=" | ".join(model_choices))
             sp.add_argument("--terms", type=_terms, default=None,
                             help="flexible: Galerkin terms per plane (default 3)")
-            if "fe" in model_choices:
+            if takes(model_choices, "modes"):
                 sp.add_argument("--modes", type=_modes, default=None,
                                 help="fe: keep the m lowest at-rest modes, 'converged' (the "
                                      "default: those that move by under 0.1 %% when the mesh is "
                                      "doubled) or 'all' (every nodal dof);"
                                      " exudyn-beam (floquet, zones): lateral modes of the "
                                      "period map (default 6)")
-            if set(model_choices) & set(EXUDYN_MODELS + ("fe",)):
+            if takes(model_choices, "elements"):
                 sp.add_argument("--elements", type=_elements, default=None,
                                 help="beam elements of exudyn-beam (even; default 32) or fe "
                                      "(default 16)")
@@ -121,12 +127,12 @@ def build_parser():
     sp.set_defaults(func=cmd_cases)
 
     sp = sub.add_parser("frequencies", help="natural frequencies at Gamma = 0")
-    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "rigid")
+    common(sp, "frequencies", models.RIGID_ALIAS)
     sp.add_argument("--nu", type=_non_negative("nu"), default=0.0)
     sp.set_defaults(func=cmd_frequencies)
 
     sp = sub.add_parser("flutter", help="flutter boundary Gamma_f(nu), eqs 35-37")
-    common(sp, LINEAR_MODELS, "rigid")
+    common(sp, "flutter", models.RIGID_ALIAS)
     sp.add_argument("--nu", metavar="A:B:N")
     sp.add_argument("--gamma-max", type=_positive("gamma-max"), default=1.0)
     sp.add_argument("--out", help="directory for flutter.npz and flutter.png")
@@ -134,7 +140,7 @@ def build_parser():
     sp.set_defaults(func=cmd_flutter)
 
     sp = sub.add_parser("simulate", help="direct integration (free and forced response)")
-    common(sp, ("rigid-linear", "rigid-nonlinear", "flexible") + EXUDYN_MODELS, "rigid-linear")
+    common(sp, "simulate", models.RIGID_LINEAR)
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--revolutions", type=_positive("revolutions"), required=True)
@@ -154,7 +160,7 @@ def build_parser():
 
     sp = sub.add_parser("floquet", help="every Floquet multiplier of one point, with its "
                         "growth and at-rest mode")
-    common(sp, LINEAR_MODELS + ORBIT_MODELS + EXUDYN_MODELS, "flexible")
+    common(sp, "floquet", models.FLEXIBLE)
     sp.add_argument("--nu", type=_positive("nu"), required=True)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     method_flag(sp, ("monodromy", "hill"), "monodromy matrix (the fixed-step reference "
@@ -165,7 +171,7 @@ def build_parser():
     sp.set_defaults(func=cmd_floquet)
 
     sp = sub.add_parser("zones", help="unstable intervals in nu at one Gamma (monodromy)")
-    common(sp, LINEAR_MODELS + EXUDYN_MODELS, "rigid")
+    common(sp, "zones", models.RIGID_ALIAS)
     sp.add_argument("--gamma", type=_non_negative("gamma"), required=True)
     sp.add_argument("--nu", metavar="A:B", required=True)
     sp.add_argument("--scan", type=_scan, default=None, help="scan points before root "
@@ -177,7 +183,7 @@ def build_parser():
     sp.set_defaults(func=cmd_zones)
 
     sp = sub.add_parser("chart", help="stability chart over (nu, Gamma) (monodromy)")
-    common(sp, LINEAR_MODELS, "rigid")
+    common(sp, "chart", models.RIGID_ALIAS)
     sp.add_argument("--nu", metavar="A:B:N", required=True)
     sp.add_argument("--gamma", metavar="A:B:N", required=True)
     sp.add_argument("--out", required=True)
