@@ -96,7 +96,7 @@ def reduced_growth(case, equivalent, gamma):
     shift = 1 if equivalent["end"] == "pinned" else 0  # FE pair p = beam order p + shift
     out = {}
     for p in range(FE_MODES // 2):
-        out[p + shift] = max(r.of_mode(2 * p), r.of_mode(2 * p + 1))
+        out[p + shift] = r.of_pair(p)
     return out
 
 

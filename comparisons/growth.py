@@ -27,10 +27,10 @@ RIGID_LIKE = ("U@1", "V@1")
 
 @dataclass
 class MeasuredGrowth:
-    spectral_radius: float
-    growth_per_revolution: float
+    spectral_radius: float | None  # None: no rate was measured (``note`` says why)
+    growth_per_revolution: float | None
     periods: int
-    residual: float  # relative least-squares residual of the fitted map
+    residual: float | None  # relative least-squares residual of the fitted map
     note: str = ""  # why no rate was measured (e.g. the run left the model's bounds)
 
 

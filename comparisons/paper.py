@@ -65,8 +65,8 @@ def name_zones(case: Case, intervals: list) -> list:
     out = []
     for iv in intervals:
         name = interval_name(case, iv)
-        out.append({**iv, "paper_name": name,
-                    "label": f"{name}: {iv['label']}" if name else iv["label"]})
+        out.append(iv.replace(paper_name=name,
+                              label=f"{name}: {iv.label}" if name else iv.label))
     return out
 
 

@@ -141,7 +141,8 @@ def assert_growth(case, nu: float, gamma: float, model: str = models.EXUDYN_RIGI
     if not fit.passed:
         warnings.warn(MeasurementWarning(
             f"measurement failure of the fit: {model}'s time response fitted "
-            f"{g.growth_per_revolution:.4g} per revolution, its own multipliers {own:.4g} "
+            f"{'no rate' if g.growth_per_revolution is None else f'{g.growth_per_revolution:.4g}'}"
+            f" per revolution ({g.note or 'fitted'}), its own multipliers {own:.4g} "
             f"(tolerance {fit.tolerance:.2g}); the multipliers are the model's value"), stacklevel=2)
     _fail_unless([v], f"growth on {case.name}")
     return v

@@ -57,6 +57,7 @@ from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
 from ujoint.results import MultiplierResult, ZonesResult
+from ujoint.rows import ZoneInterval
 
 from . import integrator
 from .frequencies import at_rest_eigen
@@ -493,10 +494,11 @@ def zones(model: ExudynModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         centre = period_map(model, 0.5 * (lo + hi), gamma, **options)
         k = int(centre.mode_index[0])
         kind = centre.settings["mode_kind"][k]
-        intervals.append({"nu_lo": lo, "nu_hi": hi, "open_lo": open_lo, "open_hi": open_hi,
-                          "width_rpm": float(model.case.rpm(hi - lo)),
-                          "label": f"mode nu_n = {centre.mode_nu_n[0]:.4g} ({kind})",
-                          "growth_per_revolution": float(centre.growth_per_revolution[0])})
+        intervals.append(ZoneInterval(
+            nu_lo=lo, nu_hi=hi, open_lo=open_lo, open_hi=open_hi,
+            width_rpm=float(model.case.rpm(hi - lo)),
+            label=f"mode nu_n = {centre.mode_nu_n[0]:.4g} ({kind})",
+            growth_per_revolution=float(centre.growth_per_revolution[0])))
     return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
                        nu_range=(float(nu_lo), float(nu_hi)),
                        scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)

@@ -26,6 +26,7 @@ from ujoint import sweep
 from ujoint.cases import check_nu
 from ujoint.errors import InputError
 from ujoint.results import Result
+from ujoint.rows import PairThreshold, value
 
 from .frequencies import _first_order, dominant_modes, lateral_pairs, modes_at_rest
 from .system import LinearModel
@@ -248,16 +249,18 @@ class PairFlutterResult(Result):
         return {"gamma": float(t[p]), "pair": p, "nu": float(self.where()[p]),
                 "nu_n": [float(x) for x in self.pair_nu_n[p] if np.isfinite(x)]}
 
-    def _view(self):
-        def num(x):
-            return float(x) if np.isfinite(x) else None
+    def pair_thresholds(self) -> list:
+        """One :class:`ujoint.rows.PairThreshold` per pair."""
+        return [PairThreshold(pair=p, nu_n=tuple(value(x) for x in self.pair_nu_n[p]),
+                              threshold=value(t), at_nu=value(w))
+                for p, (t, w) in enumerate(zip(self.threshold(), self.where()))]
 
+    def _view(self):
+        num = value
         return {"case": self.case, "model": self.model, "nu": [float(x) for x in self.nu],
                 "pair_nu_n": self.pair_nu_n.tolist(),  # null: no second mode in the pair
                 "gamma_f": [[num(g) for g in row] for row in self.gamma_f],
-                "pairs": [{"pair": p, "nu_n": [num(x) for x in self.pair_nu_n[p]],
-                           "threshold": num(t), "at_nu": num(w)}
-                          for p, (t, w) in enumerate(zip(self.threshold(), self.where()))],
+                "pairs": [p.as_dict() for p in self.pair_thresholds()],
                 "onset": self.onset(), "limit": num(self.limit)}
 
     def plot(self, ax=None):

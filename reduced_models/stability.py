@@ -34,6 +34,8 @@ from ujoint.cases import check_nu
 from ujoint.config import check_memory
 from ujoint.errors import InputError, SolverError
 from ujoint.results import Result, ZonesResult  # noqa: F401  (ZonesResult re-exported)
+from ujoint.rows import ZoneInterval
+from ujoint.rows import as_tuple as _tuple
 
 from .floquet import FloquetResult, HillSystem, monodromy
 from .flutter import growth_margin
@@ -373,15 +375,12 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         lo = nu_lo if a == 0 else edge(nus[a - 1], nus[a])
         hi = nu_hi if b == len(nus) else edge(nus[b - 1], nus[b])
         info = label_interval(model, lo, hi, gamma)
-        intervals.append({
-            "label": info["label"], "kind": info["kind"], "modes": info["modes"],
-            "order": info["order"], "coincident": info["coincident"],
-            "nu_lo": float(lo), "nu_hi": float(hi),
-            "width_rpm": float(model.case.rpm(hi - lo)),
-            "emanation_nu": info["emanation_nu"],
-            "crossing": multiplier_type(0.5 * (lo + hi)),
-            "open_lo": bool(a == 0), "open_hi": bool(b == len(nus)),
-        })
+        intervals.append(ZoneInterval(
+            label=info["label"], kind=info["kind"], modes=_tuple(info["modes"]),
+            order=info["order"], coincident=_tuple(info["coincident"]),
+            nu_lo=float(lo), nu_hi=float(hi), width_rpm=float(model.case.rpm(hi - lo)),
+            emanation_nu=info["emanation_nu"], crossing=multiplier_type(0.5 * (lo + hi)),
+            open_lo=bool(a == 0), open_hi=bool(b == len(nus))))
     return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
                        nu_range=(float(nu_lo), float(nu_hi)),
                        scan_step=float(nus[1] - nus[0]), intervals=intervals)

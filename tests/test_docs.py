@@ -43,3 +43,64 @@ def test_nothing_refers_outside_the_repository():
 def test_the_outside_reference_check_can_fail(tmp_path):
     (tmp_path / "m.py").write_text("# see notes.md item 3\nx = 1  # issue 14\n")
     assert len(_outside_references(tmp_path)) == 2
+
+
+# ---- every number of the README is pinned, or is not a result -------------------------------
+# (pattern, why): numbers of the README that no model computes
+NOT_RESULTS = [
+    (r"Vib\. 222\(1\), 19-47 \(1999\)", "the paper's citation"),
+    (r"\beqs? \d+(-\d+)?('s)?( and \d+)?", "the paper's equation numbers"),
+    (r"\bFig \d+|\bsection \d+", "the paper's figures and sections"),
+    (r"exits 0", "an exit status"),
+    (r"Omega0\^2", "a formula"),
+    (r"about \d+(-\d+)? minutes( on 2 cores)?", "the test suite's wall time, measured by hand"),
+]
+NUMBER = r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
+
+
+def unpinned_numbers(text: str, pinned: list) -> list:
+    """The numbers of a README ``text`` that are neither in a ``pinned`` printed text nor
+    matched by :data:`NOT_RESULTS`. Code is input (its numbers are arguments), except the
+    comments that state what a line prints."""
+    import re
+
+    prose, code = [], False
+    for line in text.splitlines():
+        if line.startswith("```"):
+            code = not code
+        elif not code:
+            prose.append(line)
+        elif "#" in line:
+            prose.append("#" + line.split("#", 1)[1])
+    rest = "\n".join(prose)
+    for p in sorted(pinned, key=len, reverse=True):
+        rest = rest.replace(p, " ")
+    for pattern, _ in NOT_RESULTS:
+        rest = re.sub(pattern, " ", rest)
+    return re.findall(NUMBER, rest)
+
+
+def _readme_pins():
+    import json
+
+    golden = json.loads((ROOT / "tests" / "golden" / "headline.json").read_text())
+    return [g["printed"] for g in golden.values() if g["file"] == "README.md"]
+
+
+def test_every_number_of_the_readme_is_pinned():
+    """A number in the README is a result pinned in the golden file (recomputed by
+    tests/test_golden.py, which also checks the README still prints it), or one of
+    NOT_RESULTS; a new or edited number fails here."""
+    assert unpinned_numbers((ROOT / "README.md").read_text(), _readme_pins()) == []
+
+
+def test_the_readme_number_check_can_fail():
+    text = (ROOT / "README.md").read_text()
+    pins = _readme_pins()
+    assert unpinned_numbers(text + "\nThe zone is 3.2 % wider.\n", pins) == ["3.2"]
+    import re
+
+    pin = next(p for p in pins if re.search(r"\d\.\d", p))
+    i = max(m.start() for m in re.finditer(r"\d", pin))  # its last digit, one up
+    edited = text.replace(pin, pin[:i] + str((int(pin[i]) + 1) % 10) + pin[i + 1:])
+    assert unpinned_numbers(edited, pins), "an edited pinned number must show"

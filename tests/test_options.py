@@ -49,6 +49,7 @@ def _calls():
     from reduced_models.multipliers import multipliers
     from ujoint import config, models
     from ujoint.cases import load_case
+    from ujoint.rows import ZoneInterval
 
     lab = load_case("lab")
 
@@ -79,6 +80,8 @@ def _calls():
             lambda: rm_make("rigid-linear", lab, speed_ration="exact"),
         "multibody.make_model": lambda: mb_make("exudyn-rigid", lab, ramp_revolution=0.1),
         "ujoint.models.make": lambda: models.make("flexible", lab, term=4),
+        "ujoint.rows.Row.replace":
+            lambda: ZoneInterval(nu_lo=0.1, nu_hi=0.2, width_rpm=1.0, label="x").replace(lable="y"),
         "multibody.simulate.default_settings":
             lambda: default_settings(exudyn(), 0.06, steps_per_revs=64),
         "multibody.floquet.period_maps":
@@ -124,7 +127,8 @@ def test_a_misspelled_option_is_refused(name):
     assert any(f"'{w}'" in msg for w in ("h_omgea", "n_chek", "liouvile_tol", "max_step",
                                          "speed_ration", "ramp_revolution", "steps_per_revs",
                                          "perturbaton", "wokers", "alpha", "load_lw", "unt",
-                                         "beside_", "count", "failur", "unitt", "term")), msg
+                                         "beside_", "count", "failur", "unitt", "term",
+                                         "lable")), msg
 
 
 def test_the_suggestion_and_the_list():

@@ -57,7 +57,7 @@ def test_lab_zones_are_the_papers_four(lab_zones_rigid, lab):
 def test_paper_names_only_for_a_case_that_declares_it(lab_zones_rigid, lab):
     """The analysis knows no Roman numerals; a copy of the laboratory shaft that keeps the
     name "laboratory" but does not declare ``reference`` gets none."""
-    assert all("paper_name" not in iv for iv in lab_zones_rigid.intervals)
+    assert all(iv.paper_name is None for iv in lab_zones_rigid.intervals)
     assert not any(iv["label"].startswith(("I", "V")) for iv in lab_zones_rigid.intervals)
     copy = lab.replace(reference=None)
     assert copy.name == "laboratory"

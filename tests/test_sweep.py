@@ -321,3 +321,24 @@ def test_progress_lines_in_a_log():
     assert len(got) == 1 and got[0].startswith("zones lab: 10/40 chunk (25 %)") and "left" in got[0]
     lines.update(1)
     assert len(got) == 1  # at most one line per period
+
+
+def test_the_cache_key_follows_every_module_of_the_packages(tmp_path):
+    """An edit in a subpackage (comparisons/checks, ujoint/cli) or a built-in case file
+    changes the code version, as an edit at the top does; a file outside the packages not."""
+    from ujoint.cache import PACKAGES, source_hash
+
+    for pkg in PACKAGES:
+        (tmp_path / pkg / "sub").mkdir(parents=True)
+        (tmp_path / pkg / "top.py").write_text("x = 1\n")
+        (tmp_path / pkg / "sub" / "deep.py").write_text("y = 1\n")
+    (tmp_path / "ujoint" / "data.toml").write_text("a = 1\n")
+    before = source_hash(tmp_path)
+    seen = {before}
+    for path, text in (("comparisons/sub/deep.py", "y = 2\n"), ("ujoint/data.toml", "a = 2\n"),
+                       ("multibody/top.py", "x = 2\n")):
+        (tmp_path / path).write_text(text)
+        seen.add(source_hash(tmp_path))
+    assert len(seen) == 4
+    (tmp_path / "notes.py").write_text("z = 1\n")
+    assert source_hash(tmp_path) in seen

@@ -77,13 +77,12 @@ def test_bending_pair_growth_both_forms(lab):
     paper = multipliers(FlexibleLinear(case.with_idealization(torque_form="paper", load="follower"), 3), 0.003, 0.0008,
                         liouville_tol=None)
     # at-rest modes 0.0665, 0.1195 (bearing), 1.5640, 1.5683 (first bending pair), ...
-    g_cons = max(cons.of_mode(2), cons.of_mode(3))
-    g_paper = max(paper.of_mode(2), paper.of_mode(3))
+    g_cons, g_paper = cons.of_pair(1), paper.of_pair(1)  # modes 2 and 3
     assert g_cons == pytest.approx(1.188, rel=0.01)
     assert g_paper == pytest.approx(0.0069, rel=0.02)  # the paper's sign: 0.007
     undamped = _straight(lab.replace(cx=0.0, cy=0.0))
     p0 = multipliers(FlexibleLinear(undamped.with_idealization(torque_form="paper", load="follower"), 3), 0.02, 0.0008)
-    assert max(p0.of_mode(2), p0.of_mode(3)) == pytest.approx(0.006, rel=0.15)  # README value
+    assert p0.of_pair(1) == pytest.approx(0.006, rel=0.15)  # README value
 
 
 @pytest.mark.parametrize("load,share", [("follower", 1.0), ("semitangential", 0.5), ("axial", 0.0)])
@@ -221,8 +220,7 @@ def test_galerkin_and_finite_elements_agree_pair_by_pair(case_name, load, zeta_m
     rg = multipliers(FlexibleLinear(case, 4), 0.02, gamma, liouville_tol=tol)
     rf = multipliers(make_model("fe", case, elements=16, modes=8), 0.02, gamma, liouville_tol=tol)
     for pair in (0, 1):
-        a = max(rg.of_mode(2 * pair), rg.of_mode(2 * pair + 1))
-        b = max(rf.of_mode(2 * pair), rf.of_mode(2 * pair + 1))
+        a, b = rg.of_pair(pair), rf.of_pair(pair)
         assert abs(a - b) <= 0.01 * max(abs(a), abs(b)), (pair, a, b)
 
 

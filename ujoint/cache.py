@@ -67,13 +67,22 @@ def code_version() -> str:
     """Package version plus a hash of the source of every package of the project."""
     from . import __version__
 
-    h = hashlib.sha256(__version__.encode())
-    root = Path(__file__).resolve().parent.parent
-    for pkg in ("ujoint", "reduced_models", "multibody", "comparisons"):
-        for f in sorted((root / pkg).glob("*.py")):
-            h.update(f.name.encode())
+    return f"{__version__}+{source_hash(Path(__file__).resolve().parent.parent, __version__)}"
+
+
+PACKAGES = ("ujoint", "reduced_models", "multibody", "comparisons")
+
+
+def source_hash(root: Path, salt: str = "") -> str:
+    """Hash of every module of the project's packages under ``root``, subpackages too
+    (comparisons/checks, ujoint/cli), and of the built-in cases: an edit anywhere
+    invalidates the cache."""
+    h = hashlib.sha256(salt.encode())
+    for pkg in PACKAGES:
+        for f in sorted(list((root / pkg).rglob("*.py")) + list((root / pkg).rglob("*.toml"))):
+            h.update(f.relative_to(root).as_posix().encode())
             h.update(f.read_bytes())
-    return f"{__version__}+{h.hexdigest()[:16]}"
+    return h.hexdigest()[:16]
 
 
 def fingerprint(obj):

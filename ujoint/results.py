@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
+from .rows import NO_VALUE, Row, ZoneInterval
 from .units import display_unit
 
 # ---------------------------------------------------------------------------------------
@@ -276,6 +277,8 @@ def _encode(x, path, sink, key, lossless=True, fallback=None):
         else:
             body["data"] = _floats(flat) if x.dtype.kind == "f" else flat.tolist()
         return {"__ndarray__": body}
+    if isinstance(x, Row):  # a typed row: its fields (its result rebuilds it on load)
+        return _encode(x.as_dict(), path, sink, key, lossless, fallback)
     if isinstance(x, tuple) and lossless:
         return {"__tuple__": [go(v, str(i)) for i, v in enumerate(x)]}
     if isinstance(x, (list, tuple)):
@@ -518,24 +521,28 @@ class MultiplierResult(Result):
     def spectral_radius(self) -> float:
         return float(abs(self.multipliers[0]))
 
-    def of_mode(self, index: int, per: str = "second") -> float:
+    def of_mode(self, index: int, per: str = "second") -> float | None:
         """Largest growth per second (``per="revolution"``: per revolution) among the
-        multipliers dominated by at-rest mode ``index`` (-inf if none is)."""
+        multipliers dominated by at-rest mode ``index`` (None, the one "no value" of
+        :mod:`ujoint.rows`, if none is)."""
         if per not in ("second", "revolution"):
             raise InputError(f"per must be 'second' or 'revolution', got {per!r}")
         growth = self.growth_per_second if per == "second" else self.growth_per_revolution
         sel = np.asarray(self.mode_index) == index
-        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else -math.inf
+        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else NO_VALUE
 
-    def of_pair(self, pair: int, per: str = "second") -> float:
+    def of_pair(self, pair: int, per: str = "second") -> float | None:
         """Largest growth per second (or per revolution) of lateral mode pair ``pair``: the
         x- and y-plane modes of one order, ascending (at-rest modes 2 pair and 2 pair + 1
-        when every mode is lateral; ``mode_pair`` where torsional modes are among them)."""
+        when every mode is lateral; ``mode_pair`` where torsional modes are among them);
+        None if no multiplier belongs to the pair."""
         if self.mode_pair is None:
-            return max(self.of_mode(2 * pair, per), self.of_mode(2 * pair + 1, per))
+            g = [x for x in (self.of_mode(2 * pair, per), self.of_mode(2 * pair + 1, per))
+                 if x is not None]
+            return max(g) if g else NO_VALUE
         growth = self.growth_per_second if per == "second" else self.growth_per_revolution
         sel = np.asarray(self.mode_pair) == pair
-        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else -math.inf
+        return float(np.max(np.asarray(growth)[sel])) if np.any(sel) else NO_VALUE
 
     def plot(self, ax=None):
         from .plotting import plot_multipliers
@@ -565,9 +572,8 @@ class MultiplierResult(Result):
 
 @dataclass
 class ZonesResult(Result):
-    """Unstable intervals in ``nu_range`` at one ``gamma`` (dicts: ``nu_lo``, ``nu_hi``,
-    ``label``, ...; see :func:`reduced_models.stability.zones` and
-    :func:`multibody.floquet.zones`)."""
+    """Unstable intervals in ``nu_range`` at one ``gamma`` (:class:`ujoint.rows.ZoneInterval`
+    rows; see :func:`reduced_models.stability.zones` and :func:`multibody.floquet.zones`)."""
 
     case: str
     model: str
@@ -576,10 +582,14 @@ class ZonesResult(Result):
     scan_step: float
     intervals: list
 
+    def __post_init__(self):
+        self.intervals = [ZoneInterval.from_mapping(iv, f"intervals[{i}]")
+                          for i, iv in enumerate(self.intervals)]
+
     def _view(self):
         return {"case": self.case, "model": self.model, "gamma": self.gamma,
                 "nu_range": list(self.nu_range), "scan_step": self.scan_step,
-                "intervals": self.intervals}
+                "intervals": [iv.as_dict() for iv in self.intervals]}
 
     def plot(self, ax=None):
         from .plotting import plot_zones

@@ -53,7 +53,7 @@ def growth_verdict(metric, measured, floquet_rate, rtol, failure=None,
 def growth_of(r, names=("U@1", "V@1"), start_rev=3.0):
     """(response or None, measured growth) of a finished run."""
     if isinstance(r, Failed):  # grew out of the model's sanity bounds: report, go on
-        return None, MeasuredGrowth(math.nan, math.nan, 0, math.nan, note=r.message)
+        return None, MeasuredGrowth(None, None, 0, None, note=r.message)
     return r, measured_growth(r, names, start_rev=start_rev)
 
 # per revolution, multibody multipliers against Floquet
@@ -64,8 +64,7 @@ def mode_growth(result, mode: int) -> float:
     """Largest growth per revolution among the multipliers of ``result`` (a
     :class:`ujoint.results.MultiplierResult`, any model) dominated by at-rest mode ``mode``
     (0-based, ascending nu_n); None when no multiplier is."""
-    g = result.of_mode(mode, per="revolution")
-    return None if g == -math.inf else g
+    return result.of_mode(mode, per="revolution")
 
 
 def ranked_growth(result, rank: int):

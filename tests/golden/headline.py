@@ -11,11 +11,13 @@ headline number cannot move without the file, and no page can drift from the fil
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from comparisons import points
 from comparisons.paper import name_zones
+from comparisons.safety import box_safety
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
 from reduced_models.fe import FiniteElementShaft
 from reduced_models.flutter import follower_flutter_limit, pair_flutter_gamma
@@ -25,6 +27,7 @@ from reduced_models.multipliers import multipliers
 from reduced_models.orbit import orbit_multipliers
 from reduced_models.response import simulate
 from reduced_models.stability import floquet, zones
+from reduced_models.validity import rigid_mismatch
 from ujoint.cases import load_case
 
 
@@ -34,6 +37,7 @@ def _pct(ours, paper):
 
 RESULTS, TORQUE, VALIDATE = "docs/results.md", "docs/torque.md", "docs/validate.md"
 IDEAL, FLUTTER, README = "docs/idealization.md", "docs/flutter.md", "README.md"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def compute() -> dict:
@@ -42,6 +46,8 @@ def compute() -> dict:
 
 
 def _file(key: str) -> str:
+    if key.startswith("readme "):
+        return README
     if key.startswith(("lab exact", "lab tilt-spin")):
         return IDEAL
     if key.startswith(("lab flutter", "lab material")):
@@ -93,11 +99,25 @@ def _numbers() -> dict:
         c = lab.with_idealization(bearing=bearing, load_law=law)
         g = float(orbit_multipliers(RigidExactHooke(c), 0.066938, 0.0008).growth_per_revolution[0])
         out[f"lab exact zone I {bearing} {law}"] = (g, f"| {g:.6f} ")
+        if law == "driving-torque":  # the paper's law: the README's headline and example
+            out["readme lab exact zone I"] = (g, f"zone I grows {g:.6f} per revolution")
+            out["readme example zone I"] = (g, f"# {g:.4f}")
     # flutter pair by pair: the closed-form limit and the onset with N = 8 at nu = 0.08
     lim = follower_flutter_limit(lab)
     out["lab flutter limit"] = (lim, f"{lim:.4g}")
     g8 = float(pair_flutter_gamma(FlexibleLinear(lab, 8), 0.08, gamma_max=0.01).min())
     out["lab flutter onset N=8 nu=0.08"] = (g8, f"{g8:.4g}")
+    out["readme lab flutter limit"] = (lim, f"{lim:.4g} for the laboratory")
+    out["readme example flutter limit"] = (lim, f"# {lim:.4g}")
+    out["readme lab flutter onset N=8"] = (g8, f"({g8:.4g} at N = 8, nu = 0.08)")
+    # validity of the rigid model: its bearing frequencies against the flexible shaft's
+    d_lab = rigid_mismatch(lab)
+    d_tube = rigid_mismatch(load_case(str(EXAMPLES / "tube.toml")))
+    out["readme lab rigid mismatch"] = (d_lab, f"laboratory {100 * d_lab:.2g} % off")
+    out["readme tube rigid mismatch"] = (d_tube, f"example {100 * d_tube:.2g} %: not valid")
+    # the report's safety summary: the worst growth in the laboratory's practical box
+    w = box_safety(lab)["worst"]["growth_per_revolution"]
+    out["readme lab box worst growth"] = (w, f"{w:+.2f} per revolution")
     # material damping 0.5 %: the first pair just below the first bending critical speed
     cm = lab.replace(material_damping_ratio=0.005)
     crit = float(natural_frequencies(FlexibleLinear(cm, 4)).nu_n[2])

@@ -68,7 +68,7 @@ def cmd_flutter(args):
     # (the rigid model has one pair and nothing to refine)
     refined = model.refined() if hasattr(model, "refined") else None
     rr = None if refined is None else pair_flutter_boundary(refined, nus, gamma_max=args.gamma_max)
-    pairs = r.to_dict()["pairs"]
+    pairs = [{**p, "nu_n": list(p.nu_n)} for p in r.pair_thresholds()]
     for row in pairs:
         p, t = row["pair"], row["threshold"]
         if rr is None:
