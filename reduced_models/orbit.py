@@ -46,16 +46,43 @@ def _batched_map(model, nu, gamma, rtol, where, steps=None):
         return model.half_turn_map(nu, gamma, steps)
     f = model.rhs(nu, gamma)
 
-    def P(X):
+    def one_by_one(X):
         out = []
-        for x in np.atleast_2d(X):
+        for x in X:
             sol = solve_ivp(f, (0.0, math.pi), x, method="DOP853", rtol=rtol, atol=1e-14)
             if not sol.success:
                 raise SolverError(f"{where}: one-period integration failed: {sol.message}")
             out.append(sol.y[:, -1])
         return np.array(out)
 
+    def P(X):
+        # every row in one integration where the right-hand side is elementwise in the state
+        # (takes the columns of a (2n, m) array; checked on the rows themselves): the rows
+        # share the steps, which also makes the central differences of the Jacobian smooth
+        X = np.atleast_2d(X)
+        shape = X.T.shape
+        if len(X) > 1 and not _columnwise(f, X):
+            return one_by_one(X)
+
+        def g(tau, y):
+            return np.asarray(f(tau, y.reshape(shape))).ravel()
+
+        sol = solve_ivp(g, (0.0, math.pi), X.T.ravel(), method="DOP853", rtol=rtol, atol=1e-14)
+        if not sol.success:
+            raise SolverError(f"{where}: one-period integration failed: {sol.message}")
+        return sol.y[:, -1].reshape(shape).T
+
     return P
+
+
+def _columnwise(f, X) -> bool:
+    """Whether ``f(tau, Y)`` on a (2n, m) array gives each column's right-hand side."""
+    try:
+        Y = np.asarray(f(0.1, X.T))
+    except Exception:  # noqa: BLE001  (a right-hand side written for one state)
+        return False
+    cols = np.array([np.asarray(f(0.1, x)) for x in X[:2]]).T
+    return Y.shape == X.T.shape and np.allclose(Y[:, :2], cols, rtol=1e-12, atol=1e-300)
 
 
 def _map_and_jacobian(P, x, h):

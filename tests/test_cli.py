@@ -245,7 +245,7 @@ def test_cli_choices_are_the_registry_and_packages_own():
             continue
         seen.add(command)
         assert action.help == " | ".join(models.names(command, aliases=True)), command
-    assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart"}
+    assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart", "continue"}
 
 
 def test_a_diverging_solve_is_one_line_without_warnings():

@@ -38,16 +38,19 @@ def _with_var_keyword():
 
 def _calls():
     """name -> a call with one misspelled option (each the nearest real one, one typo off)."""
+    import numpy as np
+
     from comparisons import section6
     from comparisons import verdicts as V
     from multibody import floquet as mbf
     from multibody import make_model as mb_make
     from multibody.simulate import default_settings
-    from reduced_models import RigidLinear
+    from reduced_models import RigidLinear, steady
     from reduced_models import make_model as rm_make
     from reduced_models import stability as st
     from reduced_models.multipliers import multipliers
     from ujoint import config, models
+    from ujoint import continuation as cont
     from ujoint.cases import load_case
     from ujoint.rows import ZoneInterval
 
@@ -80,6 +83,11 @@ def _calls():
             lambda: rm_make("rigid-linear", lab, speed_ration="exact"),
         "multibody.make_model": lambda: mb_make("exudyn-rigid", lab, ramp_revolution=0.1),
         "ujoint.models.make": lambda: models.make("flexible", lab, term=4),
+        "ujoint.continuation.switch_branch": lambda: cont.switch_branch(
+            cont.MapProblem(lambda X, p: -X, 1), cont.Point(0.0, np.zeros(1), np.array([-1.0]),
+                                                             np.zeros(2)), 1.0, max_point=3),
+        "reduced_models.steady.doubled_branch": lambda: steady.doubled_branch(
+            rigid(), None, 0, 1.0, max_point=3),
         "ujoint.rows.Row.replace":
             lambda: ZoneInterval(nu_lo=0.1, nu_hi=0.2, width_rpm=1.0, label="x").replace(lable="y"),
         "multibody.simulate.default_settings":
@@ -128,7 +136,7 @@ def test_a_misspelled_option_is_refused(name):
                                          "speed_ration", "ramp_revolution", "steps_per_revs",
                                          "perturbaton", "wokers", "alpha", "load_lw", "unt",
                                          "beside_", "count", "failur", "unitt", "term",
-                                         "lable")), msg
+                                         "lable", "max_point")), msg
 
 
 def test_the_suggestion_and_the_list():

@@ -53,7 +53,7 @@ from .errors import InputError
 REDUCED, MULTIBODY = "reduced", "multibody"
 FAMILIES = (REDUCED, MULTIBODY)
 # the analyses a row may declare (the CLI command of each has the same name)
-ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate")
+ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue")
 
 # ---- the names (the one place each is spelled) ------------------------------------------
 RIGID_LINEAR = "rigid-linear"
@@ -219,14 +219,15 @@ def make(name: str, case, family: str | None = None, **options):
 
 
 # ---- the rows ---------------------------------------------------------------------------
+_BRANCH = "reduced_models.steady:branch"
 _LINEAR = {"frequencies": "reduced_models.frequencies:natural_frequencies",
            "floquet": "reduced_models.multipliers:multipliers",
            "zones": "reduced_models.stability:zones",
            "chart": "reduced_models.stability:chart",
            "flutter": "reduced_models.flutter:pair_flutter_boundary",
-           "simulate": "reduced_models.response:simulate"}
+           "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
 _ORBIT = {"floquet": "reduced_models.orbit:orbit_multipliers",
-          "simulate": "reduced_models.response:simulate"}
+          "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
 _EXUDYN = {"frequencies": "multibody.frequencies:natural_frequencies",
            "floquet": "multibody.floquet:period_map",
            "zones": "multibody.floquet:zones",

@@ -390,3 +390,51 @@ def cmd_validate(args):
           + (f"; failed: {', '.join(failed)}" if failed else ""))
     if failed:
         raise SystemExit(1)
+
+
+def cmd_continue(args):
+    """Periodic steady states continued in one parameter (reduced_models/steady.py)."""
+    from ..paths import npz_bytes, write_outputs
+    from ..plotting import figure_bytes
+    from .common import model_options
+
+    case = _case(args)
+    model = _model(args, case, "continue")
+    spec = models.spec_of(model)
+    branch = spec.analysis("continue")
+    if args.param in ("nu", "gamma") and getattr(args, args.param) is not None:
+        raise InputError(f"--{args.param} is the continued parameter (--from, --to); give the "
+                         f"other of --nu and --gamma")
+    need = [k for k in ("nu", "gamma") if k != args.param and getattr(args, k) is None]
+    if need:
+        raise InputError(f"--{need[0]} is required: the value held along the branch")
+    options = model_options(args, spec)
+    r = branch(model, args.param, args.param_from, args.param_to, nu=args.nu, gamma=args.gamma,
+               factory=lambda c: models.make(spec.name, c, **options), ds=args.ds,
+               max_points=args.max_points)
+    if args.doubled is not None:
+        pds = [i for i, b in enumerate(r.bifurcations) if b["kind"] == "period-doubling"]
+        if not pds:
+            raise InputError("--doubled: the branch has no period doubling to switch at")
+        from reduced_models.steady import doubled_branch
+
+        r = doubled_branch(model, r, pds[0], args.doubled, ds=args.ds, max_points=args.max_points)
+    d = r.to_dict()
+    payload = {k: v for k, v in d.items() if k != "fields"}
+    lines = [f"{case.name}, {args.model}: {len(r.values)} periodic steady states"
+             f"{' of period 2' if r.periods == 2 else ''} in {args.param} = "
+             f"{payload['range'][0]:.6g}..{payload['range'][1]:.6g} "
+             f"({'Gamma' if args.param == 'nu' else 'nu'} = "
+             f"{r.gamma if args.param == 'nu' else r.nu:g}); {r.stop}",
+             f"  peak: {1e3 * payload['peak']['displacement']:.5g} mm at {args.param} = "
+             f"{payload['peak']['param']:.6g} ({'stable' if payload['peak']['stable'] else 'unstable'})"]
+    lines += [f"  {b['kind']:<16} at {args.param} = {b['param']:.6g}, displacement "
+              f"{1e3 * b['displacement']:.5g} mm" for b in r.bifurcations]
+    if args.out:
+        stem = f"branch_{case.name}_{args.model}_{args.param}"
+        write_outputs(args.out, {f"{stem}.npz": npz_bytes(_stamped(args, r).save),
+                                 f"{stem}.png": figure_bytes(r.plot(), provenance=_provenance(args))},
+                      f"the branch of {case.name}, {args.model} in {args.param}")
+        payload["files"] = [f"{stem}.npz", f"{stem}.png"]
+        lines.append(f"  wrote {args.out}/{stem}.npz and .png")
+    _emit(args, payload, lines)

@@ -159,6 +159,10 @@ def _model(args, case, analysis):
         raise InputError(f"--modes {args.modes} applies to "
                          f"{', '.join(n for n in models.names() if 'modes' in models.get(n).flags)}; "
                          f"{spec.name} takes a number of lateral modes")
-    options = {kw: getattr(args, dest) for dest, kw in spec.flags.items()
-               if getattr(args, dest, None) is not None}
-    return models.make(spec.name, case, **options)
+    return models.make(spec.name, case, **model_options(args, spec))
+
+
+def model_options(args, spec) -> dict:
+    """The factory options the flags give the model of ``spec``."""
+    return {kw: getattr(args, dest) for dest, kw in spec.flags.items()
+            if getattr(args, dest, None) is not None}

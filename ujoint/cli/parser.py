@@ -16,6 +16,7 @@ from .args import (
     METHODS,
     _address,
     _elements,
+    _integer,
     _modes,
     _non_negative,
     _pair,
@@ -29,6 +30,7 @@ from .args import (
 from .commands import (
     cmd_cases,
     cmd_chart,
+    cmd_continue,
     cmd_floquet,
     cmd_flutter,
     cmd_frequencies,
@@ -190,6 +192,29 @@ def build_parser():
     method_flag(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_chart)
+
+    sp = sub.add_parser("continue", help="periodic steady states continued in nu, Gamma or a "
+                        "joint angle (pseudo-arclength; folds, period doublings, "
+                        "Neimark-Sacker points)")
+    common(sp, "continue", models.RIGID_NONLINEAR)
+    sp.add_argument("--param", choices=("nu", "gamma", "alpha0", "delta0"), default="nu",
+                    help="the continued parameter (joint angles in degrees)")
+    sp.add_argument("--from", dest="param_from", type=float, required=True, help="its first value")
+    sp.add_argument("--to", dest="param_to", type=float, required=True, help="its last value")
+    sp.add_argument("--nu", type=_positive("nu"), help="the speed ratio held (--param gamma or "
+                    "a joint angle)")
+    sp.add_argument("--gamma", type=_non_negative("gamma"), help="the torque held (--param nu "
+                    "or a joint angle)")
+    sp.add_argument("--ds", type=_positive("ds"), default=0.02,
+                    help="first arclength step (scaled: 1 = 1 deg of state, or the whole range)")
+    sp.add_argument("--max-points", type=_integer("max-points", 2, 100_000), default=400,
+                    help="at most this many points on the branch (default 400)")
+    sp.add_argument("--doubled", type=float, metavar="END",
+                    help="switch at the first period doubling to the period-2 branch, "
+                         "continued to END")
+    sp.add_argument("--out", help="directory for the branch (.npz) and its figure")
+    sweep_flags(sp)
+    sp.set_defaults(func=cmd_continue)
 
     sp = sub.add_parser("reproduce", help="reduced-model reproduction of the paper, with report")
     sp.add_argument("--case", default="lab")
