@@ -33,13 +33,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ujoint.cases import check_nu
+from ujoint.continuation import MapProblem, map_and_jacobian
 from ujoint.errors import InputError, SolverError
 from ujoint.results import MultiplierResult
 
 from .frequencies import dominant_modes, modes_at_rest
 
 
-def _batched_map(model, nu, gamma, rtol, where, steps=None):
+def batched_period_map(model, nu, gamma, rtol, where, steps=None):
     """``P(X)`` on rows of X: the exact joint's compiled half-turn map, or one DOP853
     integration over pi per row of ``model.rhs``."""
     if hasattr(model, "half_turn_map"):
@@ -86,11 +87,9 @@ def _columnwise(f, X) -> bool:
 
 
 def _map_and_jacobian(P, x, h):
-    """(P(x), dP/dx) by central differences, one batch of 2 n + 1 rows."""
-    n = len(x)
-    E = h * np.eye(n)
-    Y = P(np.vstack([x[None], x + E, x - E]))
-    return Y[0], (Y[1:n + 1] - Y[n + 1:]).T / (2 * h)
+    """(P(x), dP/dx) by central differences with the absolute step h, one batch of 2 n + 1
+    rows (:func:`ujoint.continuation.map_and_jacobian`)."""
+    return map_and_jacobian(MapProblem(lambda X, p: P(X), len(x), h=h), x, 0.0)
 
 
 def _to_bearing_angles(model, x, X):
@@ -127,7 +126,7 @@ def orbit_multipliers(model, nu: float, gamma: float, linear=None, h: float = 1e
     x = np.zeros(2 * model.n_dof)
     residual = 0.0
     for share in np.linspace(0.0, 1.0, continuation + 1)[1:]:
-        P = _batched_map(model, nu, share * gamma, rtol, where)
+        P = batched_period_map(model, nu, share * gamma, rtol, where)
         for k in range(max_newton + 1):
             px, J = _map_and_jacobian(P, x, h)
             residual = float(np.linalg.norm(px - x) / max(np.linalg.norm(x), 1e-3))

@@ -38,19 +38,27 @@ def _where(model, nu, gamma):
     return f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}"
 
 
-def _period_map(model, nu, gamma, x0, revolutions, samples_per_rev, rtol, atol):
-    """Response of a linear periodic model by repeated one-period affine maps."""
+def one_period(model, nu, gamma, rtol, atol, s=(0.0, np.pi)):
+    """(Phi, p) of a linear periodic model at the instants ``s`` of its first period
+    (ending at pi): ``x(s) = Phi(s) x(0) + p(s)``, the fundamental matrix and the forced
+    solution from rest in one integration, and the integrator's function evaluations."""
     n = 2 * model.n_dof
     f = model.rhs(nu, gamma, columns=n)
-    per = samples_per_rev // 2  # output instants per coefficient period pi
-    s = np.linspace(0.0, np.pi, per + 1)
     Y0 = np.hstack([np.eye(n), np.zeros((n, 1))]).ravel()
     sol = solve_ivp(f, (0.0, np.pi), Y0, method="DOP853", rtol=rtol, atol=atol, t_eval=s)
     if not sol.success:
         raise SolverError(f"{_where(model, nu, gamma)}: one-period integration failed: "
                           f"{sol.message}")
-    Y = sol.y.T.reshape(per + 1, n, n + 1)
-    Phi, p = Y[:, :, :n], Y[:, :, n]
+    Y = sol.y.T.reshape(len(s), n, n + 1)
+    return Y[:, :, :n], Y[:, :, n], int(sol.nfev)
+
+
+def _period_map(model, nu, gamma, x0, revolutions, samples_per_rev, rtol, atol):
+    """Response of a linear periodic model by repeated one-period affine maps."""
+    n = 2 * model.n_dof
+    per = samples_per_rev // 2  # output instants per coefficient period pi
+    s = np.linspace(0.0, np.pi, per + 1)
+    Phi, p, nfev = one_period(model, nu, gamma, rtol, atol, s)
     n_periods = int(np.ceil(2.0 * revolutions))
     starts = np.empty((n_periods, n))
     x = x0.copy()
@@ -61,7 +69,7 @@ def _period_map(model, nu, gamma, x0, revolutions, samples_per_rev, rtol, atol):
     body = np.einsum("jab,kb->kja", Phi[:-1], starts) + p[None, :-1]
     xs = np.concatenate([body.reshape(-1, n), x[None]], axis=0).T
     m = int(round(samples_per_rev * revolutions)) + 1
-    return np.arange(xs.shape[1])[:m] * (np.pi / per), xs[:, :m], int(sol.nfev)
+    return np.arange(xs.shape[1])[:m] * (np.pi / per), xs[:, :m], nfev
 
 
 def simulate(model, nu: float, gamma: float, revolutions: float, x0=None, *, rtol: float = 1e-8,

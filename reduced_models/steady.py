@@ -21,27 +21,28 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ujoint import continuation as cont
 from ujoint.errors import InputError, SolverError
 from ujoint.results import Result
+
+from .orbit import batched_period_map
+from .response import one_period
 
 PARAMETERS = ("nu", "gamma", "alpha0", "delta0")
 MEASURES = ("displacement", "gamma", "beta")  # the first is the branch's amplitude
 SAMPLES_PER_REV = 512
 
 
+# a state's size for the shooting and the arclength: 1 deg of bearing-end angle (every
+# reduced model's coordinates are angles or l-scaled displacements)
+STATE_SCALE = math.radians(1.0)
+
+
 def _linear_map(model, nu, gamma, rtol):
-    n = 2 * model.n_dof
-    f = model.rhs(nu, gamma, columns=n)
-    Y0 = np.hstack([np.eye(n), np.zeros((n, 1))]).ravel()
-    sol = solve_ivp(f, (0.0, math.pi), Y0, method="DOP853", rtol=rtol, atol=1e-13)
-    if not sol.success:
-        raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}: one-period "
-                          f"integration failed: {sol.message}")
-    Y = sol.y[:, -1].reshape(n, n + 1)
-    return Y[:, :n], Y[:, n]
+    """(Phi, b) of the exact affine period map of a linear model."""
+    Phi, p, _ = one_period(model, nu, gamma, rtol, 1e-13)
+    return Phi[-1], p[-1]
 
 
 @dataclass
@@ -82,18 +83,8 @@ class _Family:
                 self._maps[key] = _linear_map(model, nu, gamma, self.rtol)
             Phi, b = self._maps[key]
             return X @ Phi.T + b
-        from .orbit import _batched_map
-
-        return _batched_map(model, nu, gamma, self.rtol, f"{model.case.name}, {model.name}")(X)
-
-
-def _problem(family: _Family, n: int, scale: float, p_scale: float) -> cont.MapProblem:
-    return cont.MapProblem(family.period_map, n, scale=scale, p_scale=p_scale)
-
-
-def _scale(model) -> float:
-    """A state's size: 1 deg of bearing-end angle (its coordinates are angles or l-scaled)."""
-    return math.radians(1.0)
+        return batched_period_map(model, nu, gamma, self.rtol,
+                                  f"{model.case.name}, {model.name}")(X)
 
 
 def amplitudes(model, nu, gamma, x, periods: int = 1) -> dict:
@@ -156,12 +147,12 @@ def steady_state(model, nu: float, gamma: float, x0=None, tol: float = 1e-10,
         Phi, b = _linear_map(model, nu, gamma, fam.rtol)
         x = np.linalg.solve(np.eye(n) - Phi, b)
         J, steps = Phi, 0
-        residual = float(np.linalg.norm(Phi @ x + b - x) / _scale(model))
+        residual = float(np.linalg.norm(Phi @ x + b - x) / STATE_SCALE)
     else:
-        prob = _problem(fam, n, _scale(model), abs(nu))
+        prob = cont.MapProblem(fam.period_map, n, scale=STATE_SCALE, p_scale=abs(nu))
         x, J, steps = cont.fixed_point(prob, np.zeros(n) if x0 is None else np.asarray(x0, float),
                                        nu, tol=tol, max_newton=max_newton)
-        residual = float(np.linalg.norm(prob(x, nu)[0] - x) / _scale(model))
+        residual = float(np.linalg.norm(prob(x, nu)[0] - x) / STATE_SCALE)
     return SteadyStateResult(case=model.case.name, model=model.name, nu=float(nu),
                              gamma=float(gamma), state=x, multipliers=cont.multipliers(J),
                              amplitudes=amplitudes(model, nu, gamma, x), residual=residual,
@@ -232,7 +223,7 @@ def branch(model, param: str, start: float, end: float, nu: float | None = None,
     joint angle (degrees) ``factory(case)`` rebuilds the model. ``doubled_from``: a
     period-doubling point of another branch (:func:`doubled_branch`). Steps: ``ds`` first,
     at most ``ds_max`` (arclength in degrees of state and ranges of the parameter) and at
-    most ``max_dp`` of the range in the parameter."""
+    most ``max_dp`` (scaled, see ``p_scale`` below) in the parameter."""
     if param not in PARAMETERS:
         raise InputError(f"param must be one of {', '.join(PARAMETERS)}, got {param!r}")
     if param != "nu" and nu is None or param != "gamma" and gamma is None:
@@ -243,8 +234,10 @@ def branch(model, param: str, start: float, end: float, nu: float | None = None,
     fam = _Family(model, param, nu if nu is not None else start, gamma if gamma is not None else start,
                   factory=factory)
     n = 2 * model.n_dof
+    # the parameter's unit of arclength: a fifth of the range in nu (its zones and
+    # resonances are narrow), the largest magnitude of the range for Gamma and the angles
     p_scale = max(abs(start), abs(end), 1e-12) if param != "nu" else abs(end - start) / 0.2
-    prob = _problem(fam, n, _scale(model), p_scale)
+    prob = cont.MapProblem(fam.period_map, n, scale=STATE_SCALE, p_scale=p_scale)
     if doubled_from is not None:
         data = cont.switch_branch(prob, doubled_from, end, ds=ds, ds_max=ds_max,
                                   max_points=max_points, max_dp=max_dp)

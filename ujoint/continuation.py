@@ -52,8 +52,7 @@ FAST = 4  # corrector iterations after which the step may grow
 class MapProblem:
     """``period_map(X, p)``: the period map at parameter ``p`` on each row of ``X``
     (shape (m, n)); ``n`` states; ``h`` the difference step of the Jacobian in units of
-    ``scale`` (the size of a state), ``hp`` that of dP/dp relative to ``p_scale``;
-    ``periods``: how many excitation periods one map spans (2 on a doubled branch)."""
+    ``scale`` (the size of a state), ``hp`` that of dP/dp relative to ``p_scale``."""
 
     period_map: Callable[[np.ndarray, float], np.ndarray]
     n: int
@@ -61,7 +60,6 @@ class MapProblem:
     p_scale: float = 1.0
     h: float = 1e-6
     hp: float = 1e-6
-    periods: int = 1
 
     def __call__(self, X, p):
         return np.asarray(self.period_map(np.atleast_2d(X), float(p)), dtype=float)
@@ -69,7 +67,7 @@ class MapProblem:
     def doubled(self) -> "MapProblem":
         """The map over two periods (the period-2 orbits are its fixed points)."""
         return MapProblem(lambda X, p: self.period_map(self.period_map(X, p), p), self.n,
-                          self.scale, self.p_scale, self.h, self.hp, 2 * self.periods)
+                          self.scale, self.p_scale, self.h, self.hp)
 
 
 def map_and_jacobian(problem: MapProblem, x, p):
@@ -292,7 +290,7 @@ def continue_branch(problem: MapProblem, x0, p0: float, p_end: float, ds: float 
                 before = None
             if sg == 0:
                 continue
-            if before is not None and before[0] == -sg and before[1] == pairs:
+            if before is not None and before[0] == -sg:
                 at = _sign(kind, last)[0] == -sg
                 out.bifurcations.append(Bifurcation(
                     kind, len(out.points) - 1,

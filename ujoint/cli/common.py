@@ -114,9 +114,11 @@ _IDEALIZATION_FLAGS = {"driver": "driver", "load_law": "load_law", "load_type": 
                        "torque_form": "torque_form", "material_damping": "material_damping_ratio"}
 
 
-# case overrides that only some models read (their rows' ``reads``): elsewhere they would
-# do nothing. argparse dest -> case field
-_READ_FLAGS = {"torque_form": "torque_form", "material_damping": "material_damping_ratio"}
+def _read_flags() -> dict:
+    """The idealization flags (argparse dest -> case field) that only some models read
+    (their rows' ``reads``): elsewhere they would do nothing."""
+    read = {f for s in models.MODELS.values() for f in s.reads}
+    return {dest: f for dest, f in _IDEALIZATION_FLAGS.items() if f in read}
 
 
 def _takers(flag, command) -> list[str]:
@@ -125,17 +127,21 @@ def _takers(flag, command) -> list[str]:
 
 
 def _takes(spec, flag, command) -> bool:
-    if flag in _READ_FLAGS:
-        return _READ_FLAGS[flag] in spec.reads
+    read = _read_flags()
+    if flag in read:
+        return read[flag] in spec.reads
     return flag in spec.flags or command in spec.analysis_flags.get(flag, ())
+
+
+def declares(spec, flag) -> bool:
+    """Whether the row has ``flag`` at all (a factory flag, or an option of an analysis)."""
+    return flag in spec.flags or flag in spec.analysis_flags
 
 
 def model_flags() -> set:
     """Every model flag some row declares (the CLI refuses each where its model lacks it)."""
-    out = set(_READ_FLAGS)
-    for s in models.MODELS.values():
-        out |= set(s.flags) | set(s.analysis_flags)
-    return out
+    return set(_read_flags()) | {f for s in models.MODELS.values()
+                                 for f in (*s.flags, *s.analysis_flags)}
 
 
 def _model(args, case, analysis):

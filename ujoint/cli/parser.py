@@ -39,6 +39,7 @@ from .commands import (
     cmd_validate,
     cmd_zones,
 )
+from .common import declares
 
 
 # ---------------------------------------------------------------------------------------
@@ -47,8 +48,7 @@ def build_parser():
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def takes(choices, flag):
-        return any(flag in s.flags or flag in s.analysis_flags
-                   for s in map(models.get, choices))
+        return any(declares(s, flag) for s in map(models.get, choices))
 
     def common(sp, analysis=None, default_model=None):
         # the models of the command's analysis, from the registry (aliases too)
@@ -206,7 +206,8 @@ def build_parser():
     sp.add_argument("--gamma", type=_non_negative("gamma"), help="the torque held (--param nu "
                     "or a joint angle)")
     sp.add_argument("--ds", type=_positive("ds"), default=0.02,
-                    help="first arclength step (scaled: 1 = 1 deg of state, or the whole range)")
+                    help="first arclength step (scaled: 1 = 1 deg of state, or a fifth of the "
+                         "range in nu, the range's largest value otherwise)")
     sp.add_argument("--max-points", type=_integer("max-points", 2, 100_000), default=400,
                     help="at most this many points on the branch (default 400)")
     sp.add_argument("--doubled", type=float, metavar="END",
