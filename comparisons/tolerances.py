@@ -70,12 +70,29 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "the bracket is narrowed to 1e-4; the fit's sign is reliable 1e-4 from the edge"),
     Tolerance("nonlinear", "peak between the non-linear models", 0.10, "rel", "",
               "the bearing laws of the two models agree to O(angle^2) at 30-40 deg"),
+    Tolerance("nonlinear", "attractor amplitude between the non-linear models", 0.10, "rel", "",
+              "the bearing laws of the two models agree to O(angle^2): 8 % at the "
+              "attractor's 17 deg"),
     Tolerance("nonlinear", "bounded", 80.0, "at_most", "deg",
               "a response that stays below 80 deg is bounded by the non-linearity"),
     Tolerance("nonlinear", "linear growth factor", 100.0, "at_least", "",
               "the linear model must grow without bound (x100 over its run)"),
     Tolerance("forced", "peak location", 0.01, "rel", "",
               "rigid and flexible nu_n2 differ by 0.45 % on the laboratory shaft"),
+    Tolerance("forced", "peak speed between branches", 0.001, "rel", "",
+              "the models' nu_n2 agree to 5e-5 (exudyn-rigid against eq 21); the branch's "
+              "peak vertex is good to 1e-5; in the linear regime the softening shifts the "
+              "peak by 2.5e-5 (measured on the laboratory)"),
+    Tolerance("forced", "peak amplitude between branches", 0.02, "rel", "",
+              "a damping ratio of 0.14 %: a frequency error of 5e-5 moves the peak "
+              "amplitude by 0.2 %; the modelled bearing laws agree to O(angle^2)"),
+    Tolerance("forced", "fold speed between the non-linear models", 0.005, "rel", "",
+              "the folds sit where the softened frequency meets 2 nu; the two models' "
+              "bearing law is the same, their frequencies agree to 5e-5"),
+    Tolerance("forced", "orbit replayed by a time response", 0.01, "rel", "",
+              "a time response from the branch's start with the model's default steps (not "
+              "the map's) stays on the orbit: its last period's amplitude against the "
+              "branch's (light damping: a wrong orbit drifts by its distance to the true one)"),
     Tolerance("flutter", "undamped growth against Floquet", 0.05, "rel", "",
               "the rate is ~1e-4 per revolution; 1024 steps per revolution keep the "
               "integrator's damping below 1 % of it"),

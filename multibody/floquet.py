@@ -174,23 +174,29 @@ def lateral_basis(model: ExudynModel, n_modes: int | None = None) -> Basis:
                  modes=modes)
 
 
-def _run_chunk(model, basis, nu, gamma, settings, starts):
-    """States ``(z(t_s), z(t_s + T), node displacements at t_s + T)`` of the runs from each
-    start (basis coefficients, m): one chunk of the sweep in :func:`_runs`."""
+def start_run(model, basis, nu, gamma, settings, start, t_end=T_END):
+    """The run from the steady rotation plus ``start`` (basis coefficients, m: displacements
+    along the basis vectors, velocities along ``omega`` times them) to ``t_end`` revolutions."""
     n = basis.size
+    start = np.asarray(start, dtype=float)
+    dq = basis.vectors @ start[:n]
+    dv = basis.vectors @ (start[n:] * basis.omega)
+    return simulate(model, nu, gamma, revolutions=t_end, settings=settings,
+                    initial_displacement=dq if np.any(dq) else None,
+                    initial_velocity=dv if np.any(dv) else None,
+                    record_nodes=model.shaft == "beam")
+
+
+def _run_chunk(model, basis, nu, gamma, settings, t_end, starts):
+    """States ``(z(t_s), z(t_end), node displacements at t_end)`` of the runs from each
+    start (basis coefficients, m): one chunk of the sweep in :func:`run_starts`."""
     out = []
     for start in starts:
-        start = np.asarray(start, dtype=float)
-        dq = basis.vectors @ start[:n]
-        dv = basis.vectors @ (start[n:] * basis.omega)
-        run = simulate(model, nu, gamma, revolutions=T_END, settings=settings,
-                       initial_displacement=dq if np.any(dq) else None,
-                       initial_velocity=dv if np.any(dv) else None,
-                       record_nodes=model.shaft == "beam")
+        run = start_run(model, basis, nu, gamma, settings, start, t_end)
         rev = run.revolutions
-        i0, i1 = (int(np.argmin(np.abs(rev - r))) for r in (T_S, T_END))
-        if abs(rev[i0] - T_S) > 1e-6 or abs(rev[i1] - T_END) > 1e-6:
-            raise SolverError(f"{model.name}: samples at revolutions {T_S} / {T_END} missing "
+        i0, i1 = (int(np.argmin(np.abs(rev - r))) for r in (T_S, t_end))
+        if abs(rev[i0] - T_S) > 1e-6 or abs(rev[i1] - t_end) > 1e-6:
+            raise SolverError(f"{model.name}: samples at revolutions {T_S} / {t_end} missing "
                               f"(nearest {rev[i0]:.6f} / {rev[i1]:.6f}); no result")
         z0 = basis.state(run, i0)[0]
         z1, nodes = basis.state(run, i1)
@@ -198,12 +204,13 @@ def _run_chunk(model, basis, nu, gamma, settings, starts):
     return out
 
 
-def _runs(model, basis, nu, gamma, settings, starts):
+def run_starts(model, basis, nu, gamma, settings, starts, t_end=T_END):
     """:func:`_run_chunk` over ``starts`` through the sweep interface: beam runs in
     parallel and cached (chunks of 2); the rigid shaft's (0.02 s each) in one chunk."""
     chunk = len(starts) if model.shaft == "rigid" else 2
-    return sweep.map(_run_chunk, [tuple(float(x) for x in st) for st in starts],
-                     common=(model, basis, float(nu), float(gamma), settings), chunk=chunk,
+    items = [tuple(float(x) for x in st) for st in starts]
+    return sweep.map(_run_chunk, items, common=(model, basis, float(nu), float(gamma),
+                                                settings, float(t_end)), chunk=chunk,
                      label=f"floquet {model.name} nu={nu:g}")
 
 
@@ -217,7 +224,7 @@ def _map(model, basis, nu, gamma, settings, h, offset=None):
         e = np.zeros(n2)
         e[j] = h
         starts += [base + e, base - e]
-    res = _runs(model, basis, nu, gamma, settings, starts)
+    res = run_starts(model, basis, nu, gamma, settings, starts)
     b0, b1, bn = res[0]
     X = np.empty((n2, n2))
     Y = np.empty((n2, n2))
@@ -328,7 +335,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
             M, X, (z0, z1), M1, outside = _map(model, basis, nu, gamma, st, h, offset)
             runs += 4 * basis.size + 1
         else:
-            (z0, z1, _), = _runs(model, basis, nu, gamma, st, [offset])
+            (z0, z1, _), = run_starts(model, basis, nu, gamma, st, [offset])
             runs += 1
         mapped_here = long_step
         periodicity = _periodicity(z0, z1, h)

@@ -135,39 +135,3 @@ def plot_pair_flutter(result, ax=None):
     ax.set_title(f"Flutter onset per mode pair, {result.case}, {result.model}", fontsize=9)
     ax.grid(alpha=0.3)
     return ax
-
-
-BIFURCATION_MARKERS = {"fold": ("o", "C3"), "period-doubling": ("s", "C2"),
-                       "neimark-sacker": ("^", "C4")}
-
-
-def plot_branch(result, ax=None):
-    """Amplitude (bearing-end displacement, mm) against the branch's parameter: stable
-    points solid, unstable dashed, bifurcations marked."""
-    ax = _axes(ax)
-    x = np.asarray(result.values)
-    y = 1e3 * np.asarray(result.amplitude["displacement"])
-    stable = result.stable
-    for flag, style, label in ((True, "-", "stable"), (False, "--", "unstable")):
-        yy = np.where(stable == flag, y, np.nan)
-        # join each run to its neighbour so that the curve has no gaps at a change
-        edge = np.flatnonzero(np.diff(stable.astype(int)) != 0)
-        for i in edge:
-            j = i if stable[i] != flag else i + 1
-            yy[j] = y[j]
-        ax.plot(x, yy, style, color="C0", lw=1.4, label=label if np.any(stable == flag) else None)
-    for kind, (m, c) in BIFURCATION_MARKERS.items():
-        pts = [b for b in result.bifurcations if b["kind"] == kind]
-        if pts:
-            ax.plot([b["param"] for b in pts], [1e3 * b["displacement"] for b in pts], m,
-                    color=c, ms=7, mfc="none", mew=1.6, label=kind)
-    name = {"nu": "speed ratio nu", "gamma": "torque Gamma", "alpha0": "alpha0 (deg)",
-            "delta0": "delta0 (deg)"}[result.param]
-    held = f"Gamma = {result.gamma:g}" if result.param == "nu" else f"nu = {result.nu:g}"
-    ax.set_xlabel(name)
-    ax.set_ylabel("largest bearing-end displacement (mm)")
-    ax.set_title(f"{result.case}, {result.model}: periodic steady states"
-                 f"{' of period 2' if result.periods == 2 else ''}, {held}", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    return ax

@@ -135,3 +135,17 @@ def test_bad_continuation_input():
         cont.continue_branch(prob, [0.0], 0.0, 1.0, ds=-1.0)
     with pytest.raises(InputError, match="no multiplier near -1"):
         cont.switch_branch(prob, cont.Point(0.5, np.zeros(1), np.array([0.5]), np.zeros(2)), 1.0)
+
+
+def test_a_long_shooting_step_is_shortened_and_still_converges():
+    """P(x) = 0.5 x + 5 (fixed point 10), from 0 with steps of at most 1.5: five shortened
+    steps and one or two full ones reach it; with a budget of three shortened steps it
+    fails, saying so."""
+    from ujoint.errors import SolverError
+
+    prob = cont.MapProblem(lambda X, p: 0.5 * X + 5.0, 1, scale=1.0)
+    x, J, steps = cont.fixed_point(prob, [0.0], 0.0, max_step=1.5)
+    assert x[0] == pytest.approx(10.0, abs=1e-9) and steps <= 2  # the differenced Jacobian
+    assert J[0, 0] == pytest.approx(0.5)
+    with pytest.raises(SolverError, match="3 shortened"):
+        cont.fixed_point(prob, [0.0], 0.0, max_step=1.5, max_newton=3)

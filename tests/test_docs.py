@@ -54,6 +54,7 @@ NOT_RESULTS = [
     (r"exits 0", "an exit status"),
     (r"Omega0\^2", "a formula"),
     (r"about \d+(-\d+)? minutes( on 2 cores)?", "the test suite's wall time, measured by hand"),
+    (r"AUTO-07p", "a tool's name"),
 ]
 NUMBER = r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
 

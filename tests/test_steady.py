@@ -82,7 +82,7 @@ def test_continue_from_the_command_line(tmp_path):
     for args, needle in (
             (["--param", "nu", "--nu", "0.03", "--gamma", "0.0002"], "--nu is the continued"),
             (["--param", "nu"], "--gamma is required"),
-            (["--model", "exudyn-rigid", "--gamma", "0.0002"], "--model must be one of")):
+            (["--model", "no-such-model", "--gamma", "0.0002"], "--model must be one of")):
         base = ["continue", "--from", "0.028", "--to", "0.03"]
         code, _, err = run_cli(*base, *(["--model", "rigid"] if "--model" not in args else []),
                                *args)

@@ -9,6 +9,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from comparisons.validate import CHECKS, run_check
@@ -83,21 +84,61 @@ def test_zone_edge_check(lab, out):
     assert min(abs(x - v.reference) for x in nus for v in r.verdicts) > 0  # not placed on it
 
 
-@pytest.mark.slow  # 2-3 min: 150-revolution runs of three models (the slow tier and ujoint validate run it)
+@pytest.mark.slow  # 3-4 min: 300-revolution runs of three models and two attractors
 def test_nonlinear_check(lab, out):
     r = run_check("fig15", lab, out, quick=True)  # the former name still works
     assert r.name == "nonlinear" and r.passed
-    assert _by_metric(r, "peak |gamma|: exudyn-rigid").tolerance == 0.10
+    assert _by_metric(r, "attractor peak |gamma|: exudyn-rigid").tolerance == 0.10
     assert _by_metric(r, "rigid-linear growth factor").tolerance == 100.0
     assert r.metrics["rigid-linear growth factor (150 rev)"] > 100
+    att = r.details["attractors"]
+    assert all(a["kind"] == "periodic" and a["periods"] == 2 for a in att.values())
     assert r.paper_verdicts and r.paper_agrees is False  # Fig 15's 43 deg: README
 
 
-@pytest.mark.slow  # 2-4 min: the resonance curves of three models (the slow tier and ujoint validate run it)
+@pytest.mark.slow  # 8 min: six steady-state branches (the slow tier and ujoint validate run it)
 def test_forced_check(lab, out):
     r = run_check("forced", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]
-    assert {v.tolerance for v in r.verdicts if v.counts} == {0.01}
+    counted = {v.tolerance for v in r.verdicts if v.counts}
+    assert counted == {0.001, 0.02, 0.005, 0.01, 0}
+    folds = [v for v in r.verdicts if v.metric.startswith("fold ")]
+    assert len(folds) == 2 and all(v.deviation < 1e-3 for v in folds)  # measured 3e-5
+    assert r.details["joint_deg_linear"] < 0.1  # the linear regime: 1 % of the length
+
+
+def _branch(nu_peak, amp_peak, folds=()):
+    """A synthetic branch: a Lorentzian resonance curve peaking at (nu_peak, amp_peak)."""
+    from ujoint.steady import BranchResult
+
+    nus = np.linspace(0.95 * nu_peak, 1.05 * nu_peak, 41)
+    amp = amp_peak / (1 + ((nus - nu_peak) / (0.003 * nu_peak)) ** 2)
+    return BranchResult(case="c", model="m", param="nu", nu=0.0, gamma=2e-4, values=nus,
+                        states=np.zeros((41, 4)),
+                        amplitude={"displacement": amp, "gamma": amp, "beta": amp},
+                        multipliers=np.full((41, 4), 0.9 + 0j),
+                        bifurcations=[{"kind": "fold", "param": f, "index": 0,
+                                       "displacement": 0.0} for f in folds],
+                        stop="reached the end")
+
+
+def test_forced_branch_verdicts_can_fail():
+    """The curve comparison's verdicts on synthetic branches: equal curves pass; a peak
+    0.2 % off in nu fails the 0.1 % speed verdict, 3 % off in amplitude the 2 % one, a fold
+    0.6 % off the 0.5 % fold verdict, a missing fold the fold count."""
+    from comparisons.checks.forced import _regime_verdicts
+
+    ref = _branch(0.06, 0.1, folds=(0.0592, 0.0598))
+
+    def failed(b):
+        vs = _regime_verdicts("r", {"ref": ref, "m": b}, "ref", ["m"], folds=True)
+        return sorted(v.metric.split(",")[0] for v in vs if not v.passed)
+
+    assert failed(_branch(0.06, 0.1, folds=(0.0592, 0.0598))) == []
+    assert failed(_branch(0.06 * 1.002, 0.1, folds=(0.0592, 0.0598))) == ["peak nu"]
+    assert failed(_branch(0.06, 0.103, folds=(0.0592, 0.0598))) == ["peak displacement"]
+    assert failed(_branch(0.06, 0.1, folds=(0.0592 * 1.006, 0.0598))) == ["fold 1 nu"]
+    assert failed(_branch(0.06, 0.1, folds=(0.0592,))) == ["folds"]
 
 
 def test_flutter_check(lab, out):

@@ -52,7 +52,14 @@ FAST = 4  # corrector iterations after which the step may grow
 class MapProblem:
     """``period_map(X, p)``: the period map at parameter ``p`` on each row of ``X``
     (shape (m, n)); ``n`` states; ``h`` the difference step of the Jacobian in units of
-    ``scale`` (the size of a state), ``hp`` that of dP/dp relative to ``p_scale``."""
+    ``scale`` (the size of a state), ``hp`` that of dP/dp relative to ``p_scale``.
+
+    ``two_point``: the rows of ``X`` are not the states themselves but coordinates of a
+    start from which the state is *measured* twice, at the start of a period and one period
+    later (a multibody run whose start the solver adjusts to its constraints); the map
+    returns both, ``[z0, z1]`` (shape (m, 2 n)). Then ``G = z1 - z0``, its Jacobian
+    ``Y - X`` (``X = dz0/dx``, ``Y = dz1/dx``), and the period map's Jacobian, whose
+    eigenvalues are the multipliers, ``Y X^-1``."""
 
     period_map: Callable[[np.ndarray, float], np.ndarray]
     n: int
@@ -60,27 +67,62 @@ class MapProblem:
     p_scale: float = 1.0
     h: float = 1e-6
     hp: float = 1e-6
+    two_point: bool = False
 
     def __call__(self, X, p):
         return np.asarray(self.period_map(np.atleast_2d(X), float(p)), dtype=float)
 
     def doubled(self) -> "MapProblem":
         """The map over two periods (the period-2 orbits are its fixed points)."""
+        if self.two_point:
+            raise InputError("a two-point map cannot be composed with itself: measure it over "
+                             "two periods instead")
         return MapProblem(lambda X, p: self.period_map(self.period_map(X, p), p), self.n,
                           self.scale, self.p_scale, self.h, self.hp)
 
 
+def _split(problem, Z):
+    """(states at the start of the period, states one period later) of a batch."""
+    if problem.two_point:
+        return Z[:, :problem.n], Z[:, problem.n:]
+    return None, Z
+
+
 def map_and_jacobian(problem: MapProblem, x, p):
     """(P(x), dP/dx) by central differences, one batch of 2 n + 1 states."""
+    if problem.two_point:
+        raise InputError("map_and_jacobian: a two-point map has no P(x); use shooting()")
+    g, A, J = shooting(problem, x, p)
+    return g + x, J
+
+
+def shooting(problem: MapProblem, x, p):
+    """(G, dG/dx, J) at (x, p) by central differences, one batch of 2 n + 1 maps: the
+    residual ``G`` (``P(x) - x``, or ``z1 - z0`` for a two-point map), its Jacobian and the
+    period map's Jacobian ``J`` (multipliers)."""
     n, h = problem.n, problem.h * problem.scale
     E = h * np.eye(n)
-    Y = problem(np.vstack([x[None], x + E, x - E]), p)
-    return Y[0], (Y[1:n + 1] - Y[n + 1:]).T / (2 * h)
+    Z0, Z1 = _split(problem, problem(np.vstack([x[None], x + E, x - E]), p))
+    Y = (Z1[1:n + 1] - Z1[n + 1:]).T / (2 * h)
+    if Z0 is None:
+        return Z1[0] - x, Y - np.eye(n), Y
+    X = (Z0[1:n + 1] - Z0[n + 1:]).T / (2 * h)
+    if np.linalg.cond(X) > 1e8:
+        raise SolverError(f"at p = {p:g} the measured start states are degenerate (condition "
+                          f"{np.linalg.cond(X):.1e})")
+    return Z1[0] - Z0[0], Y - X, Y @ np.linalg.inv(X)
+
+
+def residual(problem: MapProblem, x, p) -> np.ndarray:
+    """G(x, p): ``P(x) - x``, or ``z1 - z0`` for a two-point map (one map)."""
+    z0, z1 = _split(problem, problem(np.atleast_2d(x), p))
+    return z1[0] - (np.asarray(x, dtype=float) if z0 is None else z0[0])
 
 
 def _dp(problem, x, p):
+    """dG/dp by central differences."""
     hp = problem.hp * problem.p_scale
-    return (problem(x, p + hp)[0] - problem(x, p - hp)[0]) / (2 * hp)
+    return (residual(problem, x, p + hp) - residual(problem, x, p - hp)) / (2 * hp)
 
 
 def multipliers(J) -> np.ndarray:
@@ -88,19 +130,31 @@ def multipliers(J) -> np.ndarray:
     return w[np.argsort(-np.abs(w))]
 
 
-def fixed_point(problem: MapProblem, x0, p, tol: float = 1e-10, max_newton: int = 20):
+def fixed_point(problem: MapProblem, x0, p, tol: float = 1e-10, max_newton: int = 20,
+                max_step: float | None = None):
     """(x, J, Newton steps): the fixed point of ``P(.; p)`` from ``x0`` (shooting). The
-    residual ``|P(x) - x|`` is judged against ``tol`` times ``scale``."""
+    residual ``|G(x)|`` is judged against ``tol`` times ``scale``. ``max_step`` (in units
+    of ``scale``): a longer Newton step is shortened to it (far from a large steady state
+    the first step from the linearization overshoots); shortened steps have their own
+    budget of ``max_newton`` besides the full ones."""
     x = np.array(x0, dtype=float)
-    for k in range(max_newton + 1):
-        px, J = map_and_jacobian(problem, x, p)
-        r = px - x
+    k = short = 0
+    while True:
+        r, A, J = shooting(problem, x, p)
         if np.linalg.norm(r) <= tol * problem.scale:
             return x, J, k
-        if k == max_newton:
-            raise SolverError(f"shooting at p = {p:g}: no fixed point in {max_newton} Newton "
-                              f"steps (residual {np.linalg.norm(r) / problem.scale:.1e})")
-        x = x + np.linalg.solve(np.eye(problem.n) - J, r)
+        if k == max_newton or short == max_newton:
+            raise SolverError(f"shooting at p = {p:g}: no fixed point in {k} Newton steps and "
+                              f"{short} shortened ones (residual "
+                              f"{np.linalg.norm(r) / problem.scale:.1e})")
+        dx = -np.linalg.solve(A, r)
+        size = float(np.linalg.norm(dx)) / problem.scale
+        if max_step is not None and size > max_step:
+            dx *= max_step / size
+            short += 1
+        else:
+            k += 1
+        x = x + dx
     raise AssertionError("unreachable")
 
 
@@ -115,7 +169,8 @@ class Point:
     tangent: np.ndarray
     s: float = 0.0  # arclength from the branch's start (scaled)
     J: np.ndarray | None = field(default=None, repr=False)  # dP/dx there
-    dp: np.ndarray | None = field(default=None, repr=False)  # dP/dp there
+    dp: np.ndarray | None = field(default=None, repr=False)  # dG/dp there
+    A: np.ndarray | None = field(default=None, repr=False)  # dG/dx there
 
     @property
     def stable(self) -> bool:
@@ -157,11 +212,11 @@ class _Stepper:
     def xp(self, y):
         return y[:-1] * self.sx, float(y[-1] * self.sp)
 
-    def tangent(self, x, p, J, previous=None, dp=None):
-        """Unit tangent of G = 0 at (x, p) in scaled variables, oriented along ``previous``."""
-        n = self.pr.n
+    def tangent(self, x, p, A, previous=None, dp=None):
+        """Unit tangent of G = 0 at (x, p) in scaled variables (``A = dG/dx``), oriented
+        along ``previous``."""
         dp = _dp(self.pr, x, p) if dp is None else dp
-        A = np.hstack([(J - np.eye(n)) * self.sx, (dp * self.sp)[:, None]])
+        A = np.hstack([A * self.sx, (dp * self.sp)[:, None]])
         # the null vector of the n x (n+1) Jacobian: the last right singular vector
         t = np.linalg.svd(A)[2][-1]
         if previous is not None and t @ previous < 0:
@@ -169,32 +224,57 @@ class _Stepper:
         return t / np.linalg.norm(t)
 
     def correct(self, y_pred, t, base: "Point"):
-        """Newton on [G = 0, t . (y - y_pred) = 0]: dP/dx at every iterate (one batch of
-        2 n + 1 maps), dP/dp of the branch's last point ``base`` (it changes slowly along
-        the branch; one map pair per point instead of per iteration), and if that fails,
-        dP/dp at every iterate (near a symmetric branch, where dP/dp vanishes on it);
-        (y, J, iterations) or None."""
-        return self._newton(y_pred, t, base.dp) or self._newton(y_pred, t, None)
+        """Newton on [G = 0, t . (y - y_pred) = 0], first as a chord iteration with the
+        Jacobian of the branch's last point ``base`` (one map per iteration instead of
+        2 n + 1: a step is short against the branch's curvature), then with dG/dx at every
+        iterate and dG/dp of ``base`` (it changes slowly along the branch), and if that
+        fails, dG/dp at every iterate too (near a symmetric branch, where it vanishes on
+        it); (y, (dG/dx, J) at y, iterations) or None."""
+        return (self._newton(self._chord, y_pred, t, base)
+                or self._newton(self._iterate, y_pred, t, base.dp)
+                or self._newton(self._iterate, y_pred, t, None))
 
-    def _newton(self, y_pred, t, dp_base):
+    def _newton(self, method, y_pred, t, base):
         try:
-            return self._iterate(y_pred, t, dp_base)
+            return method(y_pred, t, base)
         except SolverError:  # the map failed there (e.g. left the model's domain): a failed step
             return None
 
+    def _chord(self, y_pred, t, base):
+        if base.A is None or base.dp is None:
+            return None
+        M = np.vstack([np.hstack([base.A, (base.dp * self.sp / self.sx)[:, None]]), t[None]])
+        y, before = y_pred.copy(), math.inf
+        for k in range(2 * self.max_newton):
+            x, p = self.xp(y)
+            g = residual(self.pr, x, p) / self.sx
+            c = t @ (y - y_pred)
+            size = math.hypot(float(np.linalg.norm(g)), abs(c))
+            if not math.isfinite(size) or size > 0.5 * before:  # not contracting: give up
+                return None
+            if np.linalg.norm(g) <= self.tol and abs(c) <= self.tol and k > 0:
+                _, A, J = shooting(self.pr, x, p)
+                return y, (A, J), (k + 1) // 2
+            before = size
+            try:
+                y = y - np.linalg.solve(M, np.append(g, c))
+            except np.linalg.LinAlgError:
+                return None
+        return None
+
     def _iterate(self, y_pred, t, dp_base):
-        n, y = self.pr.n, y_pred.copy()
+        y = y_pred.copy()
         for k in range(self.max_newton):
             x, p = self.xp(y)
-            px, J = map_and_jacobian(self.pr, x, p)
+            g, A, J = shooting(self.pr, x, p)
             dp = (_dp(self.pr, x, p) if dp_base is None else dp_base) * self.sp / self.sx
-            g = (px - x) / self.sx
+            g = g / self.sx
             c = t @ (y - y_pred)
             if not np.all(np.isfinite(g)):
                 return None
             if np.linalg.norm(g) <= self.tol and abs(c) <= self.tol and k > 0:
-                return y, J, k
-            A = np.vstack([np.hstack([J - np.eye(n), dp[:, None]]), t[None]])
+                return y, (A, J), k
+            A = np.vstack([np.hstack([A, dp[:, None]]), t[None]])
             try:
                 dy = np.linalg.solve(A, -np.append(g, c))
             except np.linalg.LinAlgError:
@@ -204,10 +284,11 @@ class _Stepper:
             y = y + dy
         return None
 
-    def point(self, y, J, t_prev, s):
+    def point(self, y, AJ, t_prev, s):
         x, p = self.xp(y)
+        A, J = AJ
         dp = _dp(self.pr, x, p)
-        return Point(p, x, multipliers(J), self.tangent(x, p, J, t_prev, dp), s, J, dp)
+        return Point(p, x, multipliers(J), self.tangent(x, p, A, t_prev, dp), s, J, dp, A)
 
 
 # a complex pair within this of the unit circle (in |s|^2 - 1, their product) is on it: a
@@ -247,15 +328,16 @@ def continue_branch(problem: MapProblem, x0, p0: float, p_end: float, ds: float 
     st = _Stepper(problem, tol, max_newton)
     direction = math.copysign(1.0, p_end - p0)
     if tangent is None:
-        x, J, _ = fixed_point(problem, x0, p0, tol=tol)
-        t = st.tangent(x, p0, J)
+        x, _, _ = fixed_point(problem, x0, p0, tol=tol)
+        _, A, J = shooting(problem, x, p0)
+        t = st.tangent(x, p0, A)
         if t[-1] * direction < 0:
             t = -t
     else:
         x = np.asarray(x0, dtype=float)
-        _, J = map_and_jacobian(problem, x, p0)
+        _, A, J = shooting(problem, x, p0)
         t = np.asarray(tangent, dtype=float) / np.linalg.norm(tangent)
-    out = BranchData([Point(p0, x, multipliers(J), t, 0.0, J, _dp(problem, x, p0))])
+    out = BranchData([Point(p0, x, multipliers(J), t, 0.0, J, _dp(problem, x, p0), A)])
     decided = {k: _sign(k, out.points[0]) for k in KINDS}
     decided = {k: v for k, v in decided.items() if v[0] != 0}
     while len(out.points) < max_points:
@@ -333,6 +415,9 @@ def switch_branch(problem: MapProblem, at: Point, p_end: float, ds: float = 0.02
     from .options import check, keywords
 
     check("switch_branch", options, keywords(continue_branch) - {"tangent", "ds"})
+    if problem.two_point:
+        raise InputError("switch_branch: branch switching needs a one-point period map (P o P "
+                         "is its doubled map); a two-point map cannot be composed")
     _, J = map_and_jacobian(problem, at.x, at.p)
     w, V = np.linalg.eig(J)
     k = int(np.argmin(np.abs(w + 1.0)))

@@ -53,7 +53,8 @@ from .errors import InputError
 REDUCED, MULTIBODY = "reduced", "multibody"
 FAMILIES = (REDUCED, MULTIBODY)
 # the analyses a row may declare (the CLI command of each has the same name)
-ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue")
+ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue",
+            "attractor")
 
 # ---- the names (the one place each is spelled) ------------------------------------------
 RIGID_LINEAR = "rigid-linear"
@@ -227,11 +228,13 @@ _LINEAR = {"frequencies": "reduced_models.frequencies:natural_frequencies",
            "flutter": "reduced_models.flutter:pair_flutter_boundary",
            "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
 _ORBIT = {"floquet": "reduced_models.orbit:orbit_multipliers",
-          "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
+          "simulate": "reduced_models.response:simulate", "continue": _BRANCH,
+          "attractor": "reduced_models.steady:attractor"}
 _EXUDYN = {"frequencies": "multibody.frequencies:natural_frequencies",
            "floquet": "multibody.floquet:period_map",
            "zones": "multibody.floquet:zones",
-           "simulate": "multibody.simulate:simulate"}
+           "simulate": "multibody.simulate:simulate",
+           "continue": "multibody.steady:branch", "attractor": "multibody.steady:attractor"}
 _REDUCED_VALIDITY = "reduced_models.validity:describe"
 _ENGINES = ("hill", "dop853")  # reduced_models.stability.METHODS beside the default
 _SHOOTING = "its period map about its periodic steady motion (shooting)"

@@ -12,13 +12,15 @@ from comparisons import verdicts as V
 from comparisons.check import CheckResult, check
 from comparisons.checks.common import BOUNDED, COMPARED_BEAM_THEORY
 from comparisons.figures import colour, finish
-from comparisons.growth import linear_growth_r2
-from comparisons.machines import AXIS_EQUIVALENT, about_the_axis, beam_machine, machine, reduced_nonlinear
+from comparisons.machines import AXIS_NOTE, about_the_axis, beam_machine, machine, reduced_nonlinear
 from comparisons.runs import Failed, Run, simulate_all
 from comparisons.tolerances import tolerance
 from multibody import make_model as make_multibody
 from reduced_models import FlexibleLinear, RigidLinear
+from ujoint import models as models_
+from ujoint import sweep
 from ujoint.cases import Case
+from ujoint.errors import InputError, SolverError
 from ujoint.models import EXUDYN_BEAM, EXUDYN_RIGID, FE, FLEXIBLE, RIGID_LINEAR
 from ujoint.plotting import _axes
 
@@ -100,8 +102,11 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     1/1 deg joint (the linear regime), around the resonance 2 nu = nu_n2(nu) of the flexible
     model; the grid spans +-1.5 % or +-2.5 damping ratios of that mode, whichever is wider (a
     heavily damped bearing's peak lies up to 2 zeta^2 below the resonance and is broad).
-    Verdict: each peak location against the flexible model's, tolerance 1 % in nu. Full suite:
-    also the bending resonance near nu_n3 / 2 (flexible against the beam)."""
+    Verdict: each peak location against the flexible model's, tolerance 1 % in nu; and the
+    steady-state branches of the flexible model and the FE shaft over the same speeds
+    (exact affine period maps), FE against flexible by peak speed (0.1 %) and amplitude
+    (2 %), both stable. Full suite: also the bending resonance near nu_n3 / 2 (flexible
+    against the beam)."""
     from reduced_models.fe import FiniteElementShaft
     from reduced_models.frequencies import natural_frequencies
 
@@ -120,9 +125,19 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     curves, peaks = _curves(models, grid, g, revs, label=f"resonance 1 deg {case.name}")
     verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", peaks, k, FLEXIBLE)
                 for k in models if k != FLEXIBLE]
+    # the steady-state curves of the reduced flexible shafts (exact affine period maps;
+    # exudyn-beam's branch, 12 states and seconds per run, would take hours: its time
+    # responses above stand for it)
+    steady = _branches({("1 deg", FLEXIBLE): (bc, grid[0], grid[-1], {"terms": 3}),
+                        ("1 deg", FE): (bc, grid[0], grid[-1])}, g,
+                       f"resonance branches {case.name}")
+    steady = {k: b for (_, k), b in steady.items()}
+    verdicts += _regime_verdicts("1 deg joint, steady states", steady, FLEXIBLE, [FE])
     details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": curves,
                "peaks_1deg": peaks, "zeta_of_the_mode": zeta,
-               "rigid model": points.rigid_reason(case)}
+               "rigid model": points.rigid_reason(case),
+               "steady_1deg": {k: (None if isinstance(b, Failed) else b.peak())
+                               for k, b in steady.items()}}
     if not quick:
         grid3 = points.bending_grid(flex)
         bending = {k: models[k] for k in (FLEXIBLE, EXUDYN_BEAM)}
@@ -160,114 +175,263 @@ def _forced_applies(case):
     points.forced_points(case)
 
 
+# the linear regime: the joint angle at which the linear model's steady peak is this share
+# of the shaft length (0.6 deg of tilt: the softening shifts the peak by 2.5e-5 there)
+LINEAR_REGIME = 0.01
+NONLINEAR_JOINT_DEG = 1.0  # the non-linear regime's joint (the response reaches ~13 deg)
+SPAN_LINEAR = (-0.015, 0.015)  # of the resonance speed
+SPAN_NONLINEAR = (-0.05, 0.015)  # the softened peak lies below it (1.4 % on the laboratory)
+REPLAY_PERIODS = 4
+TOL_SPEED = tolerance("forced", "peak speed between branches")
+TOL_AMPLITUDE = tolerance("forced", "peak amplitude between branches")
+TOL_FOLD = tolerance("forced", "fold speed between the non-linear models")
+TOL_REPLAY = tolerance("forced", "orbit replayed by a time response")
+
+
+def _joint(case, deg):
+    return case.replace(alpha0=math.radians(deg), delta0=math.radians(deg))
+
+
+def _branch_chunk(g, items):
+    """Sweep chunk: the branch of each (model name, case, lo, hi[, options]), through the
+    model's registry row's ``continue`` analysis; a branch that fails is reported as such."""
+    out = []
+    for name, case, lo, hi, *options in items:
+        try:
+            m = models_.make(name, case, **(options[0] if options else {}))
+            out.append(models_.spec_of(m).analysis("continue")(m, "nu", lo, hi, gamma=g))
+        except (SolverError, InputError) as exc:
+            out.append(Failed(f"{name}: the branch failed ({exc})"))
+    return out
+
+
+def _branches(jobs, g, label):
+    """Every job's branch ``{(tag, name): (case, lo, hi)}`` at Gamma = g, as one sweep
+    (parallel and cached; the multibody branches, the longest, first)."""
+    keys = sorted(jobs, key=lambda k: not models_.get(k[1]).multibody)
+    res = sweep.map(_branch_chunk, [(k[1], *jobs[k]) for k in keys], common=(float(g),),
+                    label=label)
+    return dict(zip(keys, res))
+
+
+def _stretches(b) -> int:
+    """The number of unstable stretches along a branch."""
+    s = ~np.asarray(b.stable)
+    return int(np.sum(s[1:] & ~s[:-1]) + s[0]) if len(s) else 0
+
+
+def _regime_verdicts(regime, branches, ref, others, folds=False, **kw):
+    """Peak speed and amplitude of each of ``others`` against ``ref``'s branch; with
+    ``folds`` also the folds and unstable stretches (``kw``: of every verdict)."""
+    out = []
+    rb = branches[ref]
+    for k in others:
+        b = branches[k]
+        fail = b.message if isinstance(b, Failed) else (
+            rb.message if isinstance(rb, Failed) else None)
+        ok = fail is None
+        pk = b.peak() if ok else None
+        pr = rb.peak() if ok else None
+        if ok and not (pk["interior"] and pr["interior"]):
+            fail = "the peak is at an end of the branch (not bracketed)"
+        out.append(V.rel(f"peak nu, {regime}: {k}", pk and pk["param"], pr and pr["param"],
+                         TOL_SPEED, ref, failure=fail, **kw))
+        out.append(V.rel(f"peak displacement, {regime}: {k}",
+                         pk and 1e3 * pk["displacement"], pr and 1e3 * pr["displacement"],
+                         TOL_AMPLITUDE, ref, unit="mm", failure=fail, **kw))
+        if not folds:
+            out.append(V.absolute(f"unstable stretches, {regime}: {k}",
+                                  _stretches(b) if ok else None, 0, 0, "a stable linear branch",
+                                  failure=fail))
+            continue
+        fk, fr = (b.folds(), rb.folds()) if ok else ([], [])
+        out.append(V.absolute(f"folds, {regime}: {k}", len(fk) if ok else None, len(fr), 0, ref,
+                              failure=fail))
+        out.append(V.absolute(f"unstable stretches, {regime}: {k}",
+                              _stretches(b) if ok else None, _stretches(rb) if ok else None, 0,
+                              ref, failure=fail))
+        for j, (a, r) in enumerate(zip(sorted(fk), sorted(fr))):
+            out.append(V.rel(f"fold {j + 1} nu, {regime}: {k}", a, r, TOL_FOLD, ref))
+    return out
+
+
+def _replays(branches, models, g):
+    """Each branch's peak orbit replayed by a time response over REPLAY_PERIODS periods,
+    its last period's amplitude against the branch's (multibody: at half the map's steps;
+    reduced: the model's own integration at its default tolerance): (verdicts, details)."""
+    from multibody.steady import replay
+    from reduced_models.response import simulate
+
+    verdicts, details = [], {}
+    for k, b in branches.items():
+        if isinstance(b, Failed):
+            continue
+        i = int(np.argmax(b.amplitude["displacement"]))
+        nu, x = float(b.values[i]), b.states[i]
+        m = models[k]
+        if models_.spec_of(m).multibody:
+            a = replay(m, nu, g, x, periods=REPLAY_PERIODS)["displacement"]
+        else:  # the model's own time response at its default tolerance (the map's: 1e-11)
+            r = simulate(m, nu, g, 0.5 * REPLAY_PERIODS, x, stations=(1.0,), samples_per_rev=512)
+            o = r.outputs
+            last = np.asarray(r.tau) >= np.asarray(r.tau)[-1] - math.pi - 1e-9
+            a = float(np.max(np.hypot(o["U@1"], o["V@1"])[last]))
+        ref = float(b.amplitude["displacement"][i])
+        details[k] = {"nu": nu, "branch_mm": 1e3 * ref, "replayed_mm": 1e3 * a}
+        verdicts.append(V.rel(f"orbit replayed, {branches_label(b)}: {k}", 1e3 * a, 1e3 * ref,
+                              TOL_REPLAY, "its branch", unit="mm"))
+    return verdicts, details
+
+
+def branches_label(b):
+    return f"nu = {float(b.values[int(np.argmax(b.amplitude['displacement']))]):.5f}"
+
+
+def _plot_regime(ax, branches, title):
+    from ujoint.plotting import plot_branch
+
+    for j, (k, b) in enumerate(branches.items()):
+        if isinstance(b, Failed):
+            continue
+        pk = b.peak()
+        plot_branch(b, ax=ax, color=f"C{j}", label=f"{k} (peak {pk['param']:.5f}, "
+                    f"{1e3 * pk['displacement']:.4g} mm)")
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.set_title(title, fontsize=8)
+    ax.legend(fontsize=6, loc="upper left")
+
+
 @check("forced", applies=_forced_applies)
 def forced(case: Case, out: Path, quick: bool) -> CheckResult:
-    """Section 8: resonance curves (largest bearing-end displacement over 60 revolutions
-    from rest) around the resonance 2 nu = nu_n2(nu) (nu_n2 at that speed, so the gyroscopic
-    shift is in) from the reduced linear and non-linear rigid models and
-    exudyn-rigid (full suite: also the flexible model and exudyn-beam, 16 elements), and
-    around nu_n3 / 2 (full suite) from the flexible model and the beam, at a quarter of the
-    growth torque (the paper's laboratory: its Gamma = 0.0002). Not applicable to a
+    """Section 8 as resonance curves of periodic steady states (:mod:`ujoint.steady`):
+    branches continued in nu through the resonance 2 nu = nu_n2(nu) (at speed, so the
+    gyroscopic shift is in) at the response torque (the paper's laboratory: Gamma =
+    0.0002), of rigid-linear, the non-linear reduced model of the law and exudyn-rigid,
+    all on the fixed-axes bearing law (exudyn-rigid's native spring-damper; equivalent in
+    the linear regime, one declared machine in the non-linear one). Not applicable to a
     straight joint (nothing forces the shaft).
 
-    The forcing is proportional to the joint angles. With a 10/10 deg joint the response at
-    resonance reaches 20-30 deg and the non-linear curves soften: their peak moves several
-    per cent below the linear one, so peak locations are compared within a class. Verdict
-    (tolerance 1 % in nu; rigid and flexible nu_n2 differ by 0.45 % on the laboratory): at a
-    1/1 deg joint (linear regime) every model's peak against the linear rigid model's; at
-    the case's joint the two non-linear models (same fixed-axis bearing law) against each
-    other. Peaks are located by a parabola through the largest sample and its neighbours; a
-    peak at an end of the grid is not bracketed and fails its verdict.
-    Also reported: the small response at 0.66 nu_n2 / 2, the early linear growth at
-    nu_n2 / 2 (R^2 of a straight line through the per-revolution peaks, first 20
-    revolutions) and mid-span amplitudes (paper 0.70 flexible, 0.23 rigid, 0.53 static).
+    * **Linear regime**: the joint angle at which the linear model's peak is
+      :data:`LINEAR_REGIME` of the length. Each model's peak speed (0.1 %) and amplitude
+      (2 %) against rigid-linear's; every branch stable throughout.
+    * **Non-linear regime** (1 deg joint, or the case's if smaller): the response reaches
+      about 13 deg on the laboratory and softens, with two folds and an unstable stretch
+      between them. exudyn-rigid against the reduced non-linear model: peak speed,
+      amplitude, the number of folds and unstable stretches, each fold to 0.5 % in nu.
+      rigid-linear set beside (not counted): its peak is where the softening is not.
+    * **Time responses** as the cross-check: each branch's peak orbit replayed (the
+      multibody model at half the map's steps) stays on it to 1 %.
+    * Full suite: the bending resonance near nu_n3 / 2 from 60-revolution time responses
+      of the flexible model and exudyn-beam (peak location 1 %).
 
     Where the rigid model does not describe the shaft (:mod:`reduced_models.validity`), the
     flexible shafts instead (:func:`_flexible_forced`)."""
     if not points.rigid_valid(case):
         return _flexible_forced(case, out, quick)
     g, nu_off, nu_c = points.forced_points(case)
-    revs = 60
-    small = case.replace(alpha0=math.radians(1.0), delta0=math.radians(1.0))
-    # the resonance where 2 nu meets nu_n2 at that speed (gyroscopic shift included: -1.5 %
-    # for the automotive tube, whose peak fell off a grid centred on nu_n2 / 2 at rest)
     centre = points.resonance_speed(RigidLinear(case), 1)
-    grid = centre * (1 + np.linspace(-0.015, 0.015, 7 if quick else 9))
-    small_models, small_note = _forced_models(small, quick, small=True)
-    c_small, p_small = _curves(small_models, grid, g, revs,
-                               label=f"resonance 1 deg {case.name}")
-    grid_nl = centre * (1 + np.linspace(points.FORCED_SPAN[0], 0.01, 6 if quick else 11))
-    nl_models = {k: v for k, v in _forced_models(case, True)[0].items() if k != RIGID_LINEAR}
-    nl_ref = next(k for k in nl_models if k != EXUDYN_RIGID)
-    c_nl, p_nl = _curves(nl_models, grid_nl, g, revs, label=f"resonance {case.name}")
-    verdicts = [_peak_verdict(f"peak nu, 1 deg joint: {k}", p_small, k, RIGID_LINEAR)
-                for k in p_small if k != RIGID_LINEAR]
-    verdicts.append(_peak_verdict("peak nu, case's joint: exudyn-rigid", p_nl, EXUDYN_RIGID,
-                                  nl_ref))
-    machines = {"1 deg joint": machine(*small_models.values(), equivalent=AXIS_EQUIVALENT,
-                                       note="; ".join(x for x in (small_note, (
-                                           "a response of a few degrees: the bearing laws "
-                                           "differ by O(angle^2), exudyn-rigid runs the "
-                                           "fixed-axes one")) if x)),
-                "case's joint": machine(*nl_models.values())}
-    details = {"gamma": g, "grid_1deg": grid.tolist(), "curves_1deg_mm": c_small,
-               "peaks_1deg": p_small, "grid_case_joint": grid_nl.tolist(),
-               "curves_case_joint_mm": c_nl, "peaks_case_joint": p_nl}
+    deg_nl = min(NONLINEAR_JOINT_DEG, math.degrees(max(case.alpha0, case.delta0)))
+    # the linear regime's joint from the linear peak at the non-linear regime's joint (the
+    # linear response is proportional to the joint angle to O(angle^2))
+    lin1 = RigidLinear(about_the_axis(_joint(case, deg_nl)))
+    from reduced_models.steady import steady_state
+
+    a1 = steady_state(lin1, centre, g).amplitudes["displacement"]
+    deg_lin = deg_nl * min(1.0, LINEAR_REGIME * case.length / a1)
+    regimes, jobs = {}, {}
+    for tag, deg, span in (("linear", deg_lin, SPAN_LINEAR), ("non-linear", deg_nl, SPAN_NONLINEAR)):
+        c = about_the_axis(_joint(case, deg))
+        ms = {RIGID_LINEAR: RigidLinear(c), reduced_nonlinear(c).name: reduced_nonlinear(c),
+              EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, c)}
+        lo, hi = centre * (1 + span[0]), centre * (1 + span[1])
+        regimes[tag] = (deg, ms)
+        jobs.update({(tag, k): (c, lo, hi) for k in ms})
+    done = _branches(jobs, g, f"resonance branches {case.name}")
+    regimes = {tag: (deg, ms, {k: done[(tag, k)] for k in ms})
+               for tag, (deg, ms) in regimes.items()}
+    _, lin_models, lin_b = regimes["linear"]
+    _, nl_models, nl_b = regimes["non-linear"]
+    nl_ref = next(k for k in nl_models if k not in (RIGID_LINEAR, EXUDYN_RIGID))
+    verdicts = _regime_verdicts(f"{deg_lin:.3g} deg joint (linear regime)", lin_b, RIGID_LINEAR,
+                                [k for k in lin_b if k != RIGID_LINEAR])
+    verdicts += _regime_verdicts(f"{deg_nl:g} deg joint (non-linear)", nl_b, nl_ref,
+                                 [EXUDYN_RIGID], folds=True)
+    # beside, not counted: the linear model has no softening
+    verdicts += _regime_verdicts(f"{deg_nl:g} deg joint (non-linear, beside)", nl_b, nl_ref,
+                                 [RIGID_LINEAR], beside=True)[:2]
+    rv, replayed = _replays({k: nl_b[k] for k in (nl_ref, EXUDYN_RIGID)}, nl_models, g)
+    verdicts += rv
+    if paper.machine(case) == "laboratory" and not isinstance(lin_b[RIGID_LINEAR], Failed):
+        pk = lin_b[RIGID_LINEAR].peak()["param"]
+        verdicts.append(V.rel("peak nu, linear regime: rigid-linear", pk, nu_c, 0.01,
+                              "the paper's candidate nu_n2/2", counts=False))
+
+    def summary_of(bs):
+        return {k: (None if isinstance(b, Failed) else
+                    {**b.peak(), "folds": b.folds(), "points": int(len(b.values)),
+                     "unstable_stretches": _stretches(b), "stop": b.stop})
+                for k, b in bs.items()}
+
+    details = {"gamma": g, "resonance_nu": centre, "joint_deg_linear": deg_lin,
+               "joint_deg_nonlinear": deg_nl, "linear_regime": summary_of(lin_b),
+               "nonlinear_regime": summary_of(nl_b), "replayed": replayed,
+               "nu_candidate": nu_c}
+    machines = {"linear regime": machine(*lin_models.values(), note=AXIS_NOTE),
+                "non-linear regime": machine(*nl_models.values(), note=(
+                    "the fixed-axes bearing law in every model (exudyn-rigid's native "
+                    "spring-damper): one declared machine"))}
+    bending = None
     if not quick:
-        grid3 = points.bending_grid(FlexibleLinear(case, 3))
-        bending = {k: small_models[k] for k in (FLEXIBLE, EXUDYN_BEAM)}
-        c3, p3 = _curves(bending, grid3, g, revs, "U@0.5",
-                         label=f"resonance bending {case.name}")
+        small = _joint(case, 1.0)
+        bc, note = beam_machine(small)
+        grid3 = points.bending_grid(FlexibleLinear(bc, 3))
+        bmodels = {FLEXIBLE: FlexibleLinear(bc, 3),
+                   EXUDYN_BEAM: make_multibody(EXUDYN_BEAM, bc, elements=FORCED_ELEMENTS,
+                                               beam_theory=COMPARED_BEAM_THEORY)}
+        c3, p3 = _curves(bmodels, grid3, g, 60, "U@0.5", label=f"resonance bending {case.name}")
         verdicts.append(_peak_verdict("peak nu, bending, 1 deg joint: exudyn-beam", p3,
                                       EXUDYN_BEAM, FLEXIBLE))
         details.update(grid_bending=grid3.tolist(), curves_bending_mm=c3, peaks_bending=p3)
-    if paper.machine(case) == "laboratory":
-        verdicts.append(V.rel("peak nu, 1 deg joint: rigid-linear", p_small[RIGID_LINEAR], nu_c,
-                              0.01, "the paper's candidate nu_n2/2", counts=False,
-                              failure=None if p_small[RIGID_LINEAR] else "not bracketed"))
-    mb = make_multibody(EXUDYN_RIGID, case)
-    nl = reduced_nonlinear(case)
-    at = {RIGID_LINEAR: RigidLinear(case), nl.name: nl,
-          EXUDYN_RIGID: mb, FLEXIBLE: FlexibleLinear(case, 3)}
-    pairs = [("off", k) for k in list(at)[:3]] + [("cand", k) for k in at]
-    done = simulate_all([Run(at[k], nu_off if w == "off" else nu_c, g, revs) for w, k in pairs],
-                        label=f"forced points {case.name}")
-    off = {k: r for (w, k), r in zip(pairs, done) if w == "off"}
-    cand = {k: r for (w, k), r in zip(pairs, done) if w == "cand"}
-    details["nu_off"], details["nu_candidate"] = nu_off, nu_c
-    details["off_peak_beta_deg"] = {k: math.degrees(r.peak("beta")) for k, r in off.items()}
-    details["early_linear_growth_R2_at_candidate"] = {k: linear_growth_r2(r, revolutions=20)[0]
-                                                      for k, r in cand.items()}
-    details["midspan_amplitude_mm_at_candidate"] = {k: 1e3 * r.amplitude("U@0.5")
-                                                    for k, r in cand.items()}
+        machines["bending, 1 deg joint"] = machine(*bmodels.values(), note=note)
+        bending = (grid3, c3, p3)
     res = CheckResult(
-        name="forced", case=case.name, models=list(c_small),
-        metrics={"peak_nu_1deg": p_small, "peak_nu_case_joint": p_nl},
-        tolerance="1 % in nu within a class", verdicts=verdicts, details=details,
-        machines=machines,
-        summary=("1 deg joint peaks " + ", ".join(f"{k} {_nu(v)}" for k, v in p_small.items())
-                 + "; case's joint non-linear peaks " + ", ".join(f"{k} {_nu(v)}"
-                                                                 for k, v in p_nl.items())))
-    ax = _axes(None, figsize=(7.5, 4.2))
-    for j, (k, v) in enumerate(c_small.items()):
-        ax.plot(grid, np.array(v) * 10, "o-", ms=3, lw=1, color=f"C{j}",
-                label=f"1 deg joint x 10: {k} (peak {_nu(p_small[k])})")
-    for j, (k, v) in enumerate(c_nl.items()):
-        ax.plot(grid_nl, v, "s--", ms=3, lw=1, color=f"C{j + 1}",
-                label=f"case's joint: {k} (peak {_nu(p_nl[k])})")
-    for ref in (p_small[RIGID_LINEAR], p_nl[nl_ref]):
-        if ref is not None:
-            ax.axvspan(0.99 * ref, 1.01 * ref, color="0.85", zorder=0)
-    ax.plot([], [], "s", color="0.85", label="tolerance: +-1 % around each reference peak")
-    for v in verdicts:
-        if v.counts and "bending" not in v.metric and not v.model_failure:
-            ax.axvline(v.value, color=colour(v.passed), lw=0.8, ls=":")
-    if paper.machine(case) == "laboratory":
-        ax.axvline(nu_c, color="k", ls="-.", lw=0.8, label=f"paper candidate {nu_c}")
-    ax.set_xlabel("speed ratio nu (dotted: the compared peaks, green pass, red fail)")
-    ax.set_ylabel("largest bearing-end displacement, 60 rev (mm)")
-    ax.set_title(f"{case.name}: forced resonance near nu_n2 / 2, Gamma = {g:.3g}", fontsize=9)
-    ax.legend(fontsize=6.5, loc="upper left")
-    ax.grid(alpha=0.3)
-    finish(ax, res, out, "forced")
+        name="forced", case=case.name, models=list(nl_b),
+        metrics={"peak_nu_linear_regime": {k: v and v["param"] for k, v in
+                                            details["linear_regime"].items()},
+                 "peak_nu_nonlinear_regime": {k: v and v["param"] for k, v in
+                                               details["nonlinear_regime"].items()},
+                 "folds_nonlinear_regime": {k: v and v["folds"] for k, v in
+                                             details["nonlinear_regime"].items()}},
+        tolerance=(f"peak {100 * TOL_SPEED:g} % in nu and {100 * TOL_AMPLITUDE:g} % in "
+                   f"amplitude, folds {100 * TOL_FOLD:g} % in nu"),
+        verdicts=verdicts, details=details, machines=machines,
+        summary=("steady-state peaks, " + "; ".join(
+            f"{tag} ({regimes[tag][0]:.3g} deg joint): " + ", ".join(
+                f"{k} {v['param']:.5f} / {1e3 * v['displacement']:.4g} mm"
+                + (f", folds {', '.join(f'{f:.5f}' for f in v['folds'])}" if v["folds"] else "")
+                if v else f"{k} failed" for k, v in summary_of(regimes[tag][2]).items())
+            for tag in regimes)))
+    import matplotlib.pyplot as plt
+
+    n = 3 if bending else 2
+    fig, axes = plt.subplots(1, n, figsize=(5.0 * n, 4.2))
+    _plot_regime(axes[0], lin_b, f"linear regime: {deg_lin:.3g} deg joint, Gamma = {g:.3g}")
+    _plot_regime(axes[1], nl_b, f"non-linear regime: {deg_nl:g} deg joint (dashed: unstable; "
+                 f"circles: folds)")
+    if bending:
+        grid3, c3, p3 = bending
+        for j, (k, v) in enumerate(c3.items()):
+            axes[2].plot(grid3, v, "o-", ms=3, lw=1, color=f"C{j + 3}",
+                         label=f"{k} (peak {_nu(p3[k])})")
+        axes[2].set_xlabel("speed ratio nu")
+        axes[2].set_ylabel("largest mid-span displacement, 60 rev (mm)")
+        axes[2].set_title("bending resonance near nu_n3 / 2: time responses", fontsize=8)
+        axes[2].legend(fontsize=6)
+        axes[2].grid(alpha=0.3)
+    fig.suptitle(f"{case.name}: forced resonance near nu_n2 / 2 = {centre:.5f}, periodic "
+                 "steady states", fontsize=9)
+    fig.tight_layout()
+    finish(axes[0], res, out, "forced")
     return res

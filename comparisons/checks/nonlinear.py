@@ -16,12 +16,26 @@ from comparisons.growth import envelope
 from comparisons.machines import machine, reduced_nonlinear
 from comparisons.points import NotApplicable, straight
 from comparisons.runs import Failed, Run, simulate_all
+from comparisons.tolerances import tolerance
 from multibody import make_model as make_multibody
 from reduced_models import RigidLinear
 from reduced_models.stability import floquet
+from ujoint import models
 from ujoint.cases import Case
+from ujoint.errors import SolverError
 from ujoint.models import EXUDYN_RIGID, RIGID_LINEAR
 from ujoint.plotting import _axes
+
+ATTRACTOR_TOL = tolerance("nonlinear", "attractor amplitude between the non-linear models")
+
+
+def _attractor(model, nu, g, response):
+    """What ``response`` settles to (the model's registry row's ``attractor`` analysis); a
+    solver failure is reported as the model's failure."""
+    try:
+        return models.spec_of(model).analysis("attractor")(model, nu, g, response)
+    except SolverError as exc:
+        return Failed(f"{model.name}: no attractor found ({exc})")
 
 
 def _nonlinear_applies(case):
@@ -36,10 +50,14 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     start, the case's bearing and load laws in every model, in the principal nu1 zone at a
     quarter of the growth torque (the paper's laboratory: Fig 15's point, Gamma = 0.0002,
     nu = 0.067). Reduced linear: unbounded (its per-revolution peak grows by a factor at
-    least 100 from its smallest to its last); the reduced non-linear model (eqs 19-20 under
+    least 100 from its smallest to its last). The reduced non-linear model (eqs 19-20 under
     the paper's law, the exact Hooke joint under any other) and exudyn-rigid: bounded (below
-    80 deg), peak |gamma| within a tolerance of 10 % of each other. The paper's Fig 15
-    (about 43 deg) is set beside for its laboratory (not counted)."""
+    80 deg), and what each settles to is found as an attractor (:mod:`ujoint.steady`): from
+    its time response's last 40 periods, the stable periodic orbit of 1, 2 or 4 periods the
+    response approaches, by shooting. Verdicts: both attractors periodic, of the same
+    period, stable; their peak |gamma| within 10 % of each other. The time responses' own
+    peaks (which include the transient's overshoot) and the paper's Fig 15 (about 43 deg)
+    are set beside, not counted."""
     sc = straight(case)
     nu, g = points.nonlinear_point(case)
     rate = float(floquet(RigidLinear(sc), nu, g).growth_per_revolution()[0])
@@ -64,30 +82,53 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     ref_name = nl_m.name
     peaks = {ref_name: math.degrees(nl.peak("gamma")),
              EXUDYN_RIGID: None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
+    attractors = {ref_name: _attractor(nl_m, nu, g, nl)}
+    attractors[EXUDYN_RIGID] = (mb if isinstance(mb, Failed) else _attractor(mb_m, nu, g, mb))
+    amp = {k: (None if isinstance(a, Failed) or a.kind != "periodic"
+               else math.degrees(a.amplitudes["gamma"])) for k, a in attractors.items()}
+    why = {k: (a.message if isinstance(a, Failed) else None if a.kind == "periodic" else
+               f"no stable periodic orbit of at most 4 periods near the response (spread "
+               f"{a.section_spread:.3g} deg): not periodic") for k, a in attractors.items()}
     # unbounded: the final per-revolution peak over the smallest one (the start's stable
     # part decays first, so the peak over the start's 1 deg would understate it)
     _, env_lin = envelope(lin, ("gamma",))
     growth_lin = float(env_lin[-1] / env_lin.min())
-    verdicts = [V.rel("peak |gamma|: exudyn-rigid", peaks[EXUDYN_RIGID], peaks[ref_name],
-                      0.10, ref_name, unit="deg", failure=failure_of(mb)),
-                V.at_least(f"{RIGID_LINEAR} growth factor over {lin_revs} rev", growth_lin, 100.0),
-                *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
-                            failure=failure_of(mb) if k == EXUDYN_RIGID else None)
-                  for k, v in peaks.items()]]
+    a_ref, a_mb = attractors[ref_name], attractors[EXUDYN_RIGID]
+    fail_pair = why[EXUDYN_RIGID] or why[ref_name]
+    verdicts = [
+        V.rel("attractor peak |gamma|: exudyn-rigid", amp[EXUDYN_RIGID], amp[ref_name],
+              ATTRACTOR_TOL, ref_name, unit="deg", failure=fail_pair),
+        V.absolute("attractor period (periods of pi / Omega): exudyn-rigid",
+                   None if fail_pair else a_mb.periods, None if why[ref_name] else a_ref.periods,
+                   0, ref_name, failure=fail_pair),
+        *[V.at_most(f"attractor spectral radius: {k}",
+                    None if why[k] else float(np.max(np.abs(a.multipliers))), 1.0,
+                    failure=why[k]) for k, a in attractors.items()],
+        V.at_least(f"{RIGID_LINEAR} growth factor over {lin_revs} rev", growth_lin, 100.0),
+        *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
+                    failure=failure_of(mb) if k == EXUDYN_RIGID else None)
+          for k, v in peaks.items()],
+        V.rel("time-response peak |gamma| (beside): exudyn-rigid", peaks[EXUDYN_RIGID],
+              peaks[ref_name], 0.10, ref_name, unit="deg", beside=True, failure=failure_of(mb))]
     if paper.machine(case) == "laboratory":
-        verdicts += [V.rel(f"peak |gamma|: {k}", v, paper.FIG15["amplitude_deg"], 0.10,
-                           "the paper's Fig 15", unit="deg", counts=False,
-                           failure=failure_of(mb) if k == EXUDYN_RIGID else None)
-                     for k, v in peaks.items()]
+        verdicts += [V.rel(f"attractor peak |gamma|: {k}", v, paper.FIG15["amplitude_deg"], 0.10,
+                           "the paper's Fig 15", unit="deg", counts=False, failure=why[k])
+                     for k, v in amp.items()]
     res = CheckResult(
         name="nonlinear", case=case.name, models=[RIGID_LINEAR, ref_name, EXUDYN_RIGID],
         machines={"all": machine(lin_m, nl_m, mb_m)},
         metrics={f"{RIGID_LINEAR} growth factor ({lin_revs} rev)": growth_lin,
-                 **{f"{k} peak gamma deg": v for k, v in peaks.items()}},
-        tolerance="10 % between the non-linear models", verdicts=verdicts,
-        details={"nu": nu, "gamma": g, "revolutions": revs, "floquet_rate_per_rev": rate},
+                 **{f"{k} attractor peak gamma deg": v for k, v in amp.items()},
+                 **{f"{k} time-response peak gamma deg": v for k, v in peaks.items()}},
+        tolerance="10 % between the non-linear models' attractors", verdicts=verdicts,
+        details={"nu": nu, "gamma": g, "revolutions": revs, "floquet_rate_per_rev": rate,
+                 "attractors": {k: (a.message if isinstance(a, Failed) else a.to_dict())
+                                for k, a in attractors.items()}},
         summary=(f"nu = {nu:.5g}, Gamma = {g:.3g}: linear x{growth_lin:.3g} in {lin_revs} "
-                 "revolutions; non-linear peaks " + ", ".join(
+                 "revolutions; attractors " + ", ".join(
+                     f"{k} period-{attractors[k].periods} orbit, {v:.2f} deg" if v is not None
+                     else f"{k}: {why[k]}" for k, v in amp.items())
+                 + "; time-response peaks " + ", ".join(
                      f"{k} {v:.2f} deg" if v is not None else f"{k} failed"
                      for k, v in peaks.items())
                  + (" (paper 43)" if paper.machine(case) == "laboratory" else "")))
@@ -97,9 +138,14 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
             continue
         rev, env = envelope(r, ("gamma",))
         ax.plot(rev, np.degrees(env), style, lw=1.4, label=f"{tag}: peak |gamma| per revolution")
-    p0 = peaks[ref_name]
-    ax.axhspan(0.9 * p0, 1.1 * p0, color="C0", alpha=0.12,
-               label=f"tolerance: +-10 % of the {ref_name} peak")
+    for j, (k, v) in enumerate(amp.items()):
+        if v is not None:
+            ax.axhline(v, color=f"C{j}", lw=1.0, ls="-." if j else "-",
+                       label=f"{k}: attractor, period-{attractors[k].periods} orbit, {v:.2f} deg")
+    p0 = amp[ref_name]
+    if p0 is not None:
+        ax.axhspan(0.9 * p0, 1.1 * p0, color="C0", alpha=0.12,
+                   label=f"tolerance: +-10 % of the {ref_name} attractor")
     if paper.machine(case) == "laboratory":
         ax.axhline(paper.FIG15["amplitude_deg"], color="0.4", ls=":", lw=1,
                    label="the paper's Fig 15 (not counted)")
@@ -107,7 +153,7 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     ax.set_ylabel("|gamma| (deg)")
     ax.set_title(f"{case.name}: bounded parametric resonance, nu = {nu:.4g}, Gamma = {g:.3g}",
                  fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper left")
     ax.grid(alpha=0.3)
     finish(ax, res, out, "nonlinear")
     return res

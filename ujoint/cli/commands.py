@@ -393,7 +393,8 @@ def cmd_validate(args):
 
 
 def cmd_continue(args):
-    """Periodic steady states continued in one parameter (reduced_models/steady.py)."""
+    """Periodic steady states continued in one parameter (ujoint/steady.py, through the
+    model's row: reduced_models/steady.py, multibody/steady.py)."""
     from ..paths import npz_bytes, write_outputs
     from ..plotting import figure_bytes
     from .common import model_options
@@ -408,6 +409,10 @@ def cmd_continue(args):
     need = [k for k in ("nu", "gamma") if k != args.param and getattr(args, k) is None]
     if need:
         raise InputError(f"--{need[0]} is required: the value held along the branch")
+    if args.doubled is not None and spec.multibody:
+        raise InputError(f"--doubled: {spec.name}'s period map is measured from runs and cannot "
+                         "be composed with itself (branch switching needs P o P); the reduced "
+                         "models switch branches")
     options = model_options(args, spec)
     r = branch(model, args.param, args.param_from, args.param_to, nu=args.nu, gamma=args.gamma,
                factory=lambda c: models.make(spec.name, c, **options), ds=args.ds,
