@@ -96,7 +96,7 @@ def test_nonlinear_check(lab, out):
     assert r.paper_verdicts and r.paper_agrees is False  # Fig 15's 43 deg: README
 
 
-@pytest.mark.slow  # 8 min: six steady-state branches (the slow tier and ujoint validate run it)
+@pytest.mark.slow  # 4-7 min: six steady-state branches (the slow tier and ujoint validate run it)
 def test_forced_check(lab, out):
     r = run_check("forced", lab, out, quick=True)
     assert r.passed, [v.describe() for v in r.verdicts]

@@ -111,7 +111,8 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
         V.rel("time-response peak |gamma| (beside): exudyn-rigid", peaks[EXUDYN_RIGID],
               peaks[ref_name], 0.10, ref_name, unit="deg", beside=True, failure=failure_of(mb))]
     if paper.machine(case) == "laboratory":
-        verdicts += [V.rel(f"attractor peak |gamma|: {k}", v, paper.FIG15["amplitude_deg"], 0.10,
+        verdicts += [V.rel(f"attractor peak |gamma| against Fig 15: {k}", v,
+                           paper.FIG15["amplitude_deg"], 0.10,
                            "the paper's Fig 15", unit="deg", counts=False, failure=why[k])
                      for k, v in amp.items()]
     res = CheckResult(
