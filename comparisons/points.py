@@ -270,11 +270,12 @@ FORCED_SPAN = (-0.09, 0.015)
 @lru_cache(maxsize=32)
 def _forced_instability(case: Case, gamma: float) -> str | None:
     """Why the forced check does not apply, or None (cached: the plan, the run and the
-    check all ask). The resonance curves measure the largest response over 60 revolutions
-    from rest; where the rigid model is parametrically unstable inside the swept speeds,
-    that measures the growth, not the forced resonance (the automotive tube: its principal
-    nu1 zone, opened by the 10 / 10 deg joint, lies at 0.0358..0.0363, inside the sweep
-    around nu_n2 / 2 = 0.0371)."""
+    check all ask). Where the rigid model is parametrically unstable inside the swept
+    speeds, the periodic steady state there is unstable and a response from rest grows:
+    the branches' stability verdicts and the flexible path's largest responses over 60
+    revolutions would judge the zone, not the forced resonance (the automotive tube: its
+    principal nu1 zone, opened by the 10 / 10 deg joint, lies at 0.0358..0.0363, inside the
+    sweep around nu_n2 / 2 = 0.0371)."""
     import numpy as np
 
     from reduced_models.stability import floquet
@@ -288,5 +289,6 @@ def _forced_instability(case: Case, gamma: float) -> str | None:
     bad = nus[g > 0]
     return (f"the {ref.name} model is parametrically unstable at nu = {bad.min():.4g}..{bad.max():.4g} "
             f"(growth up to {g.max():.3g} per revolution at Gamma = {gamma:.3g}), inside the "
-            f"speeds swept around the resonance nu = {centre:.4g}: the largest response over "
-            "60 revolutions would measure that growth, not the forced resonance")
+            f"speeds swept around the resonance nu = {centre:.4g}: the steady state is unstable "
+            "there and a response grows, so the resonance curves would judge that zone, not "
+            "the forced resonance")
