@@ -130,6 +130,18 @@ class Basis:
         return math.sqrt(float(np.sum(w * (ru**2 + rv**2))) / total) if total > 0 else 0.0
 
 
+def loaded(model: ExudynModel) -> ExudynModel:
+    """The model with the map's torque ramp: the map is of the loaded machine from t_s, so
+    the torque must be on by then (a copy where the model ramps otherwise)."""
+    if model.ramp_revolutions == RAMP_REVOLUTIONS:
+        return model
+    from copy import copy
+
+    m = copy(model)
+    m.ramp_revolutions = RAMP_REVOLUTIONS
+    return m
+
+
 def lateral_basis(model: ExudynModel, n_modes: int | None = None) -> Basis:
     """The basis of :func:`period_map` (see the module docstring)."""
     if model.shaft == "rigid":
@@ -290,12 +302,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     if not (math.isfinite(perturbation) and 1e-9 <= perturbation <= 1e-2):
         raise InputError(f"perturbation must lie in [1e-9, 1e-2] (of the length), got "
                          f"{perturbation!r}")
-    if model.ramp_revolutions != RAMP_REVOLUTIONS:
-        # the map is of the loaded machine from t_s: the torque must be on by then
-        from copy import copy
-
-        model = copy(model)
-        model.ramp_revolutions = RAMP_REVOLUTIONS
+    model = loaded(model)
     wall = time.perf_counter()
     basis = basis or lateral_basis(model, n_modes)
     if settings is None or isinstance(settings, dict):

@@ -23,11 +23,11 @@ Newton tolerance limits the residual: the default ``tol`` is 1e-8 of the scale.
 from __future__ import annotations
 
 import math
-from copy import copy
 from dataclasses import dataclass
 
 import numpy as np
 
+from ujoint import continuation as cont
 from ujoint import steady as core
 from ujoint.errors import InputError
 from ujoint.steady import BranchResult, SteadyStateResult
@@ -38,15 +38,6 @@ from .model import ExudynModel
 AMPLITUDE_SAMPLES_PER_REV = 64
 TOL = 1e-8  # of the state scale: the runs' Newton noise is about 1e-10 of it (measured)
 MAX_STEP = 2.0  # longest shooting step from a far start, in state scales (2 deg)
-
-
-def _loaded(model: ExudynModel) -> ExudynModel:
-    """The model with the map's torque ramp (on before t_s)."""
-    if model.ramp_revolutions == fl.RAMP_REVOLUTIONS:
-        return model
-    m = copy(model)
-    m.ramp_revolutions = fl.RAMP_REVOLUTIONS
-    return m
 
 
 def _peak(y):
@@ -78,7 +69,7 @@ class MultibodyFamily(core.Family):
         if self.param not in ("nu", "gamma"):
             raise InputError(f"param: a multibody branch runs in nu or gamma (the basis belongs "
                              f"to one joint geometry), got {self.param!r}")
-        self.model = _loaded(self.model)
+        self.model = fl.loaded(self.model)
         self.basis = self.basis or fl.lateral_basis(self.model, self.n_modes)
         self.n = 2 * self.basis.size
         self.scale = self.model.case.length * math.radians(1.0)
@@ -115,10 +106,11 @@ class MultibodyFamily(core.Family):
         return _amplitudes(run, on)
 
 
-def _family(model, param, nu, gamma, periods, n_modes, ends):
+def _family(model, param, nu, gamma, periods, n_modes, ends, basis=None):
     if not isinstance(periods, (int, np.integer)) or isinstance(periods, bool) or periods < 1:
         raise InputError(f"periods must be an integer >= 1, got {periods!r}")
-    fam = MultibodyFamily(model, param, nu, gamma, periods=int(periods), n_modes=n_modes)
+    fam = MultibodyFamily(model, param, nu, gamma, periods=int(periods), n_modes=n_modes,
+                          basis=basis)
     fam.hold_settings(*ends)
     return fam
 
@@ -156,7 +148,7 @@ def replay(model: ExudynModel, nu: float, gamma: float, x, periods: int = 4,
     half the map's steps per revolution (:func:`.floquet.floquet_settings`, at least 64):
     the amplitudes of its last ``orbit_periods`` periods. On a true periodic orbit they are
     the orbit's, to the coarser step's error."""
-    m = _loaded(model)
+    m = fl.loaded(model)
     basis = fl.lateral_basis(m, n_modes)
     st = fl.floquet_settings(m, nu, basis)
     steps = max(64, 64 * round(st.steps_per_rev / 128))
@@ -170,39 +162,31 @@ def replay(model: ExudynModel, nu: float, gamma: float, x, periods: int = 4,
 
 
 def lift(model: ExudynModel, nu: float, gamma: float, z_target, n_modes: int | None = None,
-         tol: float = 1e-9, max_newton: int = 8) -> np.ndarray:
+         tol: float = 1e-9, max_newton: int = 8, basis=None) -> np.ndarray:
     """The start ``x`` (basis coefficients at t = 0) whose run passes through the state
     ``z_target`` at ``t_s`` (``z = (q, qdot / omega)``, :meth:`.floquet.Basis.state`, e.g.
-    read from a long time response at ``t_s`` plus whole periods): Newton on
-    ``z(t_s; x) = z_target`` with central differences, runs of 1/8 revolution."""
-    fam = _family(model, "nu", nu, gamma, 1, n_modes, (nu,))
-    n = fam.n
+    read from a long time response at ``t_s`` plus whole periods): the fixed point of
+    ``x -> x - (z(t_s; x) - z_target)``, shot for by
+    :func:`ujoint.continuation.fixed_point` (runs of 1/8 revolution)."""
+    fam = _family(model, "nu", nu, gamma, 1, n_modes, (nu,), basis)
     z_target = np.asarray(z_target, dtype=float)
-    x = np.zeros(n)
-    h = fam.h * fam.scale
 
-    def z0(X):
-        return np.array([r[0] for r in fl.run_starts(fam.model, fam.basis, nu, gamma, fam.settings,
-                                               list(X), t_end=fl.T_S)])
+    def shifted(X, p):
+        z0 = np.array([r[0] for r in fl.run_starts(fam.model, fam.basis, nu, gamma,
+                                                   fam.settings, list(X), t_end=fl.T_S)])
+        return X - (z0 - z_target)
 
-    for _ in range(max_newton):
-        E = h * np.eye(n)
-        Z = z0(np.vstack([x[None], x + E, x - E]))
-        r = Z[0] - z_target
-        if np.linalg.norm(r) <= tol * fam.scale * max(1.0, np.linalg.norm(z_target) / fam.scale):
-            return x
-        X = (Z[1:n + 1] - Z[n + 1:]).T / (2 * h)
-        x = x - np.linalg.solve(X, r)
-    from ujoint.errors import SolverError
-
-    raise SolverError(f"{model.name}: no start reaches the given state at t_s in {max_newton} "
-                      f"Newton steps (residual {np.linalg.norm(r) / fam.scale:.1e} deg)")
+    prob = cont.MapProblem(shifted, fam.n, scale=fam.scale, h=fam.h)
+    # the residual is judged against the target's size (or one state scale)
+    size = max(1.0, float(np.linalg.norm(z_target)) / fam.scale)
+    return cont.fixed_point(prob, np.zeros(fam.n), nu, tol=tol * size, max_newton=max_newton)[0]
 
 
-def section(model: ExudynModel, run, n_modes: int | None = None, periods: int = 1) -> np.ndarray:
+def section(model: ExudynModel, run, n_modes: int | None = None, periods: int = 1,
+            basis=None) -> np.ndarray:
     """The states ``z`` of a time response ``run`` at ``t_s`` plus every ``periods``
     periods (its Poincare section, rows in time order)."""
-    basis = fl.lateral_basis(_loaded(model), n_modes)
+    basis = basis or fl.lateral_basis(fl.loaded(model), n_modes)
     rev = np.asarray(run.revolutions)
     out = []
     k = 0
@@ -222,7 +206,9 @@ def attractor(model: ExudynModel, nu: float, gamma: float, response, n_modes: in
     """What the multibody time ``response`` at (nu, Gamma) settles to
     (:func:`ujoint.steady.find_attractor`): its section (:func:`section`, the last 40
     periods), each candidate's start found by :func:`lift`, shooting steps of at most 2 deg."""
-    sec = section(model, response, n_modes)[-40:]
+    basis = fl.lateral_basis(fl.loaded(model), n_modes)  # one eigenproblem for every use
+    sec = section(model, response, n_modes, basis=basis)[-40:]
     return core.find_attractor(
-        lambda k: _family(model, "nu", nu, gamma, k, n_modes, (nu,)), sec,
-        start_of=lambda fam, z: lift(model, nu, gamma, z, n_modes), tol=tol, max_step=MAX_STEP)
+        lambda k: _family(model, "nu", nu, gamma, k, n_modes, (nu,), basis), sec,
+        start_of=lambda fam, z: lift(model, nu, gamma, z, n_modes, basis=basis), tol=tol,
+        max_step=MAX_STEP)

@@ -28,7 +28,7 @@ from ujoint.errors import InputError
 from ujoint.steady import MEASURES, PARAMETERS, BranchResult, SteadyStateResult  # noqa: F401
 
 from .orbit import batched_period_map
-from .response import one_period
+from .response import one_period, simulate
 
 SAMPLES_PER_REV = 512
 
@@ -90,17 +90,31 @@ class ReducedFamily(core.Family):
         return amplitudes(model, nu, gamma, x, self.periods)
 
 
+def _measures(r, on=slice(None)) -> dict:
+    """:data:`ujoint.steady.MEASURES` of a response over its samples ``on``."""
+    o = r.outputs
+    return {"displacement": float(np.max(np.hypot(o["U@1"], o["V@1"])[on])),
+            "gamma": float(np.max(np.abs(o["gamma"])[on])),
+            "beta": float(np.max(np.abs(o["beta"])[on]))}
+
+
 def amplitudes(model, nu, gamma, x, periods: int = 1) -> dict:
     """Largest |(U, V)| at Z = 1 (m) and |gamma|, |beta| (rad) over ``periods`` periods of
     the orbit from ``x``."""
-    from .response import simulate
-
     # 512 samples per revolution: the largest sample is within 2e-5 of the largest value
     r = simulate(model, nu, gamma, 0.5 * periods, np.asarray(x, dtype=float), rtol=1e-10,
                  stations=(1.0,), samples_per_rev=SAMPLES_PER_REV)
-    o = r.outputs
-    return {"displacement": float(np.max(np.hypot(o["U@1"], o["V@1"]))),
-            "gamma": float(np.max(np.abs(o["gamma"]))), "beta": float(np.max(np.abs(o["beta"])))}
+    return _measures(r)
+
+
+def replay(model, nu: float, gamma: float, x, periods: int = 4) -> dict:
+    """A time response from the steady state's start ``x`` over ``periods`` periods at the
+    model's default tolerance (the map's is 1e-11): the amplitudes of its last period. On a
+    true periodic orbit they are the orbit's."""
+    r = simulate(model, nu, gamma, 0.5 * periods, np.asarray(x, dtype=float), stations=(1.0,),
+                 samples_per_rev=SAMPLES_PER_REV)
+    tau = np.asarray(r.tau)
+    return _measures(r, tau >= tau[-1] - math.pi - 1e-9)
 
 
 def steady_state(model, nu: float, gamma: float, x0=None, tol: float = 1e-10,

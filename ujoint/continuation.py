@@ -155,7 +155,6 @@ def fixed_point(problem: MapProblem, x0, p, tol: float = 1e-10, max_newton: int 
         else:
             k += 1
         x = x + dx
-    raise AssertionError("unreachable")
 
 
 @dataclass

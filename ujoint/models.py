@@ -54,7 +54,7 @@ REDUCED, MULTIBODY = "reduced", "multibody"
 FAMILIES = (REDUCED, MULTIBODY)
 # the analyses a row may declare (the CLI command of each has the same name)
 ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue",
-            "attractor")
+            "attractor", "replay")
 
 # ---- the names (the one place each is spelled) ------------------------------------------
 RIGID_LINEAR = "rigid-linear"
@@ -229,12 +229,14 @@ _LINEAR = {"frequencies": "reduced_models.frequencies:natural_frequencies",
            "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
 _ORBIT = {"floquet": "reduced_models.orbit:orbit_multipliers",
           "simulate": "reduced_models.response:simulate", "continue": _BRANCH,
-          "attractor": "reduced_models.steady:attractor"}
+          "attractor": "reduced_models.steady:attractor",
+          "replay": "reduced_models.steady:replay"}
 _EXUDYN = {"frequencies": "multibody.frequencies:natural_frequencies",
            "floquet": "multibody.floquet:period_map",
            "zones": "multibody.floquet:zones",
            "simulate": "multibody.simulate:simulate",
-           "continue": "multibody.steady:branch", "attractor": "multibody.steady:attractor"}
+           "continue": "multibody.steady:branch", "attractor": "multibody.steady:attractor",
+           "replay": "multibody.steady:replay"}
 _REDUCED_VALIDITY = "reduced_models.validity:describe"
 _ENGINES = ("hill", "dop853")  # reduced_models.stability.METHODS beside the default
 _SHOOTING = "its period map about its periodic steady motion (shooting)"

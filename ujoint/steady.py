@@ -143,13 +143,14 @@ class SteadyStateResult(Result):
 
 def solve(fam: Family, p: float, x0=None, tol: float = 1e-10, max_newton: int = 20,
           max_step: float | None = None) -> SteadyStateResult:
+    """The steady state of ``fam`` at parameter ``p`` (exact where the family gives it, by
+    shooting from ``x0``, default the undeflected shaft, otherwise; ``max_step``:
+    :func:`ujoint.continuation.fixed_point`'s)."""
     return _solve(fam, p, x0, tol, max_newton, max_step)[0]
 
 
 def _solve(fam, p, x0=None, tol=1e-10, max_newton=20, max_step=None):
-    """The steady state of ``fam`` at parameter ``p`` (exact where the family gives it, by
-    shooting from ``x0``, default the undeflected shaft, otherwise; ``max_step``:
-    :func:`ujoint.continuation.fixed_point`'s)."""
+    """:func:`solve`'s result and the period map's Jacobian there."""
     model, nu, gamma = fam.at(p)
     check_point(nu, gamma)
     ex = fam.exact(p)
@@ -333,8 +334,8 @@ def find_attractor(family_of, section, start_of=None, tol: float = 1e-9,
     attractor); ``start_of(fam, z)``: the family's own start for a section state (default:
     the state itself). For k = 1, 2, 4 the fixed point of the k-period map is shot for from
     the last section point; the first one found that is stable and that the response
-    approaches (its last section point no further from it than the k-th last one) is the
-    attractor."""
+    approaches (its deviation from the orbit, in the k-period map's eigenvectors, summed, is
+    smaller at the last section point than at the first one compared) is the attractor."""
     section = np.asarray(section, dtype=float)
     if section.ndim != 2 or len(section) < 4 * MAX_PERIODS:
         raise InputError(f"find_attractor: need at least {4 * MAX_PERIODS} section states, "

@@ -17,6 +17,7 @@ from comparisons.runs import Failed, Run, simulate_all
 from comparisons.tolerances import tolerance
 from multibody import make_model as make_multibody
 from reduced_models import FlexibleLinear, RigidLinear
+from reduced_models.steady import steady_state
 from ujoint import models as models_
 from ujoint import sweep
 from ujoint.cases import Case
@@ -68,28 +69,6 @@ def _nu(v):
     return "not bracketed" if v is None else f"{v:.5f}"
 
 
-def _forced_models(case, quick, small=False):
-    """The models of a resonance curve, all of one machine: the rigid ones (the non-linear
-    reduced model of the case's law, see :func:`reduced_nonlinear`), and in the full suite
-    the flexible model and the beam; where the beam does not implement the case's load law
-    every model runs :func:`beam_machine`'s. ``small``: the 1 deg joint, whose response
-    stays within a few degrees, where the bearing laws differ by O(angle^2) (< 0.3 %, against
-    the 1 % tolerance in nu): exudyn-rigid runs the fixed-axes law there (native, 4x faster).
-    Returns (models keyed by name, note)."""
-    note = None
-    if not quick:
-        case, note = beam_machine(case)
-    nl = reduced_nonlinear(case)
-    m = {RIGID_LINEAR: RigidLinear(case), nl.name: nl,
-         EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, case if not small else
-                                        about_the_axis(case))}
-    if not quick:
-        m[FLEXIBLE] = FlexibleLinear(case, 3)
-        m[EXUDYN_BEAM] = make_multibody(EXUDYN_BEAM, case, elements=FORCED_ELEMENTS,
-                                          beam_theory=COMPARED_BEAM_THEORY)
-    return m, note
-
-
 FORCED_ELEMENTS = 16  # the beam of the resonance curves: the bearing pair to 0.1 %
 PEAK_TOL = tolerance("forced", "peak location")
 
@@ -129,7 +108,7 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     # exudyn-beam's branch, 12 states and seconds per run, would take hours: its time
     # responses above stand for it)
     steady = _branches({("1 deg", FLEXIBLE): (bc, grid[0], grid[-1], {"terms": 3}),
-                        ("1 deg", FE): (bc, grid[0], grid[-1])}, g,
+                        ("1 deg", FE): (bc, grid[0], grid[-1], {})}, g,
                        f"resonance branches {case.name}")
     steady = {k: b for (_, k), b in steady.items()}
     verdicts += _regime_verdicts("1 deg joint, steady states", steady, FLEXIBLE, [FE])
@@ -193,12 +172,12 @@ def _joint(case, deg):
 
 
 def _branch_chunk(g, items):
-    """Sweep chunk: the branch of each (model name, case, lo, hi[, options]), through the
+    """Sweep chunk: the branch of each (model name, case, lo, hi, options), through the
     model's registry row's ``continue`` analysis; a branch that fails is reported as such."""
     out = []
-    for name, case, lo, hi, *options in items:
+    for name, case, lo, hi, options in items:
         try:
-            m = models_.make(name, case, **(options[0] if options else {}))
+            m = models_.make(name, case, **options)
             out.append(models_.spec_of(m).analysis("continue")(m, "nu", lo, hi, gamma=g))
         except (SolverError, InputError) as exc:
             out.append(Failed(f"{name}: the branch failed ({exc})"))
@@ -206,7 +185,7 @@ def _branch_chunk(g, items):
 
 
 def _branches(jobs, g, label):
-    """Every job's branch ``{(tag, name): (case, lo, hi)}`` at Gamma = g, as one sweep
+    """Every job's branch ``{(tag, name): (case, lo, hi, options)}`` at Gamma = g, as one sweep
     (parallel and cached; the multibody branches, the longest, first)."""
     keys = sorted(jobs, key=lambda k: not models_.get(k[1]).multibody)
     res = sweep.map(_branch_chunk, [(k[1], *jobs[k]) for k in keys], common=(float(g),),
@@ -256,12 +235,10 @@ def _regime_verdicts(regime, branches, ref, others, folds=False, **kw):
 
 
 def _replays(branches, models, g):
-    """Each branch's peak orbit replayed by a time response over REPLAY_PERIODS periods,
-    its last period's amplitude against the branch's (multibody: at half the map's steps;
-    reduced: the model's own integration at its default tolerance): (verdicts, details)."""
-    from multibody.steady import replay
-    from reduced_models.response import simulate
-
+    """Each branch's peak orbit replayed by a time response over REPLAY_PERIODS periods
+    (the model's registry row's ``replay``: the multibody models at half the map's steps,
+    the reduced ones at their default tolerance), its last period's amplitude against the
+    branch's: (verdicts, details)."""
     verdicts, details = [], {}
     for k, b in branches.items():
         if isinstance(b, Failed):
@@ -269,22 +246,12 @@ def _replays(branches, models, g):
         i = int(np.argmax(b.amplitude["displacement"]))
         nu, x = float(b.values[i]), b.states[i]
         m = models[k]
-        if models_.spec_of(m).multibody:
-            a = replay(m, nu, g, x, periods=REPLAY_PERIODS)["displacement"]
-        else:  # the model's own time response at its default tolerance (the map's: 1e-11)
-            r = simulate(m, nu, g, 0.5 * REPLAY_PERIODS, x, stations=(1.0,), samples_per_rev=512)
-            o = r.outputs
-            last = np.asarray(r.tau) >= np.asarray(r.tau)[-1] - math.pi - 1e-9
-            a = float(np.max(np.hypot(o["U@1"], o["V@1"])[last]))
-        ref = float(b.amplitude["displacement"][i])
+        a = models_.spec_of(m).analysis("replay")(m, nu, g, x, periods=REPLAY_PERIODS)
+        a, ref = a["displacement"], float(b.amplitude["displacement"][i])
         details[k] = {"nu": nu, "branch_mm": 1e3 * ref, "replayed_mm": 1e3 * a}
-        verdicts.append(V.rel(f"orbit replayed, {branches_label(b)}: {k}", 1e3 * a, 1e3 * ref,
+        verdicts.append(V.rel(f"orbit replayed, nu = {nu:.5f}: {k}", 1e3 * a, 1e3 * ref,
                               TOL_REPLAY, "its branch", unit="mm"))
     return verdicts, details
-
-
-def branches_label(b):
-    return f"nu = {float(b.values[int(np.argmax(b.amplitude['displacement']))]):.5f}"
 
 
 def _plot_regime(ax, branches, title):
@@ -336,8 +303,6 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
     # the linear regime's joint from the linear peak at the non-linear regime's joint (the
     # linear response is proportional to the joint angle to O(angle^2))
     lin1 = RigidLinear(about_the_axis(_joint(case, deg_nl)))
-    from reduced_models.steady import steady_state
-
     a1 = steady_state(lin1, centre, g).amplitudes["displacement"]
     deg_lin = deg_nl * min(1.0, LINEAR_REGIME * case.length / a1)
     regimes, jobs = {}, {}
@@ -347,7 +312,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
               EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, c)}
         lo, hi = centre * (1 + span[0]), centre * (1 + span[1])
         regimes[tag] = (deg, ms)
-        jobs.update({(tag, k): (c, lo, hi) for k in ms})
+        jobs.update({(tag, k): (c, lo, hi, {}) for k in ms})
     done = _branches(jobs, g, f"resonance branches {case.name}")
     regimes = {tag: (deg, ms, {k: done[(tag, k)] for k in ms})
                for tag, (deg, ms) in regimes.items()}
