@@ -17,11 +17,10 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from trees import ROOT, baseline_tree
 
 
 def run_suite(tree: Path, extra: list[str]) -> tuple[float, str]:
@@ -48,17 +47,10 @@ def main():
                     help="2: time each tree's second run (numba compiled)")
     a = ap.parse_args()
     extra = ["-k", a.k] if a.k else []
-    with tempfile.TemporaryDirectory() as tmp:
-        base = Path(tmp) / "baseline"
-        subprocess.run(["git", "worktree", "add", "--detach", str(base), a.baseline], cwd=ROOT,
-                       check=True, capture_output=True)
-        try:
-            for _ in range(a.repeat):  # the last run of each counts
-                t_base, _ = run_suite(base, extra)
-                t_now, out = run_suite(ROOT, extra)
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(base)], cwd=ROOT,
-                           capture_output=True)
+    with baseline_tree(a.baseline) as base:
+        for _ in range(a.repeat):  # the last run of each counts
+            t_base, _ = run_suite(base, extra)
+            t_now, out = run_suite(ROOT, extra)
     print(f"baseline {a.baseline}: {t_base / 60:.1f} min")
     print(f"this tree:        {t_now / 60:.1f} min  (ratio {t_now / t_base:.2f})")
     print("slowest tests of this tree:")

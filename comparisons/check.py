@@ -83,7 +83,7 @@ class CheckResult:
 @dataclass(frozen=True)
 class Check:
     name: str
-    run: object  # (case, out, quick) -> CheckResult
+    run: object  # (case, out, quick, thorough) -> CheckResult
     applies: object = None  # (case) -> None, raises NotApplicable(reason) when it cannot apply
 
     @property

@@ -63,7 +63,7 @@ def _machine_text(ideal: dict, case_ideal: dict | None) -> str:
         f"{k} {v}" for k, v in diff.items())
 
 
-def render(results, quick, cases=None, safety=None, scales=None) -> str:
+def render(results, quick, cases=None, safety=None, scales=None, thorough=False) -> str:
     """report.md: the safety of each case's practical box first (``safety``: name -> the
     dict of :func:`comparisons.safety.box_safety`, or ``{"error": why}``), the one-screen
     summary, then each check with its verdicts and figure. Each case's idealization heads
@@ -88,7 +88,9 @@ def render(results, quick, cases=None, safety=None, scales=None) -> str:
     for name, sf in (safety or {}).items():
         safe_lines += [f"**{name}: the practical box could not be assessed**: {sf['error']}"
                        if "error" in sf else summary_text(sf), ""]
-    lines = ["# Cross-validation report" + (" (quick)" if quick else ""), "",
+    depth = [w for w, on in (("quick", quick), ("thorough: the time responses' second opinions too",
+                                               thorough)) if on]
+    lines = ["# Cross-validation report" + (f" ({'; '.join(depth)})" if depth else ""), "",
              *(["**Is the practical box stable?**", "", *safe_lines] if safe_lines else []),
              "**The checks.**", "", *ideal_lines,
              "", f"**{head}.**", "",

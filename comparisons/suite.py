@@ -20,9 +20,13 @@ from ujoint.results import strict_json
 
 SCHEMA = "ujoint.validate/3"
 
-def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResult:
+def run_check(name: str, case: Case, out: Path, quick: bool = True,
+              thorough: bool = False) -> CheckResult:
     """Run one check on one case (not applicable: the reason instead); the result records
-    the case's idealization, and the machines its comparisons ran."""
+    the case's idealization, and the machines its comparisons ran. ``quick``: fewer points
+    and no beam where it is slow; ``thorough``: the time responses' second opinions too
+    (fitted growth, bisected zone edges, the beam's bending resonance in time), where the
+    multipliers and the steady states decide."""
     name = resolve(name)
     why = applicability(name, case)
     if why is not None:
@@ -31,7 +35,7 @@ def run_check(name: str, case: Case, out: Path, quick: bool = True) -> CheckResu
     t = time.perf_counter()
     with sweep.recorded() as stats:
         try:
-            res = CHECKS[name].run(case, out, quick)
+            res = CHECKS[name].run(case, out, quick, thorough)
         except NotApplicable as exc:  # found out only once the check had its numbers
             res = not_applicable(name, case, str(exc))
     res.seconds = time.perf_counter() - t
@@ -76,7 +80,7 @@ class Heartbeat:
 
 
 def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
-              heartbeat: float = 30.0):
+              heartbeat: float = 30.0, thorough: bool = False):
     """Run the checks on every case; writes report.md and results.json after each."""
     from comparisons.safety import box_safety
 
@@ -106,29 +110,29 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
             progress(f"{tag} ...")
             try:
                 with Heartbeat(progress, tag, heartbeat):
-                    r = run_check(n, c, out, quick)
+                    r = run_check(n, c, out, quick, thorough)
             except UjointError as exc:  # a solver that fails fails the check, loudly
                 r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
                                 status="error", reason=f"the check could not run: {exc}")
             progress(f"{tag}: {r.status} "
                      f"({r.seconds:.0f} s)")
         results.append(r)
-        write_results(out, results, quick, context)
+        write_results(out, results, quick, context, thorough)
     return results
 
 
-def write_results(out: Path, results, quick, context=None):
+def write_results(out: Path, results, quick, context=None, thorough=False):
     """results.json and report.md; ``context``: ``{"safety": {case: ...}, "scales": {case:
     (rpm per nu, N m per Gamma)}}`` of :func:`run_suite`."""
     context = context or {}
-    doc = {"schema": SCHEMA, "quick": quick, "safety": context.get("safety", {}),
+    doc = {"schema": SCHEMA, "quick": quick, "thorough": thorough, "safety": context.get("safety", {}),
            "scales": context.get("scales", {}),
            "summary": {s: sum(r.status == s for r in results)
                        for s in ("pass", "fail", "error", "not applicable")},
            "checks": [r.to_dict() for r in results]}
     atomic_write(out / "results.json", json.dumps(strict_json(doc, fallback=str), indent=1, allow_nan=False))
     atomic_write(out / "report.md", render(results, quick, safety=context.get("safety"),
-                                           scales=context.get("scales")))
+                                           scales=context.get("scales"), thorough=thorough))
 
 
 def load_results(path) -> dict:

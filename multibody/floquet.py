@@ -406,22 +406,44 @@ def _check_map_options(where: str, options: dict):
     options_.check(where, options, options_.keywords(period_map, skip=("model", "nu", "gamma")))
 
 
-def _point_chunk(model, options, points):
-    return [period_map(model, nu, g, **options) for nu, g in points]
+def _point_chunk(options, items):
+    return [period_map(model, nu, g, **options) for model, nu, g in items]
 
 
 def period_maps(model: ExudynModel, points, **options) -> list[MultiplierResult]:
     """:func:`period_map` at every ``(nu, Gamma)`` of ``points``, one point per chunk of the
     sweep interface (parallel, cached, resumable; inside a worker a point's runs are
-    sequential). ``options``: those of :func:`period_map`."""
+    sequential). The beam's points one after the other instead, each with its runs in
+    parallel (:func:`run_starts`, cached per chunk): a point is 25 runs of seconds each, so
+    its runs keep every core busy where a few points of unequal cost would not (the steps
+    per period grow as 1 / nu: :func:`floquet_settings`).
+    ``options``: those of :func:`period_map`."""
     _check_map_options("period_maps", options)
     pts = [(float(nu), float(g)) for nu, g in points]
     for nu, g in pts:
         check_nu(nu)
         if not (math.isfinite(g) and g >= 0):
             raise InputError(f"gamma must be finite and >= 0, got {g!r}")
-    return sweep.map(_point_chunk, pts, common=(model, dict(options)), chunk=1,
-                     label=f"floquet {model.name}")
+    return period_maps_of([(model, nu, g) for nu, g in pts], **options)
+
+
+def period_maps_of(items, **options) -> list[MultiplierResult]:
+    """:func:`period_maps` of several models together: the :func:`period_map` of each
+    ``(model, nu, Gamma)`` of ``items``, the rigid ones in one sweep (one point per chunk),
+    then the beam's one after the other."""
+    _check_map_options("period_maps_of", options)
+    items = [(m, float(nu), float(g)) for m, nu, g in items]
+    out: list = [None] * len(items)
+    rigid = [i for i, (m, _, _) in enumerate(items) if m.shaft != "beam"]
+    names = sorted({items[i][0].name for i in rigid})
+    for i, r in zip(rigid, sweep.map(_point_chunk, [items[i] for i in rigid],
+                                     common=(dict(options),), chunk=1,
+                                     label=f"floquet {', '.join(names)}") if rigid else []):
+        out[i] = r
+    for i, (m, nu, g) in enumerate(items):
+        if m.shaft == "beam":
+            out[i] = period_map(m, nu, g, **options)
+    return out
 
 
 def stability_lines(model: ExudynModel, nus, gammas, **options) -> dict:

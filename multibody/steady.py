@@ -75,6 +75,10 @@ class MultibodyFamily(core.Family):
         self.scale = self.model.case.length * math.radians(1.0)
         self.h = fl.DEFAULT_PERTURBATION * self.model.case.length / self.scale
         self.two_point = True
+        # every map is a run whose Newton tolerance is far above h^2: forward differences,
+        # n + 1 runs per Jacobian instead of 2 n + 1 (multipliers measured against central
+        # ones in tests/test_steady_multibody.py)
+        self.difference = "forward"
 
     def hold_settings(self, *values):
         """Step settings for the whole branch: those of the parameter value (of ``values``)
@@ -129,7 +133,7 @@ def steady_state(model: ExudynModel, nu: float, gamma: float, x0=None, periods: 
 def branch(model: ExudynModel, param: str, start: float, end: float, nu: float | None = None,
            gamma: float | None = None, factory=None, ds: float = 0.02, ds_max: float = 2.0,
            max_points: int = 400, max_dp: float = 0.02, x0=None, periods: int = 1,
-           n_modes: int | None = None, tol: float = TOL) -> BranchResult:
+           n_modes: int | None = None, tol: float = TOL, max_angle: float = 0.15) -> BranchResult:
     """Periodic steady states of the multibody ``model`` continued in ``param`` (nu or
     gamma) from ``start`` to ``end`` (the reduced models' :func:`reduced_models.steady.branch`
     and its step options; ``factory`` is not used: a joint angle is not a parameter here)."""
@@ -139,7 +143,7 @@ def branch(model: ExudynModel, param: str, start: float, end: float, nu: float |
     if x0 is None:
         x0 = core.solve(fam, start, tol=tol, max_step=MAX_STEP).state
     return core.trace(fam, start, end, ds=ds, ds_max=ds_max, max_points=max_points,
-                      max_dp=max_dp, x0=x0, tol=tol)
+                      max_dp=max_dp, x0=x0, tol=tol, max_angle=max_angle)
 
 
 def replay(model: ExudynModel, nu: float, gamma: float, x, periods: int = 4,

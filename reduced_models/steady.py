@@ -130,18 +130,19 @@ def steady_state(model, nu: float, gamma: float, x0=None, tol: float = 1e-10,
 def branch(model, param: str, start: float, end: float, nu: float | None = None,
            gamma: float | None = None, factory=None, ds: float = 0.02, ds_max: float = 2.0,
            max_points: int = 400, max_dp: float = 0.02, x0=None,
-           doubled_from: cont.Point | None = None) -> BranchResult:
+           doubled_from: cont.Point | None = None, max_angle: float = 0.15) -> BranchResult:
     """Periodic steady states of ``model`` continued in ``param`` (:data:`PARAMETERS`)
     from ``start`` to ``end``, the other of nu and Gamma held at ``nu`` / ``gamma``; for a
     joint angle (degrees) ``factory(case)`` rebuilds the model. ``doubled_from``: a
     period-doubling point of another branch (:func:`doubled_branch`). Steps: ``ds`` first,
     at most ``ds_max`` (arclength in degrees of state and ranges of the parameter) and at
-    most ``max_dp`` (scaled, :func:`ujoint.steady.p_scale`) in the parameter."""
+    most ``max_dp`` (scaled, :func:`ujoint.steady.p_scale`) in the parameter, the tangent
+    turning by at most ``max_angle`` (rad) per step."""
     core.check_branch_arguments(param, nu, gamma, factory)
     fam = ReducedFamily(model, param, nu if nu is not None else start,
                         gamma if gamma is not None else start, factory=factory)
     return core.trace(fam, start, end, ds=ds, ds_max=ds_max, max_points=max_points,
-                      max_dp=max_dp, x0=x0, doubled_from=doubled_from)
+                      max_dp=max_dp, x0=x0, doubled_from=doubled_from, max_angle=max_angle)
 
 
 def doubled_branch(model, result: BranchResult, index: int, end: float, **options) -> BranchResult:

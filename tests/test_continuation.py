@@ -125,6 +125,13 @@ def test_duffing_folds_where_harmonic_balance_puts_them():
     # between the folds the middle branch is unstable, the outer ones stable
     s = [p.stable for p in b.points]
     assert s[0] and s[-1] and not all(s)
+    # longer steps (the tangent turning by up to 0.5 rad): fewer points, the same folds,
+    # since each is located by bisection, not read off the points
+    coarse = cont.continue_branch(prob, x0, 0.95, 1.25, ds=0.05, ds_max=0.2, max_points=300,
+                                  max_dp=0.1, max_angle=0.5)
+    assert len(coarse.points) < len(b.points)
+    assert sorted(x.point.p for x in coarse.bifurcations if x.kind == "fold") == pytest.approx(
+        folds, abs=1e-4)
 
 
 def test_bad_continuation_input():
@@ -133,6 +140,8 @@ def test_bad_continuation_input():
         cont.continue_branch(prob, [0.0], 1.0, 1.0)
     with pytest.raises(InputError, match="ds must be > 0"):
         cont.continue_branch(prob, [0.0], 0.0, 1.0, ds=-1.0)
+    with pytest.raises(InputError, match="max_angle must be > 0"):
+        cont.continue_branch(prob, [0.0], 0.0, 1.0, max_angle=0.0)
     with pytest.raises(InputError, match="no multiplier near -1"):
         cont.switch_branch(prob, cont.Point(0.5, np.zeros(1), np.array([0.5]), np.zeros(2)), 1.0)
 

@@ -94,6 +94,8 @@ def _calls():
             lambda: default_settings(exudyn(), 0.06, steps_per_revs=64),
         "multibody.floquet.period_maps":
             lambda: mbf.period_maps(exudyn(), [(0.06, 0.0)], perturbaton=1e-5),
+        "multibody.floquet.period_maps_of":
+            lambda: mbf.period_maps_of([(exudyn(), 0.06, 0.0)], perturbaton=1e-5),
         "multibody.floquet.stability_lines":
             lambda: mbf.stability_lines(exudyn(), [0.06], [0.0], perturbaton=1e-5),
         "multibody.floquet.zone_edge":

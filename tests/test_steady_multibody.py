@@ -43,6 +43,13 @@ def test_a_two_point_map_has_the_period_maps_fixed_point_and_multipliers():
                        np.sort_complex(np.linalg.eigvals(Phi)), atol=1e-8)
     b = cont.continue_branch(prob, x, 0.4, 0.6, ds=0.05)
     assert b.stop.startswith("reached") and not b.bifurcations
+    # forward differences (n + 1 maps, the multibody families' choice): the same on an
+    # affine map, to rounding
+    fwd = cont.MapProblem(measured, 2, two_point=True, difference="forward")
+    xf, Jf, _ = cont.fixed_point(fwd, [0.0, 0.0], 0.4)
+    assert np.allclose(xf, x, atol=1e-10) and np.allclose(Jf, J, atol=1e-8)
+    with pytest.raises(InputError, match="difference must be"):
+        cont.MapProblem(measured, 2, difference="backward")
     with pytest.raises(InputError, match="two-point"):
         prob.doubled()
     with pytest.raises(InputError, match="one-point"):

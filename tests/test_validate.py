@@ -56,7 +56,7 @@ def test_kinematics_check_on_any_polar_inertia(case_name, request, out):
 
 
 def test_growth_check(lab, out):
-    r = run_check("growth", lab, out, quick=True)
+    r = run_check("growth", lab, out, quick=True, thorough=True)
     assert r.passed, [v.describe() for v in r.verdicts]
     # every verdict by magnitude: fits within 5 % of the rate (floor 1e-3 /rev), growing or
     # decaying alike; the multipliers mode by mode within 1e-3 /rev
@@ -70,11 +70,12 @@ def test_growth_check(lab, out):
     assert len(modal) == 2 * len(r.metrics) and all(v.deviation < 1e-3 for v in modal)
 
 
+@pytest.mark.slow  # 50 s; the default depth's test below checks the roots in 20 s
 def test_zone_edge_check(lab, out):
     """exudyn-rigid's zone I edges, as roots of its spectral radius (measured 6e-7, 5e-7)
     and by bisection on its growth sign (1.2e-5, 8e-6), match the monodromy edges from
     start points that do not know them."""
-    r = run_check("zone-edge", lab, out, quick=True)
+    r = run_check("zone-edge", lab, out, quick=True, thorough=True)
     assert r.passed, [v.describe() for v in r.verdicts]
     assert all(v.deviation < 1e-4 for v in r.verdicts)
     roots = [v for v in r.verdicts if "Floquet root" in v.metric]
@@ -82,6 +83,17 @@ def test_zone_edge_check(lab, out):
     assert {v.tolerance for v in r.verdicts} == {1e-4, 2e-4}
     nus = [s["nu"] for s in r.details["samples"]]
     assert min(abs(x - v.reference) for x in nus for v in r.verdicts) > 0  # not placed on it
+
+
+def test_without_thorough_the_multipliers_decide(lab, out):
+    """The default depth runs no time response where the multipliers decide: the zone
+    edges are the roots of exudyn-rigid's spectral radius alone, still within 1e-5."""
+    r = run_check("zone-edge", lab, out, quick=True)
+    assert r.passed, [v.describe() for v in r.verdicts]
+    assert [v.metric for v in r.verdicts] == [f"{k} edge: exudyn-rigid (Floquet root)"
+                                              for k in ("lower", "upper")]
+    assert r.details["runs"] == 0 and r.details["samples"] == []
+    assert all(v.deviation < 1e-5 for v in r.verdicts)
 
 
 @pytest.mark.slow  # 3-4 min: 300-revolution runs of three models and two attractors
@@ -201,13 +213,14 @@ def test_forced_not_applicable_to_a_straight_joint(lab, out):
 
 
 def test_cli_writes_report_and_json(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "ujoint", "validate", "--quick", "--only",
-                        "kinematics", "--only", "frequencies", "--case", "lab", "--case",
-                        "automotive", "--out", str(tmp_path)], capture_output=True, text=True,
-                       timeout=600)
+    p = subprocess.run([sys.executable, "-m", "ujoint", "validate", "--quick", "--thorough",
+                        "--only", "kinematics", "--only", "frequencies", "--case", "lab",
+                        "--case", "automotive", "--out", str(tmp_path)], capture_output=True,
+                       text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     doc = json.loads((tmp_path / "results.json").read_text())
     assert doc["schema"] == "ujoint.validate/3"
+    assert doc["quick"] is True and doc["thorough"] is True
     assert [(d["name"], d["case"], d["status"]) for d in doc["checks"]] == [
         ("kinematics", "laboratory", "pass"), ("frequencies", "laboratory", "pass"),
         ("kinematics", "automotive", "pass"), ("frequencies", "automotive", "pass")]
@@ -215,6 +228,7 @@ def test_cli_writes_report_and_json(tmp_path):
     for d in doc["checks"]:
         assert {"name", "case", "status", "verdicts", "paper", "key_figure", "metrics"} <= set(d)
     text = (tmp_path / "report.md").read_text()
+    assert text.startswith("# Cross-validation report (quick; thorough")
     first = text.split("\n## ")[0]  # the summary screen: every check, its verdict
     # the idealization of each case heads the report, and each check states its machines
     assert "Idealization of **laboratory**" in first and "load_law driving-torque" in first

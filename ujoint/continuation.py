@@ -59,7 +59,12 @@ class MapProblem:
     later (a multibody run whose start the solver adjusts to its constraints); the map
     returns both, ``[z0, z1]`` (shape (m, 2 n)). Then ``G = z1 - z0``, its Jacobian
     ``Y - X`` (``X = dz0/dx``, ``Y = dz1/dx``), and the period map's Jacobian, whose
-    eigenvalues are the multipliers, ``Y X^-1``."""
+    eigenvalues are the multipliers, ``Y X^-1``.
+
+    ``difference``: the Jacobian's differences, ``"central"`` (2 n + 1 maps, error O(h^2))
+    or ``"forward"`` (n + 1 maps, O(h)): for a map whose every evaluation is a simulation
+    with its own solver error far above h^2 (a multibody run), forward differences lose
+    nothing measurable and cost half."""
 
     period_map: Callable[[np.ndarray, float], np.ndarray]
     n: int
@@ -68,6 +73,11 @@ class MapProblem:
     h: float = 1e-6
     hp: float = 1e-6
     two_point: bool = False
+    difference: str = "central"
+
+    def __post_init__(self):
+        if self.difference not in ("central", "forward"):
+            raise InputError(f"difference must be 'central' or 'forward', got {self.difference!r}")
 
     def __call__(self, X, p):
         return np.asarray(self.period_map(np.atleast_2d(X), float(p)), dtype=float)
@@ -78,7 +88,8 @@ class MapProblem:
             raise InputError("a two-point map cannot be composed with itself: measure it over "
                              "two periods instead")
         return MapProblem(lambda X, p: self.period_map(self.period_map(X, p), p), self.n,
-                          self.scale, self.p_scale, self.h, self.hp)
+                          self.scale, self.p_scale, self.h, self.hp,
+                          difference=self.difference)
 
 
 def _split(problem, Z):
@@ -89,7 +100,7 @@ def _split(problem, Z):
 
 
 def map_and_jacobian(problem: MapProblem, x, p):
-    """(P(x), dP/dx) by central differences, one batch of 2 n + 1 states."""
+    """(P(x), dP/dx) by the problem's differences, one batch of maps."""
     if problem.two_point:
         raise InputError("map_and_jacobian: a two-point map has no P(x); use shooting()")
     g, A, J = shooting(problem, x, p)
@@ -97,16 +108,25 @@ def map_and_jacobian(problem: MapProblem, x, p):
 
 
 def shooting(problem: MapProblem, x, p):
-    """(G, dG/dx, J) at (x, p) by central differences, one batch of 2 n + 1 maps: the
-    residual ``G`` (``P(x) - x``, or ``z1 - z0`` for a two-point map), its Jacobian and the
-    period map's Jacobian ``J`` (multipliers)."""
+    """(G, dG/dx, J) at (x, p) by the problem's differences, one batch of 2 n + 1 maps
+    (central) or n + 1 (forward): the residual ``G`` (``P(x) - x``, or ``z1 - z0`` for a
+    two-point map), its Jacobian and the period map's Jacobian ``J`` (multipliers)."""
     n, h = problem.n, problem.h * problem.scale
     E = h * np.eye(n)
-    Z0, Z1 = _split(problem, problem(np.vstack([x[None], x + E, x - E]), p))
-    Y = (Z1[1:n + 1] - Z1[n + 1:]).T / (2 * h)
+    if problem.difference == "forward":
+        Z0, Z1 = _split(problem, problem(np.vstack([x[None], x + E]), p))
+
+        def diff(Z):
+            return (Z[1:] - Z[0]).T / h
+    else:
+        Z0, Z1 = _split(problem, problem(np.vstack([x[None], x + E, x - E]), p))
+
+        def diff(Z):
+            return (Z[1:n + 1] - Z[n + 1:]).T / (2 * h)
+    Y = diff(Z1)
     if Z0 is None:
         return Z1[0] - x, Y - np.eye(n), Y
-    X = (Z0[1:n + 1] - Z0[n + 1:]).T / (2 * h)
+    X = diff(Z0)
     if np.linalg.cond(X) > 1e8:
         raise SolverError(f"at p = {p:g} the measured start states are degenerate (condition "
                           f"{np.linalg.cond(X):.1e})")
@@ -321,7 +341,7 @@ def continue_branch(problem: MapProblem, x0, p0: float, p_end: float, ds: float 
     towards ``p_end``)."""
     if not (math.isfinite(p0) and math.isfinite(p_end)) or p0 == p_end:
         raise InputError(f"continuation: need finite p0 != p_end, got {p0!r}, {p_end!r}")
-    for name, v in (("ds", ds), ("ds_min", ds_min), ("ds_max", ds_max)):
+    for name, v in (("ds", ds), ("ds_min", ds_min), ("ds_max", ds_max), ("max_angle", max_angle)):
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"continuation: {name} must be > 0, got {v!r}")
     st = _Stepper(problem, tol, max_newton)

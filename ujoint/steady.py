@@ -72,6 +72,7 @@ class Family:
     scale: float = 1.0
     h: float = 1e-6
     two_point: bool = False
+    difference: str = "central"  # of the shooting Jacobian (ujoint.continuation.MapProblem)
 
     def at(self, p):
         """(model, nu, gamma) at parameter value p."""
@@ -105,7 +106,7 @@ class Family:
             return self.period_map(X, p)
 
         return cont.MapProblem(valid_map, self.n, scale=self.scale, p_scale=p_scale_, h=self.h,
-                               two_point=self.two_point)
+                               two_point=self.two_point, difference=self.difference)
 
 
 @dataclass
@@ -246,21 +247,25 @@ class BranchResult(Result):
 
 def trace(fam: Family, start: float, end: float, ds: float = 0.02, ds_max: float = 2.0,
           max_points: int = 400, max_dp: float = 0.02, x0=None, tol: float = 1e-9,
-          doubled_from: cont.Point | None = None) -> BranchResult:
+          doubled_from: cont.Point | None = None, max_angle: float = 0.15) -> BranchResult:
     """The branch of ``fam``'s steady states from ``start`` to ``end`` of its parameter
     (:func:`ujoint.continuation.continue_branch`; ``doubled_from``: a period-doubling point,
     the period-2 branch from it), with each point's amplitudes. An orbit whose amplitude
-    the model cannot measure (it leaves the model's domain) ends the branch there."""
+    the model cannot measure (it leaves the model's domain) ends the branch there.
+    ``max_angle``: the largest turn of the tangent per step (rad; larger: fewer points,
+    the bifurcations still located to the same tolerance)."""
     prob = fam.problem(p_scale(fam.param, start, end))
     if doubled_from is not None:
         data = cont.switch_branch(prob, doubled_from, end, ds=ds, ds_max=ds_max,
-                                  max_points=max_points, max_dp=max_dp, tol=tol)
+                                  max_points=max_points, max_dp=max_dp, tol=tol,
+                                  max_angle=max_angle)
         fam.periods = 2
     else:
         if x0 is None:
             x0 = solve(fam, start, tol=tol).state
         data = cont.continue_branch(prob, x0, start, end, ds=ds, ds_max=ds_max,
-                                    max_points=max_points, max_dp=max_dp, tol=tol)
+                                    max_points=max_points, max_dp=max_dp, tol=tol,
+                                  max_angle=max_angle)
     amps = {k: [] for k in MEASURES}
     for i, pt in enumerate(data.points):
         try:

@@ -57,7 +57,7 @@ def _angled_applies(case):
     points.growth_points(case, points.growth_gamma(case))
 
 @check("angled-joint", applies=_angled_applies)
-def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
+def angled_joint(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """At the case's own joint angles the torque through the bent joint deflects the shaft,
     and its stability is that of the deflected steady motion, which each model finds for
     itself (shooting on its own period map): the exact Hooke joint (rigid-exact), eqs 19-20
@@ -107,13 +107,28 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
                  "an approximation whose part of the growth is proportional to eta")
     verdicts, metrics, not_run = [], {}, []
     exact = {nu: orbit_multipliers(ref_model, nu, g) for nu in pts.values()}
+    laws = {}
+    for law in MULTIBODY_LAWS:
+        c = case.with_idealization(load_law=law)
+        if law == case.load_law:
+            continue
+        try:
+            em, rm = make_multibody(EXUDYN_RIGID, c), RigidExactHooke(c)
+        except InputError as exc:  # a law one of them does not implement: not a comparison
+            not_run.append((f"load law {law}", str(exc)))
+            continue
+        machines[f"load law {law}"] = machine(rm, em)
+        laws[law] = (rm, em)
+    # every multibody point of both comparisons in one parallel sweep
     try:
-        mb = dict(zip(pts.values(), mb_floquet.period_maps(rigid[EXUDYN_RIGID],
-                                                           [(nu, g) for nu in pts.values()],
-                                                           step_check=False)))
-        mb_failure = None
+        found = mb_floquet.period_maps_of(
+            [(rigid[EXUDYN_RIGID], nu, g) for nu in pts.values()]
+            + [(em, zone1, g) for _, em in laws.values()], step_check=False)
+        mb, law_mb = dict(zip(pts.values(), found)), dict(zip(laws, found[len(pts):]))
+        mb_failure = law_failure = None
     except UjointError as exc:
-        mb, mb_failure = {}, f"{EXUDYN_RIGID} Floquet failed: {exc}"
+        mb, law_mb = {}, {}
+        mb_failure = law_failure = f"{EXUDYN_RIGID} Floquet failed: {exc}"
     for pname, nu in pts.items():
         ref = exact[nu]
         row = metrics.setdefault(pname, {"nu": nu, "gamma": g, "orbit_deg": ref.settings[
@@ -146,26 +161,6 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
                               tolerance("angled-joint", "eq 21 beside rigid-exact (not counted)"),
                               RIGID_EXACT,
                               unit="/rev", beside=True))
-    laws = {}
-    for law in MULTIBODY_LAWS:
-        c = case.with_idealization(load_law=law)
-        if law == case.load_law:
-            continue
-        try:
-            em, rm = make_multibody(EXUDYN_RIGID, c), RigidExactHooke(c)
-        except InputError as exc:  # a law one of them does not implement: not a comparison
-            not_run.append((f"load law {law}", str(exc)))
-            continue
-        machines[f"load law {law}"] = machine(rm, em)
-        laws[law] = (rm, em)
-    law_mb = {}
-    if laws:
-        try:
-            law_mb = dict(zip(laws, [r for law in laws for r in mb_floquet.period_maps(
-                laws[law][1], [(zone1, g)], step_check=False)]))
-            law_failure = None
-        except UjointError as exc:
-            law_failure = f"{EXUDYN_RIGID} Floquet failed: {exc}"
     for law, (rm, em) in laws.items():
         ref = orbit_multipliers(rm, zone1, g)
         meas = law_mb.get(law)
@@ -188,7 +183,7 @@ def angled_joint(case: Case, out: Path, quick: bool) -> CheckResult:
     return res
 
 
-def _flexible_angled(case: Case, out: Path, quick: bool) -> CheckResult:
+def _flexible_angled(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """The angled joint on a shaft the rigid model does not describe: exudyn-beam about its
     own deflected steady motion (shooting on its period map) and the linear flexible shafts
     (FE, converged modes; the flexible model, the reference) at the case's joint angles, pair

@@ -53,7 +53,7 @@ def corners(case: Case):
 
 
 @check("flutter")
-def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
+def flutter(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """With C = 0 (straight joint) and a follower or axial load the rigid system flutters at
     every point; exudyn-rigid must grow at the Floquet rate at a sample point (nu = 3 nu_n1,
     Gamma = 0.5 gamma_max), tolerance 5 % (the rate is ~1e-4 per revolution, so 1024 steps
@@ -62,8 +62,8 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     must stay below 1e-4 per revolution in magnitude. With the case's damping, at the four
     corners of the practical box (the low-speed side taken at nu = 0.2 nu_n1) exudyn-rigid's
     own multipliers (perturbed runs of one period) against the Floquet engine's, by
-    magnitude: tolerance 5 % of the rate or 1e-3 per revolution, whichever is larger. A
-    time-response fit at each corner is set beside as a second measurement: where it
+    magnitude: tolerance 5 % of the rate or 1e-3 per revolution, whichever is larger. With
+    ``--thorough``, a time-response fit at each corner is set beside as a second measurement: where it
     disagrees with the model's own multipliers by more than 5 %, that is the fit failing as a
     measurement (a fast decay outruns its window), reported as such, never as the model's
     value. Where the rigid model does not describe the shaft, the flexible shafts at the
@@ -83,8 +83,9 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
     done = simulate_all(
         [Run(m0, nu_s, g_s, 200, (PERTURBATION, PERTURBATION),
              default_settings(m0, steps_per_rev=1024), allow_failure=True)]
-        + [growth_run(m, nu, gam, *_corner_run(fq))
-           for (nu, gam), fq in zip(box, floquet_corners)], label=f"flutter {case.name}")
+        + [growth_run(m, nu, gam, *_corner_run(fq))  # the corners' second opinion
+           for (nu, gam), fq in zip(box, floquet_corners) if thorough],
+        label=f"flutter {case.name}")
     try:
         own = mb_floquet.period_maps(m, box)
         own_failure = None
@@ -101,16 +102,17 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
         verdicts = [V.rel(what, meas, ref, UNDAMPED_TOL, "Floquet rigid", unit="/rev",
                           failure=failure_of(r0))]
     rows, fits = [], []
-    for (nu, gam), res, fq, mp in zip(box, done[1:], floquet_corners, own):
+    fitted = done[1:] if thorough else [None] * len(box)
+    for (nu, gam), res, fq, mp in zip(box, fitted, floquet_corners, own):
         where = f"corner nu = {nu:.4g}, Gamma = {gam:.3g}"
         value = None if mp is None else float(np.max(mp.growth_per_revolution))
         verdicts.append(V.absolute(f"{where}: exudyn-rigid (its multipliers)", value, fq,
                                    max(CORNER_TOL * abs(fq), CORNER_FLOOR), "Floquet rigid",
                                    unit="/rev", failure=own_failure))
-        r, gm = growth_of(res, start_rev=CORNER_START_REV)
+        r, gm = (None, None) if res is None else growth_of(res, start_rev=CORNER_START_REV)
         fit = gm.growth_per_revolution if r is not None else None
         fit_v = None
-        if value is not None:
+        if value is not None and res is not None:
             fit_v = V.absolute(f"{where}: exudyn-rigid time-response fit against its own "
                                "multipliers (a measurement)", fit, value,
                                max(FIT_TOL * abs(value), CORNER_FLOOR), "its multipliers",
@@ -121,7 +123,7 @@ def flutter(case: Case, out: Path, quick: bool) -> CheckResult:
                      "fit status": None if fit_v is None else (
                          "agrees with the multipliers" if fit_v.passed else
                          "measurement failure of the fit (not the model's value)"),
-                     **({"note": gm.note} if r is None else {})})
+                     **({"note": gm.note} if r is None and gm is not None else {})})
     verdicts += fits
     unstable = [r for r in rows if r["floquet"] > 0]
     if paper.machine(case):  # the paper's claim is about flutter (eqs 35-37), not zones
@@ -179,7 +181,7 @@ def _sensitivity(case, res):
                         for z, (g, p) in sens.items()))
 
 
-def _flexible_flutter(case: Case, out: Path, quick: bool) -> CheckResult:
+def _flexible_flutter(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """The flutter check on a shaft the rigid model does not describe: the flexible shafts
     (FE, exudyn-beam about the axis) against the flexible model pair by pair
     (:func:`comparisons.checks.common.flexible_pair_verdicts`), with the case's damping, at the
@@ -263,8 +265,9 @@ def _verdict_corners(ax, rows, verdicts):
     multipliers as the marker) and the time-response fit beside it (x: a measurement)."""
     verdict_panel(ax, verdicts, "growth per revolution", "damped corners of the practical box")
     fits = [r["time-response fit"] for r in rows]
-    ax.plot(np.arange(len(rows)) + 0.3, [np.nan if f is None else f for f in fits], "x",
-            color="0.4", ms=6, label="time-response fit (a measurement, beside)")
+    if any(f is not None for f in fits):  # --thorough
+        ax.plot(np.arange(len(rows)) + 0.3, [np.nan if f is None else f for f in fits], "x",
+                color="0.4", ms=6, label="time-response fit (a measurement, beside)")
     ax.set_xticklabels([f"nu {r['nu']:.3g}\nGamma {r['gamma']:.2g}" for r in rows], fontsize=7,
                        rotation=0, ha="center")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))

@@ -73,7 +73,7 @@ FORCED_ELEMENTS = 16  # the beam of the resonance curves: the bearing pair to 0.
 PEAK_TOL = tolerance("forced", "peak location")
 
 
-def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
+def _flexible_forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Resonance curves on a shaft the rigid model does not describe: the flexible model (3
     terms, the reference), the FE shaft (converged modes) and exudyn-beam (16 elements,
     the flexible model's beam theory: Rayleigh; on the tube example Timoshenko's peaked
@@ -107,8 +107,8 @@ def _flexible_forced(case: Case, out: Path, quick: bool) -> CheckResult:
     # the steady-state curves of the reduced flexible shafts (exact affine period maps;
     # exudyn-beam's branch, 12 states and seconds per run, would take hours: its time
     # responses above stand for it)
-    steady = _branches({("1 deg", FLEXIBLE): (bc, grid[0], grid[-1], {"terms": 3}),
-                        ("1 deg", FE): (bc, grid[0], grid[-1], {})}, g,
+    steady = _branches({("1 deg", FLEXIBLE): (bc, grid[0], grid[-1], {"terms": 3}, {}),
+                        ("1 deg", FE): (bc, grid[0], grid[-1], {}, {})}, g,
                        f"resonance branches {case.name}")
     steady = {k: b for (_, k), b in steady.items()}
     verdicts += _regime_verdicts("1 deg joint, steady states", steady, FLEXIBLE, [FE])
@@ -161,6 +161,11 @@ NONLINEAR_JOINT_DEG = 1.0  # the non-linear regime's joint (the response reaches
 SPAN_LINEAR = (-0.015, 0.015)  # of the resonance speed
 SPAN_NONLINEAR = (-0.05, 0.015)  # the softened peak lies below it (1.4 % on the laboratory)
 REPLAY_PERIODS = 4
+# the branches' largest tangent turn per step (rad). Measured on the laboratory against 0.15:
+# the linear regime's peak moves by 3e-7 of itself (34 points instead of 76), the non-linear
+# regime's by 1.3e-5 in nu and 2e-4 in amplitude (55 points instead of 90), its folds (located
+# by bisection either way) not at all; the tolerances are 1e-3 and 2e-2
+STEP_ANGLE = 0.5
 TOL_SPEED = tolerance("forced", "peak speed between branches")
 TOL_AMPLITUDE = tolerance("forced", "peak amplitude between branches")
 TOL_FOLD = tolerance("forced", "fold speed between the non-linear models")
@@ -172,20 +177,21 @@ def _joint(case, deg):
 
 
 def _branch_chunk(g, items):
-    """Sweep chunk: the branch of each (model name, case, lo, hi, options), through the
-    model's registry row's ``continue`` analysis; a branch that fails is reported as such."""
+    """Sweep chunk: the branch of each (model name, case, lo, hi, options, steps), through
+    the model's registry row's ``continue`` analysis (``steps``: its step options); a branch
+    that fails is reported as such."""
     out = []
-    for name, case, lo, hi, options in items:
+    for name, case, lo, hi, options, steps in items:
         try:
             m = models_.make(name, case, **options)
-            out.append(models_.spec_of(m).analysis("continue")(m, "nu", lo, hi, gamma=g))
+            out.append(models_.spec_of(m).analysis("continue")(m, "nu", lo, hi, gamma=g, **steps))
         except (SolverError, InputError) as exc:
             out.append(Failed(f"{name}: the branch failed ({exc})"))
     return out
 
 
 def _branches(jobs, g, label):
-    """Every job's branch ``{(tag, name): (case, lo, hi, options)}`` at Gamma = g, as one sweep
+    """Every job's branch ``{(tag, name): (case, lo, hi, options, steps)}`` at Gamma = g, as one sweep
     (parallel and cached; the multibody branches, the longest, first)."""
     keys = sorted(jobs, key=lambda k: not models_.get(k[1]).multibody)
     res = sweep.map(_branch_chunk, [(k[1], *jobs[k]) for k in keys], common=(float(g),),
@@ -271,7 +277,7 @@ def _plot_regime(ax, branches, title):
 
 
 @check("forced", applies=_forced_applies)
-def forced(case: Case, out: Path, quick: bool) -> CheckResult:
+def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Section 8 as resonance curves of periodic steady states (:mod:`ujoint.steady`):
     branches continued in nu through the resonance 2 nu = nu_n2(nu) (at speed, so the
     gyroscopic shift is in) at the response torque (the paper's laboratory: Gamma =
@@ -290,8 +296,12 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
       rigid-linear set beside (not counted): its peak is where the softening is not.
     * **Time responses** as the cross-check: each branch's peak orbit replayed (the
       multibody model at half the map's steps) stays on it to 1 %.
-    * Full suite: the bending resonance near nu_n3 / 2 from 60-revolution time responses
-      of the flexible model and exudyn-beam (peak location 1 %).
+    * ``--thorough`` (not quick): the bending resonance near nu_n3 / 2 from 60-revolution
+      time responses of the flexible model and exudyn-beam (peak location 1 %). It stays a
+      time-response measurement: on the laboratory the consistent flexible model is
+      unstable there at the response torque (its second bending pair grows at 0.30 /s:
+      torque flutter), so no stable steady state stands for it, and exudyn-beam's branch
+      (12 states, seconds per run) would take hours.
 
     Where the rigid model does not describe the shaft (:mod:`reduced_models.validity`), the
     flexible shafts instead (:func:`_flexible_forced`)."""
@@ -312,7 +322,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
               EXUDYN_RIGID: make_multibody(EXUDYN_RIGID, c)}
         lo, hi = centre * (1 + span[0]), centre * (1 + span[1])
         regimes[tag] = (deg, ms)
-        jobs.update({(tag, k): (c, lo, hi, {}) for k in ms})
+        jobs.update({(tag, k): (c, lo, hi, {}, {"max_angle": STEP_ANGLE}) for k in ms})
     done = _branches(jobs, g, f"resonance branches {case.name}")
     regimes = {tag: (deg, ms, {k: done[(tag, k)] for k in ms})
                for tag, (deg, ms) in regimes.items()}
@@ -348,7 +358,7 @@ def forced(case: Case, out: Path, quick: bool) -> CheckResult:
                     "the fixed-axes bearing law in every model (exudyn-rigid's native "
                     "spring-damper): one declared machine"))}
     bending = None
-    if not quick:
+    if thorough and not quick:  # the beam's time responses: its steady states would take hours
         small = _joint(case, 1.0)
         bc, note = beam_machine(small)
         grid3 = points.bending_grid(FlexibleLinear(bc, 3))

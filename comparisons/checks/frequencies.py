@@ -57,7 +57,7 @@ def _label(spec, options) -> str:
 
 
 @check("frequencies")
-def frequencies(case: Case, out: Path, quick: bool) -> CheckResult:
+def frequencies(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """nu_n at rest: reduced rigid, reduced flexible N = 1..4, exudyn-rigid, exudyn-beam
     (64 elements, +0.035 % mesh error) against each other. Tolerance 1 %.
 

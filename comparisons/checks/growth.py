@@ -49,14 +49,14 @@ def _growth_applies(case):
 
 
 @check("growth", applies=_growth_applies)
-def growth(case: Case, out: Path, quick: bool) -> CheckResult:
+def growth(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Growth rates, mode by mode where the models have several.
 
-    Rigid models, multipliers (quick and full): exudyn-rigid's own Floquet multipliers
+    Rigid models, multipliers: exudyn-rigid's own Floquet multipliers
     (perturbed runs of one period, :mod:`multibody.floquet`) against the reduced rigid
     model's, mode by mode (:func:`_rigid_mode_verdicts`), tolerance 1e-3 per revolution.
 
-    Rigid models, time responses (quick and full; a second, independent measurement):
+    Rigid models, time responses (``--thorough``; a second, independent measurement):
     Floquet growth rate (e-folds per revolution) against the
     growth measured on time responses (one-period map fitted by least squares,
     :mod:`comparisons.growth`), straight joint (no forcing), 1e-5 rad start, for the reduced
@@ -66,18 +66,18 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     the rate in a zone; at stable points every model must decay. Measured agreement: 1e-4 to
     5e-3 (the same linear physics; generalized-alpha's damping is 2e-6).
 
-    Flexible shaft (full suite): exudyn-beam (16 elements, 4x the default step so that the
-    second bending pair is resolved, every step sampled) measured per mode pair
-    (:mod:`comparisons.pair_runs`: node histories projected on the at-rest modes) against the
-    consistent flexible model (N = 3, docs/torque.md), pair by pair, in 1/s: at the torque
-    flutter point (straight joint, nu = 0.3 nu_n1), in the principal nu1 zone at the growth
-    torque (parametric bearing pair and fluttering bending pairs together) and at a quarter
-    of it. Tolerance 5 % of the reduced rate or the window's resolution (0.1 / window:
-    0.019 /s over 5.3 s, 0.0045 /s over 22 s), whichever is larger; a beam run that fails
-    fails its rows. The paper form of eq 31 is shown beside them: it has no bending-pair
-    flutter, and its disagreement with the beam is the finding of docs/torque.md. The same
-    points also get the beam's own multipliers per pair (:func:`_beam_floquet_rows`: six
-    lateral modes, perturbed runs of one period) against the same reference, 5 %.
+    Flexible shaft (full suite): exudyn-beam's own multipliers per mode pair
+    (:func:`_beam_floquet_rows`: six lateral modes, perturbed runs of one period) against
+    the consistent flexible model (N = 3, docs/torque.md), pair by pair, in 1/s: at the
+    torque flutter point (straight joint, nu = 0.3 nu_n1), in the principal nu1 zone at the
+    growth torque (parametric bearing pair and fluttering bending pairs together) and at a
+    quarter of it; tolerance 5 %. The paper form of eq 31 is shown beside them: it has no
+    bending-pair flutter, and its disagreement with the beam is the finding of
+    docs/torque.md. With ``--thorough``, the beam's time responses beside its multipliers
+    (16 elements, 4x the default step so that the second bending pair is resolved, every
+    step sampled; :mod:`comparisons.pair_runs`: node histories projected on the at-rest
+    modes; tolerance 5 % of the reduced rate or the window's resolution, 0.1 / window:
+    0.019 /s over 5.3 s, 0.0045 /s over 22 s).
 
     Where the rigid model does not describe the shaft (its bearing frequencies more than 3 %
     off the flexible shaft's, :mod:`reduced_models.validity`) the points come from the
@@ -99,9 +99,10 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         ref_r = float(floquet(rigid, nu, gamma).growth_per_revolution()[0])
         metrics[pname] = {"nu": nu, "gamma": gamma, "floquet rigid": ref_r}
         for label, model in models.items():
-            plan.append((pname, label, ref_r, growth_run(model, nu, gamma,
-                                                          growth_revolutions(ref_r))))
-    done = simulate_all([p[3] for p in plan], label=f"growth {case.name}")
+            if thorough:  # the second opinion; the multipliers below decide
+                plan.append((pname, label, ref_r, growth_run(model, nu, gamma,
+                                                              growth_revolutions(ref_r))))
+    done = simulate_all([p[3] for p in plan], label=f"growth {case.name}") if plan else []
     for (pname, label, ref, _), res in zip(plan, done):
         r, g = growth_of(res)
         metrics[pname][label] = g.growth_per_revolution if r is not None else None
@@ -113,7 +114,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
     pairs = {}
     if not quick:
         bc, note = beam_machine(sc)
-        pairs = _beam_pairs(case, bc, gamma)
+        pairs = _beam_pairs(case, bc, gamma, fits=thorough)
         found = pairs.pop("_machine")
         if note:
             found["note"] = f"{note}; {found['note']}"
@@ -136,7 +137,7 @@ def growth(case: Case, out: Path, quick: bool) -> CheckResult:
         row.pop("verdict", None)
     return res
 
-def _flexible_growth(case: Case, out: Path, quick: bool) -> CheckResult:
+def _flexible_growth(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """The growth check on a shaft the rigid model does not describe: at the growth points of
     the flexible model (4 terms; zone centres or, where none is open, emanation points), the
     multipliers of the FE shaft (converged modes) and of exudyn-beam (32 elements, six
@@ -191,10 +192,12 @@ def _rigid_mode_verdicts(case, sc, gamma, pts, metrics, model) -> list:
     return out
 
 
-def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
-    """Rows ``"<point>, <pair>"``: reduced (consistent, paper form) and beam rates, verdict.
+def _beam_pairs(case: Case, sc: Case, gamma: float, fits: bool = True) -> dict:
+    """Rows ``"<point>, <pair>"``: reduced (consistent, paper form) and beam rates, verdict:
+    the beam's own multipliers per pair (:func:`_beam_floquet_rows`) and, with ``fits``
+    (``--thorough``), its time-response fits beside them.
 
-    Two runs per point. The bending pairs: a velocity kick along their at-rest shapes (no
+    The fits: two runs per point. The bending pairs: a velocity kick along their at-rest shapes (no
     tilt, so the bearing pair stays small), fitted by their modal energy over 5.3 s after the
     ramp where they grow fast, over 22 s where they are slow (a window of several beat
     periods of the pair's x / y split, 5.5 s for the first pair). The bearing pair: a rigid
@@ -224,7 +227,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
     # each pair's rate without torque at the point's speed: the scale of its tolerance
     untorqued = {p: multipliers(flex, nu, 0.0) for p, nu, _ in pts}
     plan, skipped = [], {}
-    for pname, nu, g in pts:
+    for pname, nu, g in pts if fits else ():
         cons = reduced[pname][0]
         fastest = max(cons.of_pair(k) for k in (1, 2))
         slow = max(abs(cons.of_pair(k)) for k in (1, 2)) < 0.5
@@ -239,7 +242,7 @@ def _beam_pairs(case: Case, sc: Case, gamma: float) -> dict:
         else:
             plan.append((pname, PairRun(beam, nu, g, seconds=ramp + window, tilt=1e-6, kick=0.0,
                                         pairs=(0,), split=(0,))))
-    measured = measure_all([pr for _, pr in plan], label=f"beam pairs {case.name}")
+    measured = measure_all([pr for _, pr in plan], label=f"beam pairs {case.name}") if plan else []
     rows = {}
     for (pname, pr), res in zip(plan, measured):
         cons, paper_form = reduced[pname]

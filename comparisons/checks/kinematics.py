@@ -31,7 +31,7 @@ SPEED = 0.067
 
 
 @check("kinematics")
-def kinematics(case: Case, out: Path, quick: bool) -> CheckResult:
+def kinematics(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """The driven spin of exudyn-rigid (unloaded, 1024 steps per revolution, Newton to 1e-10
     of its force scale) against the same machine's exact joint (rigid-exact: the Hooke joint
     in its exact kinematics, the shaft tilting on its bearing), tolerance 2e-6

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -18,9 +19,10 @@ from comparisons.points import NotApplicable, straight
 from comparisons.runs import Failed, Run, simulate_all
 from comparisons.tolerances import tolerance
 from multibody import make_model as make_multibody
+from multibody.simulate import default_settings
 from reduced_models import RigidLinear
 from reduced_models.stability import floquet
-from ujoint import models
+from ujoint import models, sweep
 from ujoint.cases import Case
 from ujoint.errors import SolverError
 from ujoint.models import EXUDYN_RIGID, RIGID_LINEAR
@@ -38,6 +40,11 @@ def _attractor(model, nu, g, response):
         return Failed(f"{model.name}: no attractor found ({exc})")
 
 
+def _attractor_chunk(items):
+    """Sweep chunk: the attractor of each (model, nu, Gamma, response)."""
+    return [_attractor(*item) for item in items]
+
+
 def _nonlinear_applies(case):
     points.require_rigid(case, "the bounded response is compared between the rigid models "
                          "(no reduced flexible model has the bearing's non-linearity)")
@@ -45,7 +52,7 @@ def _nonlinear_applies(case):
 
 
 @check("nonlinear", applies=_nonlinear_applies)
-def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
+def nonlinear(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """A parametric resonance limited by the bearing's non-linearity: straight joint, 1 deg
     start, the case's bearing and load laws in every model, in the principal nu1 zone at a
     quarter of the growth torque (the paper's laboratory: Fig 15's point, Gamma = 0.0002,
@@ -54,7 +61,9 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     the paper's law, the exact Hooke joint under any other) and exudyn-rigid: bounded (below
     80 deg), and what each settles to is found as an attractor (:mod:`ujoint.steady`): from
     its time response's last 40 periods, the stable periodic orbit of 1, 2 or 4 periods the
-    response approaches, by shooting. Verdicts: both attractors periodic, of the same
+    response approaches, by shooting (the runs: 10 e-folds of the rigid model's growth, at
+    least 150 revolutions, exudyn-rigid's at half its default steps, since the run only
+    finds the basin; with ``--thorough`` 20 e-folds at the default steps). Verdicts: both attractors periodic, of the same
     period, stable; their peak |gamma| within 10 % of each other. The time responses' own
     peaks (which include the transient's overshoot) and the paper's Fig 15 (about 43 deg)
     are set beside, not counted."""
@@ -67,23 +76,35 @@ def nonlinear(case: Case, out: Path, quick: bool) -> CheckResult:
     # long enough for the unstable mode to outgrow the decay of the rest of the 1 deg start
     # by 1e3 (ln 1e3 = 6.9 e-folds, 30 % margin); Fig 15's 150 revolutions for the paper's
     lin_revs = 150 if paper.machine(case) == "laboratory" else int(np.clip(9.0 / rate, 150, 3000))
-    revs = 300 if quick else 600
-    if paper.machine(case) != "laboratory":  # saturation takes a few e-folds of the growth
-        revs = int(np.clip(15.0 / rate, revs, 1200))
+    # the attractor search needs the response in its basin, not settled on it: saturation
+    # takes about 5 e-folds of the linear growth (Fig 15's first peak, at 90 revolutions),
+    # and twice that leaves a spiral that shooting closes (--thorough: twice as long again)
+    revs = int(np.clip((20.0 if thorough else 10.0) / rate, 150, 2400 if thorough else 1200))
     one = math.radians(1.0)
     lin_m, nl_m = RigidLinear(sc), reduced_nonlinear(sc)
     mb_m = make_multibody(EXUDYN_RIGID, sc, ramp_revolutions=0.0)
+    # the multibody run finds the basin and the bound; the attractor is then shot for with
+    # the period map's own steps, so the run may take half the default's (--thorough: the
+    # default, for the time-response peak set beside)
+    st = default_settings(mb_m, nu)
+    if not thorough:
+        st = dataclasses.replace(st, steps_per_rev=max(256, 64 * round(st.steps_per_rev / 128)))
     lin, nl, mb = simulate_all([
         Run(lin_m, nu, g, lin_revs, (one, one)),
         Run(nl_m, nu, g, revs, (one, one)),
-        Run(mb_m, nu, g, revs, (one, one), allow_failure=True,
+        Run(mb_m, nu, g, revs, (one, one), st, allow_failure=True,
             max_deflection=BOUNDED * case.length)],
         label=f"nonlinear {case.name}")
     ref_name = nl_m.name
     peaks = {ref_name: math.degrees(nl.peak("gamma")),
              EXUDYN_RIGID: None if isinstance(mb, Failed) else math.degrees(mb.peak("gamma"))}
-    attractors = {ref_name: _attractor(nl_m, nu, g, nl)}
-    attractors[EXUDYN_RIGID] = (mb if isinstance(mb, Failed) else _attractor(mb_m, nu, g, mb))
+    # the two searches side by side (each shoots serially inside its worker)
+    jobs = {ref_name: (nl_m, nu, g, nl)}
+    if not isinstance(mb, Failed):
+        jobs[EXUDYN_RIGID] = (mb_m, nu, g, mb)
+    found = sweep.map(_attractor_chunk, list(jobs.values()), label=f"attractors {case.name}")
+    attractors = {EXUDYN_RIGID: mb, **dict(zip(jobs, found))}
+    attractors = {k: attractors[k] for k in (ref_name, EXUDYN_RIGID)}
     amp = {k: (None if isinstance(a, Failed) or a.kind != "periodic"
                else math.degrees(a.amplitudes["gamma"])) for k, a in attractors.items()}
     why = {k: (a.message if isinstance(a, Failed) else None if a.kind == "periodic" else

@@ -120,7 +120,7 @@ def floquet_edges(model, gamma, inner, lower, upper, xtol=FLOQUET_EDGE_XTOL):
 
 
 @check("zone-edge", applies=_edge_applies)
-def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
+def zone_edge(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Both edges of the principal nu1 zone (straight joint, the growth check's torque)
     found on exudyn-rigid alone, in two independent ways, each starting from the rest
     frequency nu_n1 (inside) and, per side, the nearest of nu_n1 (1 -+ 0.04, 0.08, 0.15,
@@ -129,7 +129,7 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     1. Roots of its own spectral radius (:func:`floquet_edges`: multipliers from perturbed
        runs of one period, :mod:`multibody.floquet`; Brent's method to 1e-6). Tolerance
        1e-4 in nu.
-    2. Bisection on the sign of its measured growth (runs of 8 e-folds of the rate inside
+    2. ``--thorough`` only (a second opinion): bisection on the sign of its measured growth (runs of 8 e-folds of the rate inside
        the zone, 10..40 revolutions, 1e-5 rad start, three points per edge per round), the
        bracket narrowed to 1e-4 and the edge interpolated in it. Tolerance 2e-4 in nu.
 
@@ -154,22 +154,24 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
                 for r in done]
 
     f_edges, f_evals, f_failure = floquet_edges(m, gamma, inner, lower, upper)
-    edges, samples, failure = bisect_edges(growth_at, inner, lower, upper)
     verdicts = [V.absolute(f"{k} edge: exudyn-rigid (Floquet root)",
                            None if f_edges is None else f_edges[k], ref[k],
                            FLOQUET_EDGE_TOLERANCE, "rigid monodromy", failure=f_failure)
                 for k in ("lower", "upper")]
-    verdicts += [V.absolute(f"{k} edge: exudyn-rigid (bisection)",
-                            None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
-                            "rigid monodromy", failure=failure) for k in ("lower", "upper")]
+    edges, samples = None, []
+    if thorough:  # the second opinion: the multipliers' roots decide
+        edges, samples, failure = bisect_edges(growth_at, inner, lower, upper)
+        verdicts += [V.absolute(f"{k} edge: exudyn-rigid (bisection)",
+                                None if edges is None else edges[k], ref[k], EDGE_TOLERANCE,
+                                "rigid monodromy", failure=failure) for k in ("lower", "upper")]
     res = CheckResult(
         name="zone-edge", case=case.name, models=["rigid monodromy", EXUDYN_RIGID],
         machines={f"{EXUDYN_RIGID} against eq 21": machine(RigidLinear(sc), m, note=AXIS_NOTE,
                                                         equivalent=AXIS_EQUIVALENT)},
         metrics={"monodromy": ref, f"{EXUDYN_RIGID} (Floquet root)": f_edges,
                  f"{EXUDYN_RIGID} (bisection)": edges},
-        tolerance=f"{FLOQUET_EDGE_TOLERANCE:g} in nu (Floquet root), {EDGE_TOLERANCE:g} "
-                  "(bisection of fitted growth)",
+        tolerance=f"{FLOQUET_EDGE_TOLERANCE:g} in nu (Floquet root)" + (
+            f", {EDGE_TOLERANCE:g} (bisection of fitted growth)" if thorough else ""),
         verdicts=verdicts,
         details={"gamma": gamma, "start": {"inner": inner, "lower": lower, "upper": upper},
                  "floquet_evaluations": f_evals, "runs": len(samples),
@@ -181,18 +183,22 @@ def zone_edge(case: Case, out: Path, quick: bool) -> CheckResult:
     good = [(a, gamma, b > 0) for a, b in samples if b is not None]
     ax = ch.plot(points=good)
     ax.axhline(gamma, color="k", lw=0.5, ls=":")
-    ax.plot([], [], "ko", ms=4, label=f"{EXUDYN_RIGID} runs ({len(good)}): dots grew, open squares decayed")
-    for k, v, vf in zip(("lower", "upper"), verdicts[2:], verdicts[:2]):
-        ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if k == "lower" else None)
+    if good:
+        ax.plot([], [], "ko", ms=4, label=f"{EXUDYN_RIGID} runs ({len(good)}): dots grew, "
+                "open squares decayed")
+    for j, k in enumerate(("lower", "upper")):
+        first = k == "lower"
+        ax.axvline(ref[k], color="C0", lw=0.8, ls="--", label="monodromy edge" if first else None)
         if edges is not None:
-            ax.axvline(edges[k], color=colour(v.passed), lw=1.2,
-                       label=f"{EXUDYN_RIGID} edge (bisection)" if k == "lower" else None)
+            ax.axvline(edges[k], color=colour(verdicts[2 + j].passed), lw=1.2,
+                       label=f"{EXUDYN_RIGID} edge (bisection)" if first else None)
         if f_edges is not None:
             ax.plot([f_edges[k]], [gamma], marker="D", ms=7, mfc="none",
-                    mec=colour(vf.passed), ls="none",
-                    label=f"{EXUDYN_RIGID} edge (Floquet root)" if k == "lower" else None)
-        ax.axvspan(ref[k] - EDGE_TOLERANCE, ref[k] + EDGE_TOLERANCE, color="C0", alpha=0.15,
-                   label=f"tolerance +-{EDGE_TOLERANCE:g}" if k == "lower" else None)
+                    mec=colour(verdicts[j].passed), ls="none",
+                    label=f"{EXUDYN_RIGID} edge (Floquet root)" if first else None)
+        band = EDGE_TOLERANCE if thorough else FLOQUET_EDGE_TOLERANCE
+        ax.axvspan(ref[k] - band, ref[k] + band, color="C0", alpha=0.15,
+                   label=f"tolerance +-{band:g}" if first else None)
     ax.legend(fontsize=7, loc="upper left")
     finish(ax, res, out, "zone_edge")
     return res

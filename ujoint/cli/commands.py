@@ -381,6 +381,7 @@ def cmd_validate(args):
     cases = [load_case(c) for c in (args.case or ["lab"])]
     plan(cases, args.only)  # unknown names and an empty plan fail before any work
     res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
+                    thorough=args.thorough,
                     progress=_progress_lines(args))
     failed = [f"{r.name} ({r.case})" for r in res if r.failed]
     ran = [r for r in res if r.status != "not applicable"]

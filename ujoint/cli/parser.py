@@ -231,6 +231,9 @@ def build_parser():
     sp.add_argument("--only", action="append", metavar="NAME", help="run only this check "
                     f"(repeatable): {', '.join(CHECK_NAMES)} (nonlinear also as fig15)")
     sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
+    sp.add_argument("--thorough", action="store_true", help="also the time responses' "
+                       "second opinions (fitted growth, bisected zone edges, the beam's "
+                       "bending resonance in time)")
     sp.add_argument("--out", required=True)
     sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
     sweep_flags(sp)
