@@ -90,9 +90,10 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "the folds sit where the softened frequency meets 2 nu; the two models' "
               "bearing law is the same, their frequencies agree to 5e-5"),
     Tolerance("forced", "orbit replayed by a time response", 0.01, "rel", "",
-              "a time response from the branch's start with the model's default steps (not "
-              "the map's) stays on the orbit: its last period's amplitude against the "
-              "branch's (light damping: a wrong orbit drifts by its distance to the true one)"),
+              "a time response from the branch's start (a multibody model at half the map's "
+              "steps, a reduced one at its default tolerance) stays on the orbit: its last "
+              "period's amplitude against the branch's (light damping: a wrong orbit drifts "
+              "by its distance to the true one)"),
     Tolerance("flutter", "undamped growth against Floquet", 0.05, "rel", "",
               "the rate is ~1e-4 per revolution; 1024 steps per revolution keep the "
               "integrator's damping below 1 % of it"),

@@ -418,21 +418,24 @@ def period_maps(model: ExudynModel, points, **options) -> list[MultiplierResult]
     its runs keep every core busy where a few points of unequal cost would not (the steps
     per period grow as 1 / nu: :func:`floquet_settings`).
     ``options``: those of :func:`period_map`."""
-    _check_map_options("period_maps", options)
-    pts = [(float(nu), float(g)) for nu, g in points]
-    for nu, g in pts:
-        check_nu(nu)
-        if not (math.isfinite(g) and g >= 0):
-            raise InputError(f"gamma must be finite and >= 0, got {g!r}")
-    return period_maps_of([(model, nu, g) for nu, g in pts], **options)
+    return _period_maps([(model, nu, g) for nu, g in points], "period_maps", options)
 
 
 def period_maps_of(items, **options) -> list[MultiplierResult]:
     """:func:`period_maps` of several models together: the :func:`period_map` of each
     ``(model, nu, Gamma)`` of ``items``, the rigid ones in one sweep (one point per chunk),
     then the beam's one after the other."""
-    _check_map_options("period_maps_of", options)
+    return _period_maps(items, "period_maps_of", options)
+
+
+def _period_maps(items, where: str, options: dict) -> list[MultiplierResult]:
+    """Every option and point checked before any work, then the maps."""
+    _check_map_options(where, options)
     items = [(m, float(nu), float(g)) for m, nu, g in items]
+    for _, nu, g in items:
+        check_nu(nu)
+        if not (math.isfinite(g) and g >= 0):
+            raise InputError(f"gamma must be finite and >= 0, got {g!r}")
     out: list = [None] * len(items)
     rigid = [i for i, (m, _, _) in enumerate(items) if m.shaft != "beam"]
     names = sorted({items[i][0].name for i in rigid})

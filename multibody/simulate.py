@@ -70,6 +70,14 @@ class StepSettings:
             if not (math.isfinite(v) and v > 0):
                 raise InputError(f"{name} must be finite and > 0, got {v!r}")
 
+    def halved(self, at_least: int = 64, samples_per_rev: int | None = None) -> "StepSettings":
+        """These settings at half the steps per revolution (a multiple of 64, at least
+        ``at_least``; ``samples_per_rev`` changed too if given): for a run that only needs
+        to be near the answer (a replay, a basin), not as accurate as the one that decides."""
+        steps = max(at_least, 64 * round(self.steps_per_rev / 128))
+        return StepSettings(**{**self.__dict__, "steps_per_rev": steps,
+                               "samples_per_rev": samples_per_rev or self.samples_per_rev})
+
 
 STEPS_PER_PERIOD = 320
 

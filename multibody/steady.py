@@ -154,15 +154,12 @@ def replay(model: ExudynModel, nu: float, gamma: float, x, periods: int = 4,
     the orbit's, to the coarser step's error."""
     m = fl.loaded(model)
     basis = fl.lateral_basis(m, n_modes)
-    st = fl.floquet_settings(m, nu, basis)
-    steps = max(64, 64 * round(st.steps_per_rev / 128))
-    st = type(st)(**{**st.__dict__, "steps_per_rev": steps,
-                     "samples_per_rev": AMPLITUDE_SAMPLES_PER_REV})
+    st = fl.floquet_settings(m, nu, basis).halved(samples_per_rev=AMPLITUDE_SAMPLES_PER_REV)
     t_end = fl.T_S + 0.5 * periods
     run = fl.start_run(m, basis, nu, gamma, st, x, t_end)
     rev = run.revolutions
     on = rev >= t_end - 0.5 * orbit_periods - 1e-9
-    return {**_amplitudes(run, on), "steps_per_rev": steps}
+    return {**_amplitudes(run, on), "steps_per_rev": st.steps_per_rev}
 
 
 def lift(model: ExudynModel, nu: float, gamma: float, z_target, n_modes: int | None = None,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from pathlib import Path
 
@@ -29,6 +28,8 @@ from ujoint.models import EXUDYN_RIGID, RIGID_LINEAR
 from ujoint.plotting import _axes
 
 ATTRACTOR_TOL = tolerance("nonlinear", "attractor amplitude between the non-linear models")
+PEAK_TOL = tolerance("nonlinear", "peak between the non-linear models")
+LINEAR_GROWTH = tolerance("nonlinear", "linear growth factor")
 
 
 def _attractor(model, nu, g, response):
@@ -88,7 +89,7 @@ def nonlinear(case: Case, out: Path, quick: bool, thorough: bool = False) -> Che
     # default, for the time-response peak set beside)
     st = default_settings(mb_m, nu)
     if not thorough:
-        st = dataclasses.replace(st, steps_per_rev=max(256, 64 * round(st.steps_per_rev / 128)))
+        st = st.halved(at_least=256)
     lin, nl, mb = simulate_all([
         Run(lin_m, nu, g, lin_revs, (one, one)),
         Run(nl_m, nu, g, revs, (one, one)),
@@ -102,9 +103,9 @@ def nonlinear(case: Case, out: Path, quick: bool, thorough: bool = False) -> Che
     jobs = {ref_name: (nl_m, nu, g, nl)}
     if not isinstance(mb, Failed):
         jobs[EXUDYN_RIGID] = (mb_m, nu, g, mb)
-    found = sweep.map(_attractor_chunk, list(jobs.values()), label=f"attractors {case.name}")
-    attractors = {EXUDYN_RIGID: mb, **dict(zip(jobs, found))}
-    attractors = {k: attractors[k] for k in (ref_name, EXUDYN_RIGID)}
+    found = dict(zip(jobs, sweep.map(_attractor_chunk, list(jobs.values()),
+                                     label=f"attractors {case.name}")))
+    attractors = {ref_name: found[ref_name], EXUDYN_RIGID: found.get(EXUDYN_RIGID, mb)}
     amp = {k: (None if isinstance(a, Failed) or a.kind != "periodic"
                else math.degrees(a.amplitudes["gamma"])) for k, a in attractors.items()}
     why = {k: (a.message if isinstance(a, Failed) else None if a.kind == "periodic" else
@@ -125,12 +126,12 @@ def nonlinear(case: Case, out: Path, quick: bool, thorough: bool = False) -> Che
         *[V.at_most(f"attractor spectral radius: {k}",
                     None if why[k] else float(np.max(np.abs(a.multipliers))), 1.0,
                     failure=why[k]) for k, a in attractors.items()],
-        V.at_least(f"{RIGID_LINEAR} growth factor over {lin_revs} rev", growth_lin, 100.0),
+        V.at_least(f"{RIGID_LINEAR} growth factor over {lin_revs} rev", growth_lin, LINEAR_GROWTH),
         *[V.at_most(f"peak |gamma|: {k} (bounded)", v, BOUNDED_DEG, unit="deg",
                     failure=failure_of(mb) if k == EXUDYN_RIGID else None)
           for k, v in peaks.items()],
         V.rel("time-response peak |gamma| (beside): exudyn-rigid", peaks[EXUDYN_RIGID],
-              peaks[ref_name], 0.10, ref_name, unit="deg", beside=True, failure=failure_of(mb))]
+              peaks[ref_name], PEAK_TOL, ref_name, unit="deg", beside=True, failure=failure_of(mb))]
     if paper.machine(case) == "laboratory":
         verdicts += [V.rel(f"attractor peak |gamma| against Fig 15: {k}", v,
                            paper.FIG15["amplitude_deg"], 0.10,
