@@ -156,7 +156,10 @@ def nonlinear(case: Case, out: Path, quick: bool, thorough: bool = False) -> Che
                      for k, v in peaks.items())
                  + (" (paper 43)" if paper.machine(case) == "laboratory" else "")))
     ax = _axes(None)
-    for r, style, tag in ((nl, "C0-", "reduced non-linear"), (mb, "C1--", EXUDYN_RIGID)):
+    # at half its steps the multibody run's transient drifts ahead (by 15 revolutions at the
+    # first peak on examples/my_driveline.toml); its attractor, shot at the map's steps, does not
+    mb_tag = EXUDYN_RIGID + ("" if thorough else " (half its steps: it finds the basin)")
+    for r, style, tag in ((nl, "C0-", ref_name), (mb, "C1--", mb_tag)):
         if isinstance(r, Failed):
             continue
         rev, env = envelope(r, ("gamma",))
