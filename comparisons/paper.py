@@ -104,3 +104,8 @@ SECTION6_GAMMA = {"laboratory": 0.0008, "automotive": 0.0002}
 # Section 6: zone widths in rpm.
 LAB_WIDTHS_0_0008 = {"IV": 47.0, "I": 18.0, "III": 54.0, "II": 11.0}
 AUTO_WIDTHS_0_0002 = {"I": 101.0, "III": 76.0, "II": 25.0}
+
+# Section 6, Fig 14: the automotive shaft with ten times the bearing damping, Cx = Cy = 5.0
+# N s/m ("zeta_1 = 0.07 and zeta_2 = 0.03"); "instability zones only occur for values of torque
+# that are larger than the shaft static yielding torque (Gamma = 0.0005)": zones I and III
+FIG14 = {"cx": 5.0, "cy": 5.0, "zeta": (0.07, 0.03), "zones": ("I", "III"), "gamma": 0.0005}

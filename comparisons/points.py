@@ -84,6 +84,16 @@ def rest_frequencies(case: Case):
     return tuple(float(x) for x in natural_frequencies(reference_model(case)).nu_n[:2])
 
 
+def operating_speeds(case: Case) -> tuple[float, float]:
+    """(nu_lo, nu_hi): the case's operating speeds, from its ``nu_min`` where it states one,
+    else from 0.2 nu_n1 (or half nu_max where that is lower): below that the zones of high
+    order crowd together, each narrower and more damped than the last, and no machine runs
+    there for long."""
+    if case.nu_min is not None:
+        return float(case.nu_min), float(case.nu_max)
+    return min(0.2 * rest_frequencies(case)[0], 0.5 * case.nu_max), float(case.nu_max)
+
+
 def growth_gamma(case: Case) -> float:
     """The torque of the growth and zone-edge checks: the paper's section 6 torque for its
     machines, else GROWTH_SHARE of the case's gamma_max."""

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from reduced_models import FlexibleLinear, RigidLinear, RigidNonlinear
+from reduced_models.campbell import campbell
 from reduced_models.flutter import flutter_boundary, flutter_eigenvalues, growth_margin
-from reduced_models.frequencies import campbell, natural_frequencies
+from reduced_models.frequencies import natural_frequencies
 from reduced_models.plotting import plot_response, save
 from ujoint.cases import Case
 from ujoint.errors import InputError

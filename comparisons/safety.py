@@ -3,9 +3,8 @@
 The checks compare models with each other; they say nothing about the design. This module
 answers the design question on the reference model of the case (the rigid model where it
 describes the shaft, else the flexible one, :func:`comparisons.points.reference_model`),
-with the case's own joint: a Floquet chart over the practical box (speeds from 0.2 nu_n1, or
-half nu_max where that is lower, to
-nu_max, torques from 0 to gamma_max), its worst growth per revolution, where, and which
+with the case's own joint: a Floquet chart over the practical box (the operating speeds of
+:func:`comparisons.points.operating_speeds`, torques from 0 to gamma_max), its worst growth per revolution, where, and which
 zone holds it.
 """
 
@@ -29,9 +28,7 @@ def box_safety(case: Case, n_nu: int = N_NU, n_gamma: int = N_GAMMA) -> dict:
     is the unstable interval at the worst point's torque that holds it (its kind and modes),
     or None where the box is stable."""
     model = points.reference_model(case)
-    n1 = points.rest_frequencies(case)[0]
-    nu_lo = min(0.2 * n1, 0.5 * case.nu_max)
-    nus = np.geomspace(nu_lo, case.nu_max, n_nu)
+    nus = np.geomspace(*points.operating_speeds(case), n_nu)
     gammas = np.linspace(0.0, case.gamma_max, n_gamma)
     ch = chart(model, nus, gammas)
     growth = ch.growth_per_revolution

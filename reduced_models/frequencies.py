@@ -12,13 +12,10 @@ is a line to round-off (at nu = 0 the planes decouple).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ujoint import sweep
 from ujoint.cases import check_nu
-from ujoint.results import FrequencyResult, Result
+from ujoint.results import FrequencyResult
 
 from .system import LinearModel
 
@@ -101,41 +98,4 @@ def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0)
         whirl=whirl,
         extras={**({"terms": model.terms} if hasattr(model, "terms") else {}),
                 **({"overdamped": overdamped} if overdamped else {})},
-    )
-
-
-@dataclass
-class CampbellResult(Result):
-    """Natural frequencies against nu (a Campbell diagram in the paper's units)."""
-
-    case: str
-    model: str
-    nu: np.ndarray
-    nu_n: np.ndarray  # (len(nu), n_modes)
-    forward: np.ndarray  # bool, same shape
-
-    def plot(self, ax=None, n_modes=None):
-        from .plotting import plot_campbell
-
-        return plot_campbell(self, ax=ax, n_modes=n_modes)
-
-    def _view(self):
-        return {"case": self.case, "model": self.model}
-
-
-def _frequencies_chunk(model, nus):
-    return [natural_frequencies(model, nu) for nu in nus]
-
-
-def campbell(model: LinearModel, nus) -> CampbellResult:
-    """Natural frequencies and whirl at every speed of ``nus`` (a sweep, chunks of 32)."""
-    nus = np.atleast_1d(np.asarray(nus, dtype=float))
-    res = sweep.map(_frequencies_chunk, [float(x) for x in nus], common=(model,), chunk=32,
-                    label=f"Campbell {model.name}")
-    return CampbellResult(
-        case=model.case.name,
-        model=model.name,
-        nu=nus,
-        nu_n=np.array([r.nu_n for r in res]),
-        forward=np.array([[w == "forward" for w in r.whirl] for r in res]),
     )

@@ -13,27 +13,84 @@ from ujoint.plotting import _axes, plot_response, plot_zones, save  # noqa: F401
 
 
 def plot_campbell(result, ax=None, n_modes=None):
-    """nu_n(nu) on log-log axes with the excitation lines: the coefficients and the
-    forcing vary at 2 nu, so nu_n = nu marks the principal zones (eq 39, j = 1) and
-    nu_n = 2 nu the forced resonances (eq 41, j = 1)."""
-    ax = _axes(ax)
-    nm = result.nu_n.shape[1] if n_modes is None else n_modes
-    keep = result.nu > 0
-    nu = result.nu[keep]
+    """The Campbell diagram: every tracked line (forward whirl blue, backward red, planar
+    grey, torsion green), the excitation lines nu_n = k nu (k = 1, 2, 4), the operating
+    speeds shaded, and where the result carries them (:func:`.campbell.campbell_diagram`)
+    the Floquet zones at its torque as bands, each labelled at its crossing (o) of its line
+    with its k x line, over a strip chart of the tongues from zero torque up, with the
+    flutter onset and the operating box. ``ax``: the diagram's Axes (the strip then goes
+    below it on the same figure only when ``ax`` is None)."""
+    import matplotlib.pyplot as plt
+
+    strip = result.tongue_unstable is not None and ax is None
+    if strip:
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9.0, 7.2), sharex=True,
+                                      gridspec_kw={"height_ratios": [2.2, 1]})
+    else:
+        ax = _axes(ax, figsize=(9.0, 4.8))
+    nu = result.nu
+    nm = result.nu_n.shape[1] if n_modes is None else min(n_modes, result.nu_n.shape[1])
+    colours = {"forward": "C0", "backward": "C3", "planar": "0.5", "torsion": "C2"}
+    shown = result.nu_n[:, :nm]
+    top = 1.6 * float(np.max(shown))
+    bottom = 0.4 * float(np.min(shown[shown > 0])) if np.any(shown > 0) else 1e-3 * top
     for j in range(nm):
-        fw = result.forward[keep, j]
-        ax.plot(nu, result.nu_n[keep, j], "-", lw=1.2, color="C0" if fw.mean() > 0.5 else "C3")
-    ax.plot([], [], "-", color="C0", label="forward whirl")
-    ax.plot([], [], "-", color="C3", label="backward whirl")
-    ax.plot(nu, nu, "k--", lw=0.8, label="nu_n = nu (principal zones, eq 39)")
-    ax.plot(nu, 2 * nu, "k:", lw=0.8, label="nu_n = 2 nu (forced resonance, eq 41)")
+        w = result.line_whirl(j) if result.whirl else ("forward" if result.forward[:, j].mean() > 0.5
+                                                       else "backward")
+        ax.plot(nu, result.nu_n[:, j], "-", lw=1.4, color=colours[w])
+    for w, c in colours.items():
+        if any(result.line_whirl(j) == w for j in range(nm)) if result.whirl else w in ("forward", "backward"):
+            ax.plot([], [], "-", color=c, label=f"{w}" + (" whirl" if w in ("forward", "backward") else ""))
+    for k, ls in zip(result.orders, ("--", ":", "-.")):
+        ax.plot(nu, k * nu, "k", ls=ls, lw=0.8, label=f"{k}x")
+    if result.box:
+        ax.axvspan(max(result.box[0], nu[0]), result.box[1], color="0.85", alpha=0.5, lw=0,
+                   label="operating speeds")
+    for z, x in zip(result.zones, result.crossings):
+        ax.axvspan(z["nu_lo"], z["nu_hi"], color="C1", alpha=0.35, lw=0)
+        if x is not None:
+            ax.plot(x[0], x[1], "o", ms=4, mfc="w", mec="C1")
+        at = x[0] if x is not None else 0.5 * (z["nu_lo"] + z["nu_hi"])
+        ax.annotate(z["label"], (at, 0.95 * top), rotation=90, ha="center", va="top",
+                    fontsize=7, color="C1")
+    if result.zones:
+        ax.plot([], [], "s", color="C1", alpha=0.5, label=f"unstable at Gamma = {result.gamma:g}")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("speed ratio nu")
-    ax.set_ylabel("natural frequency nu_n")
-    ax.set_title(f"{result.case}, {result.model}", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    ax.set_xlim(nu[nu > 0][0], nu[-1])
+    ax.set_ylim(bottom, top)
+    ax.set_ylabel("at-speed frequency nu_n")
+    ax.set_title(f"Campbell diagram, {result.case}, {result.model} (Gamma = {result.gamma:g})",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.grid(alpha=0.3, which="both")
+    if np.isfinite(result.rpm_per_nu):
+        rpm = result.rpm_per_nu
+        sec = ax.secondary_xaxis("top", functions=(lambda x: x * rpm, lambda n: n / rpm))
+        sec.set_xlabel("driving speed (rpm)")
+    if not strip:
+        ax.set_xlabel("speed ratio nu")
+        return ax
+    g = result.tongue_gamma
+    uns = result.tongue_unstable.astype(float)
+    ax2.contourf(nu, g, uns, levels=[0.5, 1.5], colors=["C1"], alpha=0.45)
+    ax2.contour(nu, g, uns, levels=[0.5], colors="C1", linewidths=0.8)
+    if result.flutter_gamma is not None:
+        fg = np.where(np.isfinite(result.flutter_gamma), result.flutter_gamma, np.nan)
+        ax2.plot(nu, fg, "k-", lw=1.0, label="flutter onset (eqs 35-37)")
+    if result.box:
+        from matplotlib.patches import Rectangle
+
+        ax2.add_patch(Rectangle((result.box[0], 0), result.box[1] - result.box[0], result.box[2],
+                                fill=False, ls="--", color="k", lw=1.0, label="operating box"))
+    ax2.axhline(result.gamma, color="C1", lw=0.8, ls=":")
+    ax2.set_ylim(g[0], g[-1])
+    ax2.set_xlabel("speed ratio nu")
+    ax2.set_ylabel("torque group Gamma")
+    ax2.set_title("the tongues: unstable in orange", fontsize=8)
+    ax2.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax2.grid(alpha=0.3, which="both")
+    fig.tight_layout()
     return ax
 
 

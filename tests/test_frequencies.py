@@ -8,7 +8,8 @@ from scipy.optimize import brentq
 
 from comparisons import paper
 from reduced_models import FlexibleLinear, RigidLinear
-from reduced_models.frequencies import campbell, natural_frequencies
+from reduced_models.campbell import campbell
+from reduced_models.frequencies import natural_frequencies
 
 
 def eb_frequencies(kappa, n):

@@ -14,9 +14,10 @@ import pytest
 
 from multibody.simulate import MultibodyResult
 from reduced_models import RigidLinear
+from reduced_models.campbell import CampbellResult, campbell
 from reduced_models.floquet import FloquetResult
 from reduced_models.flutter import FlutterResult, PairFlutterResult, flutter_boundary, pair_flutter_boundary
-from reduced_models.frequencies import CampbellResult, campbell, natural_frequencies
+from reduced_models.frequencies import natural_frequencies
 from reduced_models.multipliers import multipliers
 from reduced_models.response import simulate
 from reduced_models.stability import ChartResult, ZonesResult, chart, floquet, zones

@@ -151,6 +151,8 @@ class Case:
     gamma_max: float
     gamma_yield: float
     area_moment_given: float | None = None
+    # the lowest operating speed ratio (None: the analyses choose, see comparisons.points)
+    nu_min: float | None = None
     inertia_ratio_given: float | None = None
     poisson_ratio: float = 0.3
     material_damping_ratio: float = 0.0

@@ -57,8 +57,8 @@ _SCHEMA: dict[str, dict[str, bool]] = {
     },
     "bearing": {"kx": True, "ky": True, "cx": True, "cy": True},
     "joint": {"alpha0_deg": True, "delta0_deg": True},
-    "operating_range": {"nu_max": True, "gamma_max": True, "gamma_yield": True,
-                        "beyond_yield": False},
+    "operating_range": {"nu_min": False, "nu_max": True, "gamma_max": True,
+                        "gamma_yield": True, "beyond_yield": False},
 }
 # true / false keys (the rest are numbers)
 _BOOLEAN = {"operating_range.beyond_yield"}
@@ -72,6 +72,7 @@ _POSITIVE = {
     "shaft.outer_radius",
     "shaft.area_moment",
     "shaft.inertia_ratio",
+    "operating_range.nu_min",
     "operating_range.nu_max",
     "operating_range.gamma_max",
     "operating_range.gamma_yield",
@@ -232,6 +233,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
         alpha0=math.radians(values["joint.alpha0_deg"]),
         delta0=math.radians(values["joint.delta0_deg"]),
         nu_max=values["operating_range.nu_max"],
+        nu_min=values.get("operating_range.nu_min"),
         gamma_max=values["operating_range.gamma_max"],
         gamma_yield=values["operating_range.gamma_yield"],
         source=source,
@@ -343,6 +345,8 @@ def _check_operating_range(case: Case, values, fail):
     why = nu_problem(case, case.nu_max)
     if why:
         fail("operating_range.nu_max", why)
+    if case.nu_min is not None and not case.nu_min < case.nu_max:
+        fail("operating_range.nu_min", f"{case.nu_min:g} must be below nu_max = {case.nu_max:g}")
     for dotted in ("operating_range.gamma_max", "operating_range.gamma_yield"):
         why = gamma_problem(case, values[dotted])
         if why:

@@ -54,7 +54,7 @@ REDUCED, MULTIBODY = "reduced", "multibody"
 FAMILIES = (REDUCED, MULTIBODY)
 # the analyses a row may declare (the CLI command of each has the same name)
 ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue",
-            "attractor", "replay")
+            "attractor", "replay", "campbell")
 
 # ---- the names (the one place each is spelled) ------------------------------------------
 RIGID_LINEAR = "rigid-linear"
@@ -226,7 +226,8 @@ _LINEAR = {"frequencies": "reduced_models.frequencies:natural_frequencies",
            "zones": "reduced_models.stability:zones",
            "chart": "reduced_models.stability:chart",
            "flutter": "reduced_models.flutter:pair_flutter_boundary",
-           "simulate": "reduced_models.response:simulate", "continue": _BRANCH}
+           "simulate": "reduced_models.response:simulate", "continue": _BRANCH,
+           "campbell": "reduced_models.campbell:campbell_diagram"}
 _ORBIT = {"floquet": "reduced_models.orbit:orbit_multipliers",
           "simulate": "reduced_models.response:simulate", "continue": _BRANCH,
           "attractor": "reduced_models.steady:attractor",

@@ -14,7 +14,7 @@ from ..cases import (
 )
 from ..errors import InputError
 from .args import parse_range
-from .common import _case, _emit, _model, _provenance, _stamped
+from .common import _case, _emit, _model, _provenance, _stamped, model_options
 
 
 # ---------------------------------------------------------------------------------------
@@ -355,6 +355,67 @@ def cmd_chart(args):
     _emit(args, payload, [f"wrote {out / stem}.npz and .png: {len(nus)} x {len(gammas)} points, "
                           f"unstable fraction {payload['unstable_fraction']:.3f}, "
                           f"error estimate {ch.error_estimate:.1e}, Liouville max {ch.liouville_max:.1e}"])
+
+
+def cmd_campbell(args):
+    from ..paths import write_outputs
+    from ..plotting import figure_bytes
+
+    case = _case(args)
+    model = _model(args, case, "campbell")
+    diagram = models.spec_of(model).analysis("campbell")
+    nus = parse_range(args.nu, "nu")
+    if np.any(nus <= 0):
+        raise InputError("--nu values must be > 0")
+    gamma = case.gamma_max if args.gamma is None else args.gamma
+    from comparisons.paper import name_zones
+    from comparisons.points import operating_speeds
+
+    from .. import sweep
+
+    lo, hi = operating_speeds(case)
+    with sweep.recorded() as stats:
+        res = diagram(model, nus, gamma, box=(lo, hi, case.gamma_max))
+    res.zones = [z.as_dict() for z in name_zones(case, [_zone_row(z) for z in res.zones])]
+    out = Path(args.out)
+    stem = f"campbell_{case.name}_{args.model}"
+    import json
+
+    write_outputs(out, {f"{stem}.json": json.dumps(_stamped(args, res).to_dict()),
+                        f"{stem}.png": figure_bytes(res.plot(), provenance=_provenance(args))},
+                  f"the Campbell diagram of {case.name}, {args.model}")
+    payload = {**{k: v for k, v in res.to_dict().items() if k != "fields"},
+               "files": [f"{stem}.json", f"{stem}.png"], "sweep": sweep.summarize(stats)}
+    lines = [f"wrote {out / stem}.json and .png: {len(nus)} speeds, Gamma = {gamma:g} "
+             f"({case.torque(gamma):.4g} N m), lines {'followed' if res.followed else 'NOT followed (finer --nu)'}"]
+    lines += [f"  {z['label']:<28} nu = {z['nu_lo']:.5f} .. {z['nu_hi']:.5f}   crossing "
+              + ("-" if c is None else f"{c[0]:.5f}") for z, c in zip(res.zones, res.crossings)]
+    _emit(args, payload, lines)
+
+
+def _zone_row(z):
+    from ..rows import ZoneInterval
+
+    return ZoneInterval.from_mapping(z, "zone")
+
+
+def cmd_design(args):
+    from comparisons.design_report import run
+
+    case = _case(args)
+    name, options = None, {}
+    if args.model is not None:
+        model = _model(args, case, "chart")
+        name = models.spec_of(model).name
+        options = model_options(args, models.get(name))
+    out = Path(args.out)
+    res = run(case, out, name, args.change, progress=_progress_lines(args), options=options)
+    payload = {**{k: v for k, v in res.to_dict().items() if k != "fields"},
+               "files": ["design.md", "design.json", res.campbell, *res.figures.values()]}
+    lines = [f"wrote {out / 'design.md'}: {case.name}, {res.model}, the range is "
+             f"{'clear' if res.clear else 'NOT clear'}"]
+    lines += [f"  {c['text']:<40} {c['status']:<14} {c['describe']}" for c in res.changes]
+    _emit(args, payload, lines)
 
 
 def _progress_lines(args):

@@ -28,9 +28,11 @@ from .args import (
     _workers,
 )
 from .commands import (
+    cmd_campbell,
     cmd_cases,
     cmd_chart,
     cmd_continue,
+    cmd_design,
     cmd_floquet,
     cmd_flutter,
     cmd_frequencies,
@@ -40,6 +42,10 @@ from .commands import (
     cmd_zones,
 )
 from .common import declares
+
+# the design variables of ``ujoint design`` (comparisons.design.CHANGES, spelled there)
+DESIGN_CHANGES = ("bearing-damping", "cx", "cy", "material-damping", "bearing-stiffness",
+                  "joint-angle")
 
 
 # ---------------------------------------------------------------------------------------
@@ -192,6 +198,26 @@ def build_parser():
     method_flag(sp)
     sweep_flags(sp)
     sp.set_defaults(func=cmd_chart)
+
+    sp = sub.add_parser("campbell", help="Campbell diagram: at-speed frequencies tracked by "
+                        "mode shape, the 1x/2x/4x lines, the Floquet zones as tongues")
+    common(sp, "campbell", models.RIGID_ALIAS)
+    sp.add_argument("--nu", metavar="A:B:N", required=True)
+    sp.add_argument("--gamma", type=_non_negative("gamma"), help="the torque of the frequencies "
+                    "and zones (default: the case's gamma_max)")
+    sp.add_argument("--out", required=True)
+    sweep_flags(sp)
+    sp.set_defaults(func=cmd_campbell)
+
+    sp = sub.add_parser("design", help="design answers: margins to every zone, the least "
+                        "change that clears the operating range, rules of thumb (design.md)")
+    common(sp, "chart")
+    sp.add_argument("--change", action="append", metavar="NAME", choices=DESIGN_CHANGES,
+                    help="only this change (repeatable): " + ", ".join(DESIGN_CHANGES))
+    sp.add_argument("--out", required=True)
+    sp.add_argument("--quiet", action="store_true", help="no progress lines or bars")
+    sweep_flags(sp)
+    sp.set_defaults(func=cmd_design)
 
     sp = sub.add_parser("continue", help="periodic steady states continued in nu, Gamma or a "
                         "joint angle (pseudo-arclength; folds, period doublings, "

@@ -1,0 +1,135 @@
+"""ujoint design: the least bearing damping clears the operating range and 0.95 of it does
+not (checked by the zones' own root finding, not by the design's box search); margins; the
+rules of thumb; bad input."""
+
+import math
+
+import numpy as np
+import pytest
+from cli_inprocess import run_cli
+
+from comparisons import design, points
+from reduced_models.rigid import RigidLinear
+from reduced_models.stability import zones
+from ujoint.errors import InputError
+
+
+def _open_in_range(case, gamma_share=1.0):
+    """Unstable intervals of the rigid model at gamma_max that reach into the operating
+    speeds (scan fine enough for the narrow tongue tips near the least damping)."""
+    lo, hi = points.operating_speeds(case)
+    z = zones(RigidLinear(case), gamma_share * case.gamma_max, lo, hi, n_scan=8001)
+    return [iv for iv in z.intervals if iv.nu_hi >= lo and iv.nu_lo <= hi]
+
+
+@pytest.mark.parametrize("name", ["lab", "automotive"])
+def test_least_bearing_damping_clears_the_range_and_095_of_it_does_not(name, request):
+    case = request.getfixturevalue(name)
+    res = design.least_change(case, "bearing-damping", "rigid-linear")
+    assert res["status"] == "cleared" and res["x"] > 1.0
+    change = design.CHANGES["bearing-damping"]
+    at = change.apply(case, res["x"])
+    assert not _open_in_range(at), "zones left open at the least damping"
+    below = change.apply(case, 0.95 * res["x"])
+    assert _open_in_range(below), "0.95 of the least damping already clears the range"
+
+
+def test_a_range_clear_already_says_so(lab):
+    # the laboratory shaft at a torque far below every tongue's tip
+    calm = lab.replace(gamma_max=1e-6)
+    res = design.least_change(calm, "bearing-damping", "rigid-linear")
+    assert res["status"] == "clear already" and res["excess_at_case"] <= 0
+
+
+def test_material_damping_is_not_a_rigid_shafts_variable(lab):
+    res = design.least_change(lab, "material-damping", "rigid-linear")
+    assert res["status"] == "not applicable"
+
+
+def test_unknown_change_is_refused(lab):
+    with pytest.raises(InputError, match="unknown design change 'damping'"):
+        design.least_change(lab, "damping")
+
+
+@pytest.fixture(scope="module")
+def auto_margins():
+    from ujoint.cases import load_case
+
+    return design.margins(load_case("automotive"), "rigid-linear")
+
+
+def test_margins_onset_is_the_tongue_tip(automotive, auto_margins):
+    rows = auto_margins
+    by = {r["paper_name"]: r for r in rows if r["paper_name"]}
+    assert {"I", "II", "III"} <= set(by)
+    model = RigidLinear(automotive)
+    for name in ("I", "III"):
+        r = by[name]
+        lo, hi = r["first_seen"]["nu"]
+        # just above the onset the zone is open, just below it is not (zones' own scan)
+        pad = 0.3 * (hi - lo)
+        above = zones(model, 1.01 * r["onset_gamma"], lo - pad, hi + pad, n_scan=4001)
+        below = zones(model, 0.99 * r["onset_gamma"], lo - pad, hi + pad, n_scan=4001)
+        assert above.intervals and not below.intervals, name
+        assert r["status"] == "unstable in the range"
+        assert r["torque_margin_pct"] == pytest.approx(
+            100 * (r["onset_gamma"] - automotive.gamma_max) / automotive.gamma_max)
+
+
+def test_bend_angle_closed_form(lab):
+    # cos(bend) = cos(alpha0) cos(delta0); a single angle is the bend itself
+    assert design.bend_angle(lab.replace(delta0=0.0)) == pytest.approx(lab.alpha0)
+    assert math.cos(design.bend_angle(lab)) == pytest.approx(math.cos(lab.alpha0) ** 2)
+
+
+def test_half_critical_rule_flags_zones_it_misses(automotive, auto_margins):
+    rules = design.rules(automotive, auto_margins, "rigid-linear", clear=False)
+    half = rules[0]
+    assert half["verdict"] == "broken"  # nu_n1/2 = 0.018 lies inside 0.0072..0.1
+    # zones II (at nu_n2) and III ((nu_n1 + nu_n2)/2) lie far from half of either critical
+    # (zone I, at nu_n1 = 0.036, happens to lie within 8 % of nu_n2/2 = 0.037)
+    assert "II: nu2/1" in half["flag"] and "III: (nu1+nu2)/2" in half["flag"]
+    assert "I: nu1/1" not in half["flag"].replace("II: nu2/1", "").replace("III", "")
+
+
+def test_design_cli_writes_the_report_and_refuses_bad_input(tmp_path, lab):
+    code, out, err = run_cli("design", "--case", "lab", "--change", "bearing-damping",
+                             "--out", str(tmp_path), "--quiet")
+    assert code == 0, err
+    text = (tmp_path / "design.md").read_text()
+    assert "least change" in text and "campbell.png" in text
+    assert (tmp_path / "campbell.png").stat().st_size > 0
+    assert (tmp_path / "change_bearing-damping.png").exists()
+    code, out, err = run_cli("design", "--case", "lab", "--change", "damping", "--out",
+                             str(tmp_path))
+    assert code == 2 and "--change" in err and len(err.strip().splitlines()) <= 2
+    code, out, err = run_cli("design", "--case", "lab", "--model", "exudyn-rigid", "--out",
+                             str(tmp_path))
+    assert code == 2 and "--model" in err and "Traceback" not in err
+
+
+def test_campbell_cli(tmp_path):
+    code, out, err = run_cli("campbell", "--case", "lab", "--nu", "0.01:0.2:96", "--gamma",
+                             "0.0008", "--out", str(tmp_path), "--quiet")
+    assert code == 0, err
+    assert (tmp_path / "campbell_laboratory_rigid.png").exists() or any(
+        p.suffix == ".png" for p in tmp_path.iterdir())
+    assert "crossing" in out
+    code, out, err = run_cli("campbell", "--case", "lab", "--model", "exudyn-rigid", "--nu",
+                             "0.01:0.2:10", "--out", str(tmp_path))
+    assert code == 2 and "Traceback" not in err
+
+
+def test_nu_min_is_read_and_checked(tmp_path):
+    from ujoint.cases import load_case
+    from ujoint.errors import CaseError
+
+    text = (points.__file__.rsplit("/", 2)[0] + "/ujoint/data/lab.toml")
+    toml = open(text).read().replace("nu_max = 2.0", "nu_min = 0.03\nnu_max = 2.0")
+    p = tmp_path / "c.toml"
+    p.write_text(toml)
+    assert points.operating_speeds(load_case(str(p))) == (0.03, 2.0)
+    p.write_text(toml.replace("nu_min = 0.03", "nu_min = 3.0"))
+    with pytest.raises(CaseError, match="nu_min"):
+        load_case(str(p))
+    assert np.isfinite(points.operating_speeds(load_case("lab"))[0])
