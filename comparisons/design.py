@@ -40,6 +40,7 @@ from ujoint.errors import InputError, SolverError
 from ujoint.results import Result
 
 N_NU = 241
+TOL_CAP = 1e-6  # the largest unstable tolerance a verdict accepts (see _rho)
 ROWS = (0.5, 1.0)  # the box's torques searched, as shares of gamma_max (zones widen with it)
 CANDIDATES = 3  # local maxima refined per row
 ZOOM = 11  # speeds per refining scan
@@ -61,9 +62,25 @@ MIN_ANGLE_DEG = 0.5  # and at least this bend angle (needle rollers need some mo
 
 # ---- the box and the zones -----------------------------------------------------------------
 def _rho(model, nu, gamma):
-    """Spectral radii at the points (nu, gamma) (broadcast) and the unstable tolerance."""
-    r = floquet(model, np.atleast_1d(nu), gamma)
-    return r.spectral_radius, unstable_tolerance(r.error_estimate)
+    """Spectral radii at the points (nu, gamma) (broadcast) and the unstable tolerance of
+    each. The engine states one error estimate per batch (its largest); where that would
+    make the tolerance exceed TOL_CAP, one point's poor estimate would hide every other
+    point's instability, so the points are run one by one, each with its own tolerance, and
+    a point whose own tolerance still exceeds TOL_CAP is an error."""
+    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, float)),
+                                    np.asarray(gamma, float))
+    r = floquet(model, nu, gamma)
+    tol = unstable_tolerance(r.error_estimate)
+    if tol <= TOL_CAP:
+        return r.spectral_radius, tol
+    rho, tols = np.empty(len(nu)), np.empty(len(nu))
+    for i, (x, g) in enumerate(zip(nu, gamma)):
+        one = floquet(model, x, g)
+        rho[i], tols[i] = one.spectral_radius[0], unstable_tolerance(one.error_estimate)
+        if tols[i] > TOL_CAP:
+            raise SolverError(f"design: the Floquet engine's error estimate at nu = {x:.6g}, "
+                              f"Gamma = {g:.4g} is {one.error_estimate:.2g}; no verdict there")
+    return rho, tols
 
 
 def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2):
@@ -77,10 +94,10 @@ def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2):
     for _ in range(rounds):
         grid = windows[:, :1] + np.linspace(0.0, 1.0, n)[None] * (windows[:, 1:] - windows[:, :1])
         rho, tol = _rho(model, grid.ravel(), np.repeat(gammas, n))
-        rho = rho.reshape(grid.shape)
-        i = np.argmax(rho, axis=1)
+        ex_all = (rho - 1 - tol).reshape(grid.shape)
+        i = np.argmax(ex_all, axis=1)
         k = np.arange(len(windows))
-        ex = rho[k, i] - 1 - tol
+        ex = ex_all[k, i]
         better = ex > best
         best[better], where[better] = ex[better], grid[k, i][better]
         lo, hi = grid[k, np.maximum(i - 1, 0)], grid[k, np.minimum(i + 1, n - 1)]
@@ -93,10 +110,10 @@ def _peak(model, lo: float, hi: float, gamma: float) -> tuple[float, float]:
     from a scan of PEAK_SCAN speeds)."""
     nus = np.linspace(lo, hi, PEAK_SCAN)
     rho, tol = _rho(model, nus, gamma)
-    i = int(np.argmax(rho))
+    e = rho - 1 - tol
+    i = int(np.argmax(e))
     ex, x = _zoom(model, [(nus[max(i - 1, 0)], nus[min(i + 1, PEAK_SCAN - 1)])], gamma)
-    return (float(ex[0]), float(x[0])) if ex[0] > rho[i] - 1 - tol else (float(rho[i] - 1 - tol),
-                                                                        float(nus[i]))
+    return (float(ex[0]), float(x[0])) if ex[0] > e[i] else (float(e[i]), float(nus[i]))
 
 
 def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = N_NU) -> dict:
@@ -105,7 +122,8 @@ def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = 
     nus = np.geomspace(nu_lo, nu_hi, n_nu)
     gs = np.array(ROWS) * gamma_max
     rho, tol = _rho(model, np.tile(nus, len(gs)), np.repeat(gs, n_nu))
-    rho = rho.reshape(len(gs), n_nu)
+    rho = (rho - tol).reshape(len(gs), n_nu) + 0.0  # rho less each point's tolerance
+    tol = 0.0
     windows, rows = [], []
     for r, g in enumerate(gs):
         x = rho[r]
