@@ -244,8 +244,15 @@ def test_cli_choices_are_the_registry_and_packages_own():
         if action is None:
             continue
         seen.add(command)
-        assert action.help == " | ".join(models.names(command, aliases=True)), command
-    assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart", "continue"}
+        # design runs the models of the Floquet chart; every other command is its analysis
+        analysis = {"design": "chart"}.get(command, command)
+        assert action.help == " | ".join(models.names(analysis, aliases=True)), command
+    assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart", "continue",
+                    "campbell", "design"}
+    from comparisons.design import CHANGES
+    from ujoint.cli.parser import DESIGN_CHANGES
+
+    assert DESIGN_CHANGES == tuple(CHANGES)
 
 
 def test_a_diverging_solve_is_one_line_without_warnings():
