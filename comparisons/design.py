@@ -53,6 +53,7 @@ XTOL = 1e-3  # Brent's tolerance on log(value): 0.1 %
 LEVELS = (1 / 16, 1 / 4, 1 / 2, 1.0, 1.5)
 WINDOW = 1.5
 SCAN = 2001
+FLUTTER_SPEEDS, FLUTTER_TOP = 25, 100.0  # the flutter boundary's speeds and torque reach
 HALF_CRITICAL_BAND = 0.08  # rule of thumb: keep 8 % from half a lateral critical speed
 # rule of thumb (Spicer driveline guides: about 5 deg at 3500 rpm, 3.2 deg at 5000 rpm): the
 # joint's bend angle times the speed at most about this many rpm deg
@@ -62,25 +63,21 @@ MIN_ANGLE_DEG = 0.5  # and at least this bend angle (needle rollers need some mo
 
 # ---- the box and the zones -----------------------------------------------------------------
 def _rho(model, nu, gamma):
-    """Spectral radii at the points (nu, gamma) (broadcast) and the unstable tolerance of
-    each. The engine states one error estimate per batch (its largest); where that would
-    make the tolerance exceed TOL_CAP, one point's poor estimate would hide every other
-    point's instability, so the points are run one by one, each with its own tolerance, and
-    a point whose own tolerance still exceeds TOL_CAP is an error."""
-    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, float)),
-                                    np.asarray(gamma, float))
-    r = floquet(model, nu, gamma)
+    """Spectral radii at the points (nu, gamma) (broadcast) and the unstable tolerance
+    (:func:`reduced_models.stability.floquet` has settled the points whose own estimate is
+    loose; a batch the default engine refuses goes to Hill's method); a tolerance above
+    TOL_CAP leaves no verdict and is an error."""
+    try:
+        r = floquet(model, np.atleast_1d(nu), gamma)
+    except SolverError:
+        # the default engine refuses a batch (its Liouville check at a point): Hill's
+        # method, the independent engine, decides it instead
+        r = floquet(model, np.atleast_1d(nu), gamma, method="hill")
     tol = unstable_tolerance(r.error_estimate)
-    if tol <= TOL_CAP:
-        return r.spectral_radius, tol
-    rho, tols = np.empty(len(nu)), np.empty(len(nu))
-    for i, (x, g) in enumerate(zip(nu, gamma)):
-        one = floquet(model, x, g)
-        rho[i], tols[i] = one.spectral_radius[0], unstable_tolerance(one.error_estimate)
-        if tols[i] > TOL_CAP:
-            raise SolverError(f"design: the Floquet engine's error estimate at nu = {x:.6g}, "
-                              f"Gamma = {g:.4g} is {one.error_estimate:.2g}; no verdict there")
-    return rho, tols
+    if tol > TOL_CAP:
+        raise SolverError(f"design: the Floquet error estimate is {r.error_estimate:.2g} even "
+                          "after Hill's method; no verdict at these points")
+    return r.spectral_radius, tol
 
 
 def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2):
@@ -161,6 +158,14 @@ def _model(case, name, options):
     return models.make(name, case, **options)
 
 
+def frozen(case: Case) -> Case:
+    """The case with its operating speeds' lower end stated (``nu_min``), so that a design
+    change that moves the natural frequencies does not move the range with them."""
+    if case.nu_min is not None:
+        return case
+    return case.replace(nu_min=points.operating_speeds(case)[0])
+
+
 def _speed_margin(lo_z, hi_z, lo, hi) -> float | None:
     """Gap between a zone [lo_z, hi_z] and the range [lo, hi], % of the nearer range edge;
     None where they overlap."""
@@ -169,6 +174,15 @@ def _speed_margin(lo_z, hi_z, lo, hi) -> float | None:
     if lo_z > hi:
         return 100.0 * (lo_z - hi) / hi
     return None
+
+
+def _zones(model, gamma, lo, hi):
+    """:func:`reduced_models.stability.zones` with SCAN speeds; a scan the default engine
+    refuses (its Liouville check at a point) is done by Hill's method."""
+    try:
+        return zones(model, gamma, lo, hi, n_scan=SCAN)
+    except SolverError:
+        return zones(model, gamma, lo, hi, n_scan=SCAN, method="hill")
 
 
 def tongues(case: Case, model) -> tuple[list, list]:
@@ -180,8 +194,8 @@ def tongues(case: Case, model) -> tuple[list, list]:
     lo, hi = points.operating_speeds(case)
     found, levels = [], []
     for li, share in enumerate(LEVELS):
-        ivs = paper.name_zones(case, zones(model, share * case.gamma_max, lo / WINDOW,
-                                           hi * WINDOW, n_scan=SCAN).intervals)
+        ivs = paper.name_zones(case, _zones(model, share * case.gamma_max, lo / WINDOW,
+                                            hi * WINDOW).intervals)
         levels.append(ivs)
         for iv in ivs:
             if not any(iv.contains(t["first"].centre) for t in found):
@@ -208,8 +222,11 @@ def margins(case: Case, model_name: str, options: dict | None = None) -> list[di
         z = next((z for z in at_max if z.contains(iv.centre)), None)
         span = (z.nu_lo, z.nu_hi) if z is not None else (iv.nu_lo, iv.nu_hi)
         speed = _speed_margin(*span, lo, hi)
+        # the onset decides at the range's speeds: a tongue open at gamma_max may be too
+        # narrow there for the scan to hold its first-seen centre
         status = ("clear by speed" if speed is not None else
-                  "unstable in the range" if z is not None else "clear by torque")
+                  "unstable in the range" if (z is not None or onset <= gmax) else
+                  "clear by torque")
         rows.append({"label": iv.label, "kind": iv.kind, "modes": list(iv.modes or ()),
                      "order": iv.order, "paper_name": iv.paper_name,
                      "first_seen": {"gamma": LEVELS[li] * gmax, "nu": [iv.nu_lo, iv.nu_hi]},
@@ -218,7 +235,45 @@ def margins(case: Case, model_name: str, options: dict | None = None) -> list[di
                      "onset_gamma": onset, "onset_torque": case.torque(onset),
                      "torque_margin_pct": 100.0 * (onset - gmax) / gmax,
                      "speed_margin_pct": speed, "status": status})
+    rows.append(flutter_row(case, model))
     return rows
+
+
+def flutter_row(case: Case, model) -> dict:
+    """The flutter boundary of eqs 35-37 (the constant-coefficient part) over the operating
+    speeds (:data:`FLUTTER_SPEEDS` of them, geometric), as a margins row: its least onset
+    torque up to FLUTTER_TOP * gamma_max, where, and the torque margin (inf: none there)."""
+    from reduced_models.flutter import flutter_gamma
+
+    lo, hi = points.operating_speeds(case)
+    gmax = case.gamma_max
+    nus = np.geomspace(lo, hi, FLUTTER_SPEEDS)
+    g = np.array([flutter_gamma(model, float(x), gamma_max=FLUTTER_TOP * gmax, n_scan=81)
+                  for x in nus])
+    i = int(np.argmin(g))
+    onset = float(g[i])
+    finite = np.isfinite(onset)
+    return {"label": "flutter (eqs 35-37)", "kind": "flutter boundary", "modes": [],
+            "order": 0, "paper_name": None,
+            "first_seen": {"gamma": onset if finite else None, "nu": [float(nus[i])] * 2},
+            "at_gamma_max": None, "onset_gamma": onset,
+            "onset_torque": case.torque(onset) if finite else float("inf"),
+            "torque_margin_pct": 100.0 * (onset - gmax) / gmax if finite else float("inf"),
+            "speed_margin_pct": None,
+            "status": "unstable in the range" if onset <= gmax else "clear by torque"}
+
+
+def remaining(rows: list[dict]) -> dict:
+    """The least margins a margins table leaves: in torque over the tongues that reach the
+    range's speeds, in speed over those outside them (None where there are none)."""
+    torque = [r for r in rows if r["speed_margin_pct"] is None]
+    speed = [r for r in rows if r["speed_margin_pct"] is not None]
+    t = min(torque, key=lambda r: r["torque_margin_pct"], default=None)
+    v = min(speed, key=lambda r: r["speed_margin_pct"], default=None)
+    return {"torque_margin_pct": None if t is None else t["torque_margin_pct"],
+            "torque_zone": None if t is None else t["label"],
+            "speed_margin_pct": None if v is None else v["speed_margin_pct"],
+            "speed_zone": None if v is None else v["label"]}
 
 
 # ---- the design variables -----------------------------------------------------------------
@@ -282,6 +337,7 @@ def least_change(case: Case, change: str, model_name: str | None = None,
     ch = CHANGES[change]
     name = model_name or points.reference_model(case).name
     options = options or {}
+    case = frozen(case)
     out = {"change": ch.name, "text": ch.text, "model": name}
     if ch.needs and ch.needs not in models.get(name).reads:
         return {**out, "status": "not applicable", "x": None,
@@ -407,6 +463,7 @@ def fig14(case: Case, model_name: str, options: dict | None = None) -> dict | No
     if paper.machine(case) != "automotive":
         return None
     options = options or {}
+    case = frozen(case)
     f = paper.FIG14
     g_y = f["gamma"]
 
@@ -477,6 +534,7 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
     model, :func:`comparisons.points.reference_model`; ``options``: its factory's), for the
     ``changes`` named (default: all of :data:`CHANGES`)."""
     options = dict(options or {})
+    case = frozen(case)
     say = progress or (lambda text: None)
     name = model_name or points.reference_model(case).name
     spec = models.get(name)
@@ -498,7 +556,10 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
     done = []
     for c in picked:
         say(f"design: least {CHANGES[c].text}")
-        done.append(least_change(case, c, name, options))
+        got = least_change(case, c, name, options)
+        if got["status"] == "cleared":  # the margins left at that value
+            got["remaining"] = remaining(margins(CHANGES[c].apply(case, got["x"]), name, options))
+        done.append(got)
     say("design: rules of thumb")
     rl = rules(case, rows, name, excess["excess"] <= 0, options)
     f14 = None

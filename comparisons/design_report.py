@@ -8,12 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons import points
-from comparisons.design import CHANGES, WINDOW, DesignResult, design
+from comparisons import paper, points
+from comparisons.design import CHANGES, FLUTTER_TOP, WINDOW, DesignResult, design, frozen
 from reduced_models.campbell import campbell_diagram
 from reduced_models.stability import chart
 from ujoint import models
 from ujoint.cases import Case
+from ujoint.errors import SolverError
 from ujoint.paths import atomic_write
 
 N_CAMPBELL = 400  # speeds of the Campbell diagram
@@ -30,8 +31,13 @@ def campbell_figure(case: Case, model_name: str, out: Path, options=None) -> tup
     """The Campbell diagram with the tongues at gamma_max over the widened operating speeds."""
     lo, hi = points.operating_speeds(case)
     model = models.make(model_name, case, **(options or {}))
-    res = campbell_diagram(model, np.geomspace(lo / WINDOW, hi * WINDOW, N_CAMPBELL),
-                           case.gamma_max, box=(lo, hi, case.gamma_max))
+    nus = np.geomspace(lo / WINDOW, hi * WINDOW, N_CAMPBELL)
+    try:
+        res = campbell_diagram(model, nus, case.gamma_max, box=(lo, hi, case.gamma_max))
+    except SolverError:  # the default engine refuses a batch: Hill's method instead
+        res = campbell_diagram(model, nus, case.gamma_max, box=(lo, hi, case.gamma_max),
+                               method="hill")
+    res.zones = paper.name_zone_rows(case, res.zones)
     _save(res.plot(), out / "campbell.png")
     return "campbell.png", res._view()
 
@@ -45,9 +51,15 @@ def change_chart(case: Case, model_name: str, change: dict, out: Path,
     spec = CHANGES[change["change"]]
     changed = spec.apply(case, change["x"])
     lo, hi = points.operating_speeds(case)
-    ch = chart(models.make(model_name, changed, **(options or {})), np.geomspace(lo / WINDOW, hi * WINDOW, N_CHART[0]),
-               np.linspace(0.0, 1.5 * case.gamma_max, N_CHART[1]))
-    ax = ch.plot(box=False)
+    grid = (np.geomspace(lo / WINDOW, hi * WINDOW, N_CHART[0]),
+            np.linspace(0.0, 1.5 * case.gamma_max, N_CHART[1]))
+    model = models.make(model_name, changed, **(options or {}))
+    try:
+        ch = chart(model, *grid)
+    except SolverError:  # the default engine refuses a batch: Hill's method instead
+        ch = chart(model, *grid, method="hill")
+    ax = paper.name_chart(case, ch).plot(box=False)
+    ax.set_xscale("log")  # the range spans decades of speed; the low zones are narrow
     from matplotlib.patches import Rectangle
 
     ax.add_patch(Rectangle((lo, 0), hi - lo, case.gamma_max, fill=False, ls="--", color="k",
@@ -85,8 +97,13 @@ def render(res: DesignResult, case: Case) -> str:
     for r in res.margins:
         at = r["at_gamma_max"]
         where = "closed" if at is None else f"{at['nu'][0]:.5g}..{at['nu'][1]:.5g}"
+        if not np.isfinite(r["onset_gamma"]):
+            L.append(f"| {r['label']} | {r['status']} | none up to {FLUTTER_TOP:g} x gamma_max "
+                     "| - | - | - | - |")
+            continue
         L.append(f"| {r['label']} | {r['status']} | {r['onset_gamma']:.4g} | "
-                 f"{r['onset_torque']:.4g} | {_pct(r['torque_margin_pct'])} | {where} | "
+                 f"{r['onset_torque']:.4g} | {_pct(r['torque_margin_pct'])} | "
+                 f"{'-' if r['kind'] == 'flutter boundary' else where} | "
                  f"{_pct(r['speed_margin_pct'])} |")
     if not res.margins:
         L.append("| (no zone) | | | | | | |")
@@ -99,11 +116,19 @@ def render(res: DesignResult, case: Case) -> str:
     L += ["## The least change that clears the range", "",
           "Each variable alone, moved from the case's value in the direction that helps until "
           "the box excess changes sign, then located by Brent's method (0.1 %).", "",
-          "| change | status | value | box excess at the case |", "|---|---|---|---|"]
+          "The margins left at the least value: the least torque margin over the tongues at "
+          "the range's speeds, and the least speed margin of those outside it.", "",
+          "| change | status | value | box excess at the case | torque margin left | speed "
+          "margin left |", "|---|---|---|---|---|---|"]
     for c in res.changes:
         e = c.get("excess_at_case")
+        left = c.get("remaining") or {}
+        tm = ("-" if left.get("torque_margin_pct") is None else
+              f"{left['torque_margin_pct']:+.1f} % ({left['torque_zone']})")
+        sm = ("-" if left.get("speed_margin_pct") is None else
+              f"{left['speed_margin_pct']:+.1f} % ({left['speed_zone']})")
         L.append(f"| {c['text']} | {c['status']} | {c['describe']} | "
-                 f"{'-' if e is None else format(e, '+.3g')} |")
+                 f"{'-' if e is None else format(e, '+.3g')} | {tm} | {sm} |")
     L.append("")
     for c in res.changes:
         fig = res.figures.get(c["change"])
@@ -136,6 +161,7 @@ def run(case: Case, out: Path, model_name: str | None = None, changes=None,
     """Everything, written into ``out`` (design.json first, then each figure as it is made,
     design.md last)."""
     say = progress or (lambda text: None)
+    case = frozen(case)
     out.mkdir(parents=True, exist_ok=True)
     res = design(case, model_name, changes, progress=say, options=options)
     atomic_write(out / "design.json", json.dumps(res.to_dict(), indent=1).encode())

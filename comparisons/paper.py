@@ -70,6 +70,14 @@ def name_zones(case: Case, intervals: list) -> list:
     return out
 
 
+def name_zone_rows(case: Case, rows: list) -> list:
+    """:func:`name_zones` of zone rows held as dicts (a Campbell diagram's), as dicts."""
+    from ujoint.rows import ZoneInterval
+
+    return [iv.as_dict() for iv in name_zones(case, [ZoneInterval.from_mapping(r, f"zones[{i}]")
+                                                     for i, r in enumerate(rows)])]
+
+
 def name_chart(case: Case, ch):
     """The chart with its labels prefixed by the paper's zone names (in place; returned)."""
     ch.labels = [(f"{n}: {text}" if (n := interval_name(case, info)) else text, nu, g)

@@ -122,6 +122,7 @@ class CampbellResult(Result):
     box: tuple = ()
     rpm_per_nu: float = float("nan")
     orders: tuple = ORDERS  # the excitation lines drawn
+    method: str | None = None  # the Floquet engine of the zones and the tongues
 
     @property
     def followed(self) -> bool:
@@ -214,14 +215,15 @@ def crossing(result: CampbellResult, zone: dict) -> float | None:
 
 
 def campbell_diagram(model: LinearModel, nus, gamma: float, box: tuple | None = None,
-                     n_tongue: int = 25, n_scan: int | None = None) -> CampbellResult:
+                     n_tongue: int = 25, n_scan: int | None = None,
+                     method: str = "monodromy") -> CampbellResult:
     """:func:`campbell` at ``gamma`` with the same model's Floquet zones at ``gamma`` over
     the diagram's speeds (:func:`.stability.zones`, ``n_scan`` points, default four per
     diagram speed and at least 2001), each zone's crossing, the strip chart of the tongues
     on the diagram's speeds from 0 to 1.25 ``gamma`` (``n_tongue`` torques) and the
     section-5 flutter onset at every speed (:func:`.flutter.flutter_gamma`). ``box``:
     (nu_lo, nu_hi, gamma_max) of the operating range drawn (default: 0 to the case's
-    nu_max and gamma_max)."""
+    nu_max and gamma_max). ``method``: the Floquet engine of the zones and the chart."""
     from .flutter import flutter_gamma
     from .stability import chart, zones
 
@@ -229,7 +231,7 @@ def campbell_diagram(model: LinearModel, nus, gamma: float, box: tuple | None = 
     c = model.case
     lo = float(res.nu[0]) if res.nu[0] > 0 else float(res.nu[1])
     scan = n_scan or max(2001, 4 * len(res.nu))
-    found = zones(model, gamma, lo, float(res.nu[-1]), n_scan=scan)
+    found = zones(model, gamma, lo, float(res.nu[-1]), n_scan=scan, method=method)
     res.zones = [iv.as_dict() for iv in found.intervals]
     # each crossing as the point (nu, k nu) the diagram marks
     res.crossings = [None if (x := crossing(res, z)) is None else [x, int(z["order"]) * x]
@@ -237,9 +239,10 @@ def campbell_diagram(model: LinearModel, nus, gamma: float, box: tuple | None = 
     top = 1.25 * gamma if gamma > 0 else 1.25 * c.gamma_max
     gammas = np.linspace(0.0, top, n_tongue)
     nu_pos = np.where(res.nu > 0, res.nu, lo)
-    ch = chart(model, nu_pos, gammas)
+    ch = chart(model, nu_pos, gammas, method=method)
     res.tongue_gamma, res.tongue_unstable = gammas, ch.unstable
     res.flutter_gamma = np.array([flutter_gamma(model, float(x), gamma_max=top, n_scan=61)
                                   for x in nu_pos])
     res.box = tuple(float(x) for x in (box or (0.0, c.nu_max, c.gamma_max)))
+    res.method = method
     return res

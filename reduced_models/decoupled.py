@@ -553,4 +553,4 @@ def monodromy_decoupled(sys: HillSystem, h_omega: float = 0.35, min_steps: int =
                                 floor)
     return FloquetResult(multipliers=mult, spectral_radius=np.abs(mult[:, 0]), steps=steps,
                          error_estimate=float(np.max(err)), liouville_error=liou,
-                         period=sys.period, monodromy=S)
+                         period=sys.period, monodromy=S, point_error=err)

@@ -211,6 +211,9 @@ class FloquetResult(Result):
     liouville_error: np.ndarray  # (P,) relative error of det S against Liouville's formula
     period: float
     monodromy: np.ndarray | None = None
+    # (P,) each point's own error estimate, where the engine gives one (the decoupled
+    # engine's bound of its neglected coupling plus the sampled integration error)
+    point_error: np.ndarray | None = None
 
     def _view(self):
         rho = self.spectral_radius

@@ -60,7 +60,8 @@ def plot_campbell(result, ax=None, n_modes=None):
     ax.set_xlim(nu[nu > 0][0], nu[-1])
     ax.set_ylim(bottom, top)
     ax.set_ylabel("at-speed frequency nu_n")
-    ax.set_title(f"Campbell diagram, {result.case}, {result.model} (Gamma = {result.gamma:g})",
+    how = "" if result.method in (None, "monodromy") else f", zones by {result.method}"
+    ax.set_title(f"Campbell diagram, {result.case}, {result.model} (Gamma = {result.gamma:g}{how})",
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(alpha=0.3, which="both")

@@ -133,9 +133,40 @@ def engine_options(method: str, engine: dict, where: str = "floquet") -> dict:
 def floquet(model: LinearModel, nu, gamma, method: str = DEFAULT_METHOD, **engine) -> FloquetResult:
     """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together), in
     this process, by ``method`` (see :func:`engine_for`); ``engine``: that method's
-    options (:func:`engine_options`)."""
+    options (:func:`engine_options`). Points whose own error estimate is too loose to be
+    trusted are run again by Hill's method (:func:`settle`)."""
     engine = engine_options(method, engine)
-    return engine_for(method)(hill_system(model, nu, gamma), **engine)
+    return settle(model, nu, gamma, engine_for(method)(hill_system(model, nu, gamma), **engine))
+
+
+# a point whose own unstable tolerance (10 x its error estimate) exceeds this is run again
+# by Hill's method: the decoupled engine's error bound is loose at low speed with heavy
+# damping (measured: a bound of 5.7 on a spectral radius of 0.105 that Hill and the
+# fixed-step engine agree on to 1e-11, and 1.3e-5 off the decoupled value), and the batch's
+# estimate, its largest, sets the tolerance of every other point of a chart
+SETTLE_TOL = 1e-6
+
+
+def settle(model: LinearModel, nu, gamma, res: FloquetResult) -> FloquetResult:
+    """``res`` with every point whose own tolerance exceeds :data:`SETTLE_TOL` replaced by
+    Hill's method's (multipliers, radius, error), and the batch estimate recomputed; a result
+    without per-point estimates is returned as it is."""
+    if res.point_error is None:
+        return res
+    tol = 10 * res.point_error
+    loose = np.nonzero(tol > SETTLE_TOL)[0]
+    if not len(loose):
+        return res
+    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
+                                    np.atleast_1d(np.asarray(gamma, dtype=float)))
+    nu, gamma = nu.ravel(), gamma.ravel()
+    fix = engine_for("hill")(hill_system(model, nu[loose], gamma[loose]))
+    res.multipliers[loose] = fix.multipliers
+    res.spectral_radius[loose] = fix.spectral_radius
+    res.point_error = res.point_error.copy()
+    res.point_error[loose] = fix.error_estimate
+    res.error_estimate = float(np.max(res.point_error))
+    return res
 
 
 def chunk_points(n_dof: int) -> int:
@@ -161,13 +192,15 @@ def floquet_sweep(model: LinearModel, nu, gamma, label="Floquet", method: str = 
     step = chunk_points(model.n_dof)
     chunks = [(nu[a:a + step].copy(), gamma[a:a + step].copy()) for a in range(0, len(nu), step)]
     parts = sweep.run(_floquet_chunk, chunks, common=(model, engine), label=label)
+    errors = [getattr(p, "point_error", None) for p in parts]
     return FloquetResult(
         multipliers=np.concatenate([p.multipliers for p in parts]),
         spectral_radius=np.concatenate([p.spectral_radius for p in parts]),
         steps=np.concatenate([p.steps for p in parts]),
         error_estimate=max(p.error_estimate for p in parts),
         liouville_error=np.concatenate([p.liouville_error for p in parts]),
-        period=parts[0].period)
+        period=parts[0].period,
+        point_error=None if any(e is None for e in errors) else np.concatenate(errors))
 
 
 # ---------------------------------------------------------------------------------------

@@ -133,3 +133,20 @@ def test_nu_min_is_read_and_checked(tmp_path):
     with pytest.raises(CaseError, match="nu_min"):
         load_case(str(p))
     assert np.isfinite(points.operating_speeds(load_case("lab"))[0])
+
+
+def test_flutter_row_without_damping_is_in_the_range(lab):
+    # the paper (section 7): with C = 0 flutter exists in the entire (nu, Gamma) space
+    row = design.flutter_row(lab.replace(cx=0.0, cy=0.0), RigidLinear(lab.replace(cx=0.0, cy=0.0)))
+    assert row["status"] == "unstable in the range" and row["onset_gamma"] < 1e-6
+    damped = design.flutter_row(lab, RigidLinear(lab))
+    assert damped["onset_gamma"] > row["onset_gamma"]
+
+
+def test_remaining_margins_pick_the_least():
+    rows = [{"label": "a", "speed_margin_pct": None, "torque_margin_pct": 3.0},
+            {"label": "b", "speed_margin_pct": None, "torque_margin_pct": 1.0},
+            {"label": "c", "speed_margin_pct": 12.0, "torque_margin_pct": -50.0}]
+    left = design.remaining(rows)
+    assert left["torque_zone"] == "b" and left["torque_margin_pct"] == 1.0
+    assert left["speed_zone"] == "c" and left["speed_margin_pct"] == 12.0

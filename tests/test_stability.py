@@ -127,3 +127,19 @@ def test_chart_small_grid(lab):
     assert any(lbl == "nu1/1" for lbl, _, _ in ch.labels)
     from comparisons.paper import name_chart
     assert any(lbl.startswith("I: nu1/1") for lbl, _, _ in name_chart(lab, ch).labels)
+
+
+def test_a_loose_point_is_settled_by_hill(automotive):
+    # measured: the decoupled engine's own bound at this heavily damped low-speed point is
+    # 5.7 on a radius of 0.105; the fixed-step reference engine decides it
+    from reduced_models.decoupled import monodromy_decoupled
+    from reduced_models.stability import SETTLE_TOL, floquet, hill_system
+
+    model = RigidLinear(automotive.replace(cx=9.275, cy=9.275))
+    nu, gamma = 0.005123999490521623, 0.000125
+    raw = monodromy_decoupled(hill_system(model, nu, gamma))
+    assert 10 * raw.point_error[0] > SETTLE_TOL  # the loose bound the settling is for
+    ref = floquet(model, nu, gamma, method="dop853")
+    got = floquet(model, nu, gamma)
+    assert 10 * got.error_estimate <= SETTLE_TOL
+    assert got.spectral_radius[0] == pytest.approx(ref.spectral_radius[0], rel=1e-9)

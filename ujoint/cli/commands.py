@@ -368,7 +368,7 @@ def cmd_campbell(args):
     if np.any(nus <= 0):
         raise InputError("--nu values must be > 0")
     gamma = case.gamma_max if args.gamma is None else args.gamma
-    from comparisons.paper import name_zones
+    from comparisons.paper import name_zone_rows
     from comparisons.points import operating_speeds
 
     from .. import sweep
@@ -376,7 +376,7 @@ def cmd_campbell(args):
     lo, hi = operating_speeds(case)
     with sweep.recorded() as stats:
         res = diagram(model, nus, gamma, box=(lo, hi, case.gamma_max))
-    res.zones = [z.as_dict() for z in name_zones(case, [_zone_row(z) for z in res.zones])]
+    res.zones = name_zone_rows(case, res.zones)
     out = Path(args.out)
     stem = f"campbell_{case.name}_{args.model}"
     import json
@@ -391,12 +391,6 @@ def cmd_campbell(args):
     lines += [f"  {z['label']:<28} nu = {z['nu_lo']:.5f} .. {z['nu_hi']:.5f}   crossing "
               + ("-" if c is None else f"{c[0]:.5f}") for z, c in zip(res.zones, res.crossings)]
     _emit(args, payload, lines)
-
-
-def _zone_row(z):
-    from ..rows import ZoneInterval
-
-    return ZoneInterval.from_mapping(z, "zone")
 
 
 def cmd_design(args):
