@@ -33,14 +33,13 @@ import numpy as np
 from scipy.optimize import brentq
 
 from comparisons import paper, points
-from reduced_models.stability import floquet, unstable_tolerance, zones
+from reduced_models.stability import floquet, point_tolerance, zones
 from ujoint import models
 from ujoint.cases import Case
 from ujoint.errors import InputError, SolverError
 from ujoint.results import Result
 
 N_NU = 241
-TOL_CAP = 1e-6  # the largest unstable tolerance a verdict accepts (see _rho)
 ROWS = (0.5, 1.0)  # the box's torques searched, as shares of gamma_max (zones widen with it)
 CANDIDATES = 3  # local maxima refined per row
 ZOOM = 11  # speeds per refining scan
@@ -63,21 +62,16 @@ MIN_ANGLE_DEG = 0.5  # and at least this bend angle (needle rollers need some mo
 
 # ---- the box and the zones -----------------------------------------------------------------
 def _rho(model, nu, gamma):
-    """Spectral radii at the points (nu, gamma) (broadcast) and the unstable tolerance
-    (:func:`reduced_models.stability.floquet` has settled the points whose own estimate is
-    loose; a batch the default engine refuses goes to Hill's method); a tolerance above
-    TOL_CAP leaves no verdict and is an error."""
+    """Spectral radii at the points (nu, gamma) (broadcast) and each point's unstable
+    tolerance (:func:`reduced_models.stability.point_tolerance`; a batch the default engine
+    refuses goes to Hill's method)."""
     try:
         r = floquet(model, np.atleast_1d(nu), gamma)
     except SolverError:
         # the default engine refuses a batch (its Liouville check at a point): Hill's
         # method, the independent engine, decides it instead
         r = floquet(model, np.atleast_1d(nu), gamma, method="hill")
-    tol = unstable_tolerance(r.error_estimate)
-    if tol > TOL_CAP:
-        raise SolverError(f"design: the Floquet error estimate is {r.error_estimate:.2g} even "
-                          "after Hill's method; no verdict at these points")
-    return r.spectral_radius, tol
+    return r.spectral_radius, point_tolerance(r)
 
 
 def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2):
@@ -499,6 +493,38 @@ def fig14(case: Case, model_name: str, options: dict | None = None) -> dict | No
     return out
 
 
+def missing_zones(case: Case, model_name: str, options: dict | None = None) -> list[str]:
+    """Notes on zones the design model lacks: a model without bending modes (the rigid one)
+    where the operating speeds reach the lowest first-order emanation point (eqs 39-40) of a
+    bending mode of the flexible model (three terms per plane)."""
+    from reduced_models.flexible import FlexibleLinear
+    from reduced_models.frequencies import lateral_pairs, modes_at_rest
+
+    model = _model(case, model_name, options or {})
+    if model.n_dof > 2:
+        return []
+    flex = FlexibleLinear(case, 3)
+    rest = modes_at_rest(flex)
+    nu_n, pair = rest[0], lateral_pairs(flex, rest)
+    bending = [k for k in range(len(nu_n)) if pair[k] > 0]
+    cands = [(nu_n[k], f"nu{k + 1}") for k in bending]
+    # combinations with another pair's modes (within a pair the two planes' modes are the
+    # same bending shape: their difference is no bending mode's zone)
+    for k in bending:
+        for i in range(len(nu_n)):
+            if pair[i] != pair[k] and i < k:
+                cands += [(0.5 * (nu_n[k] + nu_n[i]), f"(nu{i + 1}+nu{k + 1})/2"),
+                          (0.5 * (nu_n[k] - nu_n[i]), f"(nu{k + 1}-nu{i + 1})/2")]
+    lo, hi = points.operating_speeds(case)
+    inside = [c for c in cands if lo <= c[0] <= hi]
+    if not inside:
+        return []
+    low, text = min(inside)
+    return [f"The operating speeds reach nu = {low:.4g}, the emanation point {text} of a bending "
+            f"mode (flexible model, 3 terms): {model_name} has no bending modes, so no zones "
+            "of them; `--model flexible` includes them."]
+
+
 # ---- the whole answer -------------------------------------------------------------------------
 @dataclass
 class DesignResult(Result):
@@ -516,6 +542,7 @@ class DesignResult(Result):
     campbell: str | None = None
     figures: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)  # the model factory's
+    notes: list = field(default_factory=list)  # what the model cannot see (missing_zones)
 
     @property
     def clear(self) -> bool:
@@ -549,6 +576,7 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
     lo, hi = points.operating_speeds(case)
     box = {"nu": [lo, hi], "rpm": [case.rpm(lo), case.rpm(hi)], "gamma": [0.0, case.gamma_max],
            "torque": [0.0, case.torque(case.gamma_max)]}
+    notes = missing_zones(case, name, options)
     say("design: box excess")
     excess = box_excess(_model(case, name, options), lo, hi, case.gamma_max)
     say("design: margins")
@@ -567,4 +595,4 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
         say("design: Fig 14")
         f14 = fig14(case, name, options)
     return DesignResult(case=case.name, model=name, box=box, excess=excess, margins=rows,
-                        changes=done, rules=rl, fig14=f14, options=options)
+                        changes=done, rules=rl, fig14=f14, options=options, notes=notes)

@@ -87,6 +87,7 @@ def render(res: DesignResult, case: Case) -> str:
          f": the largest spectral radius over it is 1 {res.excess['excess']:+.3g} (beyond the "
          f"tolerance) at nu = {res.excess['nu']:.5g} ({case.rpm(res.excess['nu']):.0f} rpm), "
          f"Gamma = {res.excess['gamma']:.4g}.", "",
+         *[f"**Note.** {n}" for n in res.notes], *([""] if res.notes else []),
          "## Margins from the range to every zone", "",
          "Each tongue where it first appears (labels: eqs 39-40, the paper's numerals where the "
          "case is the paper's), its onset torque (the tongue's tip), and its margins: in torque "

@@ -51,6 +51,18 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
+def point_tolerance(res: FloquetResult) -> np.ndarray | float:
+    """Each point's own unstable tolerance where the engine estimates each point's error
+    (the decoupled engine), else the batch's. Why per point: the decoupled engine's bound of
+    its neglected coupling is loose at low speed with heavy damping (measured: 5.7 on a
+    spectral radius of 0.105 that Hill's method and the fixed-step engine agree on to
+    1e-11), and the batch's largest estimate as every point's tolerance hid all 74 unstable
+    points of a chart."""
+    if res.point_error is None:
+        return unstable_tolerance(res.error_estimate)
+    return np.maximum(10 * np.asarray(res.point_error), TOL_FLOOR)
+
+
 def _points(nu, gamma):
     """(nu, gamma) broadcast together, flat, and checked."""
     nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
@@ -133,40 +145,9 @@ def engine_options(method: str, engine: dict, where: str = "floquet") -> dict:
 def floquet(model: LinearModel, nu, gamma, method: str = DEFAULT_METHOD, **engine) -> FloquetResult:
     """Floquet analysis of ``model`` at the points (nu, gamma) (broadcast together), in
     this process, by ``method`` (see :func:`engine_for`); ``engine``: that method's
-    options (:func:`engine_options`). Points whose own error estimate is too loose to be
-    trusted are run again by Hill's method (:func:`settle`)."""
+    options (:func:`engine_options`)."""
     engine = engine_options(method, engine)
-    return settle(model, nu, gamma, engine_for(method)(hill_system(model, nu, gamma), **engine))
-
-
-# a point whose own unstable tolerance (10 x its error estimate) exceeds this is run again
-# by Hill's method: the decoupled engine's error bound is loose at low speed with heavy
-# damping (measured: a bound of 5.7 on a spectral radius of 0.105 that Hill and the
-# fixed-step engine agree on to 1e-11, and 1.3e-5 off the decoupled value), and the batch's
-# estimate, its largest, sets the tolerance of every other point of a chart
-SETTLE_TOL = 1e-6
-
-
-def settle(model: LinearModel, nu, gamma, res: FloquetResult) -> FloquetResult:
-    """``res`` with every point whose own tolerance exceeds :data:`SETTLE_TOL` replaced by
-    Hill's method's (multipliers, radius, error), and the batch estimate recomputed; a result
-    without per-point estimates is returned as it is."""
-    if res.point_error is None:
-        return res
-    tol = 10 * res.point_error
-    loose = np.nonzero(tol > SETTLE_TOL)[0]
-    if not len(loose):
-        return res
-    nu, gamma = np.broadcast_arrays(np.atleast_1d(np.asarray(nu, dtype=float)),
-                                    np.atleast_1d(np.asarray(gamma, dtype=float)))
-    nu, gamma = nu.ravel(), gamma.ravel()
-    fix = engine_for("hill")(hill_system(model, nu[loose], gamma[loose]))
-    res.multipliers[loose] = fix.multipliers
-    res.spectral_radius[loose] = fix.spectral_radius
-    res.point_error = res.point_error.copy()
-    res.point_error[loose] = fix.error_estimate
-    res.error_estimate = float(np.max(res.point_error))
-    return res
+    return engine_for(method)(hill_system(model, nu, gamma), **engine)
 
 
 def chunk_points(n_dof: int) -> int:
@@ -227,14 +208,20 @@ class ChartResult(Result):
     torque_per_gamma: float
     labels: list = field(default_factory=list)  # (label, nu_centre, gamma) for the plot
     label_zones: list = field(default_factory=list)  # per label: its zone (kind, modes, ...) or None
+    point_error: np.ndarray | None = None  # each point's own error estimate, where known
 
     @property
     def tolerance(self) -> float:
+        """The largest unstable tolerance of the chart (the batch's)."""
         return unstable_tolerance(self.error_estimate)
 
     @property
     def unstable(self) -> np.ndarray:
-        return self.spectral_radius > 1.0 + self.tolerance
+        """rho > 1 + tol, each point with its own tolerance where the engine gave one
+        (:func:`point_tolerance`)."""
+        tol = (self.tolerance if self.point_error is None else
+               np.maximum(10 * self.point_error, TOL_FLOOR))
+        return self.spectral_radius > 1.0 + tol
 
     def _view(self):
         return {"case": self.case, "model": self.model,
@@ -279,6 +266,7 @@ def chart(model: LinearModel, nus, gammas, label_gamma: float | None = None,
         error_estimate=res.error_estimate, liouville_max=float(res.liouville_error.max()),
         steps_max=int(res.steps.max()), nu_box=float(c.nu_max), gamma_box=float(c.gamma_max),
         rpm_per_nu=float(c.rpm(1.0)), torque_per_gamma=float(c.torque(1.0)),
+        point_error=None if res.point_error is None else res.point_error.reshape(shape),
     )
     # labels on the row nearest label_gamma (default: the top row with unstable points)
     row = _label_row(out, label_gamma)
@@ -380,14 +368,14 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     nus = np.linspace(nu_lo, nu_hi, n_scan)
     scan = floquet_sweep(model, nus, gamma, label=f"zones {model.name}", method=method, **engine)
-    tol = unstable_tolerance(scan.error_estimate)
-    excess = scan.spectral_radius - 1.0 - tol
+    tols = np.broadcast_to(point_tolerance(scan), nus.shape)
+    excess = scan.spectral_radius - 1.0 - tols
 
     # the edges need no step check (n_check) where the method has one
     quiet = {**engine, **({"n_check": 0} if "n_check" in options.keywords(
         engine_for(method)) else {})}
 
-    def f(nu):
+    def f(nu, tol):
         return floquet(model, nu, gamma, method, **quiet).spectral_radius[0] - 1.0 - tol
 
     def multiplier_type(nu):
@@ -396,17 +384,23 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
             return "complex"
         return "+1" if s.real > 0 else "-1"
 
-    def edge(x0, x1):
+    def edge(i0, i1):
+        # the threshold of the bracket's unstable end (the scan's own tolerance there); where
+        # the stable end's smaller-or-larger tolerance leaves no sign change, the edge is there
+        x0, x1 = nus[i0], nus[i1]
+        tol = float(tols[i1] if excess[i1] > 0 else tols[i0])
+        if f(x0, tol) * f(x1, tol) > 0:
+            return float(x0 if excess[i1] > 0 else x1)
         try:
-            return brentq(f, x0, x1, xtol=xtol)
+            return brentq(f, x0, x1, args=(tol,), xtol=xtol)
         except (RuntimeError, ValueError) as exc:
             raise SolverError(f"zones: the zone edge between nu = {x0:.6g} and {x1:.6g} was "
                               f"not found ({exc}); use a finer --scan") from None
 
     intervals = []
     for a, b in _run_bounds(excess > 0):
-        lo = nu_lo if a == 0 else edge(nus[a - 1], nus[a])
-        hi = nu_hi if b == len(nus) else edge(nus[b - 1], nus[b])
+        lo = nu_lo if a == 0 else edge(a - 1, a)
+        hi = nu_hi if b == len(nus) else edge(b - 1, b)
         info = label_interval(model, lo, hi, gamma)
         intervals.append(ZoneInterval(
             label=info["label"], kind=info["kind"], modes=_tuple(info["modes"]),

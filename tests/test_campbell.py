@@ -125,3 +125,37 @@ def test_campbell_refuses_bad_speeds(lab):
         campbell(RigidLinear(lab), [0.1, 0.05])
     with pytest.raises(InputError, match="gamma"):
         campbell(RigidLinear(lab), [0.05, 0.1], gamma=-1.0)
+
+
+def test_torsion_lines_are_labelled_and_lie_at_the_rod_frequencies(lab):
+    # a prescribed load torque on an elastic shaft: the FE model carries the fixed-free
+    # torsional rod at the root (reduced_models/root_spin.py); its lines are labelled
+    # torsion and lie at (2j - 1) pi c / 2 l, c = sqrt(G / rho) (closed form; the coupling
+    # to the lateral motion is of order eta tan^2 chi)
+    from reduced_models.fe import FiniteElementShaft
+
+    case = lab.with_idealization(load_law="constant", torsion="elastic")
+    model = FiniteElementShaft(case, elements=8, modes=6)
+    res = campbell(model, [0.05, 0.1, 0.2])
+    tors = [j for j in range(res.nu_n.shape[1]) if res.line_whirl(j) == "torsion"]
+    assert tors, "no torsion line"
+    c = (case.shear_modulus / case.density) ** 0.5
+    rod = [(2 * j - 1) * np.pi * c / (2 * case.length) / case.omega0 for j in (1, 2, 3, 4)]
+    for j in tors:
+        assert min(abs(res.nu_n[0, j] / r - 1) for r in rod) < 1e-2, res.nu_n[0, j]
+    lateral = [j for j in range(res.nu_n.shape[1]) if j not in tors]
+    assert all(res.line_whirl(j) in ("forward", "backward", "planar") for j in lateral)
+
+
+def test_the_diagram_saves_and_loads_back(lab, tmp_path):
+    from ujoint.results import load
+
+    res = campbell_diagram(RigidLinear(lab), np.linspace(0.05, 0.08, 24), 0.0008, n_tongue=3,
+                           n_scan=201)
+    assert res.zones  # zone I lies in this window
+    for suffix in (".json", ".npz"):
+        back = load(res.save(tmp_path / f"c{suffix}"))
+        assert np.array_equal(back.nu_n, res.nu_n) and back.whirl == res.whirl
+        assert back.zones == res.zones and back.crossings == res.crossings
+        assert np.array_equal(back.tongue_unstable, res.tongue_unstable)
+        assert back.box == res.box and back.method == res.method

@@ -150,3 +150,15 @@ def test_remaining_margins_pick_the_least():
     left = design.remaining(rows)
     assert left["torque_zone"] == "b" and left["torque_margin_pct"] == 1.0
     assert left["speed_zone"] == "c" and left["speed_margin_pct"] == 12.0
+
+
+def test_a_rigid_design_says_which_bending_zones_it_cannot_see(lab, automotive):
+    from comparisons.paper import NATURAL_FREQUENCIES
+
+    note = design.missing_zones(design.frozen(lab), "rigid-linear")
+    assert len(note) == 1 and "(nu3-nu2)/2" in note[0]
+    n = NATURAL_FREQUENCIES["laboratory"]  # the paper's: (1.564 - 0.121) / 2 = 0.7215
+    printed = float(note[0].split("nu = ")[1].split(",")[0])
+    assert printed == pytest.approx(0.5 * (n[2] - n[1]), rel=2e-3)
+    assert design.missing_zones(design.frozen(automotive), "rigid-linear") == []  # nu_max 0.1
+    assert design.missing_zones(design.frozen(lab), "flexible") == []

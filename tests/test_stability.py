@@ -129,17 +129,20 @@ def test_chart_small_grid(lab):
     assert any(lbl.startswith("I: nu1/1") for lbl, _, _ in name_chart(lab, ch).labels)
 
 
-def test_a_loose_point_is_settled_by_hill(automotive):
-    # measured: the decoupled engine's own bound at this heavily damped low-speed point is
-    # 5.7 on a radius of 0.105; the fixed-step reference engine decides it
-    from reduced_models.decoupled import monodromy_decoupled
-    from reduced_models.stability import SETTLE_TOL, floquet, hill_system
+def test_a_loose_point_does_not_hide_the_others(automotive):
+    # measured: the decoupled engine's own bound at a heavily damped low-speed point is 5.7
+    # on a radius of 0.105; beside it in one batch, a point of zone I grows (rho 1.2). The
+    # batch's estimate as every point's tolerance would call that point stable; each point's
+    # own tolerance does not. The fixed-step reference engine decides both.
+    from reduced_models.stability import point_tolerance, unstable_tolerance
 
     model = RigidLinear(automotive.replace(cx=9.275, cy=9.275))
-    nu, gamma = 0.005123999490521623, 0.000125
-    raw = monodromy_decoupled(hill_system(model, nu, gamma))
-    assert 10 * raw.point_error[0] > SETTLE_TOL  # the loose bound the settling is for
+    nu, gamma = np.array([0.005123999490521623, 0.0370]), np.array([0.000125, 0.00075])
+    r = floquet(model, nu, gamma)
     ref = floquet(model, nu, gamma, method="dop853")
-    got = floquet(model, nu, gamma)
-    assert 10 * got.error_estimate <= SETTLE_TOL
-    assert got.spectral_radius[0] == pytest.approx(ref.spectral_radius[0], rel=1e-9)
+    assert ref.spectral_radius[1] > 1.1 and ref.spectral_radius[0] < 0.2
+    assert r.spectral_radius[1] < 1 + unstable_tolerance(r.error_estimate)  # hidden by the batch's
+    tol = point_tolerance(r)
+    assert r.spectral_radius[1] > 1 + tol[1] and r.spectral_radius[0] < 1 + tol[0]
+    ch = chart(model, [0.005123999490521623, 0.0370], [0.000125, 0.00075])
+    assert ch.unstable[1, 1] and not ch.unstable[0, 0]
