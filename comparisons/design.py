@@ -7,10 +7,12 @@ torques 0 to ``gamma_max``, held fixed in rpm and N m while a design variable ch
 is **clear** when no point of it is unstable: the *box excess* (:func:`box_excess`), the
 largest ``rho - 1 - tol`` of the spectral radius over the box, is <= 0. The excess is taken
 on a grid (:data:`N_NU` speeds spaced geometrically, at :data:`ROWS` of gamma_max) with every
-row's largest local maxima refined by two zooming scans in nu (:func:`_zoom`). A tongue narrower
-than the grid's spacing where it crosses gamma_max can hide between two speeds only where
-its tip lies within about that spacing of gamma_max: the least changes are accurate to that
-(and the tests check that 0.95 of a least damping leaves a zone open in the range).
+row's largest local maxima refined by two zooming scans in nu (:func:`_zoom`), and at
+gamma_max a window of +-3 % around every first-order emanation point in the range (and the
+principal ones of order 2), scanned at 61 speeds and zoomed, so that a tongue narrower than
+the grid is still found. A tongue of higher order narrower than the grid's spacing can still
+hide between two speeds. The tests check that 0.95 of a least damping leaves a zone open in
+the range, and that the flexible laboratory shaft's narrow zones IX and X are found.
 
 A **least change** (:func:`least_change`) moves one variable from the case's value in the
 direction that helps (damping up, joint angle down; stiffness both ways, the smaller change
@@ -33,7 +35,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from comparisons import paper, points
-from reduced_models.stability import floquet, point_tolerance, zones
+from reduced_models.frequencies import natural_frequencies
+from reduced_models.stability import emanation_points, floquet, point_tolerance, zones
 from ujoint import models
 from ujoint.cases import Case
 from ujoint.errors import InputError, SolverError
@@ -42,6 +45,7 @@ from ujoint.results import Result
 N_NU = 241
 ROWS = (0.5, 1.0)  # the box's torques searched, as shares of gamma_max (zones widen with it)
 CANDIDATES = 3  # local maxima refined per row
+TONGUE_WINDOW, TONGUE_SCAN = 0.03, 61  # each emanation point's window (+-3 %) and first scan
 ZOOM = 11  # speeds per refining scan
 PEAK_SCAN = 41  # speeds of a tongue's first scan (onset_gamma)
 STEP = 2.0  # the bracketing factor of a design variable
@@ -74,24 +78,25 @@ def _rho(model, nu, gamma):
     return r.spectral_radius, point_tolerance(r)
 
 
-def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2):
+def _zoom(model, windows, gammas, n: int = ZOOM, rounds: int = 2, first: int | None = None):
     """The largest rho - 1 - tol in each window [a, b] at its gamma, and where: ``rounds``
-    scans of ``n`` speeds, each over the two spacings around the last one's best point (all
-    windows in one Floquet batch per round; the resolution is the window's / (n - 1)^rounds)."""
+    scans of ``n`` speeds (the first of ``first``, default ``n``), each over the two spacings
+    around the last one's best point (all windows in one Floquet batch per round)."""
     windows = np.array(windows, dtype=float).reshape(-1, 2)
     gammas = np.broadcast_to(np.asarray(gammas, dtype=float), (len(windows),))
     best = np.full(len(windows), -np.inf)
     where = windows[:, 0].copy()
-    for _ in range(rounds):
-        grid = windows[:, :1] + np.linspace(0.0, 1.0, n)[None] * (windows[:, 1:] - windows[:, :1])
-        rho, tol = _rho(model, grid.ravel(), np.repeat(gammas, n))
+    for r in range(rounds):
+        m = first if (r == 0 and first) else n
+        grid = windows[:, :1] + np.linspace(0.0, 1.0, m)[None] * (windows[:, 1:] - windows[:, :1])
+        rho, tol = _rho(model, grid.ravel(), np.repeat(gammas, m))
         ex_all = (rho - 1 - tol).reshape(grid.shape)
         i = np.argmax(ex_all, axis=1)
         k = np.arange(len(windows))
         ex = ex_all[k, i]
         better = ex > best
         best[better], where[better] = ex[better], grid[k, i][better]
-        lo, hi = grid[k, np.maximum(i - 1, 0)], grid[k, np.minimum(i + 1, n - 1)]
+        lo, hi = grid[k, np.maximum(i - 1, 0)], grid[k, np.minimum(i + 1, m - 1)]
         windows = np.stack([lo, hi], axis=1)
     return best, where
 
@@ -105,6 +110,14 @@ def _peak(model, lo: float, hi: float, gamma: float) -> tuple[float, float]:
     i = int(np.argmax(e))
     ex, x = _zoom(model, [(nus[max(i - 1, 0)], nus[min(i + 1, PEAK_SCAN - 1)])], gamma)
     return (float(ex[0]), float(x[0])) if ex[0] > e[i] else (float(e[i]), float(nus[i]))
+
+
+def _tongue_centres(model, lo: float, hi: float) -> list[float]:
+    """The emanation points (eqs 39-40, at-rest frequencies) of the principal zones of order
+    1 and 2 and of the combination zones of order 1 that lie in [lo, hi]."""
+    nu_n = natural_frequencies(model).nu_n
+    return sorted({float(c) for c, kind, _, order in emanation_points(nu_n, max_order=2)
+                   if lo <= c <= hi and (order == 1 or kind == "principal")})
 
 
 def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = N_NU) -> dict:
@@ -122,7 +135,13 @@ def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = 
         for i in sorted(set(inner.tolist()) | {0, n_nu - 1}, key=lambda i: -x[i])[:CANDIDATES]:
             windows.append((nus[max(i - 1, 0)], nus[min(i + 1, n_nu - 1)]))
             rows.append(g)
-    ex, where = _zoom(model, windows, rows)
+    # the tongues of the first-order emanation points (principal ones to order 2) inside the
+    # range, at gamma_max, each in a window of its own: a tongue narrower than the grid's
+    # spacing (the laboratory's flexible zones IX and X near nu = 1.56) is found there
+    for c in _tongue_centres(model, nu_lo, nu_hi):
+        windows.append((c * (1 - TONGUE_WINDOW), c * (1 + TONGUE_WINDOW)))
+        rows.append(gs[-1])
+    ex, where = _zoom(model, windows, rows, first=TONGUE_SCAN)
     k = int(np.argmax(ex))
     r, j = np.unravel_index(np.argmax(rho), rho.shape)
     if rho[r, j] - 1 - tol > ex[k]:

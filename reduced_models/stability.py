@@ -310,7 +310,7 @@ def _runs(mask, nus):
 
 
 # ---------------------------------------------------------------------------------------
-def _candidates(nu_n, max_order=4):
+def emanation_points(nu_n, max_order=4):
     """Emanation points of eqs 39-40: (nu, kind, modes, order)."""
     out = []
     m = len(nu_n)
@@ -329,13 +329,13 @@ def label_interval(model: LinearModel, lo: float, hi: float, gamma: float) -> di
     """Classify the unstable interval [lo, hi] at ``gamma`` (see module docstring)."""
     centre = 0.5 * (lo + hi)
     nu_n = natural_frequencies(model, centre).nu_n
-    inside = [c for c in _candidates(nu_n) if lo <= c[0] <= hi]
+    inside = [c for c in emanation_points(nu_n) if lo <= c[0] <= hi]
     if growth_margin(model, centre, gamma) > 0:
         nu_c, kind, modes, order = centre, "flutter", (), 0
     elif inside:
         nu_c, kind, modes, order = min(inside, key=lambda c: (c[3], abs(c[0] - centre)))
     else:
-        nu_c, kind, modes, order = min(_candidates(nu_n), key=lambda c: abs(c[0] - centre))
+        nu_c, kind, modes, order = min(emanation_points(nu_n), key=lambda c: abs(c[0] - centre))
     if kind == "principal":
         text = f"nu{modes[0]}/{order}"
     elif kind == "flutter":

@@ -162,3 +162,17 @@ def test_a_rigid_design_says_which_bending_zones_it_cannot_see(lab, automotive):
     assert printed == pytest.approx(0.5 * (n[2] - n[1]), rel=2e-3)
     assert design.missing_zones(design.frozen(automotive), "rigid-linear") == []  # nu_max 0.1
     assert design.missing_zones(design.frozen(lab), "flexible") == []
+
+
+def test_a_tongue_narrower_than_the_grid_is_found(lab):
+    # the flexible laboratory shaft at 166.9 times its bearing damping: the 241-speed grid
+    # alone misses the zone at (nu3 + nu4) / 2 = 1.566 (0.009 wide, the grid's spacing there
+    # 0.034); the emanation point's own window finds it, and zones' fine scan confirms it
+    from reduced_models.flexible import FlexibleLinear
+
+    case = design.CHANGES["bearing-damping"].apply(design.frozen(lab), 166.9)
+    model = FlexibleLinear(case, 3)
+    e = design.box_excess(model, *points.operating_speeds(case), case.gamma_max)
+    assert e["excess"] > 0 and 1.55 < e["nu"] < 1.58
+    z = zones(model, case.gamma_max, 1.5, 1.62, n_scan=4001)
+    assert any(iv.contains(e["nu"]) for iv in z.intervals)
