@@ -65,16 +65,20 @@ MIN_ANGLE_DEG = 0.5  # and at least this bend angle (needle rollers need some mo
 
 
 # ---- the box and the zones -----------------------------------------------------------------
+def with_hill(analysis, *args, **kwargs):
+    """``analysis(*args, **kwargs)`` by the default Floquet engine; where that engine
+    refuses the batch (its Liouville check at a point), by Hill's method, the independent
+    engine, instead (``method="hill"``)."""
+    try:
+        return analysis(*args, **kwargs)
+    except SolverError:
+        return analysis(*args, **kwargs, method="hill")
+
+
 def _rho(model, nu, gamma):
     """Spectral radii at the points (nu, gamma) (broadcast) and each point's unstable
-    tolerance (:func:`reduced_models.stability.point_tolerance`; a batch the default engine
-    refuses goes to Hill's method)."""
-    try:
-        r = floquet(model, np.atleast_1d(nu), gamma)
-    except SolverError:
-        # the default engine refuses a batch (its Liouville check at a point): Hill's
-        # method, the independent engine, decides it instead
-        r = floquet(model, np.atleast_1d(nu), gamma, method="hill")
+    tolerance (:func:`reduced_models.stability.point_tolerance`; :func:`with_hill`)."""
+    r = with_hill(floquet, model, np.atleast_1d(nu), gamma)
     return r.spectral_radius, point_tolerance(r)
 
 
@@ -126,11 +130,10 @@ def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = 
     nus = np.geomspace(nu_lo, nu_hi, n_nu)
     gs = np.array(ROWS) * gamma_max
     rho, tol = _rho(model, np.tile(nus, len(gs)), np.repeat(gs, n_nu))
-    rho = (rho - tol).reshape(len(gs), n_nu) + 0.0  # rho less each point's tolerance
-    tol = 0.0
+    grid = (rho - 1 - tol).reshape(len(gs), n_nu)  # each point's excess
     windows, rows = [], []
     for r, g in enumerate(gs):
-        x = rho[r]
+        x = grid[r]
         inner = np.nonzero((x[1:-1] >= x[:-2]) & (x[1:-1] >= x[2:]))[0] + 1
         for i in sorted(set(inner.tolist()) | {0, n_nu - 1}, key=lambda i: -x[i])[:CANDIDATES]:
             windows.append((nus[max(i - 1, 0)], nus[min(i + 1, n_nu - 1)]))
@@ -143,9 +146,9 @@ def box_excess(model, nu_lo: float, nu_hi: float, gamma_max: float, n_nu: int = 
         rows.append(gs[-1])
     ex, where = _zoom(model, windows, rows, first=TONGUE_SCAN)
     k = int(np.argmax(ex))
-    r, j = np.unravel_index(np.argmax(rho), rho.shape)
-    if rho[r, j] - 1 - tol > ex[k]:
-        return {"excess": float(rho[r, j] - 1 - tol), "nu": float(nus[j]), "gamma": float(gs[r])}
+    r, j = np.unravel_index(np.argmax(grid), grid.shape)
+    if grid[r, j] > ex[k]:
+        return {"excess": float(grid[r, j]), "nu": float(nus[j]), "gamma": float(gs[r])}
     return {"excess": float(ex[k]), "nu": float(where[k]), "gamma": float(rows[k])}
 
 
@@ -189,15 +192,6 @@ def _speed_margin(lo_z, hi_z, lo, hi) -> float | None:
     return None
 
 
-def _zones(model, gamma, lo, hi):
-    """:func:`reduced_models.stability.zones` with SCAN speeds; a scan the default engine
-    refuses (its Liouville check at a point) is done by Hill's method."""
-    try:
-        return zones(model, gamma, lo, hi, n_scan=SCAN)
-    except SolverError:
-        return zones(model, gamma, lo, hi, n_scan=SCAN, method="hill")
-
-
 def tongues(case: Case, model) -> tuple[list, list]:
     """The tongues over the widened operating speeds: the zones at every torque of
     :data:`LEVELS` (shares of gamma_max, ascending); a tongue is an interval that holds no
@@ -207,8 +201,8 @@ def tongues(case: Case, model) -> tuple[list, list]:
     lo, hi = points.operating_speeds(case)
     found, levels = [], []
     for li, share in enumerate(LEVELS):
-        ivs = paper.name_zones(case, _zones(model, share * case.gamma_max, lo / WINDOW,
-                                            hi * WINDOW).intervals)
+        ivs = paper.name_zones(case, with_hill(zones, model, share * case.gamma_max,
+                                               lo / WINDOW, hi * WINDOW, n_scan=SCAN).intervals)
         levels.append(ivs)
         for iv in ivs:
             if not any(iv.contains(t["first"].centre) for t in found):
@@ -338,16 +332,23 @@ CHANGES = {c.name: c for c in (
 )}
 
 
+def check_changes(names) -> list:
+    """``names`` as a list, each one of :data:`CHANGES` (else an InputError naming it)."""
+    for c in names:
+        if c not in CHANGES:
+            raise InputError(f"unknown design change {c!r}; choose from {', '.join(CHANGES)}")
+    return list(names)
+
+
 def least_change(case: Case, change: str, model_name: str | None = None,
-                 options: dict | None = None) -> dict:
+                 options: dict | None = None, at_case: dict | None = None) -> dict:
     """The least change of ``change`` (a :data:`CHANGES` name) that clears the operating
     range (module docstring). ``{"change", "status", "x" (factor or value; None where not
     cleared), "describe", "excess_at_case", "evaluations"}``; status ``cleared``, ``clear
     already``, ``not cleared`` (within the variable's limit) or ``not applicable`` (the model
-    does not read the field)."""
-    if change not in CHANGES:
-        raise InputError(f"unknown design change {change!r}; choose from {', '.join(CHANGES)}")
-    ch = CHANGES[change]
+    does not read the field). ``at_case``: the case's :func:`box_excess`, where the caller
+    has it."""
+    ch = CHANGES[check_changes([change])[0]]
     name = model_name or points.reference_model(case).name
     options = options or {}
     case = frozen(case)
@@ -365,7 +366,7 @@ def least_change(case: Case, change: str, model_name: str | None = None,
         return e
 
     x0 = ch.value(case) if ch.absolute else 1.0
-    e0 = box_excess(_model(case, name, options), lo, hi, case.gamma_max)
+    e0 = at_case or box_excess(_model(case, name, options), lo, hi, case.gamma_max)
     out["excess_at_case"] = e0["excess"]
     if e0["excess"] <= 0:
         return {**out, "status": "clear already", "x": x0, "describe": ch.describe(case, x0),
@@ -524,16 +525,18 @@ def missing_zones(case: Case, model_name: str, options: dict | None = None) -> l
         return []
     flex = FlexibleLinear(case, 3)
     rest = modes_at_rest(flex)
-    nu_n, pair = rest[0], lateral_pairs(flex, rest)
-    bending = [k for k in range(len(nu_n)) if pair[k] > 0]
-    cands = [(nu_n[k], f"nu{k + 1}") for k in bending]
-    # combinations with another pair's modes (within a pair the two planes' modes are the
-    # same bending shape: their difference is no bending mode's zone)
-    for k in bending:
-        for i in range(len(nu_n)):
-            if pair[i] != pair[k] and i < k:
-                cands += [(0.5 * (nu_n[k] + nu_n[i]), f"(nu{i + 1}+nu{k + 1})/2"),
-                          (0.5 * (nu_n[k] - nu_n[i]), f"(nu{k + 1}-nu{i + 1})/2")]
+    pair = lateral_pairs(flex, rest)
+    cands = []
+    for nu, kind, modes, _ in emanation_points(rest[0], max_order=1):
+        pairs = [pair[m - 1] for m in modes]
+        # a bending mode's zone; not the difference of one pair's two planes (the same
+        # bending shape)
+        if max(pairs) <= 0 or (len(pairs) == 2 and pairs[0] == pairs[1]):
+            continue
+        text = (f"nu{modes[0]}" if kind == "principal" else
+                f"(nu{modes[0]}+nu{modes[1]})/2" if kind == "sum" else
+                f"(nu{modes[1]}-nu{modes[0]})/2")
+        cands.append((nu, text))
     lo, hi = points.operating_speeds(case)
     inside = [c for c in cands if lo <= c[0] <= hi]
     if not inside:
@@ -588,10 +591,7 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
         raise InputError(f"design: model {name} has no Floquet chart; choose from "
                          f"{', '.join(models.names('chart'))}")
     name = spec.name
-    picked = list(CHANGES) if changes is None else list(changes)
-    for c in picked:
-        if c not in CHANGES:
-            raise InputError(f"design: unknown change {c!r}; choose from {', '.join(CHANGES)}")
+    picked = check_changes(CHANGES if changes is None else changes)
     lo, hi = points.operating_speeds(case)
     box = {"nu": [lo, hi], "rpm": [case.rpm(lo), case.rpm(hi)], "gamma": [0.0, case.gamma_max],
            "torque": [0.0, case.torque(case.gamma_max)]}
@@ -603,7 +603,7 @@ def design(case: Case, model_name: str | None = None, changes=None, progress=Non
     done = []
     for c in picked:
         say(f"design: least {CHANGES[c].text}")
-        got = least_change(case, c, name, options)
+        got = least_change(case, c, name, options, at_case=excess)
         if got["status"] == "cleared":  # the margins left at that value
             got["remaining"] = remaining(margins(CHANGES[c].apply(case, got["x"]), name, options))
         done.append(got)

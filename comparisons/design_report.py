@@ -9,12 +9,19 @@ from pathlib import Path
 import numpy as np
 
 from comparisons import paper, points
-from comparisons.design import CHANGES, FLUTTER_TOP, WINDOW, DesignResult, design, frozen
+from comparisons.design import (
+    CHANGES,
+    FLUTTER_TOP,
+    WINDOW,
+    DesignResult,
+    design,
+    frozen,
+    with_hill,
+)
 from reduced_models.campbell import campbell_diagram
 from reduced_models.stability import chart
 from ujoint import models
 from ujoint.cases import Case
-from ujoint.errors import SolverError
 from ujoint.paths import atomic_write
 
 N_CAMPBELL = 400  # speeds of the Campbell diagram
@@ -32,11 +39,7 @@ def campbell_figure(case: Case, model_name: str, out: Path, options=None) -> tup
     lo, hi = points.operating_speeds(case)
     model = models.make(model_name, case, **(options or {}))
     nus = np.geomspace(lo / WINDOW, hi * WINDOW, N_CAMPBELL)
-    try:
-        res = campbell_diagram(model, nus, case.gamma_max, box=(lo, hi, case.gamma_max))
-    except SolverError:  # the default engine refuses a batch: Hill's method instead
-        res = campbell_diagram(model, nus, case.gamma_max, box=(lo, hi, case.gamma_max),
-                               method="hill")
+    res = with_hill(campbell_diagram, model, nus, case.gamma_max, box=(lo, hi, case.gamma_max))
     res.zones = paper.name_zone_rows(case, res.zones)
     _save(res.plot(), out / "campbell.png")
     return "campbell.png", res._view()
@@ -54,10 +57,7 @@ def change_chart(case: Case, model_name: str, change: dict, out: Path,
     grid = (np.geomspace(lo / WINDOW, hi * WINDOW, N_CHART[0]),
             np.linspace(0.0, 1.5 * case.gamma_max, N_CHART[1]))
     model = models.make(model_name, changed, **(options or {}))
-    try:
-        ch = chart(model, *grid)
-    except SolverError:  # the default engine refuses a batch: Hill's method instead
-        ch = chart(model, *grid, method="hill")
+    ch = with_hill(chart, model, *grid)
     ax = paper.name_chart(case, ch).plot(box=False)
     ax.set_xscale("log")  # the range spans decades of speed; the low zones are narrow
     from matplotlib.patches import Rectangle

@@ -34,7 +34,7 @@ from ujoint.cases import check_nu
 from ujoint.errors import InputError
 from ujoint.results import Result
 
-from .frequencies import _first_order
+from .frequencies import _first_order, lateral_share, whirl_of
 from .system import LinearModel
 
 # below this MAC between neighbouring speeds a line is not followed (a finer step is needed)
@@ -77,16 +77,9 @@ def _modes(model: LinearModel, nu: float, gamma: float):
     s, vec = np.linalg.eig(_first_order(M, C, K))
     pick = np.argsort(-s.imag)[:n][::-1]  # ascending frequency
     s, shapes = s[pick], vec[:n, pick]
-    u, v = model.end_map() @ shapes
-    sense = np.imag(u * np.conj(v)) / np.maximum(np.abs(u) ** 2 + np.abs(v) ** 2, 1e-300)
-    whirl = np.array(["planar" if abs(x) < 1e-9 else "forward" if x > 0 else "backward"
-                      for x in sense], dtype=object)
-    n_base = getattr(model, "n_base", n)
-    if n_base < n:  # torsional coordinates: the mode's kinetic-energy share in them
-        e = np.real(np.einsum("im,ij,jm->m", shapes.conj(), M, shapes))
-        e_lat = np.real(np.einsum("im,ij,jm->m", shapes[:n_base].conj(), M[:n_base, :n_base],
-                                  shapes[:n_base]))
-        whirl[e_lat < 0.5 * e] = "torsion"
+    whirl = np.array(whirl_of(model, shapes), dtype=object)
+    if getattr(model, "n_base", n) < n:  # torsional coordinates: their energy share decides
+        whirl[lateral_share(model, M, shapes) < 0.5] = "torsion"
     return np.maximum(s.imag, 0.0), -s.real / np.maximum(np.abs(s), 1e-300), whirl, shapes
 
 

@@ -38,18 +38,31 @@ def modes_at_rest(model: LinearModel):
     return np.sqrt(np.maximum(w2[order], 0.0)), np.real(V[:, order])
 
 
+def lateral_share(model: LinearModel, M, shapes) -> np.ndarray:
+    """The kinetic-energy share of the model's lateral coordinates (the first
+    ``model.n_base``, where a model adds torsional ones) in each column of ``shapes`` (real
+    or complex), with mass matrix ``M`` (the mass couples them to the twist)."""
+    nb = getattr(model, "n_base", shapes.shape[0])
+    e_lat = np.real(np.einsum("im,ij,jm->m", shapes[:nb].conj(), M[:nb, :nb], shapes[:nb]))
+    return e_lat / np.real(np.einsum("im,ij,jm->m", shapes.conj(), M, shapes))
+
+
+def whirl_of(model: LinearModel, shapes) -> list[str]:
+    """forward, backward or planar for each column of ``shapes`` (module docstring): the
+    sense of its bearing-end orbit; a planar mode (no spin, decoupled planes, or no motion at
+    the bearing end) has no sense beyond round-off."""
+    u, v = model.end_map() @ shapes
+    sense = np.imag(u * np.conj(v)) / np.maximum(np.abs(u) ** 2 + np.abs(v) ** 2, 1e-300)
+    return ["planar" if abs(x) < 1e-9 else "forward" if x > 0 else "backward" for x in sense]
+
+
 def lateral_pairs(model: LinearModel, rest=None) -> np.ndarray:
     """The lateral mode pair of every at-rest mode (ascending; -1 for a torsional mode):
     modes whose energy lies mostly in the model's lateral coordinates (the first
     ``model.n_base``, where a model adds torsional ones, :mod:`.root_spin`) are numbered in
     pairs, the x- and y-plane modes of one order; the rest are torsional."""
     nu_n, V = modes_at_rest(model) if rest is None else rest
-    n_base = getattr(model, "n_base", V.shape[0])
-    M = model.constant_physical(0.0, 0.0)[0]
-    # kinetic-energy share of the lateral coordinates (the mass couples them to the twist)
-    e_lat = np.einsum("im,ij,jm->m", V[:n_base], M[:n_base, :n_base], V[:n_base])
-    e_all = np.einsum("im,ij,jm->m", V, M, V)
-    lateral = e_lat >= 0.5 * e_all
+    lateral = lateral_share(model, model.constant_physical(0.0, 0.0)[0], V) >= 0.5
     out = np.full(len(nu_n), -1)
     out[lateral] = np.arange(int(lateral.sum())) // 2
     return out
@@ -85,10 +98,7 @@ def natural_frequencies(model: LinearModel, nu: float = 0.0, gamma: float = 0.0)
     s, vec = s[keep], vec[: M.shape[0], keep]
     order = np.argsort(s.imag)
     s, vec = s[order], vec[:, order]
-    u, v = model.end_map() @ vec
-    sense = np.imag(u * np.conj(v)) / (np.abs(u) ** 2 + np.abs(v) ** 2)
-    # A planar mode (no spin, or decoupled planes) has no whirl sense beyond round-off.
-    whirl = ["planar" if abs(x) < 1e-9 else "forward" if x > 0 else "backward" for x in sense]
+    whirl = whirl_of(model, vec)
     return FrequencyResult(
         case=model.case.name,
         model=model.name,

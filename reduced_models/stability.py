@@ -51,9 +51,10 @@ def unstable_tolerance(error_estimate: float) -> float:
     return max(10 * error_estimate, TOL_FLOOR)
 
 
-def point_tolerance(res: FloquetResult) -> np.ndarray | float:
+def point_tolerance(res) -> np.ndarray | float:
     """Each point's own unstable tolerance where the engine estimates each point's error
-    (the decoupled engine), else the batch's. Why per point: the decoupled engine's bound of
+    (the decoupled engine), else the batch's; ``res``: a :class:`FloquetResult` or a
+    :class:`ChartResult` (their ``point_error`` and ``error_estimate``). Why per point: the decoupled engine's bound of
     its neglected coupling is loose at low speed with heavy damping (measured: 5.7 on a
     spectral radius of 0.105 that Hill's method and the fixed-step engine agree on to
     1e-11), and the batch's largest estimate as every point's tolerance hid all 74 unstable
@@ -219,9 +220,7 @@ class ChartResult(Result):
     def unstable(self) -> np.ndarray:
         """rho > 1 + tol, each point with its own tolerance where the engine gave one
         (:func:`point_tolerance`)."""
-        tol = (self.tolerance if self.point_error is None else
-               np.maximum(10 * self.point_error, TOL_FLOOR))
-        return self.spectral_radius > 1.0 + tol
+        return self.spectral_radius > 1.0 + point_tolerance(self)
 
     def _view(self):
         return {"case": self.case, "model": self.model,
@@ -389,7 +388,8 @@ def zones(model: LinearModel, gamma: float, nu_lo: float, nu_hi: float, n_scan: 
         # the stable end's smaller-or-larger tolerance leaves no sign change, the edge is there
         x0, x1 = nus[i0], nus[i1]
         tol = float(tols[i1] if excess[i1] > 0 else tols[i0])
-        if f(x0, tol) * f(x1, tol) > 0:
+        rho = scan.spectral_radius
+        if (rho[i0] - 1.0 - tol) * (rho[i1] - 1.0 - tol) > 0:  # the scan's own values
             return float(x0 if excess[i1] > 0 else x1)
         try:
             return brentq(f, x0, x1, args=(tol,), xtol=xtol)
