@@ -40,7 +40,7 @@ def _calls():
     """name -> a call with one misspelled option (each the nearest real one, one typo off)."""
     import numpy as np
 
-    from comparisons import section6
+    from comparisons import design, section6
     from comparisons import verdicts as V
     from multibody import floquet as mbf
     from multibody import make_model as mb_make
@@ -103,6 +103,9 @@ def _calls():
         "multibody.floquet.zones":
             lambda: mbf.zones(exudyn(), 0.0, 0.05, 0.06, perturbaton=1e-5),
         "ujoint.config.configure": lambda: config.configure(wokers=1),
+        # forwards its options to the analysis, which refuses them before any work
+        "comparisons.design.with_hill":
+            lambda: design.with_hill(st.zones, rigid(), 0.0008, 0.05, 0.06, n_chek=0),
         "ujoint.config.settings": ctx,
         "ujoint.case.Case.replace": lambda: lab.replace(alpha=0.1),
         "ujoint.case.Case.with_idealization":
