@@ -35,6 +35,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from comparisons import paper, points
+from comparisons.rules import rules
 from reduced_models.frequencies import natural_frequencies
 from reduced_models.stability import emanation_points, floquet, point_tolerance, zones
 from ujoint import models
@@ -57,11 +58,6 @@ LEVELS = (1 / 16, 1 / 4, 1 / 2, 1.0, 1.5)
 WINDOW = 1.5
 SCAN = 2001
 FLUTTER_SPEEDS, FLUTTER_TOP = 25, 100.0  # the flutter boundary's speeds and torque reach
-HALF_CRITICAL_BAND = 0.08  # rule of thumb: keep 8 % from half a lateral critical speed
-# rule of thumb (Spicer driveline guides: about 5 deg at 3500 rpm, 3.2 deg at 5000 rpm): the
-# joint's bend angle times the speed at most about this many rpm deg
-ANGLE_SPEED = 17500.0
-MIN_ANGLE_DEG = 0.5  # and at least this bend angle (needle rollers need some motion)
 
 
 # ---- the box and the zones -----------------------------------------------------------------
@@ -371,8 +367,9 @@ def least_change(case: Case, change: str, model_name: str | None = None,
     if e0["excess"] <= 0:
         return {**out, "status": "clear already", "x": x0, "describe": ch.describe(case, x0),
                 "evaluations": count[0]}
-    found = []
+    found, ends = [], []  # ends: each direction's limit and its box excess, where not cleared
     for d in ((+1, -1) if ch.direction == 0 else (ch.direction,)):
+        n_found = len(found)
         prev = x0 if not (ch.absolute and x0 == 0) else None
         x = x0 if prev is not None else ch.start / STEP
         while True:
@@ -398,75 +395,17 @@ def least_change(case: Case, change: str, model_name: str | None = None,
                 found.append(x_star)
                 break
             prev = x
+        if len(found) == n_found:
+            ends.append(f"within {ch.describe(case, ch.limit if d > 0 else 1 / ch.limit)}, box "
+                        f"excess there {out.get('excess_at_last', float('nan')):+.3g}")
     if not found:
         reach = (f"the engine failed {out['stopped'][-1]}" if out.get("stopped") else
-                 f"within {ch.describe(case, ch.limit if d > 0 else 1 / ch.limit)}, box "
-                 f"excess there {out.get('excess_at_last', float('nan')):+.3g}")
+                 " nor ".join(ends))
         return {**out, "status": "not cleared", "x": None, "evaluations": count[0],
                 "describe": f"not cleared {reach}"}
     x = min(found, key=lambda v: abs(math.log(v / x0)) if x0 > 0 else v)
     return {**out, "status": "cleared", "x": x, "describe": ch.describe(case, x),
             "evaluations": count[0]}
-
-
-# ---- the rules of thumb -------------------------------------------------------------------
-def bend_angle(case: Case) -> float:
-    """The angle between the driving and the undeflected driven shaft (rad): the driven
-    axis is Ry(alpha0) Rx(delta0) e_z, so cos(bend) = cos(alpha0) cos(delta0)."""
-    return math.acos(math.cos(case.alpha0) * math.cos(case.delta0))
-
-
-def rules(case: Case, rows: list[dict], model_name: str, clear: bool,
-          options: dict | None = None) -> list[dict]:
-    """The driveline rules of thumb for the case, each with its verdict and, where the
-    Floquet answer (``rows`` of :func:`margins`; ``clear``: the box is clear) disagrees
-    with it, a flag saying how."""
-    from reduced_models.frequencies import lateral_pairs, modes_at_rest
-
-    lo, hi = points.operating_speeds(case)
-    model = _model(case, model_name, options or {})
-    rest = modes_at_rest(model)
-    lateral = rest[0][lateral_pairs(model, rest) >= 0]
-    out = []
-    bands = [(0.5 * w * (1 - HALF_CRITICAL_BAND), 0.5 * w * (1 + HALF_CRITICAL_BAND), i + 1)
-             for i, w in enumerate(lateral)]
-    hit = [b for b in bands if b[1] >= lo and b[0] <= hi]
-    inside = [r for r in rows if r["status"] == "unstable in the range"]
-    missed = [r for r in inside if not any(
-        r["first_seen"]["nu"][0] <= b[1] and r["first_seen"]["nu"][1] >= b[0] for b in bands)]
-    flags = []
-    if missed:
-        flags.append("zones the rule misses: " + ", ".join(r["label"] for r in missed))
-    if hit and not inside:
-        flags.append("the rule is broken, yet no zone is open in the range at gamma_max (the "
-                     "2x forced resonance remains: a response question, not stability)")
-    out.append({"rule": f"keep {100 * HALF_CRITICAL_BAND:g} % away from half of every lateral "
-                        "critical speed",
-                "verdict": "broken" if hit else "kept",
-                "detail": "; ".join(f"nu_n{i}/2 band {a:.4g}..{b:.4g} ({case.rpm(a):.0f}-"
-                                    f"{case.rpm(b):.0f} rpm)" for a, b, i in hit)
-                          or f"no band inside {lo:.4g}..{hi:.4g}",
-                "flag": "; ".join(flags) or None})
-    bend = math.degrees(bend_angle(case))
-    n_beta = case.rpm(hi) * bend
-    broken = n_beta > ANGLE_SPEED
-    flag = None
-    if broken and clear:
-        flag = "the rule is broken, yet the Floquet analysis finds the range clear"
-    elif not broken and not clear:
-        flag = "the rule is kept, yet the Floquet analysis finds zones in the range"
-    out.append({"rule": f"bend angle x top speed at most {ANGLE_SPEED:.0f} rpm deg",
-                "verdict": "broken" if broken else "kept",
-                "detail": f"{bend:.3g} deg x {case.rpm(hi):.0f} rpm = {n_beta:.0f} rpm deg",
-                "flag": flag})
-    out.append({"rule": f"bend angle at least {MIN_ANGLE_DEG:g} deg",
-                "verdict": "kept" if bend >= MIN_ANGLE_DEG else "broken",
-                "detail": f"{bend:.3g} deg", "flag": None})
-    out.append({"rule": "equal joint angles at the two ends of a shaft",
-                "verdict": "not applicable",
-                "detail": "one joint: the driven shaft turns unevenly at 2x by design (the "
-                          "source of every zone here)", "flag": None})
-    return out
 
 
 # ---- the paper's Fig 14 ---------------------------------------------------------------------

@@ -20,6 +20,38 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
     _config.configure(workers=1)
 
 
+# The compiled (numba) kernels, built once before the xdist workers start: on a fresh
+# install each worker (and every CLI subprocess started before the cache is written) would
+# compile the same kernels again, about 35 s of both cores. Two processes, one per core:
+# the decoupled Floquet engine's kernels; the exact joint's and the fixed-step monodromy's
+# (and matplotlib's font cache, which a fresh machine builds on first import).
+_WARM = (
+    "import matplotlib.pyplot; "
+    "from ujoint.cases import load_case; from reduced_models import RigidLinear; "
+    "from reduced_models.stability import floquet; "
+    "floquet(RigidLinear(load_case('lab')), [0.05], [2e-4])",
+    "from ujoint.cases import load_case; from reduced_models import RigidLinear; "
+    "from reduced_models.hooke_exact import RigidExactHooke; "
+    "from reduced_models.orbit import orbit_multipliers; "
+    "from reduced_models.stability import floquet; lab = load_case('lab'); "
+    "floquet(RigidLinear(lab), [0.05], [2e-4], method='dop853'); "
+    "orbit_multipliers(RigidExactHooke(lab), 0.0669, 0.0008)",
+)
+
+
+def pytest_sessionstart(session):
+    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(session.config.option,
+                                                            "numprocesses", None):
+        return
+    import subprocess
+    import sys
+
+    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL) for code in _WARM]
+    for proc in procs:  # a failure here is left to the tests, which say what failed
+        proc.wait()
+
+
 @pytest.fixture(scope="session")
 def lab():
     return load_case("lab")

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_inprocess import run_cli
 
 from comparisons import paper
 
@@ -161,9 +162,9 @@ def test_floquet_json_every_multiplier_with_its_mode():
             "--json"]
     docs = {}
     for extra in ([], ["--torque-form", "paper"], ["--model", "fe", "--modes", "8"]):
-        r = ujoint(*base, *extra)
-        assert r.returncode == 0, r.stderr
-        docs[" ".join(extra)] = json.loads(r.stdout)
+        code, out, err = run_cli(*base, *extra)  # in this process: the JSON is the point here
+        assert code == 0, err
+        docs[" ".join(extra)] = json.loads(out)
     cons = docs[""]
     assert cons["torque_form"] == "consistent" and cons["load_type"] == "follower"
     rows = cons["multipliers"]

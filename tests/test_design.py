@@ -2,13 +2,15 @@
 not (checked by the zones' own root finding, not by the design's box search); margins; the
 rules of thumb; bad input."""
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from cli_inprocess import run_cli
 
-from comparisons import design, points
+from comparisons import design, points, rules
 from reduced_models.rigid import RigidLinear
 from reduced_models.stability import zones
 from ujoint.errors import InputError
@@ -78,13 +80,13 @@ def test_margins_onset_is_the_tongue_tip(automotive, auto_margins):
 
 def test_bend_angle_closed_form(lab):
     # cos(bend) = cos(alpha0) cos(delta0); a single angle is the bend itself
-    assert design.bend_angle(lab.replace(delta0=0.0)) == pytest.approx(lab.alpha0)
-    assert math.cos(design.bend_angle(lab)) == pytest.approx(math.cos(lab.alpha0) ** 2)
+    assert rules.bend_angle(lab.replace(delta0=0.0)) == pytest.approx(lab.alpha0)
+    assert math.cos(rules.bend_angle(lab)) == pytest.approx(math.cos(lab.alpha0) ** 2)
 
 
 def test_half_critical_rule_flags_zones_it_misses(automotive, auto_margins):
-    rules = design.rules(automotive, auto_margins, "rigid-linear", clear=False)
-    half = rules[0]
+    found = rules.rules(automotive, auto_margins, "rigid-linear", clear=False)
+    half = found[0]
     assert half["verdict"] == "broken"  # nu_n1/2 = 0.018 lies inside 0.0072..0.1
     # zones II (at nu_n2) and III ((nu_n1 + nu_n2)/2) lie far from half of either critical
     # (zone I, at nu_n1 = 0.036, happens to lie within 8 % of nu_n2/2 = 0.037)
@@ -93,11 +95,18 @@ def test_half_critical_rule_flags_zones_it_misses(automotive, auto_margins):
 
 
 def test_design_cli_writes_the_report_and_refuses_bad_input(tmp_path, lab):
-    code, out, err = run_cli("design", "--case", "lab", "--change", "bearing-damping",
+    # the laboratory shaft on bearings damped above its least damping (0.1194 N s/m, the
+    # least-change tests' root): the range is clear already, and the report says so
+    toml = (Path(points.__file__).parents[1] / "ujoint" / "data" / "lab.toml").read_text()
+    damped = tmp_path / "damped.toml"
+    damped.write_text(toml.replace("cx = 1.0e-3", "cx = 0.2").replace("cy = 1.0e-3", "cy = 0.2"))
+    code, out, err = run_cli("design", "--case", str(damped), "--change", "bearing-damping",
                              "--out", str(tmp_path), "--quiet")
     assert code == 0, err
     text = (tmp_path / "design.md").read_text()
-    assert "least change" in text and "campbell.png" in text
+    assert "least change" in text and "campbell.png" in text and "clear already" in text
+    saved = json.loads((tmp_path / "design.json").read_text())
+    assert saved["clear"] and saved["changes"]["bearing-damping"]["status"] == "clear already"
     assert (tmp_path / "campbell.png").stat().st_size > 0
     assert (tmp_path / "change_bearing-damping.png").exists()
     code, out, err = run_cli("design", "--case", "lab", "--change", "damping", "--out",

@@ -2,6 +2,8 @@
 
 from pathlib import Path
 
+import pytest
+
 from comparisons.tolerances import TOLERANCES, markdown
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -105,3 +107,46 @@ def test_the_readme_number_check_can_fail():
     i = max(m.start() for m in re.finditer(r"\d", pin))  # its last digit, one up
     edited = text.replace(pin, pin[:i] + str((int(pin[i]) + 1) % 10) + pin[i + 1:])
     assert unpinned_numbers(edited, pins), "an edited pinned number must show"
+
+
+# ---- generated pages: what the command writes today ------------------------------------------
+def same_but_last_digits(old: str, new: str) -> list:
+    """Where two generated texts differ beyond round-off: the words must be equal and every
+    number must agree within one unit of its last printed digit (a last-digit flip of a
+    rounded value is round-off across machines, not a change)."""
+    import re
+
+    split = re.compile(NUMBER)
+    words_old, words_new = split.split(old), split.split(new)
+    if words_old != words_new:
+        diff = [(a, b) for a, b in zip(words_old, words_new) if a != b]
+        return [f"text: {a!r} -> {b!r}" for a, b in diff[:5]] or ["text: lengths differ"]
+    bad = []
+    for a, b in zip(split.findall(old), split.findall(new)):
+        mant = a.lower().split("e")[0]
+        exp = int(a.lower().split("e")[1]) if "e" in a.lower() else 0
+        unit = 10.0 ** (exp - (len(mant.split(".")[1]) if "." in mant else 0))
+        if abs(float(a) - float(b)) > 1.01 * unit:
+            bad.append(f"{a} -> {b}")
+    return bad
+
+
+def test_the_generated_page_check_can_fail():
+    page = "| zone I | 0.0639 | +12.5 % | 1.2e-05 |\n"
+    assert same_but_last_digits(page, page.replace("0.0639", "0.0640")) == []  # round-off
+    assert same_but_last_digits(page, page.replace("0.0639", "0.0642")) == ["0.0639 -> 0.0642"]
+    assert same_but_last_digits(page, page.replace("+12.5", "+13.5")) == ["+12.5 -> +13.5"]
+    assert same_but_last_digits(page, page.replace("zone I", "zone II"))
+
+
+@pytest.mark.slow  # about a minute each: the whole design of the case
+@pytest.mark.parametrize("name", ["lab", "automotive"])
+def test_the_design_pages_are_what_ujoint_design_writes(name, tmp_path):
+    """docs/design/<case>/design.md is ``ujoint design --case <case>``'s report, regenerated
+    here; a result that moves fails (regenerate with the command in docs/design.md)."""
+    from comparisons.design_report import run
+    from ujoint.cases import load_case
+
+    run(load_case(name), tmp_path)
+    page = ROOT / "docs" / "design" / name / "design.md"
+    assert same_but_last_digits(page.read_text(), (tmp_path / "design.md").read_text()) == []

@@ -156,3 +156,22 @@ def test_no_import_circles():
 
 def test_the_circle_check_can_fail():
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == [["a", "b", "c"]]
+
+
+MAX_LINES = 600  # a module longer than this holds more than one concept: split it
+
+
+def _long_modules(root, packages=PACKAGES):
+    return [f"{p.relative_to(root)}: {n} lines" for pkg in packages
+            for p in sorted((root / pkg).rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > MAX_LINES]
+
+
+def test_no_module_is_over_600_lines():
+    assert _long_modules(ROOT) == []
+
+
+def test_the_length_check_can_fail(tmp_path):
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "pkg" / "m.py").write_text("x = 1\n" * (MAX_LINES + 1))
+    assert _long_modules(tmp_path, ("pkg",)) == ["pkg/m.py: 601 lines"]
