@@ -47,6 +47,7 @@ def test_decay_is_measured_too():
     assert measured_growth(r).growth_per_revolution == pytest.approx(-2 * math.pi * 0.004, rel=1e-2)
 
 
+@pytest.mark.slow  # 20 s of Exudyn; the weighting is shown on the synthetic signals above
 def test_a_long_exudyn_run_in_a_principal_zone():
     """The case that showed it: examples/my_driveline.toml, principal nu2 zone, 158
     revolutions of exudyn-rigid (envelope growth 0.038 per revolution, like Floquet); the

@@ -164,6 +164,7 @@ def test_flutter_check(lab, out):
     assert all(v.tolerance >= max(0.05 * abs(v.reference), 1e-3) - 1e-12 for v in corners)
 
 
+@pytest.mark.slow  # 45 s; its comparisons are tests/test_orbit.py's, here assembled as verdicts
 def test_angled_joint_check(lab, out):
     """Each model about its own steady motion at the laboratory's 10/10 deg joint: under the
     case's (the paper's) law eqs 19-20 and exudyn-rigid agree with the exact joint, and under

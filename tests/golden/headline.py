@@ -87,9 +87,10 @@ def _numbers() -> dict:
     for nu in (0.003, 0.02):
         r = multipliers(flexc, nu, 0.0008).of_pair(1)
         out[f"lab first bending pair growth nu={nu}"] = (float(r), f"| {r:.4f} |")
-    # Fig 15 (validate, full suite): reduced non-linear peak |gamma|, 600 revolutions
+    # Fig 15: reduced non-linear peak |gamma|, the first overshoot of the spiral onto the
+    # period-2 orbit (reached within 250 revolutions: a 600-revolution run gives every digit)
     x0 = np.radians([1.0, 1.0, 0.0, 0.0])
-    nl = simulate(RigidNonlinear(points.straight(lab)), 0.067, 0.0002, 600, x0)
+    nl = simulate(RigidNonlinear(points.straight(lab)), 0.067, 0.0002, 250, x0)
     peak = math.degrees(nl.peak("gamma"))
     out["lab fig15 reduced non-linear peak deg"] = (peak, f"{peak:.3f}")
     # the load laws at the angled joint (zone I centre, Gamma = 0.0008), each model about its
