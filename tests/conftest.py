@@ -22,14 +22,19 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
 
 # The compiled (numba) kernels, built once before the xdist workers start: on a fresh
 # install each worker (and every CLI subprocess started before the cache is written) would
-# compile the same kernels again, about 35 s of both cores. Two processes, one per core:
-# the decoupled Floquet engine's kernels; the exact joint's and the fixed-step monodromy's
-# (and matplotlib's font cache, which a fresh machine builds on first import).
+# compile the same kernels again, about 35 s of both cores. Two processes, one per core, of
+# about equal compile time: the decoupled engine's decoupling kernel (the largest) and its
+# real-block integrator; its clustering and complex-block kernels, the exact joint's and
+# the fixed-step monodromy's (and matplotlib's font cache, built on a fresh machine's first
+# import). Each kernel is called with arrays of the engine's types: compiling is the point,
+# the dummy call's answer is not used.
+_KERNEL = "import numpy as np; from reduced_models import _decoupled_kernel as K; z = np.zeros; "
 _WARM = (
-    "import matplotlib.pyplot; "
-    "from ujoint.cases import load_case; from reduced_models import RigidLinear; "
-    "from reduced_models.stability import floquet; "
-    "floquet(RigidLinear(load_case('lab')), [0.05], [2e-4])",
+    _KERNEL + "K.decouple_kernel(z((1, 4, 2, 2)), z((1, 2), np.int64), 1, "
+    "np.arange(2), 1.0, 0); K.nodes_kernel(z((1, 12, 1, 1)), 1, 1.0, z((12, 12)), z(12))",
+    _KERNEL + "import matplotlib.pyplot; "
+    "K.cluster_kernel(z((1, 4, 2, 2)), 1, z((1, 2), complex), 1.0, 1); "
+    "K.nodes_kernel(z((1, 12, 1, 1), complex), 1, 1.0, z((12, 12)), z(12)); "
     "from ujoint.cases import load_case; from reduced_models import RigidLinear; "
     "from reduced_models.hooke_exact import RigidExactHooke; "
     "from reduced_models.orbit import orbit_multipliers; "

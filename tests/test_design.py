@@ -53,18 +53,20 @@ def test_unknown_change_is_refused(lab):
         design.least_change(lab, "damping")
 
 
+# the laboratory's margins (a few seconds; the automotive shaft's low speeds take ten times
+# longer, and its whole report is regenerated against docs/design in the slow tier)
 @pytest.fixture(scope="module")
-def auto_margins():
+def lab_margins():
     from ujoint.cases import load_case
 
-    return design.margins(load_case("automotive"), "rigid-linear")
+    return design.margins(load_case("lab"), "rigid-linear")
 
 
-def test_margins_onset_is_the_tongue_tip(automotive, auto_margins):
-    rows = auto_margins
+def test_margins_onset_is_the_tongue_tip(lab, lab_margins):
+    rows = lab_margins
     by = {r["paper_name"]: r for r in rows if r["paper_name"]}
-    assert {"I", "II", "III"} <= set(by)
-    model = RigidLinear(automotive)
+    assert {"I", "II", "III", "IV"} <= set(by)
+    model = RigidLinear(lab)
     for name in ("I", "III"):
         r = by[name]
         lo, hi = r["first_seen"]["nu"]
@@ -75,7 +77,7 @@ def test_margins_onset_is_the_tongue_tip(automotive, auto_margins):
         assert above.intervals and not below.intervals, name
         assert r["status"] == "unstable in the range"
         assert r["torque_margin_pct"] == pytest.approx(
-            100 * (r["onset_gamma"] - automotive.gamma_max) / automotive.gamma_max)
+            100 * (r["onset_gamma"] - lab.gamma_max) / lab.gamma_max)
 
 
 def test_bend_angle_closed_form(lab):
@@ -84,12 +86,12 @@ def test_bend_angle_closed_form(lab):
     assert math.cos(rules.bend_angle(lab)) == pytest.approx(math.cos(lab.alpha0) ** 2)
 
 
-def test_half_critical_rule_flags_zones_it_misses(automotive, auto_margins):
-    found = rules.rules(automotive, auto_margins, "rigid-linear", clear=False)
+def test_half_critical_rule_flags_zones_it_misses(lab, lab_margins):
+    found = rules.rules(lab, lab_margins, "rigid-linear", clear=False)
     half = found[0]
-    assert half["verdict"] == "broken"  # nu_n1/2 = 0.018 lies inside 0.0072..0.1
+    assert half["verdict"] == "broken"  # nu_n1/2 = 0.033 lies inside 0.0133..2
     # zones II (at nu_n2) and III ((nu_n1 + nu_n2)/2) lie far from half of either critical
-    # (zone I, at nu_n1 = 0.036, happens to lie within 8 % of nu_n2/2 = 0.037)
+    # (zone I, at nu_n1 = 0.0666, happens to lie within 8 % of nu_n2/2 = 0.060)
     assert "II: nu2/1" in half["flag"] and "III: (nu1+nu2)/2" in half["flag"]
     assert "I: nu1/1" not in half["flag"].replace("II: nu2/1", "").replace("III", "")
 
