@@ -28,13 +28,15 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
 # the fixed-step monodromy's (and matplotlib's font cache, built on a fresh machine's first
 # import). Each kernel is called with arrays of the engine's types: compiling is the point,
 # the dummy call's answer is not used.
-_KERNEL = "import numpy as np; from reduced_models import _decoupled_kernel as K; z = np.zeros; "
+# (the integrator's tableau is the engine's own, so one step has its stage count)
+_KERNEL = ("import numpy as np; from reduced_models import _decoupled_kernel as K; "
+           "from reduced_models._tableau import A, B; z = np.zeros; n = A.shape[0]; ")
 _WARM = (
     _KERNEL + "K.decouple_kernel(z((1, 4, 2, 2)), z((1, 2), np.int64), 1, "
-    "np.arange(2), 1.0, 0); K.nodes_kernel(z((1, 12, 1, 1)), 1, 1.0, z((12, 12)), z(12))",
+    "np.arange(2), 1.0, 0); K.nodes_kernel(z((1, n, 1, 1)), 1, 1.0, A, B)",
     _KERNEL + "import matplotlib.pyplot; "
     "K.cluster_kernel(z((1, 4, 2, 2)), 1, z((1, 2), complex), 1.0, 1); "
-    "K.nodes_kernel(z((1, 12, 1, 1), complex), 1, 1.0, z((12, 12)), z(12)); "
+    "K.nodes_kernel(z((1, n, 1, 1), complex), 1, 1.0, A, B); "
     "from ujoint.cases import load_case; from reduced_models import RigidLinear; "
     "from reduced_models.hooke_exact import RigidExactHooke; "
     "from reduced_models.orbit import orbit_multipliers; "
