@@ -61,12 +61,15 @@ NOT_RESULTS = [
 NUMBER = r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
 
 
-def unpinned_numbers(text: str, pinned: list) -> list:
+def unpinned_numbers(text: str, pinned: list, spans_are_input: bool = False) -> list:
     """The numbers of a README ``text`` that are neither in a ``pinned`` printed text nor
     matched by :data:`NOT_RESULTS`. Code is input (its numbers are arguments), except the
-    comments that state what a line prints."""
+    comments that state what a line prints; with ``spans_are_input`` also every inline code
+    span (a page of :data:`PINNED_PAGES` writes its inputs, formulas and tolerances so)."""
     import re
 
+    if spans_are_input:
+        text = re.sub(r"`[^`\n]*`", " ", text)
     prose, code = [], False
     for line in text.splitlines():
         if line.startswith("```"):
@@ -83,11 +86,11 @@ def unpinned_numbers(text: str, pinned: list) -> list:
     return re.findall(NUMBER, rest)
 
 
-def _readme_pins():
+def _readme_pins(page="README.md"):
     import json
 
     golden = json.loads((ROOT / "tests" / "golden" / "headline.json").read_text())
-    return [g["printed"] for g in golden.values() if g["file"] == "README.md"]
+    return [g["printed"] for g in golden.values() if g["file"] == page]
 
 
 def test_every_number_of_the_readme_is_pinned():
@@ -95,6 +98,19 @@ def test_every_number_of_the_readme_is_pinned():
     tests/test_golden.py, which also checks the README still prints it), or one of
     NOT_RESULTS; a new or edited number fails here."""
     assert unpinned_numbers((ROOT / "README.md").read_text(), _readme_pins()) == []
+
+
+# pages of docs/ whose every number is pinned: the results in the golden file, the inputs,
+# formulas and tolerances in inline code
+PINNED_PAGES = ["docs/drivelines.md"]
+
+
+@pytest.mark.parametrize("page", PINNED_PAGES)
+def test_every_number_of_a_pinned_page_is_pinned(page):
+    text = (ROOT / page).read_text()
+    assert unpinned_numbers(text, _readme_pins(page), spans_are_input=True) == []
+    edited = text.replace("9.526e-04", "9.527e-04") if "9.526e-04" in text else text + " 3.2 %"
+    assert unpinned_numbers(edited, _readme_pins(page), spans_are_input=True)
 
 
 def test_the_readme_number_check_can_fail():

@@ -119,6 +119,45 @@ def test_forced_check(lab, out):
     assert r.details["joint_deg_linear"] < 0.1  # the linear regime: 1 % of the length
 
 
+def test_the_forced_regimes_joints_bound_the_linear_peak(lab):
+    """The regimes' joints by the linear steady peak they give (the steady state at the
+    returned angle, computed again): on the laboratory 1 deg (its peak 0.22 of the length,
+    under the quarter) and the joint of a 1 % peak; on a lightly damped drawn rod, whose
+    peak at 1 deg is 0.45 of the length, the joint of a quarter. To 5 %: the response at
+    the fixed speed is proportional to the joint angle only to O(angle^2 / zeta) (the
+    resonance moves by O(angle^2), its width is zeta; measured 0.8 % on the laboratory, 3.7 %
+    on the rod)."""
+    import shafts
+
+    from comparisons import points
+    from comparisons.checks.forced import LINEAR_REGIME, NONLINEAR_REGIME, _joint, regime_joints
+    from comparisons.machines import about_the_axis
+    from reduced_models import RigidLinear
+    from reduced_models.steady import steady_state
+    from ujoint.cases import parse_case
+
+    rod = parse_case(shafts.case_text(
+        "rod", "drawn", 0.3, 0.0006, 0.0, 7e10, 2700.0,
+        (0.053553444837424254, 0.0214213779349697, 4.043912731837313e-06, 2.5575949783119233e-06),
+        (2.0, 0.0), 2.0, 0.0015, 0.003), source="<rod>")
+
+    def peak_share(case, centre, g, deg):
+        m = RigidLinear(about_the_axis(_joint(case, deg)))
+        return steady_state(m, centre, g).amplitudes["displacement"] / case.length
+
+    for case, nl_is_one in ((lab, True), (rod, False)):
+        g = points.forced_points(case)[0]
+        centre = points.resonance_speed(RigidLinear(case), 1)
+        deg_lin, deg_nl = regime_joints(case, centre, g)
+        assert peak_share(case, centre, g, deg_lin) == pytest.approx(LINEAR_REGIME, rel=0.05)
+        if nl_is_one:
+            assert deg_nl == 1.0 and peak_share(case, centre, g, 1.0) < NONLINEAR_REGIME
+        else:
+            assert deg_nl < 0.6 and peak_share(case, centre, g, deg_nl) == pytest.approx(
+                NONLINEAR_REGIME, rel=0.05)
+    assert peak_share(rod, centre, g, 1.0) > NONLINEAR_REGIME  # the rule applies: 0.45
+
+
 def _branch(nu_peak, amp_peak, folds=()):
     """A synthetic branch: a Lorentzian resonance curve peaking at (nu_peak, amp_peak)."""
     from ujoint.steady import BranchResult

@@ -39,6 +39,11 @@ from .case import (  # noqa: F401  (the public names of a case, re-exported)
 from .errors import CaseError, CaseWarning
 
 BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
+# the built-in driveline files (ujoint.driveline_case reads them)
+BUILTIN_DRIVELINES = {"propshaft-z": "propshaft-z.toml", "propshaft-w": "propshaft-w.toml",
+                      "propshaft-phase-error": "propshaft-phase-error.toml"}
+DRIVELINE_NOT_YET = ("a driveline (an array of [[joint]] tables): the single-joint analyses do "
+                     "not take one; `ujoint kinematics` does (docs/drivelines.md)")
 # the names the cases give themselves (every output prints these) are accepted too
 ALIASES = {"laboratory": "lab"}
 
@@ -110,19 +115,32 @@ def builtin_names() -> list[str]:
 def load_case(spec: str | Path) -> Case:
     """Load a case from a built-in name (``lab``, ``automotive``) or a TOML path."""
     spec_s = ALIASES.get(str(spec), str(spec))
-    if spec_s in BUILTIN:
-        text = resources.files("ujoint.data").joinpath(BUILTIN[spec_s]).read_text()
-        return parse_case(text, source=f"built-in case '{spec_s}'")
-    path = Path(spec_s)
+    if spec_s in BUILTIN_DRIVELINES:
+        raise CaseError(f"case '{spec_s}': {DRIVELINE_NOT_YET}")
+    return parse_case(*read_text(spec_s, BUILTIN, "case"))
+
+
+def read_text(spec: str, builtin: dict, kind: str) -> tuple[str, str]:
+    """(text, source) of a built-in file of ``builtin`` (name -> file in ``ujoint.data``) or
+    of the file at ``spec``; a ``kind`` ("case", "driveline") names it in errors."""
+    if spec in builtin:
+        return (resources.files("ujoint.data").joinpath(builtin[spec]).read_text(),
+                f"built-in {kind} '{spec}'")
+    path = Path(spec)
     if not path.is_file():
-        raise CaseError(
-            f"case '{spec_s}': not a built-in case ({', '.join(builtin_names())}) and no such file"
-        )
+        raise CaseError(f"{kind} '{spec}': not a built-in {kind} ({', '.join(sorted(builtin))}) "
+                        "and no such file")
     try:
-        text = path.read_text()
+        return path.read_text(), str(path)
     except (OSError, UnicodeDecodeError) as exc:
-        raise CaseError(f"{path}: cannot read case file: {exc}") from None
-    return parse_case(text, source=str(path))
+        raise CaseError(f"{path}: cannot read {kind} file: {exc}") from None
+
+
+def toml_document(text: str, source: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{source}: malformed TOML: {exc}") from None
 
 
 def parse_case(text: str, source: str = "<string>") -> Case:
@@ -132,14 +150,13 @@ def parse_case(text: str, source: str = "<string>") -> Case:
     :func:`_check_proportions`, :func:`_check_stated`): they are errors when the value
     cannot be meant, and a :class:`CaseWarning` when a stated value merely disagrees with
     the geometry."""
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"{source}: malformed TOML: {exc}") from None
+    doc = toml_document(text, source)
 
     def fail(fieldname: str, why: str):
         raise CaseError(f"{source}: field '{fieldname}': {why}")
 
+    if isinstance(doc.get("joint"), list):
+        raise CaseError(f"{source}: {DRIVELINE_NOT_YET}")
     for key in doc:
         if key not in _TOP and key not in _SCHEMA and key not in ("torque", "reference",
                                                                    "idealization"):

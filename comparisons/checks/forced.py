@@ -158,6 +158,12 @@ def _forced_applies(case):
 # of the shaft length (0.6 deg of tilt: the softening shifts the peak by 2.5e-5 there)
 LINEAR_REGIME = 0.01
 NONLINEAR_JOINT_DEG = 1.0  # the non-linear regime's joint (the response reaches ~13 deg)
+# ... or less, where the linear model's peak at that joint would pass this share of the
+# length: a lightly damped shaft's softened branch otherwise leaves the model's domain before
+# it turns back (a drawn 0.3 m aluminium rod at zeta ~ 5e-4: 0.45 at 1 deg, both non-linear
+# models' branches run out at 300 mm with no peak; at 0.54 deg both peak at 0.30 of the
+# length, to 4e-5 in nu). The laboratory's is 0.22: its regime stays at 1 deg
+NONLINEAR_REGIME = 0.25
 SPAN_LINEAR = (-0.015, 0.015)  # of the resonance speed
 SPAN_NONLINEAR = (-0.05, 0.015)  # the softened peak lies below it (1.4 % on the laboratory)
 REPLAY_PERIODS = 4
@@ -174,6 +180,19 @@ TOL_REPLAY = tolerance("forced", "orbit replayed by a time response")
 
 def _joint(case, deg):
     return case.replace(alpha0=math.radians(deg), delta0=math.radians(deg))
+
+
+def regime_joints(case: Case, centre: float, g: float) -> tuple[float, float]:
+    """The joint angles (deg, both planes) of the linear and the non-linear regime: where
+    rigid-linear's steady peak at the resonance speed ``centre`` (Gamma = ``g``) is
+    :data:`LINEAR_REGIME` and at most :data:`NONLINEAR_REGIME` of the length, the latter
+    at most :data:`NONLINEAR_JOINT_DEG` or the case's joint. Both from the linear peak at
+    that joint (the linear response is proportional to the joint angle to O(angle^2))."""
+    deg_1 = min(NONLINEAR_JOINT_DEG, math.degrees(max(case.alpha0, case.delta0)))
+    lin1 = RigidLinear(about_the_axis(_joint(case, deg_1)))
+    a1 = steady_state(lin1, centre, g).amplitudes["displacement"]
+    return (deg_1 * min(1.0, LINEAR_REGIME * case.length / a1),
+            deg_1 * min(1.0, NONLINEAR_REGIME * case.length / a1))
 
 
 def _branch_chunk(g, items):
@@ -289,7 +308,9 @@ def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckR
     * **Linear regime**: the joint angle at which the linear model's peak is
       :data:`LINEAR_REGIME` of the length. Each model's peak speed (0.1 %) and amplitude
       (2 %) against rigid-linear's; every branch stable throughout.
-    * **Non-linear regime** (1 deg joint, or the case's if smaller): the response reaches
+    * **Non-linear regime** (1 deg joint, or the case's if smaller, or less where the
+      linear peak there would pass :data:`NONLINEAR_REGIME` of the length, so that the
+      softened branch turns back inside the model's domain): the response reaches
       about 13 deg on the laboratory and softens, with two folds and an unstable stretch
       between them. exudyn-rigid against the reduced non-linear model: peak speed,
       amplitude, the number of folds and unstable stretches, each fold to 0.5 % in nu.
@@ -309,12 +330,7 @@ def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckR
         return _flexible_forced(case, out, quick)
     g, nu_off, nu_c = points.forced_points(case)
     centre = points.resonance_speed(RigidLinear(case), 1)
-    deg_nl = min(NONLINEAR_JOINT_DEG, math.degrees(max(case.alpha0, case.delta0)))
-    # the linear regime's joint from the linear peak at the non-linear regime's joint (the
-    # linear response is proportional to the joint angle to O(angle^2))
-    lin1 = RigidLinear(about_the_axis(_joint(case, deg_nl)))
-    a1 = steady_state(lin1, centre, g).amplitudes["displacement"]
-    deg_lin = deg_nl * min(1.0, LINEAR_REGIME * case.length / a1)
+    deg_lin, deg_nl = regime_joints(case, centre, g)
     regimes, jobs = {}, {}
     for tag, deg, span in (("linear", deg_lin, SPAN_LINEAR), ("non-linear", deg_nl, SPAN_NONLINEAR)):
         c = about_the_axis(_joint(case, deg))
@@ -331,10 +347,10 @@ def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckR
     nl_ref = next(k for k in nl_models if k not in (RIGID_LINEAR, EXUDYN_RIGID))
     verdicts = _regime_verdicts(f"{deg_lin:.3g} deg joint (linear regime)", lin_b, RIGID_LINEAR,
                                 [k for k in lin_b if k != RIGID_LINEAR])
-    verdicts += _regime_verdicts(f"{deg_nl:g} deg joint (non-linear)", nl_b, nl_ref,
+    verdicts += _regime_verdicts(f"{deg_nl:.3g} deg joint (non-linear)", nl_b, nl_ref,
                                  [EXUDYN_RIGID], folds=True)
     # beside, not counted: the linear model has no softening
-    verdicts += _regime_verdicts(f"{deg_nl:g} deg joint (non-linear, beside)", nl_b, nl_ref,
+    verdicts += _regime_verdicts(f"{deg_nl:.3g} deg joint (non-linear, beside)", nl_b, nl_ref,
                                  [RIGID_LINEAR], beside=True)[:2]
     rv, replayed = _replays({k: nl_b[k] for k in (nl_ref, EXUDYN_RIGID)}, nl_models, g)
     verdicts += rv
@@ -393,7 +409,7 @@ def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckR
     n = 3 if bending else 2
     fig, axes = plt.subplots(1, n, figsize=(5.0 * n, 4.2))
     _plot_regime(axes[0], lin_b, f"linear regime: {deg_lin:.3g} deg joint, Gamma = {g:.3g}")
-    _plot_regime(axes[1], nl_b, f"non-linear regime: {deg_nl:g} deg joint (dashed: unstable; "
+    _plot_regime(axes[1], nl_b, f"non-linear regime: {deg_nl:.3g} deg joint (dashed: unstable; "
                  f"circles: folds)")
     if bending:
         grid3, c3, p3 = bending

@@ -37,6 +37,7 @@ def _pct(ours, paper):
 
 RESULTS, TORQUE, VALIDATE = "docs/results.md", "docs/torque.md", "docs/validate.md"
 IDEAL, FLUTTER, README = "docs/idealization.md", "docs/flutter.md", "README.md"
+DRIVELINES = "docs/drivelines.md"
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
@@ -46,6 +47,8 @@ def compute() -> dict:
 
 
 def _file(key: str) -> str:
+    if key.startswith("driveline "):
+        return DRIVELINES
     if key.startswith("readme "):
         return README
     if key.startswith(("lab exact", "lab tilt-spin")):
@@ -130,4 +133,17 @@ def _numbers() -> dict:
     sel = (r.mode_nu_n > 17) & (r.mode_nu_n < 19.5)
     hi, lo = sorted(set(np.round(r.growth_per_revolution[sel], 7)), reverse=True)[:2]
     out["lab tilt-spin pair 18 fe nominal-power"] = (float(hi), f"| {hi:.5f}, {lo:.5f} |")
+    # drivelines (docs/drivelines.md): the built-in propeller shafts' exact kinematics
+    from ujoint.driveline_case import kinematics, load_driveline
+
+    z = kinematics(load_driveline("propshaft-z"))
+    tube = z.shafts[0]
+    out["driveline tube speed range"] = (tube["max"], f"{tube['min']:.6f} .. {tube['max']:.6f}")
+    c = tube["pinned_critical_rpm"]
+    out["driveline tube pinned critical rpm"] = (c, f"critical at {c:.0f} rpm")
+    out["driveline tube 2x rpm"] = (c / 2, f"meet it at {c / 2:.0f} rpm")
+    r = kinematics(load_driveline("propshaft-phase-error")).residual
+    out["driveline phase error fluctuation"] = (r["fluctuation"], f"| {r['fluctuation']:.3e} |")
+    out["driveline phase error angles"] = (r["equivalent_angle_deg"], (
+        f"{r['equivalent_angle_deg']:.4f} / {r['second_order_deg']:.4f} deg"))
     return out

@@ -24,8 +24,37 @@ def cmd_cases(args):
         c = load_case(name)
         rows.append({"name": name, "title": c.name, "description": c.description,
                      "omega0_rad_s": c.omega0})
-    _emit(args, {"cases": rows},
-          [f"{r['name']:<11} {r['description']} (Omega0 = {r['omega0_rad_s']:.1f} rad/s)" for r in rows])
+    from ..driveline_case import driveline_names, load_driveline
+
+    drivelines = []
+    for name in driveline_names():
+        d = load_driveline(name)
+        drivelines.append({"name": name, "title": d.name, "description": d.description,
+                           "joints": len(d.joints)})
+    _emit(args, {"cases": rows, "drivelines": drivelines},
+          [f"{r['name']:<11} {r['description']} (Omega0 = {r['omega0_rad_s']:.1f} rad/s)" for r in rows]
+          + ["drivelines (ujoint kinematics):"]
+          + [f"  {r['name']:<22} {r['description']}" for r in drivelines])
+
+
+def cmd_kinematics(args):
+    """Every shaft's exact speed over a driver turn, the output's residual fluctuation and
+    its equivalent residual angle, of a driveline or of a single-joint case."""
+    from ..driveline_case import describe, kinematics, load_any
+    from ..paths import write_outputs
+    from ..plotting import figure_bytes
+
+    res = kinematics(load_any(args.case))
+    lines = describe(res)
+    payload = {k: v for k, v in res.to_dict().items() if k != "fields"}
+    if args.out:
+        stem = f"kinematics_{res.name}"
+        out = write_outputs(Path(args.out), {f"{stem}.json": res.to_json(),
+                                             f"{stem}.png": figure_bytes(res.plot())},
+                            f"the kinematics of {res.name}")
+        payload["files"] = [f"{stem}.json", f"{stem}.png"]
+        lines.append(f"wrote {out / stem}.json and .png")
+    _emit(args, payload, lines)
 
 
 def cmd_frequencies(args):

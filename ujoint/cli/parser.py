@@ -36,6 +36,7 @@ from .commands import (
     cmd_floquet,
     cmd_flutter,
     cmd_frequencies,
+    cmd_kinematics,
     cmd_reproduce,
     cmd_simulate,
     cmd_validate,
@@ -130,9 +131,17 @@ def build_parser():
                             "1e-7 N times the case's force scale J Omega0^2 / l over the "
                             "laboratory shaft's)")
 
-    sp = sub.add_parser("cases", help="list the built-in cases")
+    sp = sub.add_parser("cases", help="list the built-in cases and drivelines")
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_cases)
+
+    sp = sub.add_parser("kinematics", help="exact speed of every shaft of a driveline (or of "
+                        "a case's one joint), its residual fluctuation and equivalent angle")
+    sp.add_argument("--case", default="propshaft-z", help="built-in driveline or case name, "
+                    "or a TOML path (a driveline file or a case file)")
+    sp.add_argument("--json", action="store_true", help="print one JSON document")
+    sp.add_argument("--out", help="folder for kinematics_NAME.json and .png")
+    sp.set_defaults(func=cmd_kinematics)
 
     sp = sub.add_parser("frequencies", help="natural frequencies at Gamma = 0")
     common(sp, "frequencies", models.RIGID_ALIAS)
