@@ -374,7 +374,12 @@ def continue_branch(problem: MapProblem, x0, p0: float, p_end: float, ds: float 
                     new = None
                     ds *= 0.5
                     continue
-                if new.tangent @ last.tangent >= math.cos(max_angle):
+                # and whose state keeps its direction: a state that reverses in one step
+                # has jumped through zero amplitude onto another part of the curve (a long
+                # step down a resonance's upper branch lands on the lower branch, which then
+                # passes its two folds again); a branch's state turns gradually
+                if (new.tangent @ last.tangent >= math.cos(max_angle)
+                        and float(np.dot(new.x / st.sx, last.x / st.sx)) >= 0.0):
                     break
                 new = None
             ds *= 0.5
