@@ -86,7 +86,7 @@ def unpinned_numbers(text: str, pinned: list, spans_are_input: bool = False) -> 
     return re.findall(NUMBER, rest)
 
 
-def _readme_pins(page="README.md"):
+def _pins(page="README.md"):
     import json
 
     golden = json.loads((ROOT / "tests" / "golden" / "headline.json").read_text())
@@ -97,7 +97,7 @@ def test_every_number_of_the_readme_is_pinned():
     """A number in the README is a result pinned in the golden file (recomputed by
     tests/test_golden.py, which also checks the README still prints it), or one of
     NOT_RESULTS; a new or edited number fails here."""
-    assert unpinned_numbers((ROOT / "README.md").read_text(), _readme_pins()) == []
+    assert unpinned_numbers((ROOT / "README.md").read_text(), _pins()) == []
 
 
 # pages of docs/ whose every number is pinned: the results in the golden file, the inputs,
@@ -108,14 +108,14 @@ PINNED_PAGES = ["docs/drivelines.md"]
 @pytest.mark.parametrize("page", PINNED_PAGES)
 def test_every_number_of_a_pinned_page_is_pinned(page):
     text = (ROOT / page).read_text()
-    assert unpinned_numbers(text, _readme_pins(page), spans_are_input=True) == []
+    assert unpinned_numbers(text, _pins(page), spans_are_input=True) == []
     edited = text.replace("9.526e-04", "9.527e-04") if "9.526e-04" in text else text + " 3.2 %"
-    assert unpinned_numbers(edited, _readme_pins(page), spans_are_input=True)
+    assert unpinned_numbers(edited, _pins(page), spans_are_input=True)
 
 
 def test_the_readme_number_check_can_fail():
     text = (ROOT / "README.md").read_text()
-    pins = _readme_pins()
+    pins = _pins()
     assert unpinned_numbers(text + "\nThe zone is 3.2 % wider.\n", pins) == ["3.2"]
     import re
 

@@ -76,7 +76,7 @@ def test_the_tube_groups_against_their_textbook_forms():
     f = math.pi / (2 * length ** 2) * math.sqrt(E * inertia / m)
     assert s.pinned_critical_rpm == pytest.approx(60 * f, rel=1e-12)
     G = E / 2.6
-    assert s.torsional_stiffness == pytest.approx(G * math.pi / 2 * (ro ** 4 - ri ** 4) / length,
+    assert s.torsional_spring == pytest.approx(G * math.pi / 2 * (ro ** 4 - ri ** 4) / length,
                                                   rel=1e-12)
     assert s.support == "joints"
 

@@ -67,6 +67,20 @@ def nu_problem(case: "Case", nu: float) -> str | None:
 JOINT_LIMIT_DEG = 45.0  # each joint angle, in a case file and on the command line
 
 
+# ---- a circular tube's section (a case's shaft and a driveline's shafts) ------------------
+def tube_area(outer_radius: float, inner_radius: float) -> float:
+    return math.pi * (outer_radius**2 - inner_radius**2)
+
+
+def tube_area_moment(outer_radius: float, inner_radius: float) -> float:
+    return math.pi / 4.0 * (outer_radius**4 - inner_radius**4)
+
+
+def shear_modulus_of(youngs_modulus: float, poisson_ratio: float) -> float:
+    """G = E / (2 (1 + poisson)), Pa."""
+    return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+
+
 def joint_angle_ok(deg) -> bool:
     return bool(abs(float(deg)) < JOINT_LIMIT_DEG)
 
@@ -168,13 +182,13 @@ class Case:
     # ---- geometry and inertia -------------------------------------------------------
     @property
     def area(self) -> float:
-        return math.pi * (self.outer_radius**2 - self.inner_radius**2)
+        return tube_area(self.outer_radius, self.inner_radius)
 
     @property
     def area_moment(self) -> float:
         if self.area_moment_given is not None:
             return self.area_moment_given
-        return math.pi / 4.0 * (self.outer_radius**4 - self.inner_radius**4)
+        return tube_area_moment(self.outer_radius, self.inner_radius)
 
     @property
     def bending_stiffness(self) -> float:
@@ -210,7 +224,7 @@ class Case:
     @property
     def shear_modulus(self) -> float:
         """G = E / (2 (1 + poisson)), Pa; ``shaft.poisson_ratio`` defaults to 0.3 (steel)."""
-        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+        return shear_modulus_of(self.youngs_modulus, self.poisson_ratio)
 
     @property
     def shear_correction(self) -> float:

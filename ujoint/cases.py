@@ -136,6 +136,11 @@ def read_text(spec: str, builtin: dict, kind: str) -> tuple[str, str]:
         raise CaseError(f"{path}: cannot read {kind} file: {exc}") from None
 
 
+def is_driveline_document(doc: dict) -> bool:
+    """A TOML document with an array of ``[[joint]]`` tables (a case file has one table)."""
+    return isinstance(doc.get("joint"), list)
+
+
 def toml_document(text: str, source: str) -> dict:
     try:
         return tomllib.loads(text)
@@ -155,7 +160,7 @@ def parse_case(text: str, source: str = "<string>") -> Case:
     def fail(fieldname: str, why: str):
         raise CaseError(f"{source}: field '{fieldname}': {why}")
 
-    if isinstance(doc.get("joint"), list):
+    if is_driveline_document(doc):
         raise CaseError(f"{source}: {DRIVELINE_NOT_YET}")
     for key in doc:
         if key not in _TOP and key not in _SCHEMA and key not in ("torque", "reference",

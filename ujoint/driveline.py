@@ -134,9 +134,11 @@ class Chain:
         s = self.speed(t, shaft)
         h = t[1] - t[0]
 
+        flat = np.ptp(s) < 1e-13  # constant to round-off: nothing to refine
+
         def extreme(sign):
             i = int(np.argmax(sign * s))
-            if np.ptp(s) < 1e-13:  # constant to round-off: nothing to refine
+            if flat:
                 return float(s[i])
             r = minimize_scalar(lambda x: -sign * float(self.speed(x, shaft)[0]),
                                 bounds=(t[i] - h, t[i] + h), method="bounded",

@@ -36,12 +36,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .case import shear_modulus_of, tube_area, tube_area_moment
 from .cases import (
     ALIASES,
     BUILTIN_DRIVELINES,
     PLAUSIBLE,
     _check_plausible,
     builtin_names,
+    is_driveline_document,
     load_case,
     read_text,
     toml_document,
@@ -76,16 +78,17 @@ class DrivelineShaft:
 
     @property
     def area(self) -> float:
-        return math.pi * (self.outer_radius ** 2 - self.inner_radius ** 2)
+        return tube_area(self.outer_radius, self.inner_radius)
 
     @property
     def area_moment(self) -> float:
-        return math.pi / 4.0 * (self.outer_radius ** 4 - self.inner_radius ** 4)
+        return tube_area_moment(self.outer_radius, self.inner_radius)
 
     @property
-    def torsional_stiffness(self) -> float:
-        """G J / l (N m / rad), J = 2 I the polar area moment of the tube."""
-        g = self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+    def torsional_spring(self) -> float:
+        """G J / l (N m / rad; a case's ``torsional_stiffness`` is G J, N m^2), J = 2 I the
+        polar area moment of the tube."""
+        g = shear_modulus_of(self.youngs_modulus, self.poisson_ratio)
         return g * 2.0 * self.area_moment / self.length
 
     @property
@@ -116,11 +119,6 @@ class Driveline:
 
 def driveline_names() -> list[str]:
     return sorted(BUILTIN_DRIVELINES)
-
-
-def is_driveline_document(doc: dict) -> bool:
-    """A TOML document with an array of ``[[joint]]`` tables (a case file has one table)."""
-    return isinstance(doc.get("joint"), list)
 
 
 def load_driveline(spec: str | Path) -> Driveline:
@@ -246,11 +244,12 @@ def load_any(spec: str | Path) -> Driveline:
     path = Path(s)
     if path.is_file():
         try:
-            doc = tomllib.loads(path.read_text())
+            text = path.read_text()
+            doc = tomllib.loads(text)
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
             doc = {}  # load_case names what is wrong with it
         if is_driveline_document(doc):
-            return parse_driveline(path.read_text(), source=str(path))
+            return parse_driveline(text, source=str(path))
     if not path.is_file() and s not in builtin_names() and s not in ALIASES:
         raise CaseError(f"'{s}': not a built-in driveline ({', '.join(driveline_names())}) or "
                         f"case ({', '.join(builtin_names())}) and no such file")
@@ -325,7 +324,7 @@ def kinematics(d: Driveline, samples: int = 721) -> KinematicsResult:
                      "fluctuation": f["fluctuation"],
                      "pinned_critical_rpm": (s.pinned_critical_rpm if s.support == "joints"
                                              else None)})
-    out = chain.fluctuation()
+    out = f  # the last shaft is the output
     residual = {"fluctuation": out["fluctuation"],
                 "equivalent_angle_deg": out["equivalent_angle_deg"],
                 "second_order_deg": chain.second_order_residual_angle()}
