@@ -68,8 +68,9 @@ def unpinned_numbers(text: str, pinned: list, spans_are_input: bool = False) -> 
     span (a page of :data:`PINNED_PAGES` writes its inputs, formulas and tolerances so)."""
     import re
 
-    if spans_are_input:
-        text = re.sub(r"`[^`\n]*`", " ", text)
+    if spans_are_input:  # the spans of every line but a fence (a fence is three backticks)
+        text = "\n".join(line if line.startswith("```") else re.sub(r"`[^`\n]*`", " ", line)
+                         for line in text.splitlines())
     prose, code = [], False
     for line in text.splitlines():
         if line.startswith("```"):

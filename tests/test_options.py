@@ -42,16 +42,19 @@ def _calls():
 
     from comparisons import design, section6
     from comparisons import verdicts as V
+    from multibody import driveline as mbd
     from multibody import floquet as mbf
     from multibody import make_model as mb_make
     from multibody.simulate import default_settings
     from reduced_models import RigidLinear, steady
     from reduced_models import make_model as rm_make
     from reduced_models import stability as st
+    from reduced_models import torsion_exact as tex
     from reduced_models.multipliers import multipliers
     from ujoint import config, models
     from ujoint import continuation as cont
     from ujoint.cases import load_case
+    from ujoint.driveline_case import load_driveline
     from ujoint.rows import ZoneInterval
 
     lab = load_case("lab")
@@ -102,6 +105,12 @@ def _calls():
             lambda: mbf.zone_edge(exudyn(), 0.0, 0.06, 0.05, perturbaton=1e-5),
         "multibody.floquet.zones":
             lambda: mbf.zones(exudyn(), 0.0, 0.05, 0.06, perturbaton=1e-5),
+        "multibody.driveline.zones": lambda: mbd.zones(
+            mbd.ExudynTorsion(load_driveline("propshaft-z")), 0.0, 1.0, 2.0, perturbaton=1e-5),
+        "reduced_models.torsion_exact.multipliers": lambda: tex.multipliers(
+            tex.TorsionExact(load_driveline("propshaft-z")), 1.0, 0.0, max_step=1),
+        "reduced_models.torsion_exact.zones": lambda: tex.zones(
+            tex.TorsionExact(load_driveline("propshaft-z")), 0.0, 1.0, 2.0, max_step=1),
         "ujoint.config.configure": lambda: config.configure(wokers=1),
         # forwards its options to the analysis, which refuses them before any work
         "comparisons.design.with_hill":

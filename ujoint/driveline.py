@@ -68,6 +68,7 @@ class ChainKinematics:
     tau: np.ndarray
     angle: np.ndarray
     speed: np.ndarray
+    arms: tuple = ()  # per joint (a_j, b_j), each (3, N): the cross's two arms
 
 
 class Chain:
@@ -102,7 +103,7 @@ class Chain:
         p0 = self.joints[0].phase
         a = np.stack([np.cos(tau + p0), np.sin(tau + p0), np.zeros_like(tau)])  # (3, N)
         w = np.ones_like(tau)
-        angles, speeds = [tau.copy()], [w.copy()]
+        angles, speeds, arms = [tau.copy()], [w.copy()], []
         for j, joint in enumerate(self.joints, start=1):
             k_in, k = F[j - 1][:, 2], F[j][:, 2]
             da = w * np.cross(k_in, a, axis=0)
@@ -115,9 +116,10 @@ class Chain:
             ang = np.arctan2(F[j][:, 1] @ b, F[j][:, 0] @ b)
             angles.append(np.unwrap(ang) if ang.size > 1 else ang)
             speeds.append(w)
+            arms.append((a, b))
             if j < len(self.joints):  # the next joint's arm, on this shaft's second fork
                 a = _turn(k, self.joints[j].phase, b)
-        return ChainKinematics(tau, np.array(angles), np.array(speeds))
+        return ChainKinematics(tau, np.array(angles), np.array(speeds), tuple(arms))
 
     def speed(self, tau, shaft: int = -1):
         """Speed ratio of one shaft (default the output) at ``tau``."""

@@ -20,6 +20,14 @@ shaft j; there are as many shafts as joints, the last one the output::
     name = "pinion"
     support = "rigid"    # or a [shaft.bearing] table (kx, ky, cx, cy) like a case's
     ...
+    [driver]             # optional: the source turns at the driving speed; an elastic
+    stiffness = 2.0e4    # coupling (N m / rad, damping N m s / rad) to the first joint's
+    inertia = 0.05       # input yoke of this inertia (kg m^2); without it the yoke turns
+                         # with the source
+    [load]               # optional: "constant-speed" (a dynamometer; default) or "inertia"
+    kind = "inertia"     # (kg m^2, on the last shaft's far end); torque: the mean torque the
+    inertia = 2.0        # chain carries (N m, default 0); damping: viscous about the mean
+    torque = 200.0       # speed (N m s / rad, default 0)
     [operating_range]
     rpm_max = 5000.0
 
@@ -58,6 +66,36 @@ _SHAFT = {"name": False, "length": True, "youngs_modulus": True, "density": True
           "support": False, "bearing": False}
 _JOINT = {"angle_deg": True, "plane_deg": False, "phase_deg": False}
 _BEARING = ("kx", "ky", "cx", "cy")
+_DRIVER = ("stiffness", "damping", "inertia")
+LOAD_KINDS = ("constant-speed", "inertia")
+_LOAD = ("kind", "inertia", "torque", "damping")
+
+
+@dataclass(frozen=True)
+class Driver:
+    """The driver: a source turning at the constant driving speed. ``stiffness`` (N m / rad;
+    None: rigid) and ``damping`` (N m s / rad) couple it to the first joint's input yoke of
+    ``inertia`` (kg m^2); with a rigid coupling the yoke turns with the source."""
+
+    stiffness: float | None = None
+    damping: float = 0.0
+    inertia: float = 0.0
+
+    @property
+    def elastic(self) -> bool:
+        return self.stiffness is not None
+
+
+@dataclass(frozen=True)
+class Load:
+    """The load on the last shaft's far end: ``constant-speed`` (a dynamometer holding the
+    driving speed) or ``inertia`` (kg m^2) with viscous ``damping`` about the mean speed
+    (N m s / rad); ``torque``: the mean torque the chain carries to it (N m)."""
+
+    kind: str = "constant-speed"
+    inertia: float = 0.0
+    torque: float = 0.0
+    damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -85,6 +123,11 @@ class DrivelineShaft:
         return tube_area_moment(self.outer_radius, self.inner_radius)
 
     @property
+    def polar_inertia(self) -> float:
+        """The shaft's polar moment of inertia about its axis, rho 2 I l (kg m^2)."""
+        return self.density * 2.0 * self.area_moment * self.length
+
+    @property
     def torsional_spring(self) -> float:
         """G J / l (N m / rad; a case's ``torsional_stiffness`` is G J, N m^2), J = 2 I the
         polar area moment of the tube."""
@@ -102,6 +145,20 @@ class DrivelineShaft:
 
 
 @dataclass(frozen=True)
+class DrivelineIdealization:
+    """The machine's laws as the results record them (a single-joint case's
+    ``idealization``): the driver's coupling and the load."""
+
+    driver: Driver
+    load: Load
+
+    def as_dict(self) -> dict:
+        d, lo = self.driver, self.load
+        return {"driver": "constant-speed" + (", elastic coupling" if d.elastic else ""),
+                "load": lo.kind}
+
+
+@dataclass(frozen=True)
 class Driveline:
     """A driveline file: its joints (:class:`ujoint.driveline.Joint`) and shafts, in order
     from the driver, and the largest driver speed (rpm)."""
@@ -112,9 +169,128 @@ class Driveline:
     shafts: tuple
     rpm_max: float
     source: str
+    driver: Driver = Driver()
+    load: Load = Load()
 
     def chain(self) -> Chain:
         return Chain(self.joints, source=self.source)
+
+    # ---- the groups of the reduced models (the single-joint case's, of one shaft) -------
+    @property
+    def reference_shaft(self) -> int:
+        """Index of the shaft whose groups scale the reduced models: the first one the
+        crosses hold (an intermediate shaft), else the first."""
+        return next((i for i, s in enumerate(self.shafts) if s.support == "joints"), 0)
+
+    @property
+    def omega0(self) -> float:
+        """Omega0 (rad/s): the reference shaft's first bending frequency pinned at both ends,
+        as a single-joint case's; the speed ratio is nu = Omega / Omega0."""
+        return self.shafts[self.reference_shaft].pinned_critical_rpm * 2.0 * math.pi / 60.0
+
+    @property
+    def J(self) -> float:
+        """The reference shaft's transverse inertia about its end, m l^2 / 3 (kg m^2), as a
+        single-joint case's: the inertia unit of the reduced models."""
+        s = self.shafts[self.reference_shaft]
+        return s.density * s.area * s.length ** 3 / 3.0
+
+    def rpm(self, nu):
+        from .units import rpm
+
+        return rpm(nu * self.omega0)
+
+    def nu_from_rpm(self, rpm):
+        return rpm * 2.0 * math.pi / 60.0 / self.omega0
+
+    @property
+    def nu_max(self) -> float:
+        return self.nu_from_rpm(self.rpm_max)
+
+    def torque(self, gamma):
+        """The mean torque (N m) of the torque group Gamma = T0 / (2 J Omega0^2)."""
+        return 2.0 * self.J * self.omega0 ** 2 * gamma
+
+    def gamma_from_torque(self, torque):
+        return torque / (2.0 * self.J * self.omega0 ** 2)
+
+    @property
+    def idealization(self) -> "DrivelineIdealization":
+        return DrivelineIdealization(self.driver, self.load)
+
+    @property
+    def gamma_max(self) -> float:
+        """The torque group of the load's mean torque (the operating torque)."""
+        return self.gamma_from_torque(abs(self.load.torque))
+
+
+@dataclass(frozen=True)
+class LumpedTorsion:
+    """The driveline's torsion as lumped inertias and springs: the machine that every
+    torsional model of the driveline builds (the models differ in how they move it, not in
+    what it is).
+
+    ``nodes``: (name, inertia kg m^2, shaft index: 0 the driver, j the shaft after joint
+    j, axial station m along that shaft); ``springs``: (p, q, stiffness N m / rad, joint,
+    compliance from the source to p): p and q node indices or None for a prescribed end
+    (the source at p, a constant-speed load at q); ``joint`` j > 0 when the spring starts
+    at joint j's massless output yoke (its p is then joint j's input node), else None.
+    ``load_node``: the node the load's inertia, damping and torque act on (None: the load
+    turns at the driving speed)."""
+
+    nodes: tuple
+    springs: tuple
+    load_node: int | None
+
+    @property
+    def inertia(self) -> np.ndarray:
+        return np.array([n[1] for n in self.nodes])
+
+    @property
+    def shaft_of(self) -> np.ndarray:
+        return np.array([n[2] for n in self.nodes], dtype=int)
+
+
+def lumped_torsion(d: "Driveline", segments: int = 1) -> LumpedTorsion:
+    """The lumped chain of ``d`` with ``segments`` elements per shaft. Each element's polar
+    inertia goes half to each of its nodes, except that a joint's output yoke is massless
+    and its share goes to the next node (so a joint relates two coordinates by its exact
+    function and the mass matrix is constant); with one element a shaft's inertia sits at
+    its far end. The far node of the last shaft carries the load's inertia."""
+    if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) \
+            or not 1 <= segments <= 200:
+        raise InputError(f"segments must be an integer in 1..200, got {segments!r}")
+    m = int(segments)
+    nodes, springs = [], []
+    prev, compliance = None, 0.0
+    if d.driver.elastic:
+        nodes.append(("driver", d.driver.inertia, 0, 0.0))
+        prev = 0
+        springs.append((None, prev, d.driver.stiffness, None, 0.0))
+        compliance = 1.0 / d.driver.stiffness
+    fixed = d.load.kind == "constant-speed"
+    last = len(d.shafts)
+    for i, s in enumerate(d.shafts, start=1):
+        k, Ip = m * s.torsional_spring, s.polar_inertia
+        share = [Ip / m] * m
+        share[-1] = Ip / (2 * m)
+        share[0] += Ip / (2 * m)  # the massless output yoke's half
+        if m == 1:
+            share[0] = Ip
+        p = prev
+        for e in range(m):
+            far_load = i == last and e == m - 1
+            q = None
+            if not (far_load and fixed):
+                nodes.append((f"{s.name}.{e + 1}",
+                              share[e] + (d.load.inertia if far_load else 0.0), i,
+                              s.length * (e + 1) / m))
+                q = len(nodes) - 1
+            springs.append((p, q, k, i if e == 0 else None, compliance))
+            compliance += 1.0 / k
+            p = q
+        prev = p
+    return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1)
 
 
 def driveline_names() -> list[str]:
@@ -135,7 +311,8 @@ def parse_driveline(text: str, source: str = "<string>") -> Driveline:
         raise CaseError(f"{source}: {where}: {why}")
 
     for key in doc:
-        if key not in ("name", "description", "joint", "shaft", "operating_range"):
+        if key not in ("name", "description", "joint", "shaft", "driver", "load",
+                       "operating_range"):
             fail(f"field '{key}'", "unknown key")
     for key in ("name", "description"):
         if not isinstance(doc.get(key), str) or not doc[key].strip():
@@ -162,7 +339,8 @@ def parse_driveline(text: str, source: str = "<string>") -> Driveline:
     rpm = _number(rng["rpm_max"], "field 'operating_range.rpm_max'", fail)
     if rpm <= 0:
         fail("field 'operating_range.rpm_max'", f"must be > 0, got {rpm!r}")
-    out = Driveline(doc["name"], doc["description"], joints, shafts, rpm, source)
+    out = Driveline(doc["name"], doc["description"], joints, shafts, rpm, source,
+                    _driver(doc.get("driver", {}), fail), _load(doc.get("load", {}), fail))
     try:
         out.chain()  # the joints' angle limits, named by joint
     except InputError as exc:
@@ -174,6 +352,55 @@ def _number(v, where, fail) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         fail(where, f"must be a finite number, got {v!r}")
     return float(v)
+
+
+def _table(t, where, keys, fail) -> dict:
+    if not isinstance(t, dict):
+        fail(f"field '{where}'", "must be a table")
+    for key in t:
+        if key not in keys:
+            fail(f"field '{where}.{key}'", "unknown key")
+    return t
+
+
+def _non_negative(t, where, key, fail) -> float:
+    v = _number(t.get(key, 0.0), f"field '{where}.{key}'", fail)
+    if v < 0:
+        fail(f"field '{where}.{key}'", f"must be >= 0, got {v!r}")
+    return v
+
+
+def _driver(t, fail) -> Driver:
+    t = _table(t, "driver", _DRIVER, fail)
+    damping, inertia = (_non_negative(t, "driver", k, fail) for k in ("damping", "inertia"))
+    if "stiffness" not in t:
+        if inertia or damping:
+            fail("field 'driver.stiffness'", "missing: without an elastic coupling the first "
+                 "joint's input yoke turns with the source, so its inertia and damping do "
+                 "nothing")
+        return Driver()
+    k = _number(t["stiffness"], "field 'driver.stiffness'", fail)
+    if k <= 0:
+        fail("field 'driver.stiffness'", f"must be > 0, got {k!r}")
+    if inertia <= 0:
+        fail("field 'driver.inertia'", "must be > 0 with an elastic coupling (the input "
+             "yoke's inertia; a massless yoke on a spring has no equation of motion)")
+    return Driver(k, damping, inertia)
+
+
+def _load(t, fail) -> Load:
+    t = _table(t, "load", _LOAD, fail)
+    kind = t.get("kind", "constant-speed")
+    if kind not in LOAD_KINDS:
+        fail("field 'load.kind'", f"must be one of {', '.join(LOAD_KINDS)}, got {kind!r}")
+    torque = _number(t.get("torque", 0.0), "field 'load.torque'", fail)
+    damping, inertia = (_non_negative(t, "load", k, fail) for k in ("damping", "inertia"))
+    if kind == "inertia" and inertia <= 0:
+        fail("field 'load.inertia'", "must be > 0 for a load of kind \"inertia\"")
+    if kind == "constant-speed" and (inertia or damping):
+        fail("field 'load.kind'", "a constant-speed load (a dynamometer) has no inertia or "
+             "damping of its own: give kind = \"inertia\"")
+    return Load(kind, inertia, torque, damping)
 
 
 def _joint(t, i, fail) -> Joint:

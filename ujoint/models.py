@@ -32,6 +32,10 @@ The contract of a row (:class:`ModelSpec`):
    model describes the case's shaft, with the number that decides.
 9. ``methods``: the Floquet engines (``--method`` beyond the default monodromy) its
    ``floquet`` and ``zones`` take; ``multipliers_from``: how its multipliers are found.
+11. ``machine``: what the factory's case is: :data:`JOINT` (a single-joint case,
+   :class:`ujoint.case.Case`) or :data:`DRIVELINE` (a chain of joints,
+   :class:`ujoint.driveline_case.Driveline`). Consumers list a machine's models only
+   (:func:`names`).
 10. ``frequency_reference``: (model, modes, options of this model, options of the
    reference): the comparison of the ``frequencies`` check, this model's lowest ``modes``
    at rest against the reference's; None: not compared there.
@@ -52,6 +56,8 @@ from .errors import InputError
 
 REDUCED, MULTIBODY = "reduced", "multibody"
 FAMILIES = (REDUCED, MULTIBODY)
+JOINT, DRIVELINE = "joint", "driveline"
+MACHINES = (JOINT, DRIVELINE)
 # the analyses a row may declare (the CLI command of each has the same name)
 ANALYSES = ("frequencies", "floquet", "zones", "chart", "flutter", "simulate", "continue",
             "attractor", "replay", "campbell")
@@ -64,6 +70,9 @@ FLEXIBLE = "flexible"
 FE = "fe"
 EXUDYN_RIGID = "exudyn-rigid"
 EXUDYN_BEAM = "exudyn-beam"
+TORSION = "driveline-torsion"
+TORSION_EXACT = "driveline-torsion-exact"
+EXUDYN_TORSION = "exudyn-driveline-torsion"
 RIGID_ALIAS = "rigid"  # the CLI's short name of rigid-linear (eq 21)
 
 
@@ -91,10 +100,13 @@ class ModelSpec:
     methods: tuple = ()
     multipliers_from: str = "its monodromy matrix"
     aliases: tuple = ()
+    machine: str = JOINT
 
     def __post_init__(self):
         if self.family not in FAMILIES:
             raise ValueError(f"model {self.name}: family must be one of {FAMILIES}")
+        if self.machine not in MACHINES:
+            raise ValueError(f"model {self.name}: machine must be one of {MACHINES}")
         unknown = set(self.analyses) - set(ANALYSES)
         if unknown:
             raise ValueError(f"model {self.name}: unknown analyses {sorted(unknown)}")
@@ -187,11 +199,14 @@ def all_names(aliases: bool = True) -> tuple:
     return tuple(out)
 
 
-def names(analysis: str | None = None, family: str | None = None, aliases: bool = False) -> tuple:
-    """Names of the models with ``analysis`` (and of ``family``), in table order."""
+def names(analysis: str | None = None, family: str | None = None, aliases: bool = False,
+          machine: str | None = JOINT) -> tuple:
+    """Names of the models with ``analysis`` (and of ``family``) of ``machine`` (None:
+    every machine), in table order."""
     out = []
     for s in MODELS.values():
-        if (analysis is None or s.supports(analysis)) and (family is None or s.family == family):
+        if (analysis is None or s.supports(analysis)) and (family is None or s.family == family) \
+                and (machine is None or s.machine == machine):
             out.append(s.name)
             if aliases:
                 out.extend(s.aliases)
@@ -282,3 +297,19 @@ register(ModelSpec(
     # the beam in its Rayleigh limit against the Rayleigh Galerkin model (64 el: +0.035 %)
     frequency_reference=(FLEXIBLE, 4, {"elements": 64, "beam_theory": "rayleigh"},
                          {"terms": 4})))
+register(ModelSpec(
+    TORSION, REDUCED, "reduced_models.torsion:TorsionLinear",
+    "driveline torsion, linear: lumped inertias and shaft springs through the Hooke joints",
+    {k: _LINEAR[k] for k in ("frequencies", "floquet", "zones", "chart")}, methods=_ENGINES,
+    machine=DRIVELINE))
+register(ModelSpec(
+    TORSION_EXACT, REDUCED, "reduced_models.torsion_exact:TorsionExact",
+    "driveline torsion, non-linear: the lumped chain with exact joints, about its steady motion",
+    {"floquet": "reduced_models.torsion_exact:multipliers",
+     "zones": "reduced_models.torsion_exact:zones"}, multipliers_from=_SHOOTING,
+    machine=DRIVELINE))
+register(ModelSpec(
+    EXUDYN_TORSION, MULTIBODY, "multibody.driveline:ExudynTorsion",
+    "Exudyn: a driveline's torsion, bodies on revolute joints and cardan crosses",
+    {"floquet": "multibody.driveline:period_map", "zones": "multibody.driveline:zones"},
+    multipliers_from=_PERTURBED, machine=DRIVELINE))

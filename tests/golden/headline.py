@@ -142,6 +142,15 @@ def _numbers() -> dict:
     c = tube["pinned_critical_rpm"]
     out["driveline tube pinned critical rpm"] = (c, f"critical at {c:.0f} rpm")
     out["driveline tube 2x rpm"] = (c / 2, f"meet it at {c / 2:.0f} rpm")
+    from reduced_models.torsion import TorsionLinear
+
+    d = load_driveline("propshaft-z")
+    f4, f16 = (d.rpm(natural_frequencies(TorsionLinear(d, segments=n)).nu_n)
+               for n in (4, 16))
+    out["driveline torsion frequencies"] = (float(f4[1]), (
+        f"{f4[0]:.0f}, {f4[1]:.0f} and {f4[2]:.0f} rpm"))
+    change = abs(f16[1] / f4[1] - 1.0)
+    out["driveline torsion second change"] = (float(change), f"{100 * change:.1f} %")
     r = kinematics(load_driveline("propshaft-phase-error")).residual
     out["driveline phase error fluctuation"] = (r["fluctuation"], f"| {r['fluctuation']:.3e} |")
     out["driveline phase error angles"] = (r["equivalent_angle_deg"], (

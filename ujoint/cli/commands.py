@@ -258,7 +258,7 @@ def _step_changes(args) -> dict:
 def _check_method(args, spec):
     """Refuse a --method the model's Floquet analysis does not have (its row's ``methods``)."""
     if args.method != "monodromy" and args.method not in spec.methods:
-        have = [s.name for s in models.MODELS.values() if args.method in s.methods]
+        have = [n for n in models.names() if args.method in models.get(n).methods]
         raise InputError(f"--method {args.method} applies to {', '.join(have)}; "
                          f"{spec.name}'s multipliers come from {spec.multipliers_from}")
 

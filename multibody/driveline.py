@@ -1,0 +1,338 @@
+"""A driveline's torsion built in Exudyn: rigid bodies on revolute joints, cardan crosses
+made of joints, torsional spring-dampers, with Floquet multipliers from perturbed runs.
+
+Independent of the reduced models: nothing here uses their equations, only the driveline
+file and the machine it declares (:func:`ujoint.driveline_case.lumped_torsion`: which
+inertias sit where, which springs join them), and the chain's geometry at tau = 0 (frames
+and cross arms, :class:`ujoint.driveline.Chain`).
+
+Bodies (global frame: the driver's, its axis Z):
+
+* the **source**: a body on a revolute joint about Z whose spin coordinate is prescribed
+  ``Omega t`` (a coordinate constraint, as in :mod:`.model`);
+* every **node** of the lumped chain: a rigid body (Tait-Bryan node, spin last) of the
+  node's polar inertia on a revolute joint to ground about its shaft's fixed axis, at the
+  node's station along it (the lateral motion is held: this is the torsion alone);
+* every **joint** j: a cross (rigid body) on a revolute joint about its arm ``a_j`` to the
+  incoming body (the source or node p), and joined about its arm ``b_j`` to the joint's
+  output **yoke**, a body on a revolute joint to ground about the outgoing shaft's axis.
+  The cross-yoke joint constrains only the two rotations across ``b_j``: the yoke's
+  position is held by its own revolute joint, and a full revolute there would constrain
+  it twice (a closed loop). Cross and yoke carry ``tiny`` times the smallest node inertia:
+  the reduced model's massless yoke, whose fast mode the integrator's high-frequency
+  damping removes;
+* the **springs**: torsional spring-dampers about the shaft's axis between consecutive
+  bodies of a shaft (the first from the yoke); a constant-speed load is a second
+  prescribed body, the far end of the last spring; an inertia load is its node with the
+  mean torque ``-T0`` and a damper to a reference body turning at ``Omega t``.
+
+Period map: the torsion's linearized map over one period ``pi / Omega`` of the joints'
+2 Omega excitation, from central differences of runs perturbed in each node's angle and
+speed (``h`` rad, ``h Omega`` rad/s), read at ``t_s`` and ``t_s + pi / Omega``
+(:data:`T_S` revolutions in, after the start's transient in the cross and yoke).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ujoint import options as options_
+from ujoint.cases import check_nu
+from ujoint.errors import InputError, SolverError
+from ujoint.models import EXUDYN_TORSION
+from ujoint.results import MultiplierResult, ZonesResult
+from ujoint.rows import ZoneInterval
+from ujoint.zone_scan import unstable_intervals
+
+T_S = 0.5  # revolutions before the map's first reading
+DEFAULT_TINY = 1e-5
+DEFAULT_STEPS_PER_REV = 400
+DEFAULT_PERTURBATION = 1e-6  # rad
+SPECTRAL_RADIUS = 0.9  # generalized-alpha: damps the cross and yoke's fast modes
+# the spectral radius above 1 that counts as unstable: the map's round-off (measured 1e-9
+# outside the zones of an undamped chain)
+UNSTABLE_TOLERANCE = 1e-7
+HINTS = False
+
+
+def _frame(z):
+    """A right-handed frame with third column ``z``."""
+    z = np.asarray(z, float) / np.linalg.norm(z)
+    x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+class ExudynTorsion:
+    """The torsion of a driveline in Exudyn (module docstring)."""
+
+    name = EXUDYN_TORSION
+
+    def __init__(self, case, segments: int = 1, tiny: float = DEFAULT_TINY,
+                 steps_per_rev: int = DEFAULT_STEPS_PER_REV):
+        from ujoint.driveline_case import Driveline, lumped_torsion
+
+        if not isinstance(case, Driveline):
+            raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "
+                             f"tables), got {type(case).__name__}")
+        if not (isinstance(tiny, float) and 0.0 < tiny <= 0.01):
+            raise InputError(f"tiny must be a float in (0, 0.01], got {tiny!r}")
+        if isinstance(steps_per_rev, bool) or not isinstance(steps_per_rev, int) \
+                or steps_per_rev < 32:
+            raise InputError(f"steps_per_rev must be an integer >= 32, got {steps_per_rev!r}")
+        self.case = case
+        self.chain = lumped_torsion(case, segments)
+        if not self.chain.nodes:
+            raise InputError(f"{case.source}: model {self.name}: the driveline has no "
+                             "torsional degree of freedom")
+        self.segments = int(segments)
+        self.tiny = tiny
+        self.steps_per_rev = steps_per_rev
+        self.n_dof = len(self.chain.nodes)
+        self.dof_names = tuple(n[0] for n in self.chain.nodes)
+
+    # ---- the machine --------------------------------------------------------------------
+    def _geometry(self):
+        ch = self.case.chain()
+        F = ch.frames()
+        kin = ch.kinematics(np.array([0.0]))
+        origins = [np.zeros(3)]
+        for j, s in enumerate(self.case.shafts, start=1):
+            origins.append(origins[-1] + F[j][:, 2] * s.length)
+        return F, kin, origins
+
+    def build(self, nu: float, gamma: float, start=None):
+        """The system at speed ratio ``nu`` and torque group ``gamma``; ``start``: the
+        nodes' angle and speed offsets (rad, rad/s) at t = 0, or None."""
+        import exudyn as exu
+        import exudyn.utilities as eu
+
+        d, ch = self.case, self.chain
+        Omega = float(nu) * d.omega0
+        T0 = d.torque(gamma)
+        F, kin, origins = self._geometry()
+        speed = kin.speed[:, 0] * Omega
+        n = self.n_dof
+        off = np.zeros(2 * n) if start is None else np.asarray(start, float)
+        small = self.tiny * float(ch.inertia.min())
+
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        ground = mbs.CreateGround(referencePosition=[0.0, 0.0, 0.0])
+
+        def body(R, pos, J, w, angle=0.0, omega_off=0.0):
+            k = R[:, 2]
+            b = mbs.CreateRigidBody(
+                referencePosition=list(pos), referenceRotationMatrix=R,
+                initialAngularVelocity=list((w + omega_off) * k) if np.ndim(w) == 0 else list(w),
+                inertia=eu.RigidBodyInertia(mass=1.0, inertiaTensor=np.diag([J, J, J])),
+                nodeType=exu.NodeType.RotationRxyz)
+            if angle:  # the Rxyz spin coordinate turns the body about its own z, the axis
+                nd = mbs.GetObject(b)["nodeNumber"]
+                mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 5 + [float(angle)])
+            return b
+
+        def on_axis(b, pos, k):
+            mbs.CreateRevoluteJoint(itemNumbers=[ground, b], position=list(pos), axis=list(k))
+
+        def prescribed(R, pos, rate, lag):
+            b = body(R, pos, ch.inertia.max(), rate)
+            on_axis(b, pos, R[:, 2])
+            nd = mbs.GetObject(b)["nodeNumber"]
+            ng = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+            mg = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=ng, coordinate=0))
+            ms = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=nd, coordinate=5))
+            cc = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[mg, ms], offset=lag))
+            return b, cc, lag
+
+        constraints = []
+        source, cc, _ = prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
+        constraints.append((cc, 0.0))
+        bodies = []  # the node bodies
+        for i, (name, J, s, z) in enumerate(ch.nodes):
+            R = F[s]
+            pos = origins[s - 1] + R[:, 2] * z if s > 0 else origins[0] - 0.05 * R[:, 2]
+            b = body(R, pos, J, speed[s], off[i], off[n + i])
+            on_axis(b, pos, R[:, 2])
+            bodies.append(b)
+
+        def item(idx):
+            return source if idx is None else bodies[idx]
+
+        total = sum(1.0 / k for _, _, k, _, _ in ch.springs)
+        load_ref = None
+        for p, q, k, j, comp in ch.springs:
+            # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
+            s = j if j is not None else ch.nodes[q if q is not None else p][2]
+            if j is not None:
+                a, bb = (x[:, 0] for x in kin.arms[j - 1])
+                pj = origins[j - 1]
+                Fc = np.column_stack([a, bb, np.cross(a, bb)])
+                w_in = speed[j - 1] * F[j - 1][:, 2]
+                w_out = speed[j] * F[j][:, 2]
+                # the cross turns with the input about a and with the output about b
+                coef = np.linalg.lstsq(np.column_stack([a, -bb]), w_out - w_in, rcond=None)[0]
+                cross = body(Fc, pj, small, w_in + coef[0] * a)
+                mbs.CreateGenericJoint(itemNumbers=[item(p), cross], position=list(pj),
+                                       rotationMatrixAxes=_frame(a),
+                                       constrainedAxes=[1, 1, 1, 1, 1, 0])
+                yoke = body(F[j], pj, small, speed[j])
+                on_axis(yoke, pj, F[j][:, 2])
+                Rb = _frame(bb)
+                mbs.CreateGenericJoint(itemNumbers=[cross, yoke], position=list(pj),
+                                       rotationMatrixAxes=Rb, constrainedAxes=[0, 0, 0, 1, 1, 0])
+                left = yoke
+            else:
+                left = item(p)
+            if q is None:  # the constant-speed load: a prescribed body at the end
+                R = F[len(d.shafts)]
+                pos = origins[-1] + 0.05 * R[:, 2]
+                right, cc, lag = prescribed(R, pos, Omega, -T0 * total)
+                constraints.append((cc, -T0 * total))
+            else:
+                right = bodies[q]
+            axis = F[s][:, 2]
+            mbs.CreateTorsionalSpringDamper(itemNumbers=[left, right], position=list(origins[s]),
+                                            axis=list(axis), stiffness=k, damping=(
+                                                d.driver.damping if (p is None and j is None) else 0.0),
+                                            offset=0.0)
+        if ch.load_node is not None:
+            ln = ch.load_node
+            R = F[len(d.shafts)]
+            pos = origins[-1] + 0.05 * R[:, 2]
+            load_ref, cc, _ = prescribed(R, pos, Omega, 0.0)
+            constraints.append((cc, 0.0))
+            mbs.CreateTorsionalSpringDamper(itemNumbers=[bodies[ln], load_ref], position=list(pos),
+                                            axis=list(R[:, 2]), stiffness=0.0,
+                                            damping=d.load.damping, torque=T0)
+
+        def pre(mbs_, t):
+            for c, lag in constraints:
+                mbs_.SetObjectParameter(c, "offset", Omega * t + lag)
+            return True
+
+        mbs.SetPreStepUserFunction(pre)
+        sensors = []
+        ovt = exu.OutputVariableType
+        for b in bodies:  # Rxyz coordinates: the last is the spin about the node's axis
+            nd = mbs.GetObject(b)["nodeNumber"]
+            sensors.append(tuple(mbs.AddSensor(eu.SensorNode(
+                nodeNumber=nd, storeInternal=True, outputVariableType=v))
+                for v in (ovt.Coordinates, ovt.Coordinates_t)))
+        mbs.Assemble()
+        return SC, mbs, sensors, Omega, F
+
+    def run(self, nu, gamma, revolutions, start=None):
+        """(t, angles (n, T) about each node's axis from its reference, speeds (n, T))."""
+        import exudyn as exu
+
+        SC, mbs, sensors, Omega, F = self.build(nu, gamma, start)
+        t_end = revolutions * 2.0 * math.pi / Omega
+        steps = int(round(revolutions * self.steps_per_rev))
+        s = exu.SimulationSettings()
+        ti = s.timeIntegration
+        ti.endTime = t_end
+        ti.numberOfSteps = steps
+        ti.verboseMode = 0
+        ti.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
+        ti.newton.relativeTolerance = 1e-10
+        ti.newton.absoluteTolerance = 1e-12
+        s.solution.file.write = False
+        s.solution.sensors.writePeriod = t_end / steps * (1 - 1e-9)
+        try:
+            ok = exu.SolveDynamic(mbs, s, showHints=HINTS, showCausingItems=HINTS)
+        except Exception as exc:  # Exudyn raises its own SolverError
+            raise SolverError(f"{self.name}: the Exudyn run at nu = {nu:g} failed ({exc})") from None
+        if not ok:
+            raise SolverError(f"{self.name}: the Exudyn run at nu = {nu:g} failed")
+        t, ang, spd = None, [], []
+        for sq, sv in sensors:
+            q, v = mbs.GetSensorStoredData(sq), mbs.GetSensorStoredData(sv)
+            t = q[:, 0]
+            ang.append(q[:, 6])
+            spd.append(v[:, 6])
+        return t, np.array(ang), np.array(spd)
+
+    def _states(self, nu, gamma, start):
+        """The state (angles, speeds / Omega) at t_s and one period later."""
+        Omega = nu * self.case.omega0
+        rev = T_S + 0.5
+        _, a, w = self.run(nu, gamma, rev, start)
+        i0, i1 = (int(round(r * self.steps_per_rev)) for r in (T_S, rev))
+        return (np.concatenate([a[:, i0], w[:, i0] / Omega]),
+                np.concatenate([a[:, i1], w[:, i1] / Omega]))
+
+
+def period_map(model: ExudynTorsion, nu: float, gamma: float,
+               h: float = DEFAULT_PERTURBATION) -> MultiplierResult:
+    """The torsion's multipliers over one period pi / Omega (module docstring): central
+    differences of ``4 n`` runs perturbed by ``h`` rad in each node's angle and ``h Omega``
+    in its speed. ``error_estimate``: the spectral radius of the central-difference map
+    against the one-sided one (an upper bound of the perturbation error)."""
+    check_nu(nu)
+    if not (isinstance(h, float) and 0.0 < h < 1e-2):
+        raise InputError(f"h must be a float in (0, 0.01) rad, got {h!r}")
+    n = model.n_dof
+    Omega = nu * model.case.omega0
+    base = model._states(nu, gamma, None)
+    X, Y, Yp = (np.zeros((2 * n, 2 * n)) for _ in range(3))
+    for c in range(2 * n):
+        e = np.zeros(2 * n)
+        e[c] = h if c < n else h * Omega
+        xp, yp = model._states(nu, gamma, e)
+        xm, ym = model._states(nu, gamma, -e)
+        X[:, c], Y[:, c] = (xp - xm) / (2 * h), (yp - ym) / (2 * h)
+        Yp[:, c] = (yp - base[1]) / h - (xp - base[0]) / h
+    M = Y @ np.linalg.inv(X)
+    w = np.linalg.eigvals(M)
+    w = w[np.argsort(-np.abs(w))]
+    one_sided = np.linalg.eigvals((Yp + X) @ np.linalg.inv(X))
+    err = abs(float(np.max(np.abs(one_sided))) - float(abs(w[0])))
+    per_period = np.log(np.abs(w))
+    none = np.full(len(w), -1)
+    return MultiplierResult(
+        case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma),
+        multipliers=w, growth_per_revolution=2.0 * per_period,
+        growth_per_second=per_period * Omega / math.pi, mode_nu_n=np.full(len(w), np.nan),
+        mode_index=none, mode_share=np.full(len(w), np.nan), error_estimate=err,
+        liouville_error=float(abs(abs(np.prod(w)) - 1.0)) if not _damped(model) else 0.0,
+        settings={"n_dof": n, "segments": model.segments, "steps_per_rev": model.steps_per_rev,
+                  "tiny": model.tiny, "perturbation": h,
+                  "idealization": model.case.idealization.as_dict()},
+        mode_pair=none)
+
+
+def _damped(model) -> bool:
+    d = model.case
+    return bool(d.driver.damping or d.load.damping)
+
+
+def zones(model: ExudynTorsion, gamma: float, nu_lo: float, nu_hi: float, n_scan: int = 21,
+          xtol: float = 1e-7, **options) -> ZonesResult:
+    """Unstable intervals in [nu_lo, nu_hi] at ``gamma``: a scan of ``n_scan`` period maps,
+    every change of stability refined by Brent's method on ``spectral radius - 1`` to
+    ``xtol`` in nu. Intervals narrower than the scan step may be missed."""
+    options_.check("zones", options, {"h"})
+    check_nu([nu_lo, nu_hi], "nu range")
+    if not nu_lo < nu_hi:
+        raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")
+    if not (isinstance(n_scan, (int, np.integer)) and n_scan >= 3):
+        raise InputError(f"n_scan must be an integer >= 3, got {n_scan!r}")
+    nus = np.linspace(nu_lo, nu_hi, n_scan)
+
+    def excess(nu):
+        return period_map(model, nu, gamma, **options).spectral_radius - 1.0 - UNSTABLE_TOLERANCE
+
+    intervals = []
+    for lo, hi, open_lo, open_hi in unstable_intervals(excess, nus, xtol):
+        centre = period_map(model, 0.5 * (lo + hi), gamma, **options)
+        intervals.append(ZoneInterval(
+            nu_lo=lo, nu_hi=hi, open_lo=open_lo, open_hi=open_hi,
+            width_rpm=float(model.case.rpm(hi - lo)),
+            label=f"torsion, multiplier {centre.multipliers[0].real:+.4g}",
+            growth_per_revolution=float(centre.growth_per_revolution[0])))
+    return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
+                       nu_range=(float(nu_lo), float(nu_hi)),
+                       scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
