@@ -51,6 +51,8 @@ def whirl_of(model: LinearModel, shapes) -> list[str]:
     """forward, backward or planar for each column of ``shapes`` (module docstring): the
     sense of its bearing-end orbit; a planar mode (no spin, decoupled planes, or no motion at
     the bearing end) has no sense beyond round-off."""
+    if getattr(model, "n_base", None) == 0:  # no lateral coordinate: every mode is torsional
+        return ["torsional"] * shapes.shape[1]
     u, v = model.end_map() @ shapes
     sense = np.imag(u * np.conj(v)) / np.maximum(np.abs(u) ** 2 + np.abs(v) ** 2, 1e-300)
     return ["planar" if abs(x) < 1e-9 else "forward" if x > 0 else "backward" for x in sense]

@@ -247,7 +247,7 @@ def test_cli_choices_are_the_registry_and_packages_own():
         seen.add(command)
         # design runs the models of the Floquet chart; every other command is its analysis
         analysis = {"design": "chart"}.get(command, command)
-        assert action.help == " | ".join(models.names(analysis, aliases=True)), command
+        assert action.help == " | ".join(models.names(analysis, aliases=True, machine=None)), command
     assert seen == {"frequencies", "flutter", "simulate", "floquet", "zones", "chart", "continue",
                     "campbell", "design"}
     from comparisons.design import CHANGES

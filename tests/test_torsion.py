@@ -354,3 +354,54 @@ def test_where_the_linear_model_misplaces_a_zone_the_exact_and_multibody_chains_
     mb = period_map(ExudynTorsion(d), 0.1805, g).spectral_radius
     assert ex > 1.0004 and mb > 1.0004
     assert mb == pytest.approx(ex, abs=5e-5)
+
+
+# ---- the command line ------------------------------------------------------------------
+def test_the_driveline_models_run_from_the_command_line():
+    """frequencies, zones and floquet take a driveline with a driveline model; the zone the
+    command prints is the one the Python call finds, and the multibody chain's multipliers
+    come through in the same JSON shape."""
+    import json
+
+    from cli_inprocess import run_cli
+
+    code, out, err = run_cli("frequencies", "--case", "propshaft-z", "--model",
+                             "driveline-torsion", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    d = load_driveline("propshaft-z")
+    m = TorsionLinear(d)
+    assert doc["nu_n"] == pytest.approx(natural_frequencies(m).nu_n.tolist(), rel=1e-12)
+    assert set(doc["whirl"]) == {"torsional"}
+    g = d.gamma_max
+    code, out, err = run_cli("zones", "--case", "propshaft-z", "--model", "driveline-torsion",
+                             "--nu", "1.98:2.05", "--gamma", f"{g!r}", "--json")
+    assert code == 0, err
+    iv = json.loads(out)["intervals"]
+    ref = zones(m, g, 1.98, 2.05, n_scan=2001).intervals
+    assert len(iv) == len(ref) == 1
+    assert iv[0]["nu_lo"] == pytest.approx(ref[0].nu_lo, rel=1e-9)
+    code, out, err = run_cli("floquet", "--case", "propshaft-z", "--model",
+                             "exudyn-driveline-torsion", "--nu", f"{ref[0].centre!r}",
+                             "--gamma", f"{g!r}", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["model"] == "exudyn-driveline-torsion" and len(doc["multipliers"]) == 6
+    assert doc["spectral_radius"] > 1.0005
+    assert doc["provenance"]["case_digest"] == d.digest
+
+
+@pytest.mark.parametrize("argv, says", [
+    (("frequencies", "--case", "propshaft-z"), "the single-joint models do not take one"),
+    (("frequencies", "--case", "lab", "--model", "driveline-torsion"),
+     "'lab' is a single-joint case"),
+    (("frequencies", "--case", "propshaft-z", "--model", "driveline-torsion", "--joint-deg",
+      "1,1"), "--joint-deg changes a single-joint case"),
+    (("floquet", "--case", "propshaft-z", "--model", "driveline-torsion-exact", "--nu", "1",
+      "--gamma", "0", "--method", "hill"), "--method hill applies to"),
+])
+def test_the_command_line_refuses_a_driveline_mixed_with_a_joint_in_one_line(argv, says):
+    from cli_inprocess import run_cli
+
+    code, out, err = run_cli(*argv)
+    assert code == 2 and says in err and err.count("\n") == 1, err

@@ -42,8 +42,10 @@ BUILTIN = {"lab": "lab.toml", "automotive": "automotive.toml"}
 # the built-in driveline files (ujoint.driveline_case reads them)
 BUILTIN_DRIVELINES = {"propshaft-z": "propshaft-z.toml", "propshaft-w": "propshaft-w.toml",
                       "propshaft-phase-error": "propshaft-phase-error.toml"}
-DRIVELINE_NOT_YET = ("a driveline (an array of [[joint]] tables): the single-joint analyses do "
-                     "not take one; `ujoint kinematics` does (docs/drivelines.md)")
+DRIVELINE_NOT_YET = ("a driveline (an array of [[joint]] tables): the single-joint models do "
+                     "not take one; `ujoint kinematics` and the driveline models (--model "
+                     "driveline-torsion, driveline-torsion-exact, exudyn-driveline-torsion) "
+                     "do (docs/drivelines.md)")
 # the names the cases give themselves (every output prints these) are accepted too
 ALIASES = {"laboratory": "lab"}
 

@@ -157,6 +157,14 @@ class DrivelineIdealization:
         return {"driver": "constant-speed" + (", elastic coupling" if d.elastic else ""),
                 "load": lo.kind}
 
+    def describe(self) -> str:
+        d, lo = self.driver, self.load
+        drv = (f"driver on a coupling of {d.stiffness:g} N m/rad (yoke {d.inertia:g} kg m^2)"
+               if d.elastic else "driver at constant speed")
+        load = ("a constant-speed load" if lo.kind == "constant-speed"
+                else f"a load of {lo.inertia:g} kg m^2")
+        return f"{drv}, {load} taking {lo.torque:g} N m"
+
 
 @dataclass(frozen=True)
 class Driveline:
@@ -174,6 +182,15 @@ class Driveline:
 
     def chain(self) -> Chain:
         return Chain(self.joints, source=self.source)
+
+    @property
+    def digest(self) -> str:
+        """Digest of every parameter (not the name or the source): two drivelines with the
+        same digest are the same machine."""
+        import hashlib
+
+        text = repr((self.joints, self.shafts, self.driver, self.load, self.rpm_max))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     # ---- the groups of the reduced models (the single-joint case's, of one shaft) -------
     @property

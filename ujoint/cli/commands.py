@@ -291,17 +291,18 @@ def cmd_floquet(args):
     form = case.torque_form if "torque_form" in spec.reads else None
     valid, valid_line = _validity(args, case, model, (
         max(0, r.settings.get("n_modes", 6) // 2 - 1) if spec.multibody else None))
-    payload = {**d, "model": args.model, "load_type": case.load, "torque_form": form,
+    payload = {**d, "model": args.model, "load_type": getattr(case.load, "kind", case.load),
+               "torque_form": form,
                "idealization": case.idealization.as_dict(), "validity": valid}
     lines = [f"{case.name}, {args.model}, nu = {args.nu:g}, Gamma = {args.gamma:g} "
              f"({case.torque(args.gamma):.4g} N m): spectral radius {r.spectral_radius:.8f} "
              f"(error estimate {r.error_estimate:.1e})",
              f"  idealization: {case.idealization.describe()}", valid_line]
-    if "orbit_deg" in r.settings:  # multipliers about a periodic steady motion
+    if "orbit_deg" in r.settings and spec.machine == models.JOINT:  # about a steady motion
         st = r.settings
         lines.append(f"  steady motion: largest bearing-end angle {st['orbit_deg']:.4g} deg, "
                      f"period residual {st['periodicity']:.1e}, {st['newton_steps']} Newton steps")
-    if spec.multibody:
+    if spec.multibody and "runs" in r.settings:  # the single joint's machine
         st = r.settings
         lines.append(f"  {st['runs']} runs of one period, {st['steps_per_rev']} steps/rev, "
                      f"{st['n_modes']} lateral modes"
@@ -345,7 +346,8 @@ def cmd_zones(args):
 
         _exudyn_only(args)
         z = zones(model, args.gamma, lo, hi, n_scan=args.scan or 2001, method=args.method)
-        z.intervals = name_zones(case, z.intervals)
+        if spec.machine == models.JOINT:  # the paper's numerals, where the case is the paper's
+            z.intervals = name_zones(case, z.intervals)
     payload = {**z.to_dict(), "case": case.name, "model": args.model}
     lines = [f"{case.name}, {args.model}, Gamma = {args.gamma:g} ({case.torque(args.gamma):.4g} N m): "
              f"unstable intervals in nu = {lo:g}..{hi:g} (scan step {z.scan_step:.2e})"] + [

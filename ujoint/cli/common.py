@@ -34,9 +34,10 @@ def _provenance(args) -> dict | None:
                 if not k.startswith("_") and k not in _NOT_SETTINGS and v is not None
                 and v is not False}
     return {"case": case.name, "case_source": case.source, "case_digest": case.digest,
-            "idealization": {k: getattr(case, k) for k in
-                             ("driver", "load_law", "load", "bearing_law", "torsion", "torque_form")
-                             if hasattr(case, k)},
+            "idealization": (case.idealization.as_dict() if hasattr(case, "joints") else
+                             {k: getattr(case, k) for k in
+                              ("driver", "load_law", "load", "bearing_law", "torsion",
+                               "torque_form") if hasattr(case, k)}),
             "command": args.command, "settings": settings, "ujoint": ver}
 
 
@@ -56,7 +57,36 @@ def _emit(args, payload, text_lines):
         print("\n".join(text_lines))
 
 
+# the flags that change a single-joint case (refused with a driveline model)
+_JOINT_ONLY = ("joint_deg", "damping_ratio", "driver", "load_law", "load_type", "bearing_law",
+               "torsion", "torque_form", "material_damping")
+
+
+def _driveline_model(args) -> bool:
+    name = getattr(args, "model", None)
+    try:
+        return name is not None and models.get(name).machine == models.DRIVELINE
+    except InputError:
+        return False  # an unknown model is refused by _model, naming the choices
+
+
 def _case(args):
+    if _driveline_model(args):
+        from ..driveline_case import load_driveline
+
+        for dest in _JOINT_ONLY:
+            if getattr(args, dest, None) is not None:
+                raise InputError(f"--{dest.replace('_', '-')} changes a single-joint case; "
+                                 f"--model {args.model} takes a driveline file, whose fields "
+                                 "say it")
+        from ..cases import ALIASES, builtin_names
+
+        if args.case in builtin_names() or args.case in ALIASES:
+            raise InputError(f"--model {args.model} takes a driveline (a file with [[joint]] "
+                             f"tables, or a built-in one); '{args.case}' is a single-joint case")
+        case = load_driveline(args.case)
+        args._case_used = case
+        return case
     case = load_case(args.case)
     if getattr(args, "joint_deg", None) is not None:
         a, d = args.joint_deg
@@ -147,10 +177,15 @@ def model_flags() -> set:
 def _model(args, case, analysis):
     """The model of ``--model`` for ``analysis`` (the command), built through its registry
     row; a flag the row does not take is refused with the models that do."""
-    allowed = models.names(analysis, aliases=True)
+    allowed = models.names(analysis, aliases=True, machine=None)
     if args.model not in allowed:
         raise InputError(f"--model must be one of {', '.join(allowed)}, got {args.model!r}")
     spec = models.get(args.model)
+    if hasattr(case, "joints") != (spec.machine == models.DRIVELINE):
+        raise InputError(f"--model {spec.name} takes a "
+                         f"{'driveline' if spec.machine == models.DRIVELINE else 'single-joint'}"
+                         f" case; {case.name} is "
+                         f"{'a driveline' if hasattr(case, 'joints') else 'a single-joint case'}")
     for flag in sorted(model_flags()):
         if getattr(args, flag, None) is None or _takes(spec, flag, analysis):
             continue

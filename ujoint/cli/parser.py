@@ -59,7 +59,7 @@ def build_parser():
 
     def common(sp, analysis=None, default_model=None):
         # the models of the command's analysis, from the registry (aliases too)
-        model_choices = models.names(analysis, aliases=True) if analysis else None
+        model_choices = models.names(analysis, aliases=True, machine=None) if analysis else None
         sp.add_argument("--case", default="lab", help="built-in name (lab, automotive) or TOML path")
         sp.add_argument("--json", action="store_true", help="print one JSON document")
         if model_choices:
