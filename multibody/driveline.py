@@ -2,7 +2,7 @@
 made of joints, torsional spring-dampers, with Floquet multipliers from perturbed runs.
 
 Independent of the reduced models: nothing here uses their equations, only the driveline
-file and the machine it declares (:func:`ujoint.driveline_case.lumped_torsion`: which
+file and the machine it declares (:func:`ujoint.driveline_torsion.lumped_torsion`: which
 inertias sit where, which springs join them), and the chain's geometry at tau = 0 (frames
 and cross arms, :class:`ujoint.driveline.Chain`).
 
@@ -72,7 +72,8 @@ class ExudynTorsion:
 
     def __init__(self, case, segments: int = 1, tiny: float = DEFAULT_TINY,
                  steps_per_rev: int = DEFAULT_STEPS_PER_REV):
-        from ujoint.driveline_case import Driveline, lumped_torsion
+        from ujoint.driveline_case import Driveline
+        from ujoint.driveline_torsion import lumped_torsion
 
         if not isinstance(case, Driveline):
             raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "

@@ -72,7 +72,8 @@ class TorsionLinear(LinearModel):
     n_base = 0  # no lateral coordinates: every mode is torsional
 
     def __init__(self, case, segments: int = 1):
-        from ujoint.driveline_case import Driveline, lumped_torsion
+        from ujoint.driveline_case import Driveline
+        from ujoint.driveline_torsion import lumped_torsion
 
         if not isinstance(case, Driveline):
             raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "

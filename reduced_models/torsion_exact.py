@@ -1,5 +1,5 @@
 """Torsion of a driveline with the joints' exact functions: the lumped chain of
-:func:`ujoint.driveline_case.lumped_torsion` (the machine of :mod:`.torsion` and of
+:func:`ujoint.driveline_torsion.lumped_torsion` (the machine of :mod:`.torsion` and of
 :mod:`multibody.driveline`), non-linear, and its multipliers about its periodic steady motion.
 
 Why beside the linear model: :mod:`.torsion` is first order in each joint's harmonic R. A
@@ -54,7 +54,8 @@ class TorsionExact:
     def __init__(self, case, segments: int = 1):
         from scipy.optimize import brentq
 
-        from ujoint.driveline_case import Driveline, lumped_torsion
+        from ujoint.driveline_case import Driveline
+        from ujoint.driveline_torsion import lumped_torsion
 
         if not isinstance(case, Driveline):
             raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "

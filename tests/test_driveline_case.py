@@ -140,7 +140,7 @@ def test_a_case_loader_refuses_a_driveline_in_one_line(tmp_path):
 
     p = tmp_path / "prop.toml"
     p.write_text(GOOD)
-    with pytest.raises(CaseError, match="a driveline .* `ujoint kinematics` does"):
+    with pytest.raises(CaseError, match="a driveline .* `ujoint kinematics` and the driveline models"):
         load_case(p)
     with pytest.raises(CaseError, match="case 'propshaft-z': a driveline"):
         load_case("propshaft-z")

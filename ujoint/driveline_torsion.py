@@ -1,0 +1,82 @@
+"""The torsional machine of a driveline: lumped inertias and shaft springs, the one
+definition that every torsional model builds (:mod:`reduced_models.torsion`,
+:mod:`reduced_models.torsion_exact`, :mod:`multibody.driveline`); they differ in how they move
+it, not in what it is."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class LumpedTorsion:
+    """The driveline's torsion as lumped inertias and springs: the machine that every
+    torsional model of the driveline builds (the models differ in how they move it, not in
+    what it is).
+
+    ``nodes``: (name, inertia kg m^2, shaft index: 0 the driver, j the shaft after joint
+    j, axial station m along that shaft); ``springs``: (p, q, stiffness N m / rad, joint,
+    compliance from the source to p): p and q node indices or None for a prescribed end
+    (the source at p, a constant-speed load at q); ``joint`` j > 0 when the spring starts
+    at joint j's massless output yoke (its p is then joint j's input node), else None.
+    ``load_node``: the node the load's inertia, damping and torque act on (None: the load
+    turns at the driving speed)."""
+
+    nodes: tuple
+    springs: tuple
+    load_node: int | None
+
+    @property
+    def inertia(self) -> np.ndarray:
+        return np.array([n[1] for n in self.nodes])
+
+    @property
+    def shaft_of(self) -> np.ndarray:
+        return np.array([n[2] for n in self.nodes], dtype=int)
+
+
+def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
+    """The lumped chain of the driveline ``d`` (:class:`ujoint.driveline_case.Driveline`)
+    with ``segments`` elements per shaft. Each element's polar
+    inertia goes half to each of its nodes, except that a joint's output yoke is massless
+    and its share goes to the next node (so a joint relates two coordinates by its exact
+    function and the mass matrix is constant); with one element a shaft's inertia sits at
+    its far end. The far node of the last shaft carries the load's inertia."""
+    if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) \
+            or not 1 <= segments <= 200:
+        raise InputError(f"segments must be an integer in 1..200, got {segments!r}")
+    m = int(segments)
+    nodes, springs = [], []
+    prev, compliance = None, 0.0
+    if d.driver.elastic:
+        nodes.append(("driver", d.driver.inertia, 0, 0.0))
+        prev = 0
+        springs.append((None, prev, d.driver.stiffness, None, 0.0))
+        compliance = 1.0 / d.driver.stiffness
+    fixed = d.load.kind == "constant-speed"
+    last = len(d.shafts)
+    for i, s in enumerate(d.shafts, start=1):
+        k, Ip = m * s.torsional_spring, s.polar_inertia
+        share = [Ip / m] * m
+        share[-1] = Ip / (2 * m)
+        share[0] += Ip / (2 * m)  # the massless output yoke's half
+        if m == 1:
+            share[0] = Ip
+        p = prev
+        for e in range(m):
+            far_load = i == last and e == m - 1
+            q = None
+            if not (far_load and fixed):
+                nodes.append((f"{s.name}.{e + 1}",
+                              share[e] + (d.load.inertia if far_load else 0.0), i,
+                              s.length * (e + 1) / m))
+                q = len(nodes) - 1
+            springs.append((p, q, k, i if e == 0 else None, compliance))
+            compliance += 1.0 / k
+            p = q
+        prev = p
+    return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1)
