@@ -175,3 +175,53 @@ class TorsionLinear(LinearModel):
                 "segments": self.segments,
                 "harmonics": [[float(abs(r)), float(np.degrees(np.angle(r)))]
                               for r in self.harmonics]}
+
+
+# a mode's zone counts as placed by the linear model when the stiffness it drops shifts the
+# mode by at most this share of the zone's width
+PLACEMENT_SHARE = 0.1
+
+
+def mode_validity(model: TorsionLinear, gamma: float = 0.0) -> list[dict]:
+    """Per at-rest mode r (shapes phi_r): the width of its principal zone to first order,
+    relative in nu, ``w_r = |phi^T (Kc - i Ks) phi| / (2 phi^T K0 phi)`` (Mathieu's q), and
+    the relative shift in nu of the mode by what the linear model drops,
+    ``s_r = sum_j k_j |R_j|^2 phi_p^2 / 2 / (2 phi^T K0 phi)`` (the mean of ``g'^2 - 1`` at
+    each joint's input node p: the O(k R^2) term, largest where a mode lives in a soft
+    element between stiff shafts, where the linear model's own second-order effects move the
+    zone by about as much and the exact chain's cancel). ``placed``: s_r <= PLACEMENT_SHARE
+    w_r. Measured on the rig at 10 deg: s = 5.1e-3 for the coupling mode, whose linear zone
+    sits 5.2e-3 below its nu_n while the exact and Exudyn chains' contain nu_n."""
+    from .frequencies import modes_at_rest
+
+    pc = model.coefficients(1.0, gamma)
+    nu_n, V = modes_at_rest(model)
+    unit = model.case.J * model.case.omega0 ** 2
+    out = []
+    for r in range(V.shape[1]):
+        phi = V[:, r]
+        k0 = float(phi @ pc.K0 @ phi)
+        w = abs(complex(phi @ pc.Kc @ phi, -(phi @ pc.Ks @ phi))) / (2.0 * k0)
+        dropped = sum(k / unit * abs(model.harmonics[j - 1]) ** 2 / 2.0 * phi[p] ** 2
+                      for p, q, k, j, _ in model._springs if j is not None and p is not None)
+        s = dropped / (2.0 * k0)
+        out.append({"mode": r, "nu_n": float(nu_n[r]), "width": float(w),
+                    "dropped_shift": float(s), "placed": bool(s <= PLACEMENT_SHARE * w)})
+    return out
+
+
+def validity(model: TorsionLinear, pairs=None) -> tuple[dict, str]:
+    """(dict, line) for the registry: which modes' principal zones the linear model places
+    (:func:`mode_validity`); the others need ``driveline-torsion-exact`` or the multibody
+    chain."""
+    rows = mode_validity(model)
+    bad = [r for r in rows if not r["placed"]]
+    d = {"model": model.name, "valid": not bad, "modes": rows, "share": PLACEMENT_SHARE}
+    if not bad:
+        return d, (f"valid: every mode's zone is placed (the dropped O(k R^2) shifts each by "
+                   f"at most {PLACEMENT_SHARE:g} of its zone's width)")
+    names = ", ".join(f"nu_n = {r['nu_n']:.4g} (shift {r['dropped_shift']:.1e} against "
+                      f"width {r['width']:.1e})" for r in bad)
+    return d, (f"the zones of the modes at {names} are not placed by the linear model (its "
+               "dropped O(k R^2) exceeds a tenth of their width): use driveline-torsion-exact "
+               "or exudyn-driveline-torsion there")

@@ -405,3 +405,24 @@ def test_the_command_line_refuses_a_driveline_mixed_with_a_joint_in_one_line(arg
 
     code, out, err = run_cli(*argv)
     assert code == 2 and says in err and err.count("\n") == 1, err
+
+
+def test_the_linear_models_validity_says_which_zones_it_places():
+    """The dropped O(k R^2) estimate against the linear model's own displacement of the
+    coupling mode's zone (its second-order effects, which the exact chain's dropped terms
+    cancel: the exact chain's zone contains nu_n, the test above): within 20 % on the rig at
+    10 deg, that mode flagged and the stiff modes placed; the Mathieu node placed."""
+    from reduced_models.torsion import mode_validity, validity
+
+    d = _rig(10.0)
+    m = TorsionLinear(d)
+    rows = mode_validity(m, d.gamma_max)
+    assert [r["placed"] for r in rows] == [False, True, True]
+    nu1 = rows[0]["nu_n"]
+    z = zones(m, d.gamma_max, 0.99 * nu1, 1.01 * nu1, n_scan=4001).intervals
+    assert len(z) == 1
+    moved = 1.0 - z[0].centre / nu1
+    assert rows[0]["dropped_shift"] == pytest.approx(moved, rel=0.2)
+    d_, line = validity(m)
+    assert not d_["valid"] and "driveline-torsion-exact" in line
+    assert validity(TorsionLinear(two_joints(3.0, 10.0)))[0]["valid"]

@@ -301,7 +301,7 @@ register(ModelSpec(
     TORSION, REDUCED, "reduced_models.torsion:TorsionLinear",
     "driveline torsion, linear: lumped inertias and shaft springs through the Hooke joints",
     {k: _LINEAR[k] for k in ("frequencies", "floquet", "zones", "chart")}, methods=_ENGINES,
-    machine=DRIVELINE))
+    validity="reduced_models.torsion:validity", machine=DRIVELINE))
 register(ModelSpec(
     TORSION_EXACT, REDUCED, "reduced_models.torsion_exact:TorsionExact",
     "driveline torsion, non-linear: the lumped chain with exact joints, about its steady motion",
