@@ -116,7 +116,11 @@ class ExudynTorsion:
         F, kin, origins = self._geometry()
         speed = kin.speed[:, 0] * Omega
         n = self.n_dof
-        off = np.zeros(2 * n) if start is None else np.asarray(start, float)
+        off = np.zeros(2 * n) if start is None else np.array(start, float)
+        # every node starts at its static twist under the mean torque (so that the torque,
+        # applied from t = 0, starts no free oscillation), plus the perturbation
+        twist, load_lag = ch.static_twist(T0)
+        off[:n] += twist
         small = self.tiny * float(ch.inertia.min())
 
         SC = exu.SystemContainer()
@@ -162,7 +166,6 @@ class ExudynTorsion:
         def item(idx):
             return source if idx is None else bodies[idx]
 
-        total = sum(1.0 / k for _, _, k, _, _ in ch.springs)
         load_ref = None
         for p, q, k, j, comp in ch.springs:
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
@@ -190,8 +193,8 @@ class ExudynTorsion:
             if q is None:  # the constant-speed load: a prescribed body at the end
                 R = F[len(d.shafts)]
                 pos = origins[-1] + 0.05 * R[:, 2]
-                right, cc, lag = prescribed(R, pos, Omega, -T0 * total)
-                constraints.append((cc, -T0 * total))
+                right, cc, lag = prescribed(R, pos, Omega, load_lag)
+                constraints.append((cc, load_lag))
             else:
                 right = bodies[q]
             axis = F[s][:, 2]
@@ -207,7 +210,7 @@ class ExudynTorsion:
             constraints.append((cc, 0.0))
             mbs.CreateTorsionalSpringDamper(itemNumbers=[bodies[ln], load_ref], position=list(pos),
                                             axis=list(R[:, 2]), stiffness=0.0,
-                                            damping=d.load.damping, torque=T0)
+                                            damping=d.load.damping, torque=-T0)
 
         def pre(mbs_, t):
             for c, lag in constraints:

@@ -121,18 +121,6 @@ class TorsionExact:
         dw = -np.sin(ph) @ (c * k) + np.cos(ph) @ (sn * k)
         return ang, w, dw
 
-    def _offsets(self, T0):
-        """Static twist of every node and of the constant-speed load (rad)."""
-        ch = self.lumped
-        o = np.zeros(self.n_dof)
-        o_load = 0.0
-        for p, q, k, j, comp in ch.springs:
-            if q is None:
-                o_load = -T0 * (comp + 1.0 / k)
-            else:
-                o[q] = -T0 * (comp + 1.0 / k)
-        return o, o_load
-
     def rhs(self, nu, gamma):
         """f(tau, x) with x' = f(tau, x), x = (y, y') the nodes' deviations (rad, per tau);
         x may hold columns (2n, m)."""
@@ -140,7 +128,7 @@ class TorsionExact:
         n = self.n_dof
         Om = float(nu) * d.omega0
         T0 = d.torque(gamma)
-        o, o_load = self._offsets(T0)
+        o, o_load = ch.static_twist(T0)
         J = ch.inertia * Om * Om
         shafts = ch.shaft_of
         load_mean = self._load_mean  # the load turns at exactly the driving speed

@@ -274,7 +274,7 @@ def test_the_multibody_chains_zone_edges_match_the_reduced_models():
 def test_the_multibody_chains_growth_matches_the_reduced_models_mode_by_mode():
     """A rig (motor on a coupling, a Z propeller shaft at 10 deg, a dynamometer's inertia
     and 100 N m): inside the principal zone of the second mode every multiplier's modulus
-    of the Exudyn chain matches the reduced model's to 1e-4 (measured: 1.017737 against
+    of the Exudyn chain matches the reduced model's to 1e-4 (measured: 1.017728 against
     1.017793; an exact non-linear chain integrated on its own gives 1.017709)."""
     from multibody.driveline import ExudynTorsion, period_map
 
@@ -339,7 +339,7 @@ def test_where_the_linear_model_misplaces_a_zone_the_exact_and_multibody_chains_
     the linear model's dropped O(k_shaft R^2) shifts that mode by more: the linear model puts
     the zone 0.5 % low (at nu = 0.17957) and is stable at 0.1805, where the exact chain
     (shooting about its steady motion) and the Exudyn chain are both unstable and agree on
-    the spectral radius to 5e-5 (measured 1.000549 and 1.000526). The second mode's zone
+    the spectral radius to 5e-5 (measured 1.000549 and 1.000528). The second mode's zone
     agrees in all three (the test above)."""
     from multibody.driveline import ExudynTorsion, period_map
     from reduced_models.stability import floquet
@@ -426,3 +426,18 @@ def test_the_linear_models_validity_says_which_zones_it_places():
     d_, line = validity(m)
     assert not d_["valid"] and "driveline-torsion-exact" in line
     assert validity(TorsionLinear(two_joints(3.0, 10.0)))[0]["valid"]
+
+
+def test_the_multibody_chain_carries_the_mean_torque_with_its_static_twist():
+    """The Exudyn chain's nodes lag the source, on average over two turns, by the torque
+    times the compliance from the source (a closed form of the springs in series), to 1 %:
+    the load's torque acts against the rotation and with the size the file says."""
+    from multibody.driveline import ExudynTorsion
+
+    d = _rig(3.0)
+    T0 = d.torque(d.gamma_max)
+    t, a, _ = ExudynTorsion(d).run(1.0, d.gamma_max, 4.0)
+    lag = (a - d.omega0 * t[None, :])[:, len(t) // 2:].mean(axis=1)
+    kd, kt, kp = d.driver.stiffness, d.shafts[0].torsional_spring, d.shafts[1].torsional_spring
+    expected = -T0 * np.cumsum([1 / kd, 1 / kt, 1 / kp])
+    assert lag == pytest.approx(expected, rel=1e-2)

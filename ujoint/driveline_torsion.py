@@ -38,6 +38,17 @@ class LumpedTorsion:
     def shaft_of(self) -> np.ndarray:
         return np.array([n[2] for n in self.nodes], dtype=int)
 
+    def static_twist(self, torque: float) -> tuple[np.ndarray, float]:
+        """(each node's angle behind the source, the constant-speed load's) when the chain
+        carries the mean ``torque`` (N m): ``-torque x`` the compliance from the source."""
+        o, o_load = np.zeros(len(self.nodes)), 0.0
+        for _, q, k, _, comp in self.springs:
+            if q is None:
+                o_load = -torque * (comp + 1.0 / k)
+            else:
+                o[q] = -torque * (comp + 1.0 / k)
+        return o, o_load
+
 
 def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
     """The lumped chain of the driveline ``d`` (:class:`ujoint.driveline_case.Driveline`)
