@@ -65,6 +65,130 @@ def _frame(z):
     return np.column_stack([x, np.cross(z, x), z])
 
 
+class _Builder:
+    """The bodies and joints both Exudyn chains are made of (module docstring)."""
+
+    def __init__(self, mbs, prescribed_inertia: float):
+        import exudyn as exu
+        import exudyn.utilities as eu
+
+        self.mbs, self.exu, self.eu = mbs, exu, eu
+        self.ground = mbs.CreateGround(referencePosition=[0.0, 0.0, 0.0])
+        self.prescribed_inertia = prescribed_inertia
+
+    def body(self, R, pos, J, w, angle=0.0, omega_off=0.0):
+        """A rigid body with frame R at pos, isotropic inertia J, turning at w about R's
+        z (a scalar) or at the vector w; its Rxyz spin coordinate offset by ``angle``."""
+        mbs, k = self.mbs, R[:, 2]
+        b = mbs.CreateRigidBody(
+            referencePosition=list(pos), referenceRotationMatrix=R,
+            initialAngularVelocity=list((w + omega_off) * k) if np.ndim(w) == 0 else list(w),
+            inertia=self.eu.RigidBodyInertia(mass=1.0, inertiaTensor=np.diag([J, J, J])),
+            nodeType=self.exu.NodeType.RotationRxyz)
+        if angle:  # the Rxyz spin coordinate turns the body about its own z, the axis
+            # (not initialRotationMatrix: given equal to the reference it left a rotation
+            # constraint degenerate, one redundant constraint and one spurious freedom)
+            nd = mbs.GetObject(b)["nodeNumber"]
+            mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 5 + [float(angle)])
+        return b
+
+    def on_axis(self, b, pos, k):
+        self.mbs.CreateRevoluteJoint(itemNumbers=[self.ground, b], position=list(pos),
+                                     axis=list(k))
+
+    def prescribed(self, R, pos, rate, lag):
+        """A body on a revolute joint about R's z whose spin coordinate is set to
+        ``Omega t + lag`` by the pre-step function: (body, constraint, lag)."""
+        eu, mbs = self.eu, self.mbs
+        b = self.body(R, pos, self.prescribed_inertia, rate)
+        self.on_axis(b, pos, R[:, 2])
+        nd = mbs.GetObject(b)["nodeNumber"]
+        ng = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+        mg = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=ng, coordinate=0))
+        ms = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=nd, coordinate=5))
+        cc = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[mg, ms], offset=lag))
+        return b, cc, lag
+
+    def joint(self, incoming, j, kin, F, origins, speed, cross_inertia, yoke_inertia):
+        """Joint j's cross on a revolute joint about its arm a_j to ``incoming``, joined
+        across its arm b_j to the output yoke (a body on its own revolute joint, so the two
+        rotations only); returns the yoke."""
+        mbs = self.mbs
+        a, bb = (x[:, 0] for x in kin.arms[j - 1])
+        pj = origins[j - 1]
+        w_in, w_out = speed[j - 1] * F[j - 1][:, 2], speed[j] * F[j][:, 2]
+        # the cross turns with the input about a and with the output about b
+        coef = np.linalg.lstsq(np.column_stack([a, -bb]), w_out - w_in, rcond=None)[0]
+        cross = self.body(np.column_stack([a, bb, np.cross(a, bb)]), pj, cross_inertia,
+                          w_in + coef[0] * a)
+        mbs.CreateGenericJoint(itemNumbers=[incoming, cross], position=list(pj),
+                               rotationMatrixAxes=_frame(a), constrainedAxes=[1, 1, 1, 1, 1, 0])
+        yoke = self.body(F[j], pj, yoke_inertia, speed[j])
+        self.on_axis(yoke, pj, F[j][:, 2])
+        mbs.CreateGenericJoint(itemNumbers=[cross, yoke], position=list(pj),
+                               rotationMatrixAxes=_frame(bb), constrainedAxes=[0, 0, 0, 1, 1, 0])
+        return yoke
+
+
+def _settings(exu, t_end, steps, rtol=1e-10, atol=1e-12):
+    s = exu.SimulationSettings()
+    ti = s.timeIntegration
+    ti.endTime, ti.numberOfSteps, ti.verboseMode = t_end, steps, 0
+    ti.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
+    ti.newton.relativeTolerance, ti.newton.absoluteTolerance = rtol, atol
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = t_end / steps * (1 - 1e-9)
+    return s
+
+
+def _solve(exu, mbs, s, where):
+    try:
+        ok = exu.SolveDynamic(mbs, s, showHints=HINTS, showCausingItems=HINTS)
+    except Exception as exc:  # Exudyn raises its own SolverError
+        raise SolverError(f"{where}: the Exudyn run failed ({exc})") from None
+    if not ok:
+        raise SolverError(f"{where}: the Exudyn run failed")
+
+
+def kinematic_speeds(driveline, revolutions: float = 1.0, steps_per_rev: int = 720):
+    """(tau, speed ratios (n + 1, T)) of every shaft of the rigid chain in Exudyn: the
+    source prescribed, each shaft one body on a revolute joint about its axis, the crosses
+    as in :class:`ExudynTorsion`, no springs: kinematically driven, so the speeds are the
+    Hooke joints' up to the integrator's step error (against
+    :meth:`ujoint.driveline.Chain.kinematics` in the tests)."""
+    import exudyn as exu
+
+    ch = driveline.chain()
+    F = ch.frames()
+    kin = ch.kinematics(np.array([0.0]))
+    origins = [np.zeros(3)]
+    for j, s in enumerate(driveline.shafts, start=1):
+        origins.append(origins[-1] + F[j][:, 2] * s.length)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    B = _Builder(mbs, 1.0)
+    Omega = 1.0
+    speed = kin.speed[:, 0]
+    source, cc, _ = B.prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
+    shafts, prev = [source], source
+    for j in range(1, len(driveline.joints) + 1):
+        prev = B.joint(prev, j, kin, F, origins, speed, 1e-2, 1.0)
+        shafts.append(prev)
+    mbs.SetPreStepUserFunction(lambda m, t: m.SetObjectParameter(cc, "offset", Omega * t)
+                               or True)
+    ovt = exu.OutputVariableType
+    sensors = [mbs.AddSensor(B.eu.SensorNode(nodeNumber=mbs.GetObject(b)["nodeNumber"],
+                                             storeInternal=True,
+                                             outputVariableType=ovt.Coordinates_t))
+               for b in shafts]
+    mbs.Assemble()
+    t_end = revolutions * 2.0 * math.pi / Omega
+    steps = int(round(revolutions * steps_per_rev))
+    _solve(exu, mbs, _settings(exu, t_end, steps), "kinematic_speeds")
+    data = [mbs.GetSensorStoredData(s) for s in sensors]
+    return data[0][:, 0] * Omega, np.array([d[:, 6] for d in data]) / Omega
+
+
 class ExudynTorsion:
     """The torsion of a driveline in Exudyn (module docstring)."""
 
@@ -125,32 +249,8 @@ class ExudynTorsion:
 
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
-        ground = mbs.CreateGround(referencePosition=[0.0, 0.0, 0.0])
-
-        def body(R, pos, J, w, angle=0.0, omega_off=0.0):
-            k = R[:, 2]
-            b = mbs.CreateRigidBody(
-                referencePosition=list(pos), referenceRotationMatrix=R,
-                initialAngularVelocity=list((w + omega_off) * k) if np.ndim(w) == 0 else list(w),
-                inertia=eu.RigidBodyInertia(mass=1.0, inertiaTensor=np.diag([J, J, J])),
-                nodeType=exu.NodeType.RotationRxyz)
-            if angle:  # the Rxyz spin coordinate turns the body about its own z, the axis
-                nd = mbs.GetObject(b)["nodeNumber"]
-                mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 5 + [float(angle)])
-            return b
-
-        def on_axis(b, pos, k):
-            mbs.CreateRevoluteJoint(itemNumbers=[ground, b], position=list(pos), axis=list(k))
-
-        def prescribed(R, pos, rate, lag):
-            b = body(R, pos, ch.inertia.max(), rate)
-            on_axis(b, pos, R[:, 2])
-            nd = mbs.GetObject(b)["nodeNumber"]
-            ng = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-            mg = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=ng, coordinate=0))
-            ms = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=nd, coordinate=5))
-            cc = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[mg, ms], offset=lag))
-            return b, cc, lag
+        B = _Builder(mbs, float(ch.inertia.max()))
+        body, on_axis, prescribed = B.body, B.on_axis, B.prescribed
 
         constraints = []
         source, cc, _ = prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
@@ -171,23 +271,7 @@ class ExudynTorsion:
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
             if j is not None:
-                a, bb = (x[:, 0] for x in kin.arms[j - 1])
-                pj = origins[j - 1]
-                Fc = np.column_stack([a, bb, np.cross(a, bb)])
-                w_in = speed[j - 1] * F[j - 1][:, 2]
-                w_out = speed[j] * F[j][:, 2]
-                # the cross turns with the input about a and with the output about b
-                coef = np.linalg.lstsq(np.column_stack([a, -bb]), w_out - w_in, rcond=None)[0]
-                cross = body(Fc, pj, small, w_in + coef[0] * a)
-                mbs.CreateGenericJoint(itemNumbers=[item(p), cross], position=list(pj),
-                                       rotationMatrixAxes=_frame(a),
-                                       constrainedAxes=[1, 1, 1, 1, 1, 0])
-                yoke = body(F[j], pj, small, speed[j])
-                on_axis(yoke, pj, F[j][:, 2])
-                Rb = _frame(bb)
-                mbs.CreateGenericJoint(itemNumbers=[cross, yoke], position=list(pj),
-                                       rotationMatrixAxes=Rb, constrainedAxes=[0, 0, 0, 1, 1, 0])
-                left = yoke
+                left = B.joint(item(p), j, kin, F, origins, speed, small, small)
             else:
                 left = item(p)
             if q is None:  # the constant-speed load: a prescribed body at the end
@@ -235,22 +319,7 @@ class ExudynTorsion:
         SC, mbs, sensors, Omega, F = self.build(nu, gamma, start)
         t_end = revolutions * 2.0 * math.pi / Omega
         steps = int(round(revolutions * self.steps_per_rev))
-        s = exu.SimulationSettings()
-        ti = s.timeIntegration
-        ti.endTime = t_end
-        ti.numberOfSteps = steps
-        ti.verboseMode = 0
-        ti.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
-        ti.newton.relativeTolerance = 1e-10
-        ti.newton.absoluteTolerance = 1e-12
-        s.solution.file.write = False
-        s.solution.sensors.writePeriod = t_end / steps * (1 - 1e-9)
-        try:
-            ok = exu.SolveDynamic(mbs, s, showHints=HINTS, showCausingItems=HINTS)
-        except Exception as exc:  # Exudyn raises its own SolverError
-            raise SolverError(f"{self.name}: the Exudyn run at nu = {nu:g} failed ({exc})") from None
-        if not ok:
-            raise SolverError(f"{self.name}: the Exudyn run at nu = {nu:g} failed")
+        _solve(exu, mbs, _settings(exu, t_end, steps), f"{self.name} at nu = {nu:g}")
         t, ang, spd = None, [], []
         for sq, sv in sensors:
             q, v = mbs.GetSensorStoredData(sq), mbs.GetSensorStoredData(sv)

@@ -441,3 +441,28 @@ def test_the_multibody_chain_carries_the_mean_torque_with_its_static_twist():
     kd, kt, kp = d.driver.stiffness, d.shafts[0].torsional_spring, d.shafts[1].torsional_spring
     expected = -T0 * np.cumsum([1 / kd, 1 / kt, 1 / kp])
     assert lag == pytest.approx(expected, rel=1e-2)
+
+
+@pytest.mark.parametrize("name", ["propshaft-z", "propshaft-w", "propshaft-phase-error"])
+def test_the_multibody_chain_turns_as_the_exact_kinematics_say(name):
+    """The rigid chain in Exudyn (crosses of joints, no springs; kinematically driven):
+    every shaft's speed against ujoint.driveline.Chain's exact one, to the integrator's step
+    error (second order: a quarter when the steps double; 7e-8 at 720 a turn); a Z or a W's
+    output constant to 1e-10 (measured 2e-12 to 4e-12); the phase error's output
+    fluctuation that of the exact speeds at the same instants, within twice the step error
+    (measured 3e-9 of 9.53e-4)."""
+    from multibody.driveline import kinematic_speeds
+
+    d = load_driveline(name)
+    errs = []
+    for steps in (720, 1440):
+        tau, w = kinematic_speeds(d, 1.0, steps)
+        exact = d.chain().kinematics(tau).speed
+        errs.append(np.max(np.abs(w - exact)))
+    assert errs[0] < 1e-7 and 3.0 < errs[0] / errs[1] < 5.0
+    out = np.ptp(w[-1])
+    if name == "propshaft-phase-error":
+        assert out == pytest.approx(np.ptp(exact[-1]), abs=2.0 * errs[1])
+        assert out > 9e-4
+    else:
+        assert out < 1e-10
