@@ -365,14 +365,17 @@ def test_the_driveline_models_run_from_the_command_line():
 
     from cli_inprocess import run_cli
 
-    code, out, err = run_cli("frequencies", "--case", "propshaft-z", "--model",
-                             "driveline-torsion", "--json")
-    assert code == 0, err
-    doc = json.loads(out)
     d = load_driveline("propshaft-z")
+    for seg in (None, 4):
+        extra = () if seg is None else ("--segments", str(seg))
+        code, out, err = run_cli("frequencies", "--case", "propshaft-z", "--model",
+                                 "driveline-torsion", *extra, "--json")
+        assert code == 0, err
+        doc = json.loads(out)
+        ref = natural_frequencies(TorsionLinear(d, segments=seg or 1)).nu_n
+        assert doc["nu_n"] == pytest.approx(ref.tolist(), rel=1e-12)
+        assert set(doc["whirl"]) == {"torsional"}
     m = TorsionLinear(d)
-    assert doc["nu_n"] == pytest.approx(natural_frequencies(m).nu_n.tolist(), rel=1e-12)
-    assert set(doc["whirl"]) == {"torsional"}
     g = d.gamma_max
     code, out, err = run_cli("zones", "--case", "propshaft-z", "--model", "driveline-torsion",
                              "--nu", "1.98:2.05", "--gamma", f"{g!r}", "--json")
@@ -399,6 +402,8 @@ def test_the_driveline_models_run_from_the_command_line():
       "1,1"), "--joint-deg changes a single-joint case"),
     (("floquet", "--case", "propshaft-z", "--model", "driveline-torsion-exact", "--nu", "1",
       "--gamma", "0", "--method", "hill"), "--method hill applies to"),
+    (("frequencies", "--case", "lab", "--model", "rigid", "--segments", "4"),
+     "--segments applies to driveline-torsion only"),
 ])
 def test_the_command_line_refuses_a_driveline_mixed_with_a_joint_in_one_line(argv, says):
     from cli_inprocess import run_cli

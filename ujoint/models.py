@@ -301,15 +301,16 @@ register(ModelSpec(
     TORSION, REDUCED, "reduced_models.torsion:TorsionLinear",
     "driveline torsion, linear: lumped inertias and shaft springs through the Hooke joints",
     {k: _LINEAR[k] for k in ("frequencies", "floquet", "zones", "chart")}, methods=_ENGINES,
-    validity="reduced_models.torsion:validity", machine=DRIVELINE))
+    flags={"segments": "segments"}, validity="reduced_models.torsion:validity",
+    machine=DRIVELINE))
 register(ModelSpec(
     TORSION_EXACT, REDUCED, "reduced_models.torsion_exact:TorsionExact",
     "driveline torsion, non-linear: the lumped chain with exact joints, about its steady motion",
     {"floquet": "reduced_models.torsion_exact:multipliers",
      "zones": "reduced_models.torsion_exact:zones"}, multipliers_from=_SHOOTING,
-    machine=DRIVELINE))
+    flags={"segments": "segments"}, machine=DRIVELINE))
 register(ModelSpec(
     EXUDYN_TORSION, MULTIBODY, "multibody.driveline:ExudynTorsion",
     "Exudyn: a driveline's torsion, bodies on revolute joints and cardan crosses",
     {"floquet": "multibody.driveline:period_map", "zones": "multibody.driveline:zones"},
-    multipliers_from=_PERTURBED, machine=DRIVELINE))
+    flags={"segments": "segments"}, multipliers_from=_PERTURBED, machine=DRIVELINE))

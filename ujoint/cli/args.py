@@ -92,6 +92,7 @@ def _integer(name, lo, hi, step=1, why=""):
 
 
 _terms = _integer("terms", 1, 40)
+_segments = _integer("segments", 1, 200)
 _workers = _integer("workers", 1, 1024)
 _scan = _integer("scan", 3, 1_000_000)
 _elements = _integer("elements", 2, 512, 2, " (a node at mid-span)")

@@ -23,6 +23,7 @@ from .args import (
     _Parser,
     _positive,
     _scan,
+    _segments,
     _steps,
     _terms,
     _workers,
@@ -73,6 +74,9 @@ def build_parser():
                                      "doubled) or 'all' (every nodal dof);"
                                      " exudyn-beam (floquet, zones): lateral modes of the "
                                      "period map (default 6)")
+            if takes(model_choices, "segments"):
+                sp.add_argument("--segments", type=_segments, default=None,
+                                help="driveline models: elements per shaft (default 1)")
             if takes(model_choices, "elements"):
                 sp.add_argument("--elements", type=_elements, default=None,
                                 help="beam elements of exudyn-beam (even; default 32) or fe "
