@@ -87,3 +87,37 @@ def test_continue_from_the_command_line(tmp_path):
         code, _, err = run_cli(*base, *(["--model", "rigid"] if "--model" not in args else []),
                                *args)
         assert code == 2 and needle in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_peak_next_to_a_fold_is_not_taken_from_a_parabola_in_the_parameter():
+    """exudyn-rigid's whole branch (nu; bearing-end mm; stable) through a drawn driveline's
+    softened resonance, the slow tier's holdout case (its forced check's non-linear regime,
+    printed from BranchResult at the commit that found it): at the top, a neighbour just
+    past the fold at nearly the same nu and a longer step down the stable side. The parabola
+    in nu through these three puts the peak 8 % high; the other model of the same machine
+    (rigid-exact) samples its top at 93.8459 mm, nu = 0.0458221, and the peak, taken in the
+    arclength next to a fold, matches it to 0.05 %."""
+    from ujoint.steady import BranchResult
+
+    p = np.array([0.0438315015, 0.0439584135, 0.0441278715, 0.0443420155, 0.0445936505,
+        0.0448461492, 0.04509011, 0.0452566026, 0.0454257254, 0.045539557, 0.0456536879,
+        0.0457292202, 0.0458029829, 0.0458495262, 0.0458909512, 0.0459122461,
+        0.0459212835, 0.0459206852, 0.0459101685, 0.0458862237, 0.0458612949,
+        0.045834366, 0.045819671, 0.0458208195, 0.045842982, 0.0458923879, 0.0459265058,
+        0.0459883388, 0.0460842538, 0.0461923521, 0.0463435304, 0.0469273279])
+    a = np.array([3.403, 3.5778, 3.8466, 4.2606, 4.8969, 5.7894, 7.0678, 8.3545,
+        10.2929, 12.2365, 15.1578, 18.0802, 22.4599, 26.8175, 33.2912, 39.6172, 45.7263,
+        54.3863, 62.2002, 72.2121, 80.0124, 87.4902, 92.0303, 93.8446, 92.5649, 87.3336,
+        83.1942, 75.0599, 61.2766, 45.2826, 27.6661, 8.8097])
+    stable = np.array([1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0,
+        0, 1, 1, 1, 1, 1, 1, 1, 1, 1])
+    m = np.where(stable[:, None] > 0, 0.5, 1.5) * np.ones((len(p), 2)) + 0j
+    b = BranchResult(case="c", model="m", param="nu", nu=1.0, gamma=0.0, values=p,
+                     states=np.zeros((len(p), 2)), amplitude={"displacement": a},
+                     multipliers=m, bifurcations=[], stop="")
+    i = int(np.argmax(a))
+    old = np.polyfit(p[i - 1:i + 2], a[i - 1:i + 2], 2)
+    assert float(np.polyval(old, -old[1] / (2 * old[0]))) > 1.05 * 93.8459
+    pk = b.peak()
+    assert pk["displacement"] == pytest.approx(93.8459, rel=5e-4)
+    assert pk["param"] == pytest.approx(0.0458221, rel=1e-4)

@@ -206,21 +206,28 @@ class BranchResult(Result):
     def peak(self) -> dict:
         """The largest displacement on the branch and where. At an interior maximum: the
         vertex of the parabola through it and its two neighbours, in the parameter where it
-        is monotone through them, else (the peak at a fold, where the amplitude is not a
-        function of the parameter) in the arclength, with the parameter there on the
-        parabola through the same points; good to the step's cube."""
+        is monotone through them and their spacings in it are within
+        :data:`PEAK_SPACING_RATIO`, else (the peak at or next to a fold, where the amplitude
+        is not a smooth function of the parameter) in the arclength, with the parameter there
+        on the parabola through the same points; good to the step's cube."""
         a = np.asarray(self.amplitude["displacement"], dtype=float)
         p = np.asarray(self.values, dtype=float)
         i = int(np.argmax(a))
         where, top = float(p[i]), float(a[i])
-        if 0 < i < len(a) - 1 and (p[i - 1] - p[i]) * (p[i + 1] - p[i]) < 0:
-            # the parameter is monotone through the peak: the parabola a(p)
+        dp = ((abs(p[i] - p[i - 1]), abs(p[i + 1] - p[i])) if 0 < i < len(a) - 1
+              else (0.0, 0.0))
+        if 0 < i < len(a) - 1 and (p[i - 1] - p[i]) * (p[i + 1] - p[i]) < 0 \
+                and max(dp) <= PEAK_SPACING_RATIO * min(dp):
+            # the parameter is monotone through the peak, and evenly enough spaced there that
+            # the peak is not at a fold: the parabola a(p). (Next to a fold the amplitude goes
+            # as a square root of the parameter: a neighbour just past the fold at nearly the
+            # same parameter made that parabola's vertex overshoot by 8 % on a drawn case.)
             c = np.polyfit(p[i - 1:i + 2], a[i - 1:i + 2], 2)
             v = -c[1] / (2 * c[0]) if c[0] < 0 else math.nan
             if min(p[i - 1], p[i + 1]) <= v <= max(p[i - 1], p[i + 1]):
                 where, top = float(v), float(np.polyval(c, v))
         elif 0 < i < len(a) - 1:
-            # at a fold: a chord arclength in the branch's own ranges (each of p and a scaled to 1)
+            # at or next to a fold: a chord arclength in the branch's own ranges (each of p and a scaled to 1)
             span_p = max(float(np.ptp(p)), 1e-300)
             span_a = max(float(np.ptp(a)), 1e-300)
             s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(p) / span_p,
@@ -393,3 +400,8 @@ def find_attractor(family_of, section, start_of=None, tol: float = 1e-9,
                            gamma=float(fam1.gamma), kind="not periodic", periods=None,
                            state=None, multipliers=None, amplitudes=None, distance=None,
                            section_spread=spread, tried=tried)
+
+
+# the peak's parabola in the parameter needs its two spacings within this ratio: a much
+# closer neighbour is the sign of a fold next to the peak (see BranchResult.peak)
+PEAK_SPACING_RATIO = 3.0
