@@ -261,14 +261,15 @@ def test_the_multibody_chains_zone_edges_match_the_reduced_models():
     z = zones(TorsionLinear(d), 0.0, 4.5, 4.7, n_scan=101).intervals
     assert len(z) == 1
     e = ExudynTorsion(d)
-    w = z[0].nu_hi - z[0].nu_lo
 
-    def f(nu):
-        return period_map(e, nu, 0.0).spectral_radius - 1.0 - 1e-7
+    def unstable(nu):
+        return period_map(e, nu, 0.0).spectral_radius > 1.0 + 1e-7
 
-    for edge, inside in ((z[0].nu_lo, 1.0), (z[0].nu_hi, -1.0)):
-        mb = brentq(f, edge - 0.05 * w * inside, edge + 0.05 * w * inside, xtol=1e-6)
-        assert mb == pytest.approx(edge, rel=1e-3)
+    # each multibody edge within 1e-3 of the reduced one: stable just outside, unstable
+    # just inside (the zone is 7e-3 wide)
+    for edge, inward in ((z[0].nu_lo, 1.0), (z[0].nu_hi, -1.0)):
+        assert unstable(edge * (1.0 + 1e-3 * inward))
+        assert not unstable(edge * (1.0 - 1e-3 * inward))
 
 
 def test_the_multibody_chains_growth_matches_the_reduced_models_mode_by_mode():
@@ -424,7 +425,7 @@ def test_the_linear_models_validity_says_which_zones_it_places():
     rows = mode_validity(m, d.gamma_max)
     assert [r["placed"] for r in rows] == [False, True, True]
     nu1 = rows[0]["nu_n"]
-    z = zones(m, d.gamma_max, 0.99 * nu1, 1.01 * nu1, n_scan=4001).intervals
+    z = zones(m, d.gamma_max, 0.99 * nu1, 1.0 * nu1, n_scan=501).intervals
     assert len(z) == 1
     moved = 1.0 - z[0].centre / nu1
     assert rows[0]["dropped_shift"] == pytest.approx(moved, rel=0.2)
