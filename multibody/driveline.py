@@ -43,8 +43,7 @@ from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
 from ujoint.models import EXUDYN_TORSION
 from ujoint.results import MultiplierResult, ZonesResult
-from ujoint.rows import ZoneInterval
-from ujoint.zone_scan import unstable_intervals
+from ujoint.zone_scan import scan_zones
 
 T_S = 0.5  # revolutions before the map's first reading
 DEFAULT_TINY = 1e-5
@@ -130,6 +129,17 @@ class _Builder:
         return yoke
 
 
+def _geometry(driveline):
+    """(every shaft's fixed frame, the chain's kinematics at tau = 0 (speeds, cross arms),
+    each joint's centre: joint j at origins[j - 1], the last shaft's far end last)."""
+    ch = driveline.chain()
+    F = ch.frames()
+    origins = [np.zeros(3)]
+    for j, s in enumerate(driveline.shafts, start=1):
+        origins.append(origins[-1] + F[j][:, 2] * s.length)
+    return F, ch.kinematics(np.array([0.0])), origins
+
+
 def _settings(exu, t_end, steps, rtol=1e-10, atol=1e-12):
     s = exu.SimulationSettings()
     ti = s.timeIntegration
@@ -158,12 +168,7 @@ def kinematic_speeds(driveline, revolutions: float = 1.0, steps_per_rev: int = 7
     :meth:`ujoint.driveline.Chain.kinematics` in the tests)."""
     import exudyn as exu
 
-    ch = driveline.chain()
-    F = ch.frames()
-    kin = ch.kinematics(np.array([0.0]))
-    origins = [np.zeros(3)]
-    for j, s in enumerate(driveline.shafts, start=1):
-        origins.append(origins[-1] + F[j][:, 2] * s.length)
+    F, kin, origins = _geometry(driveline)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     B = _Builder(mbs, 1.0)
@@ -196,22 +201,15 @@ class ExudynTorsion:
 
     def __init__(self, case, segments: int = 1, tiny: float = DEFAULT_TINY,
                  steps_per_rev: int = DEFAULT_STEPS_PER_REV):
-        from ujoint.driveline_case import Driveline
-        from ujoint.driveline_torsion import lumped_torsion
+        from ujoint.driveline_torsion import model_chain
 
-        if not isinstance(case, Driveline):
-            raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "
-                             f"tables), got {type(case).__name__}")
+        chain = model_chain(self.name, case, segments)
         if not (isinstance(tiny, float) and 0.0 < tiny <= 0.01):
             raise InputError(f"tiny must be a float in (0, 0.01], got {tiny!r}")
         if isinstance(steps_per_rev, bool) or not isinstance(steps_per_rev, int) \
                 or steps_per_rev < 32:
             raise InputError(f"steps_per_rev must be an integer >= 32, got {steps_per_rev!r}")
-        self.case = case
-        self.chain = lumped_torsion(case, segments)
-        if not self.chain.nodes:
-            raise InputError(f"{case.source}: model {self.name}: the driveline has no "
-                             "torsional degree of freedom")
+        self.case, self.chain = case, chain
         self.segments = int(segments)
         self.tiny = tiny
         self.steps_per_rev = steps_per_rev
@@ -219,15 +217,6 @@ class ExudynTorsion:
         self.dof_names = tuple(n[0] for n in self.chain.nodes)
 
     # ---- the machine --------------------------------------------------------------------
-    def _geometry(self):
-        ch = self.case.chain()
-        F = ch.frames()
-        kin = ch.kinematics(np.array([0.0]))
-        origins = [np.zeros(3)]
-        for j, s in enumerate(self.case.shafts, start=1):
-            origins.append(origins[-1] + F[j][:, 2] * s.length)
-        return F, kin, origins
-
     def build(self, nu: float, gamma: float, start=None):
         """The system at speed ratio ``nu`` and torque group ``gamma``; ``start``: the
         nodes' angle and speed offsets (rad, rad/s) at t = 0, or None."""
@@ -237,7 +226,7 @@ class ExudynTorsion:
         d, ch = self.case, self.chain
         Omega = float(nu) * d.omega0
         T0 = d.torque(gamma)
-        F, kin, origins = self._geometry()
+        F, kin, origins = _geometry(d)
         speed = kin.speed[:, 0] * Omega
         n = self.n_dof
         off = np.zeros(2 * n) if start is None else np.array(start, float)
@@ -266,8 +255,7 @@ class ExudynTorsion:
         def item(idx):
             return source if idx is None else bodies[idx]
 
-        load_ref = None
-        for p, q, k, j, comp in ch.springs:
+        for p, q, k, j, _ in ch.springs:
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
             if j is not None:
@@ -277,7 +265,7 @@ class ExudynTorsion:
             if q is None:  # the constant-speed load: a prescribed body at the end
                 R = F[len(d.shafts)]
                 pos = origins[-1] + 0.05 * R[:, 2]
-                right, cc, lag = prescribed(R, pos, Omega, load_lag)
+                right, cc, _ = prescribed(R, pos, Omega, load_lag)
                 constraints.append((cc, load_lag))
             else:
                 right = bodies[q]
@@ -388,24 +376,7 @@ def zones(model: ExudynTorsion, gamma: float, nu_lo: float, nu_hi: float, n_scan
     every change of stability refined by Brent's method on ``spectral radius - 1`` to
     ``xtol`` in nu. Intervals narrower than the scan step may be missed."""
     options_.check("zones", options, {"h"})
-    check_nu([nu_lo, nu_hi], "nu range")
-    if not nu_lo < nu_hi:
-        raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")
-    if not (isinstance(n_scan, (int, np.integer)) and n_scan >= 3):
-        raise InputError(f"n_scan must be an integer >= 3, got {n_scan!r}")
-    nus = np.linspace(nu_lo, nu_hi, n_scan)
-
-    def excess(nu):
-        return period_map(model, nu, gamma, **options).spectral_radius - 1.0 - UNSTABLE_TOLERANCE
-
-    intervals = []
-    for lo, hi, open_lo, open_hi in unstable_intervals(excess, nus, xtol):
-        centre = period_map(model, 0.5 * (lo + hi), gamma, **options)
-        intervals.append(ZoneInterval(
-            nu_lo=lo, nu_hi=hi, open_lo=open_lo, open_hi=open_hi,
-            width_rpm=float(model.case.rpm(hi - lo)),
-            label=f"torsion, multiplier {centre.multipliers[0].real:+.4g}",
-            growth_per_revolution=float(centre.growth_per_revolution[0])))
-    return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
-                       nu_range=(float(nu_lo), float(nu_hi)),
-                       scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
+    return scan_zones(model, gamma, nu_lo, nu_hi, n_scan, xtol,
+                      lambda nu: period_map(model, nu, gamma, **options),
+                      lambda c: f"torsion, multiplier {c.multipliers[0].real:+.4g}",
+                      UNSTABLE_TOLERANCE)

@@ -38,7 +38,6 @@ import math
 
 import numpy as np
 
-from ujoint.errors import InputError
 from ujoint.models import TORSION
 
 from .system import LinearModel, PeriodicCoefficients
@@ -72,19 +71,9 @@ class TorsionLinear(LinearModel):
     n_base = 0  # no lateral coordinates: every mode is torsional
 
     def __init__(self, case, segments: int = 1):
-        from ujoint.driveline_case import Driveline
-        from ujoint.driveline_torsion import lumped_torsion
+        from ujoint.driveline_torsion import model_chain
 
-        if not isinstance(case, Driveline):
-            raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "
-                             f"tables), got {type(case).__name__} "
-                             f"{getattr(case, 'name', '')!r}".rstrip())
-        chain = lumped_torsion(case, segments)
-        if not chain.nodes:
-            raise InputError(f"{case.source}: model {self.name}: the driveline has no "
-                             "torsional degree of freedom (a rigid coupling, one element and "
-                             "a constant-speed load): give [driver] a stiffness, the load an "
-                             "inertia or more segments")
+        chain = model_chain(self.name, case, segments)
         self.case = case
         self.segments = int(segments)
         self.speed_ratio = "exact"

@@ -26,7 +26,6 @@ import math
 
 import numpy as np
 
-from ujoint.errors import InputError
 from ujoint.models import TORSION_EXACT
 
 # above 1 this counts as unstable: the shooting Jacobian's error (central differences,
@@ -54,16 +53,9 @@ class TorsionExact:
     def __init__(self, case, segments: int = 1):
         from scipy.optimize import brentq
 
-        from ujoint.driveline_case import Driveline
-        from ujoint.driveline_torsion import lumped_torsion
+        from ujoint.driveline_torsion import model_chain
 
-        if not isinstance(case, Driveline):
-            raise InputError(f"model {self.name} needs a driveline (a file with [[joint]] "
-                             f"tables), got {type(case).__name__}")
-        chain = lumped_torsion(case, segments)
-        if not chain.nodes:
-            raise InputError(f"{case.source}: model {self.name}: the driveline has no "
-                             "torsional degree of freedom")
+        chain = model_chain(self.name, case, segments)
         self.case, self.segments, self.lumped = case, int(segments), chain
         self.n_dof = len(chain.nodes)
         self.dof_names = tuple(n[0] for n in chain.nodes)
@@ -131,6 +123,7 @@ class TorsionExact:
         o, o_load = ch.static_twist(T0)
         J = ch.inertia * Om * Om
         shafts = ch.shaft_of
+        distinct = sorted(set(int(x) for x in shafts))
         load_mean = self._load_mean  # the load turns at exactly the driving speed
         cd = d.driver.damping * Om if d.driver.elastic else 0.0
         cl = d.load.damping * Om
@@ -141,13 +134,14 @@ class TorsionExact:
             ang = np.empty_like(y)
             spd = np.empty_like(y)
             acc0 = np.empty(n)
+            nominal = {s: self.nominal(s, tau) for s in distinct}  # once per shaft
             for i in range(n):
-                a, w, dw = self.nominal(shafts[i], tau)
+                a, w, dw = nominal[shafts[i]]
                 ang[i] = a + o[i] + y[i]
                 spd[i] = w + v[i]
                 acc0[i] = dw
             torque = np.zeros_like(y)
-            for p, q, k, j, comp in ch.springs:
+            for p, q, k, j, _ in ch.springs:
                 xp = tau if p is None else ang[p]
                 if j is not None:
                     gp, dg, _ = self.joint(j, xp)
@@ -197,30 +191,9 @@ def zones(model: TorsionExact, gamma: float, nu_lo: float, nu_hi: float, n_scan:
     on the spectral radius about the steady motion), each named by the dominant at-rest mode
     at its centre."""
     from ujoint import options as options_
-    from ujoint.cases import check_nu
-    from ujoint.results import ZonesResult
-    from ujoint.rows import ZoneInterval
-    from ujoint.zone_scan import unstable_intervals
+    from ujoint.zone_scan import scan_zones
 
     options_.check("zones", options, SHOOTING_OPTIONS)
-    check_nu([nu_lo, nu_hi], "nu range")
-    if not nu_lo < nu_hi:
-        raise InputError(f"nu range must satisfy A < B, got {nu_lo!r}:{nu_hi!r}")
-    if not (isinstance(n_scan, (int, np.integer)) and n_scan >= 3):
-        raise InputError(f"n_scan must be an integer >= 3, got {n_scan!r}")
-
-    def excess(nu):
-        return multipliers(model, nu, gamma, **options).spectral_radius - 1.0 - UNSTABLE_TOLERANCE
-
-    intervals = []
-    for lo, hi, open_lo, open_hi in unstable_intervals(excess, np.linspace(nu_lo, nu_hi, n_scan),
-                                                       xtol):
-        c = multipliers(model, 0.5 * (lo + hi), gamma, **options)
-        intervals.append(ZoneInterval(
-            nu_lo=lo, nu_hi=hi, open_lo=open_lo, open_hi=open_hi,
-            width_rpm=float(model.case.rpm(hi - lo)),
-            label=f"mode nu_n = {c.mode_nu_n[0]:.4g}",
-            growth_per_revolution=float(c.growth_per_revolution[0])))
-    return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
-                       nu_range=(float(nu_lo), float(nu_hi)),
-                       scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
+    return scan_zones(model, gamma, nu_lo, nu_hi, n_scan, xtol,
+                      lambda nu: multipliers(model, nu, gamma, **options),
+                      lambda c: f"mode nu_n = {c.mode_nu_n[0]:.4g}", UNSTABLE_TOLERANCE)

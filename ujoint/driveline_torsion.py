@@ -91,3 +91,19 @@ def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
             p = q
         prev = p
     return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1)
+
+
+def model_chain(model: str, case, segments: int = 1) -> LumpedTorsion:
+    """The lumped chain a torsional model named ``model`` builds on ``case``; refuses, in
+    one line, a case that is not a driveline and a chain with no degree of freedom."""
+    from .driveline_case import Driveline
+
+    if not isinstance(case, Driveline):
+        raise InputError(f"model {model} needs a driveline (a file with [[joint]] tables), "
+                         f"got {type(case).__name__} {getattr(case, 'name', '')!r}".rstrip())
+    chain = lumped_torsion(case, segments)
+    if not chain.nodes:
+        raise InputError(f"{case.source}: model {model}: the driveline has no torsional degree "
+                         "of freedom (a rigid coupling, one element and a constant-speed load): "
+                         "give [driver] a stiffness, the load an inertia or more segments")
+    return chain
