@@ -10,6 +10,7 @@ from comparisons import verdicts as V
 from comparisons.points import NotApplicable
 from ujoint.cases import Case
 from ujoint.errors import InputError
+from ujoint.models import DRIVELINE, JOINT
 
 
 @dataclass
@@ -85,6 +86,7 @@ class Check:
     name: str
     run: object  # (case, out, quick, thorough) -> CheckResult
     applies: object = None  # (case) -> None, raises NotApplicable(reason) when it cannot apply
+    machine: str = JOINT  # what it checks: a single-joint case or a driveline (ujoint.models)
 
     @property
     def doc(self) -> str:
@@ -96,12 +98,27 @@ CHECKS: dict = {}
 ALIASES = {"fig15": "nonlinear"}
 
 
-def check(name, applies=None):
-    """Register a check; ``applies(case)`` raises NotApplicable when it cannot apply."""
+def check(name, applies=None, machine=JOINT):
+    """Register a check of a ``machine`` (:data:`ujoint.models.JOINT` or ``DRIVELINE``);
+    ``applies(case)`` raises NotApplicable when it cannot apply."""
     def deco(fn):
-        CHECKS[name] = Check(name, fn, applies)
+        CHECKS[name] = Check(name, fn, applies, machine)
         return fn
     return deco
+
+
+def machine_of(case) -> str:
+    """What a case is: a driveline (:class:`ujoint.driveline_case.Driveline`) or a
+    single-joint case."""
+    from ujoint.driveline_case import Driveline
+
+    return DRIVELINE if isinstance(case, Driveline) else JOINT
+
+
+def checks_for(case) -> list[str]:
+    """The checks a case's machine derives: a driveline's or a single joint's."""
+    m = machine_of(case)
+    return [n for n, c in CHECKS.items() if c.machine == m]
 
 def resolve(name: str) -> str:
     name = ALIASES.get(name, name)
@@ -113,6 +130,9 @@ def resolve(name: str) -> str:
 def applicability(name: str, case: Case) -> str | None:
     """None when the check applies to the case, else the reason it cannot."""
     chk = CHECKS[resolve(name)]
+    if chk.machine != machine_of(case):
+        return ("a check of a driveline; the case is a single joint" if chk.machine == DRIVELINE
+                else "a check of a single-joint case; the case is a driveline")
     if chk.applies is None:
         return None
     try:

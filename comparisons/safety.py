@@ -27,27 +27,42 @@ def box_safety(case: Case, n_nu: int = N_NU, n_gamma: int = N_GAMMA) -> dict:
     "worst": {"growth_per_revolution", "nu", "gamma", "rpm", "torque", "zone"}}``; the zone
     is the unstable interval at the worst point's torque that holds it (its kind and modes),
     or None where the box is stable."""
+    from comparisons.check import machine_of
+    from ujoint.models import DRIVELINE
+
+    if machine_of(case) == DRIVELINE:  # its torsion: driveline_box_safety
+        return driveline_box_safety(case)
     model = points.reference_model(case)
     nus = np.geomspace(*points.operating_speeds(case), n_nu)
     gammas = np.linspace(0.0, case.gamma_max, n_gamma)
     ch = chart(model, nus, gammas)
+
+    def zone_of(nu_w, g_w):
+        res = zones(model, g_w, nus[0], nus[-1], n_scan=max(401, 5 * n_nu))
+        for iv in res.intervals:
+            if iv["nu_lo"] - 1e-9 <= nu_w <= iv["nu_hi"] + 1e-9:
+                return {"kind": iv.get("kind"), "modes": list(iv.get("modes") or ()),
+                        "order": iv.get("order"), "nu_lo": iv["nu_lo"], "nu_hi": iv["nu_hi"],
+                        "title": points.zone_title(case, iv.get("kind"), iv.get("modes") or ())}
+        return None
+
+    return _verdict(case, model.name, ch, zone_of)
+
+
+def _verdict(case, model_name: str, ch, zone_of) -> dict:
+    """The safety dict of :func:`box_safety` from a chart ``ch`` over the box;
+    ``zone_of(nu, gamma)``: the zone holding the worst point (asked only where some point
+    grows)."""
+    nus, gammas = ch.nu, ch.gamma
     growth = ch.growth_per_revolution
     i, j = np.unravel_index(np.argmax(growth), growth.shape)
     nu_w, g_w = float(nus[j]), float(gammas[i])
     unstable = ch.unstable
-    zone = None
-    if unstable.any():
-        res = zones(model, g_w, nus[0], nus[-1], n_scan=max(401, 5 * n_nu))
-        for iv in res.intervals:
-            if iv["nu_lo"] - 1e-9 <= nu_w <= iv["nu_hi"] + 1e-9:
-                zone = {"kind": iv.get("kind"), "modes": list(iv.get("modes") or ()),
-                        "order": iv.get("order"), "nu_lo": iv["nu_lo"], "nu_hi": iv["nu_hi"],
-                        "title": points.zone_title(case, iv.get("kind"), iv.get("modes") or ())}
-                break
-    return {"case": case.name, "model": model.name,
-            "nu": [float(nus[0]), float(nus[-1])], "gamma": [0.0, float(case.gamma_max)],
+    zone = zone_of(nu_w, g_w) if unstable.any() else None
+    return {"case": case.name, "model": model_name,
+            "nu": [float(nus[0]), float(nus[-1])], "gamma": [0.0, float(gammas[-1])],
             "rpm": [case.rpm(float(nus[0])), case.rpm(float(nus[-1]))],
-            "torque": [0.0, case.torque(float(case.gamma_max))],
+            "torque": [0.0, case.torque(float(gammas[-1]))],
             "stable": not bool(unstable.any()), "unstable_points": int(unstable.sum()),
             "points": int(unstable.size),
             "worst": {"growth_per_revolution": float(growth[i, j]), "nu": nu_w, "gamma": g_w,
@@ -72,3 +87,48 @@ def summary_text(s: dict) -> str:
             f"{s['unstable_points']} of {s['points']} points grow; the worst grows "
             f"{w['growth_per_revolution']:+.3g} per revolution at {where}{ztxt}. The checks "
             "below compare the models with each other; they do not make the box safe.")
+
+
+# the driveline's design question: the linear chain with this many elements a shaft (the
+# modes whose zones lie in an operating range are its lowest, converged to 1e-4 at 4
+# elements; more elements put stiff modes in the chain that the Floquet engine must step
+# through at the lowest speed), from a tenth of the largest speed; a window of this many speeds about
+# every mode's principal zone in the operating range (the zones of a few degrees are ppm
+# wide, below any geometric grid's spacing)
+DRIVELINE_SEGMENTS = 4
+ZONE_POINTS = 41
+
+
+def driveline_box_safety(case, n_nu: int = 61, n_gamma: int = 3) -> dict:
+    """:func:`box_safety` for a driveline (:class:`ujoint.driveline_case.Driveline`): its
+    torsion by ``driveline-torsion`` at :data:`DRIVELINE_SEGMENTS` elements a shaft, on
+    speeds from a tenth of nu_max to nu_max spaced geometrically together with a window
+    of :data:`ZONE_POINTS` speeds across every principal zone in that range (twice its
+    first-order width and the dropped shift of the validity line on each side), torques
+    from none to the driveline's."""
+    from reduced_models.torsion import mode_validity
+    from ujoint import models
+
+    model = models.make(models.TORSION, case, segments=DRIVELINE_SEGMENTS)
+    lo, hi = case.nu_max / 10.0, case.nu_max
+    nus = [np.geomspace(lo, hi, n_nu)]
+    windows = {}
+    for r in mode_validity(model):
+        if lo <= r["nu_n"] <= hi:
+            half = 2.0 * (r["width"] + r["dropped_shift"]) * r["nu_n"]
+            w = np.linspace(r["nu_n"] - half, r["nu_n"] + half, ZONE_POINTS)
+            windows[r["mode"]] = (float(w[0]), float(w[-1]))
+            nus.append(w)
+    nus = np.unique(np.concatenate(nus))
+    gmax = float(case.gamma_from_torque(case.load.torque)) or float(case.gamma_max)
+    gammas = np.linspace(0.0, gmax, n_gamma)
+    ch = chart(model, nus, gammas)
+
+    def zone_of(nu_w, g_w):
+        for mode, (a, b) in windows.items():
+            if a <= nu_w <= b:
+                return {"kind": "principal", "modes": [mode], "order": 1, "nu_lo": a, "nu_hi": b,
+                        "title": f"torsional mode {mode + 1} principal"}
+        return None
+
+    return _verdict(case, f"{model.name}, {DRIVELINE_SEGMENTS} elements a shaft", ch, zone_of)

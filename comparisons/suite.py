@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 import comparisons.checks  # noqa: F401  (registers the checks)
-from comparisons.check import CHECKS, CheckResult, applicability, not_applicable, resolve
+from comparisons.check import CHECKS, CheckResult, applicability, checks_for, not_applicable, resolve
 from comparisons.points import NotApplicable
 from comparisons.report import render
 from ujoint import sweep
@@ -40,16 +40,17 @@ def run_check(name: str, case: Case, out: Path, quick: bool = True,
             res = not_applicable(name, case, str(exc))
     res.seconds = time.perf_counter() - t
     res.work = sweep.summarize(stats)
-    res.reference = case.reference
+    res.reference = getattr(case, "reference", None)  # a driveline is never the paper's
     res.details.setdefault("idealization", case.idealization.as_dict())
     return res
 
 
 def plan(cases, only=None):
-    """[(name, case, reason or None)] for every selected check on every case; InputError
-    when nothing would run (an empty plan is never a pass)."""
-    names = [resolve(n) for n in only] if only else list(CHECKS)
-    items = [(n, c, applicability(n, c)) for c in cases for n in names]
+    """[(name, case, reason or None)] for every selected check on every case (without
+    ``only``: the checks of the case's machine, a driveline's or a single joint's);
+    InputError when nothing would run (an empty plan is never a pass)."""
+    chosen = [resolve(n) for n in only] if only else None
+    items = [(n, c, applicability(n, c)) for c in cases for n in (chosen or checks_for(c))]
     if not any(why is None for _, _, why in items):
         reasons = "; ".join(f"{n} on {c.name}: {why}" for n, c, why in items)
         raise InputError(f"validate: no check applies ({reasons or 'nothing selected'})")

@@ -107,6 +107,42 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
     Tolerance("flutter", "corner fit against the model's own multipliers", 0.05, "rel", "",
               "a time-response fit further than this from the model's own multipliers failed "
               "as a measurement (reported beside, never as the model's value)"),
+    Tolerance("driveline-kinematics", "every shaft's speed against the exact chain", 1e-6,
+              "abs", "", "generalized-alpha's step error in the rigid chain's speeds at 720 "
+              "steps a revolution is 7e-8 (second order)"),
+    Tolerance("driveline-kinematics", "constant velocity at the output", 1e-9, "at_most", "",
+              "a Z's and a W's multibody output is constant to 4e-12 (the crosses cancel "
+              "exactly at every step; Newton's tolerance is 1e-10)"),
+    Tolerance("driveline-residual", "fluctuation against the closed form", 1e-6, "abs", "",
+              "both exact; the extremes are located by Brent's method to 1e-12 in the angle"),
+    Tolerance("driveline-residual", "constant velocity in the exact chain", 1e-12, "at_most", "",
+              "the vector construction is exact: a constant-velocity chain is constant to "
+              "round-off"),
+    Tolerance("driveline-frequencies", "lumped chain against the continuous shafts", 1e-3,
+              "rel", "", "the chain converges at second order in the element (measured 2.0 "
+              "on the propeller shafts): 64 elements leave 2e-5 on their tube's mode"),
+    Tolerance("driveline-growth", "zone's growth between families", 0.10, "rel", "",
+              "the Exudyn chain's growth in a Z's cancelled coupling mode is 5 % below the "
+              "exact chain's (that mode's modulation is the residual of the two joints' "
+              "cancelling, which magnifies the cross's and yoke's small inertias); 2e-5 in "
+              "the tube's mode"),
+    Tolerance("driveline-growth", "floor", 1e-6, "abs", "/rev",
+              "the multipliers' resolution (finite-difference shooting and period maps)"),
+    Tolerance("driveline-zones", "edges between families", 1e-3, "rel", "",
+              "the multibody chain's period error and its crosses' small inertia shift the "
+              "zones by 2e-5"),
+    Tolerance("driveline-zones", "width between families", 0.10, "rel", "",
+              "as the growth: 5 % in a Z's cancelled coupling mode"),
+    Tolerance("driveline-zones", "linear zone's displacement against its validity estimate",
+              0.30, "rel", "", "the estimate is the dropped term's first-order shift (on the "
+              "rig at 10 deg within 20 %)"),
+    Tolerance("driveline-zones", "multibody zone extrapolated to a zero step and massless crosses",
+              1e-6, "at_most", "", "the multibody chain's zones sit 2.4e-5 low at 400 steps a "
+              "revolution: its integrator's period error (omega h)^2 / 12 = 2.1e-5 and its "
+              "crosses' and yokes' inertia (1e-5 of a node's), 3e-6; extrapolated in both the "
+              "remainder is 4e-8 on the Z propeller shaft"),
+    Tolerance("driveline-flutter", "growth off the zones", 2e-6, "at_most", "/rev",
+              "the multipliers' resolution: 1e-8 to 1e-7 a period"),
 )}
 
 

@@ -307,7 +307,11 @@ class ExudynTorsion:
         SC, mbs, sensors, Omega, F = self.build(nu, gamma, start)
         t_end = revolutions * 2.0 * math.pi / Omega
         steps = int(round(revolutions * self.steps_per_rev))
-        _solve(exu, mbs, _settings(exu, t_end, steps), f"{self.name} at nu = {nu:g}")
+        # Newton's absolute tolerance on the chain's inertial torque scale J Omega^2: with no
+        # load torque the relative test has no scale, and 1e-12 N m is below the round-off
+        # of the residual (1e-13 J Omega^2)
+        atol = 1e-12 * max(1.0, float(self.chain.inertia.max()) * Omega ** 2)
+        _solve(exu, mbs, _settings(exu, t_end, steps, atol=atol), f"{self.name} at nu = {nu:g}")
         t, ang, spd = None, [], []
         for sq, sv in sensors:
             q, v = mbs.GetSensorStoredData(sq), mbs.GetSensorStoredData(sv)

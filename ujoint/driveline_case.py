@@ -409,10 +409,11 @@ def _shaft(t, i, last, fail) -> DrivelineShaft:
                           bearing)
 
 
-def load_any(spec: str | Path) -> Driveline:
-    """A driveline by name or file, or a single-joint case (built-in or file) as the
-    driveline of its one joint (:meth:`ujoint.driveline.Joint.from_paper`) and its shaft on
-    its bearing, up to the case's largest speed."""
+def load_machine(spec: str | Path):
+    """What ``spec`` names, as itself: a :class:`Driveline` (a built-in driveline or a file
+    with ``[[joint]]`` tables) or a single-joint :class:`ujoint.case.Case` (``ujoint
+    validate`` derives its checks from which it is); an unknown name is one line listing
+    both kinds."""
     s = str(spec)
     if s in BUILTIN_DRIVELINES:
         return load_driveline(s)
@@ -425,10 +426,19 @@ def load_any(spec: str | Path) -> Driveline:
             doc = {}  # load_case names what is wrong with it
         if is_driveline_document(doc):
             return parse_driveline(text, source=str(path))
-    if not path.is_file() and s not in builtin_names() and s not in ALIASES:
+    elif s not in builtin_names() and s not in ALIASES:
         raise CaseError(f"'{s}': not a built-in driveline ({', '.join(driveline_names())}) or "
                         f"case ({', '.join(builtin_names())}) and no such file")
-    c = load_case(spec)
+    return load_case(spec)
+
+
+def load_any(spec: str | Path) -> Driveline:
+    """A driveline by name or file, or a single-joint case (built-in or file) as the
+    driveline of its one joint (:meth:`ujoint.driveline.Joint.from_paper`) and its shaft on
+    its bearing, up to the case's largest speed."""
+    c = load_machine(spec)
+    if isinstance(c, Driveline):
+        return c
     shaft = DrivelineShaft(c.name, c.length, c.youngs_modulus, c.density, c.outer_radius,
                            c.inner_radius, c.poisson_ratio, "bearing", (c.kx, c.ky, c.cx, c.cy))
     return Driveline(c.name, c.description, (Joint.from_paper(c.alpha0, c.delta0),), (shaft,),

@@ -4,7 +4,11 @@ own ``excess(nu)`` (spectral radius - 1 - tolerance), this module knows no model
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from .errors import SolverError
 
 
 def unstable_intervals(excess, nus, xtol: float = 1e-7) -> list[tuple]:
@@ -61,3 +65,75 @@ def scan_zones(model, gamma: float, nu_lo: float, nu_hi: float, n_scan: int, xto
     return ZonesResult(case=model.case.name, model=model.name, gamma=float(gamma),
                        nu_range=(float(nu_lo), float(nu_hi)),
                        scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
+
+
+def _pair_at_minus_one(mu) -> tuple[float, bool]:
+    """(F, split) of the multiplier pair nearest -1 (the pair of a principal zone: its mode
+    turns half a cycle a period): ``F = (pi - theta)^2`` while the pair sits on a circle at
+    angles +-theta, ``F = -sigma^2`` once it has split along the negative real axis into
+    ``-r e^(+-sigma)``. At a Krein collision both vanish like the distance to the edge with
+    the same constant, so F is smooth through the edge and a root finder converges on it in a
+    few steps (the spectral radius, flat outside and a square root inside, would not)."""
+    mu = np.asarray(mu, dtype=complex)
+    order = np.argsort(np.abs(mu / np.maximum(np.abs(mu), 1e-300) + 1.0))
+    a, b = mu[order[0]], mu[order[1]]
+    if a.real < 0 and b.real < 0 and abs(a.imag) < 1e-12 * abs(a) and abs(b.imag) < 1e-12 * abs(b):
+        sigma = 0.5 * abs(math.log(abs(a)) - math.log(abs(b)))
+        return -sigma * sigma, True
+    theta = 0.5 * (abs(np.angle(a)) + abs(np.angle(b)))
+    return (math.pi - theta) ** 2, False
+
+
+def principal_zone(multipliers, center: float, half: float, xtol: float,
+                   tolerance: float, widen: int = 3) -> dict:
+    """The principal zone near ``center`` (nu) of a model whose multipliers over the period
+    pi / Omega come one speed at a time (``multipliers(nu)`` -> array): the two edges where
+    the pair nearest -1 collides there (Brent's method on :func:`_pair_at_minus_one`'s F to
+    ``xtol``), bracketed by ``center +- half`` (widened up to ``widen`` times by 4 when an
+    end is inside the zone) and the spectral radius at the zone's middle. Returns ``{"lo",
+    "hi", "middle", "radius" (at the middle), "growth_per_revolution", "evaluations",
+    "found"}``; ``found`` False (and no edges) when the pair does not split at the middle
+    (a zone closed by damping, or none there). With damping the edges are those of the
+    frequency lock, the instability lies inside them where the radius passes 1 +
+    ``tolerance``."""
+    from scipy.optimize import brentq
+
+    count = [0]
+    memo = {}
+
+    def at(nu):
+        if nu not in memo:
+            count[0] += 1
+            memo[nu] = np.asarray(multipliers(float(nu)), dtype=complex)
+        return memo[nu]
+
+    def F(nu):
+        return _pair_at_minus_one(at(nu))[0]
+
+    lo, hi = center - half, center + half
+    for _ in range(widen + 1):
+        if F(lo) > 0 and F(hi) > 0:
+            break
+        half *= 4.0
+        lo, hi = center - half, center + half
+    else:
+        raise SolverError(f"principal zone near nu = {center:.6g}: the bracket +-{half:.3g} "
+                           "still ends inside the zone")
+    mid = center
+    if F(mid) >= 0:
+        # the middle may miss a narrow zone placed off the estimate: the least F on a
+        # scan of the bracket is the nearest approach of the pair to -1
+        nus = np.linspace(lo, hi, 17)[1:-1]
+        vals = [F(nu) for nu in nus]
+        mid = float(nus[int(np.argmin(vals))])
+    if F(mid) >= 0:
+        return {"found": False, "lo": None, "hi": None, "middle": None,
+                "radius": float(np.max(np.abs(at(mid)))), "growth_per_revolution": None,
+                "evaluations": count[0], "nearest": mid}
+    e_lo = brentq(F, lo, mid, xtol=xtol)
+    e_hi = brentq(F, mid, hi, xtol=xtol)
+    m = 0.5 * (e_lo + e_hi)
+    radius = float(np.max(np.abs(at(m))))
+    return {"found": True, "lo": float(e_lo), "hi": float(e_hi), "middle": float(m),
+            "radius": radius, "growth_per_revolution": 2.0 * math.log(radius),
+            "unstable": radius > 1.0 + tolerance, "evaluations": count[0]}

@@ -16,3 +16,4 @@ from . import zone_edge  # noqa: F401
 from . import nonlinear  # noqa: F401
 from . import forced  # noqa: F401
 from . import flutter  # noqa: F401
+from . import driveline  # noqa: F401

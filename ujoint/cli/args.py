@@ -16,7 +16,8 @@ from ..errors import InputError
 METHODS = ("monodromy", "hill", "dop853")
 # comparisons.validate.CHECKS' names, likewise (its import loads every model)
 CHECK_NAMES = ("frequencies", "kinematics", "growth", "angled-joint", "zone-edge", "nonlinear",
-               "forced", "flutter")
+               "forced", "flutter", "driveline-kinematics", "driveline-residual",
+               "driveline-frequencies", "driveline-growth", "driveline-zones", "driveline-flutter")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -464,7 +464,9 @@ def cmd_reproduce(args):
 def cmd_validate(args):
     from comparisons.validate import plan, run_suite
 
-    cases = [load_case(c) for c in (args.case or ["lab"])]
+    from ..driveline_case import load_machine
+
+    cases = [load_machine(c) for c in (args.case or ["lab"])]
     plan(cases, args.only)  # unknown names and an empty plan fail before any work
     res = run_suite(cases, Path(args.out), quick=args.quick, only=args.only,
                     thorough=args.thorough,

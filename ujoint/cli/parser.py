@@ -265,8 +265,8 @@ def build_parser():
     sp.set_defaults(func=cmd_reproduce, joint_deg=None, damping_ratio=None)
 
     sp = sub.add_parser("validate", help="cross-validation suite: reduced models against Exudyn")
-    sp.add_argument("--case", action="append", help="built-in name or TOML path (repeatable; "
-                    "default lab)")
+    sp.add_argument("--case", action="append", help="built-in case or driveline, or a TOML path "
+                    "(repeatable; default lab); a driveline runs the driveline-* checks")
     sp.add_argument("--only", action="append", metavar="NAME", help="run only this check "
                     f"(repeatable): {', '.join(CHECK_NAMES)} (nonlinear also as fig15)")
     sp.add_argument("--quick", action="store_true", help="CI-sized subset (under 5 minutes)")
