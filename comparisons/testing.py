@@ -4,7 +4,8 @@ Each helper takes a case (a :class:`ujoint.cases.Case`, a built-in name or a TOM
 raises ``AssertionError`` with the numbers (metric, value, reference, deviation, tolerance)
 when the models disagree. The named checks of ``ujoint validate`` are available one by one
 (:func:`assert_check`: ``frequencies``, ``kinematics``, ``growth``, ``zone-edge``,
-``nonlinear``, ``forced``, ``flutter``), with the same points (derived from the case) and
+``nonlinear``, ``forced``, ``flutter``; on a driveline ``driveline-kinematics``, ``-residual``,
+``-frequencies``, ``-growth``, ``-zones``, ``-flutter``), with the same points (derived from the case) and
 tolerances as the suite; the finer helpers compare two models at a point you choose.
 
 A check that does not apply to the case (e.g. ``forced`` on a straight joint) skips the
@@ -46,6 +47,13 @@ def _case(case) -> Case:
     return case if isinstance(case, Case) else load_case(case)
 
 
+def _machine(case):
+    """A case or a driveline as itself (a name or a path: whichever the file is)."""
+    from ujoint.driveline_case import Driveline, load_machine
+
+    return case if isinstance(case, (Case, Driveline)) else load_machine(case)
+
+
 def _fail_unless(verdicts, what):
     # pytest hides the helpers' frames: the message carries the verdict
     __tracebackhide__ = True
@@ -56,9 +64,10 @@ def _fail_unless(verdicts, what):
 
 def assert_check(name: str, case, quick: bool = True, out=None, skip_not_applicable=True):
     """Run the named check of ``ujoint validate`` on ``case``; AssertionError listing every
-    failed verdict. Returns the :class:`comparisons.validate.CheckResult`."""
+    failed verdict. Returns the :class:`comparisons.validate.CheckResult`. A driveline
+    (a file with ``[[joint]]`` tables, or a built-in one) takes the ``driveline-*`` checks."""
     __tracebackhide__ = True
-    case = _case(case)
+    case = _machine(case)
     name = resolve(name)
     out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix=f"ujoint-{name}-"))
     r = run_check(name, case, out, quick=quick)

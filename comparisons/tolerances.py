@@ -121,18 +121,21 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
     Tolerance("driveline-frequencies", "lumped chain against the continuous shafts", 1e-3,
               "rel", "", "the chain converges at second order in the element (measured 2.0 "
               "on the propeller shafts): 64 elements leave 2e-5 on their tube's mode"),
-    Tolerance("driveline-growth", "zone's growth between families", 0.10, "rel", "",
-              "the Exudyn chain's growth in a Z's cancelled coupling mode is 5 % below the "
-              "exact chain's (that mode's modulation is the residual of the two joints' "
-              "cancelling, which magnifies the cross's and yoke's small inertias); 2e-5 in "
-              "the tube's mode"),
+    Tolerance("driveline-growth", "multibody growth against the exact chain", 0.01, "rel", "",
+              "measured 0.09 % in a Z's cancelled coupling mode (the residual of the two joints' "
+              "modulations, which magnifies every small difference) and 2e-5 in its tube's mode"),
+    Tolerance("driveline-growth", "linear growth against the exact chain", 0.05, "rel", "",
+              "the linear model is first order in each joint's harmonic R: O(R) of the width "
+              "(0.4 % at 3 deg in the tube's mode; R is 1.5 % at 10 deg)"),
     Tolerance("driveline-growth", "floor", 1e-6, "abs", "/rev",
               "the multipliers' resolution (finite-difference shooting and period maps)"),
     Tolerance("driveline-zones", "edges between families", 1e-3, "rel", "",
               "the multibody chain's period error and its crosses' small inertia shift the "
-              "zones by 2e-5"),
-    Tolerance("driveline-zones", "width between families", 0.10, "rel", "",
-              "as the growth: 5 % in a Z's cancelled coupling mode"),
+              "zones by 2.4e-5"),
+    Tolerance("driveline-zones", "multibody width against the exact chain", 0.01, "rel", "",
+              "as its growth: 0.08 % in a Z's cancelled coupling mode"),
+    Tolerance("driveline-zones", "linear width against the exact chain", 0.05, "rel", "",
+              "as its growth: first order in R"),
     Tolerance("driveline-zones", "linear zone's displacement against its validity estimate",
               0.30, "rel", "", "the estimate is the dropped term's first-order shift (on the "
               "rig at 10 deg within 20 %)"),

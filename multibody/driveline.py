@@ -56,6 +56,13 @@ UNSTABLE_TOLERANCE = 1e-7
 HINTS = False
 
 
+def _rotation(axis, angle):
+    """The rotation matrix by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, float)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * K @ K
+
+
 def _frame(z):
     """A right-handed frame with third column ``z``."""
     z = np.asarray(z, float) / np.linalg.norm(z)
@@ -108,21 +115,43 @@ class _Builder:
         cc = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[mg, ms], offset=lag))
         return b, cc, lag
 
-    def joint(self, incoming, j, kin, F, origins, speed, cross_inertia, yoke_inertia):
+    def joint(self, incoming, j, kin, F, origins, speed, cross_inertia, yoke_inertia,
+              turned: float = 0.0):
         """Joint j's cross on a revolute joint about its arm a_j to ``incoming``, joined
         across its arm b_j to the output yoke (a body on its own revolute joint, so the two
-        rotations only); returns the yoke."""
+        rotations only); returns the yoke. ``turned``: the incoming body starts turned by
+        this angle (rad) about its axis from the rigid chain's position (its static twist):
+        the cross and the yoke then start where that input puts them (the cross turned with
+        the input and about a_j so that b_j stays square to the output axis, the yoke by the
+        exact joint's output angle), so that no constraint is violated at t = 0."""
         mbs = self.mbs
         a, bb = (x[:, 0] for x in kin.arms[j - 1])
         pj = origins[j - 1]
-        w_in, w_out = speed[j - 1] * F[j - 1][:, 2], speed[j] * F[j][:, 2]
+        k_in, k_out = F[j - 1][:, 2], F[j][:, 2]
+        w_in, w_out = speed[j - 1] * k_in, speed[j] * k_out
         # the cross turns with the input about a and with the output about b
         coef = np.linalg.lstsq(np.column_stack([a, -bb]), w_out - w_in, rcond=None)[0]
-        cross = self.body(np.column_stack([a, bb, np.cross(a, bb)]), pj, cross_inertia,
-                          w_in + coef[0] * a)
+        Rc = np.column_stack([a, bb, np.cross(a, bb)])
+        cross = self.body(Rc, pj, cross_inertia, w_in + coef[0] * a)
+        yoke_angle = 0.0
+        if turned:
+            R1 = _rotation(k_in, turned)
+            a1 = R1 @ a
+            b1 = np.cross(k_out, a1)
+            b1 /= np.linalg.norm(b1)
+            if b1 @ (R1 @ bb) < 0.0:
+                b1 = -b1
+            chi = math.atan2(np.cross(R1 @ bb, b1) @ a1, (R1 @ bb) @ b1)
+            # the node's Rxyz coordinates add to its reference ones
+            to = self.eu.RotationMatrix2RotXYZ
+            delta = np.asarray(to(_rotation(a1, chi) @ R1 @ Rc)) - np.asarray(to(Rc))
+            delta = (delta + math.pi) % (2.0 * math.pi) - math.pi
+            nd = mbs.GetObject(cross)["nodeNumber"]
+            mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 3 + [float(x) for x in delta])
+            yoke_angle = math.atan2(np.cross(bb, b1) @ k_out, bb @ b1)
         mbs.CreateGenericJoint(itemNumbers=[incoming, cross], position=list(pj),
                                rotationMatrixAxes=_frame(a), constrainedAxes=[1, 1, 1, 1, 1, 0])
-        yoke = self.body(F[j], pj, yoke_inertia, speed[j])
+        yoke = self.body(F[j], pj, yoke_inertia, speed[j], yoke_angle)
         self.on_axis(yoke, pj, F[j][:, 2])
         mbs.CreateGenericJoint(itemNumbers=[cross, yoke], position=list(pj),
                                rotationMatrixAxes=_frame(bb), constrainedAxes=[0, 0, 0, 1, 1, 0])
@@ -259,7 +288,8 @@ class ExudynTorsion:
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
             if j is not None:
-                left = B.joint(item(p), j, kin, F, origins, speed, small, small)
+                left = B.joint(item(p), j, kin, F, origins, speed, small, small,
+                               turned=0.0 if p is None else float(off[p]))
             else:
                 left = item(p)
             if q is None:  # the constant-speed load: a prescribed body at the end

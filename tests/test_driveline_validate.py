@@ -109,6 +109,17 @@ def test_the_closed_form_residual_is_the_one_joints_relation():
     assert closed_form(compound) is None
 
 
+def test_a_users_pytest_takes_a_driveline_check(tmp_path):
+    """comparisons.testing.assert_check on a driveline by name; a single-joint check there
+    is not applicable (skipped under pytest, else an AssertionError saying why)."""
+    from comparisons.testing import assert_check
+
+    assert assert_check("driveline-residual", "propshaft-phase-error", out=tmp_path).passed
+    with pytest.raises(AssertionError, match="not applicable"):
+        assert_check("frequencies", "propshaft-phase-error", out=tmp_path,
+                     skip_not_applicable=False)
+
+
 def test_the_residual_check_fails_on_a_wrong_chain(tmp_path, monkeypatch):
     """The check passes on the phase-error shaft and fails when the exact chain's
     fluctuation is off by 2e-6 (twice the tolerance)."""

@@ -340,7 +340,7 @@ def test_where_the_linear_model_misplaces_a_zone_the_exact_and_multibody_chains_
     the linear model's dropped O(k_shaft R^2) shifts that mode by more: the linear model puts
     the zone 0.5 % low (at nu = 0.17957) and is stable at 0.1805, where the exact chain
     (shooting about its steady motion) and the Exudyn chain are both unstable and agree on
-    the spectral radius to 5e-5 (measured 1.000549 and 1.000528). The second mode's zone
+    the spectral radius to 5e-5 (measured 1.000549 and 1.000535). The second mode's zone
     agrees in all three (the test above)."""
     from multibody.driveline import ExudynTorsion, period_map
     from reduced_models.stability import floquet
@@ -449,6 +449,45 @@ def test_the_multibody_chain_carries_the_mean_torque_with_its_static_twist():
     assert lag == pytest.approx(expected, rel=1e-2)
 
 
+def test_the_multibody_chain_starts_its_crosses_where_its_twisted_shafts_put_them():
+    """Started at its static twist, every Exudyn cross has its arm a_j on the incoming
+    shaft's turned arm and its arm b_j square to the outgoing axis, and every output yoke's
+    arm on b_j: no constraint violated at t = 0 (its crosses and yokes at the untwisted
+    kinematics narrowed the Z's coupling-mode zone by 5 % under 100 N m; the absolute-angle
+    chain of this file decided it). Read from the assembled system, before any step."""
+    import exudyn.utilities as eu
+
+    from multibody.driveline import ExudynTorsion, _geometry, _rotation
+
+    d = load_driveline("propshaft-z")
+    m = ExudynTorsion(d)
+    _, mbs, _, _, _ = m.build(0.18, d.gamma_max)
+    F, kin, _ = _geometry(d)
+    twist, _ = m.chain.static_twist(d.torque(d.gamma_max))
+
+    def rotation(nd):
+        ref = np.asarray(mbs.GetNodeParameter(nd, "referenceCoordinates"))[3:]
+        ini = np.asarray(mbs.GetNodeParameter(nd, "initialCoordinates"))[3:]
+        return np.asarray(eu.RotXYZ2RotationMatrix(ref + ini))
+
+    bodies = [mbs.GetObject(i) for i in range(mbs.systemData.NumberOfObjects())]
+    rigid = [b["nodeNumber"] for b in bodies if b["objectType"] == "RigidBody"]
+    rot = [rotation(nd) for nd in rigid]
+    # the order of creation: source, the nodes, then per joint its cross and its yoke
+    n = len(m.chain.nodes)
+    crosses = rot[1 + n::2][:len(d.joints)]
+    yokes = rot[2 + n::2][:len(d.joints)]
+    p_of = {j: p for p, _, _, j, _ in m.chain.springs if j is not None}
+    for j, (Rc, Ry) in enumerate(zip(crosses, yokes), start=1):
+        a, b = (x[:, 0] for x in kin.arms[j - 1])
+        turned = 0.0 if p_of[j] is None else twist[p_of[j]]
+        a1 = _rotation(F[j - 1][:, 2], turned) @ a
+        ca, cb = Rc[:, 0], Rc[:, 1]  # the cross's arms (its frame was [a, b, a x b])
+        assert np.allclose(ca, a1, atol=1e-12)
+        assert abs(cb @ F[j][:, 2]) < 1e-12
+        assert np.allclose(Ry @ (F[j].T @ b), cb, atol=1e-12)  # the yoke's fork on b_j
+
+
 @pytest.mark.parametrize("name", ["propshaft-z", "propshaft-w", "propshaft-phase-error"])
 def test_the_multibody_chain_turns_as_the_exact_kinematics_say(name):
     """The rigid chain in Exudyn (crosses of joints, no springs; kinematically driven):
@@ -472,3 +511,85 @@ def test_the_multibody_chain_turns_as_the_exact_kinematics_say(name):
         assert out > 9e-4
     else:
         assert out < 1e-10
+
+
+def _absolute_chain_multipliers(d, nu, gamma):
+    """A third implementation of a three-node chain (driver yoke on its coupling, a shaft
+    between two joints, a load inertia taking the torque), written here in absolute angles:
+    J_i theta_i'' from the springs and the joints' exact functions g_j, each g_j(theta) -
+    theta (periodic in pi) as a Fourier series of the vector construction
+    (ujoint.driveline.Chain: the second joint's input by Newton), its own shooting for the
+    periodic motion theta_i(t + pi / Omega) = theta_i(t) + pi and its own monodromy (central
+    differences). Nothing here is torsion_exact's: not its closed-form joint, its nominal
+    series, its deviations or its shooting."""
+    from ujoint.driveline_torsion import lumped_torsion
+
+    ch = lumped_torsion(d, 1)
+    assert [(p, q, j) for p, q, _, j, _ in ch.springs] == [(None, 0, None), (0, 1, 1), (1, 2, 2)]
+    Jn = ch.inertia
+    kc, kt, kp = (s[2] for s in ch.springs)
+    chain, T0 = d.chain(), d.torque(gamma)
+    M = 1024
+    th = np.arange(M) * math.pi / M
+    h1 = chain.kinematics(th).angle[1] - th
+    tau = th.copy()
+    for _ in range(40):
+        k = chain.kinematics(tau)
+        tau -= (k.angle[1] - th) / k.speed[1]
+    h2 = chain.kinematics(tau).angle[2] - th
+    n = np.arange(60)
+
+    def series(h):
+        c = np.fft.rfft(h)[:60] / M
+
+        def g(x):
+            e = np.exp(2j * n * x)
+            return x + 2.0 * (e @ c).real - c[0].real, 1.0 + 2.0 * (e @ (2j * n * c)).real
+        return g
+
+    g1, g2 = series(h1), series(h2)
+    Om = nu * d.omega0
+    T = math.pi / Om
+
+    def f(t, z):
+        a = z[:3] + Om * t
+        a1, d1 = g1(a[0])
+        a2, d2 = g2(a[1])
+        s1, s2 = kt * (a[1] - a1), kp * (a[2] - a2)
+        acc = [(-kc * (a[0] - Om * t) + s1 * d1) / Jn[0], (-s1 + s2 * d2) / Jn[1], (-s2 - T0) / Jn[2]]
+        return np.concatenate([z[3:], acc])
+
+    def P(z0):
+        z = solve_ivp(f, (0.0, T), z0, method="DOP853", rtol=1e-11, atol=1e-13).y[:, -1].copy()
+        z[:3] -= math.pi - Om * T
+        return z
+
+    z = np.zeros(6)
+    z[0] = -T0 / kc
+    z[1] = g1(z[0])[0] - T0 / kt
+    z[2] = g2(z[1])[0] - T0 / kp
+    hs = np.array([1e-6] * 3 + [1e-6 * Om] * 3)
+    for _ in range(8):
+        pz = P(z)
+        jac = np.column_stack([(P(z + e) - P(z - e)) / (2 * e.sum()) for e in np.diag(hs)])
+        if np.linalg.norm((pz - z) / hs) < 1e-3:
+            return np.linalg.eigvals(jac)
+        z = z + np.linalg.solve(np.eye(6) - jac, pz - z)
+    raise AssertionError("no periodic motion")
+
+
+def test_the_exact_chain_is_a_third_implementations_on_the_z_propeller_shaft():
+    """The Z propeller shaft on its rig under its 100 N m, inside the principal zone of its
+    first mode (the whole chain on the coupling, the two joints' modulation cancelling but
+    for the tube's inertia and the torque's wind-up): driveline-torsion-exact's multipliers
+    against the absolute-angle chain written above, every modulus to 1e-7. This decided
+    between the exact and the Exudyn chain where their zones there differed by 5 % in width
+    (the Exudyn chain's crosses started at the untwisted kinematics; the test below)."""
+    from reduced_models.torsion_exact import TorsionExact, multipliers
+
+    d = load_driveline("propshaft-z")
+    g, nu = d.gamma_max, 0.180495591
+    ours = np.sort(np.abs(multipliers(TorsionExact(d), nu, g).multipliers))
+    ref = np.sort(np.abs(_absolute_chain_multipliers(d, nu, g)))
+    assert ref[-1] > 1.00004
+    assert ours == pytest.approx(ref, abs=1e-7)

@@ -18,7 +18,8 @@ from ujoint.models import DRIVELINE, EXUDYN_TORSION, TORSION, TORSION_EXACT
 
 from . import common
 
-REL = tolerance("driveline-growth", "zone's growth between families")
+MULTIBODY = tolerance("driveline-growth", "multibody growth against the exact chain")
+LINEAR = tolerance("driveline-growth", "linear growth against the exact chain")
 FLOOR = tolerance("driveline-growth", "floor")
 
 
@@ -30,9 +31,9 @@ def growth_of(z: dict) -> float:
     return 2.0 * math.log(z["radius"])
 
 
-def growth_verdict(metric, value, reference, reference_name, **kw):
-    """|value - reference| within REL of the reference or FLOOR per revolution."""
-    return V.absolute(metric, value, reference, max(REL * abs(reference), FLOOR),
+def growth_verdict(metric, value, reference, reference_name, rel, **kw):
+    """|value - reference| within ``rel`` of the reference or FLOOR per revolution."""
+    return V.absolute(metric, value, reference, max(rel * abs(reference), FLOOR),
                       reference_name, unit="/rev", **kw)
 
 
@@ -43,7 +44,8 @@ def growth(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> C
     multiplier pair collides at -1, :func:`ujoint.zone_scan.principal_zone`) in the three
     families of the one-element machine: ``exudyn-driveline-torsion`` (its period map) and
     ``driveline-torsion`` (Floquet) against ``driveline-torsion-exact`` (shooting), within
-    10 % or 1e-6 per revolution. The growth at the middle measures the joints' modulation of
+    1 % (the multibody chain) or 5 % (the linear model, first order in the joints'
+    harmonics) or 1e-6 per revolution. The growth at the middle measures the joints' modulation of
     that mode, whatever shift each family gives the zone. The linear model counts where its
     validity line places the mode's zone and is set beside elsewhere."""
     rows, verdicts = [], []
@@ -54,9 +56,9 @@ def growth(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> C
         g = {name: growth_of(z) for name, z in zs.items()}
         title = common.mode_title(case, r)
         verdicts.append(growth_verdict(f"{title}: {EXUDYN_TORSION}'s growth", g[EXUDYN_TORSION],
-                                       g[TORSION_EXACT], ref_name))
+                                       g[TORSION_EXACT], ref_name, MULTIBODY))
         verdicts.append(growth_verdict(f"{title}: {TORSION}'s growth", g[TORSION],
-                                       g[TORSION_EXACT], ref_name, beside=not row["placed"]))
+                                       g[TORSION_EXACT], ref_name, LINEAR, beside=not row["placed"]))
         rows.append({"mode": r + 1, "nu_n": row["nu_n"], "placed_by_linear": row["placed"],
                      "growth_per_revolution": g,
                      "middle": {n: z["middle"] for n, z in zs.items()},
@@ -64,7 +66,8 @@ def growth(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> C
     models_ = [common.model(n, case) for n in common.FAMILIES]
     res = CheckResult(
         name="driveline-growth", case=case.name, models=list(common.FAMILIES),
-        metrics={"modes": rows}, tolerance=f"{100 * REL:g} % or {FLOOR:g} /rev",
+        metrics={"modes": rows},
+        tolerance=f"{100 * MULTIBODY:g} % (multibody), {100 * LINEAR:g} % (linear) or {FLOOR:g} /rev",
         verdicts=verdicts,
         machines={"torsion": machine(*models_, note=f"{common.SEGMENTS} element a shaft in "
                                      "every family")},

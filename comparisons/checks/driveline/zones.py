@@ -16,7 +16,8 @@ from ujoint.models import DRIVELINE, EXUDYN_TORSION, TORSION, TORSION_EXACT
 from . import common
 
 EDGE = tolerance("driveline-zones", "edges between families")
-WIDTH = tolerance("driveline-zones", "width between families")
+WIDTH = {EXUDYN_TORSION: tolerance("driveline-zones", "multibody width against the exact chain"),
+         TORSION: tolerance("driveline-zones", "linear width against the exact chain")}
 SHIFT = tolerance("driveline-zones", "linear zone's displacement against its validity estimate")
 LIMIT = tolerance("driveline-zones", "multibody zone extrapolated to a zero step and massless crosses")
 
@@ -58,10 +59,11 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
     edges of its principal zone (where the multiplier pair collides at -1, Brent's method
     to 1e-9) in the three families of the one-element machine: ``exudyn-driveline-torsion``
     against ``driveline-torsion-exact``, each edge within 1e-3 relative in speed and the
-    width within 10 %, and what decides where they differ (:func:`convergence`: the
+    width within 1 %, and what decides where they differ (:func:`convergence`: the
     multibody zone extrapolated to a zero step and massless crosses within 1e-6 of the
     exact chain's);
-    ``driveline-torsion`` likewise where its validity line places the zone. Where it does
+    ``driveline-torsion`` likewise (its width within 5 %) where its validity line places the
+    zone. Where it does
     not, the linear zone's displacement from the exact chain's middle against the shift its
     validity line predicts (the dropped O(k R^2)), within 30 %: the validity line is itself
     checked."""
@@ -79,8 +81,8 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
                                       _edges(ref)[k], EDGE, TORSION_EXACT, beside=side))
             w = None if not z["found"] else z["hi"] - z["lo"]
             w_ref = None if not ref["found"] else ref["hi"] - ref["lo"]
-            verdicts.append(V.rel(f"{title}: {name}'s zone width", w, w_ref, WIDTH, TORSION_EXACT,
-                                  beside=side))
+            verdicts.append(V.rel(f"{title}: {name}'s zone width", w, w_ref, WIDTH[name],
+                                  TORSION_EXACT, beside=side))
         shift = None
         if ref["found"] and zs[TORSION]["found"]:
             shift = (ref["middle"] - zs[TORSION]["middle"]) / row["nu_n"]
@@ -101,8 +103,9 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
     models_ = [common.model(n, case) for n in common.FAMILIES]
     res = CheckResult(
         name="driveline-zones", case=case.name, models=list(common.FAMILIES),
-        metrics={"modes": rows}, tolerance=f"{EDGE:g} relative in each edge, {100 * WIDTH:g} % "
-        "in width", verdicts=verdicts,
+        metrics={"modes": rows}, tolerance=f"{EDGE:g} relative in each edge, "
+        f"{100 * WIDTH[EXUDYN_TORSION]:g} % (multibody) or {100 * WIDTH[TORSION]:g} % (linear) in width",
+        verdicts=verdicts,
         machines={"torsion": machine(*models_, note=f"{common.SEGMENTS} element a shaft in "
                                      "every family")},
         details={"gamma": common.operating_gamma(case), "segments": common.SEGMENTS,
