@@ -14,7 +14,6 @@ from scipy.special import mathieu_a, mathieu_b
 from comparisons.check import checks_for
 from comparisons.checks.driveline import common
 from comparisons.checks.driveline import flutter as flutter_check
-from comparisons.checks.driveline import zones as zones_check
 from comparisons.checks.driveline.frequencies import continuous_frequencies
 from comparisons.checks.driveline.residual import closed_form, fluctuation_of
 from comparisons.suite import plan, run_check
@@ -168,9 +167,9 @@ def test_the_zone_check_sees_a_shifted_multibody_zone(tmp_path, linear_everywher
         return real(TORSION, case, nu * (1 + 2e-3) if name == EXUDYN_TORSION else nu, gamma)
 
     monkeypatch.setattr(common, "multipliers", shifted)
-    # the step and inertia extrapolation is three more multibody zones: not what this shows
-    monkeypatch.setattr(zones_check, "convergence", lambda case, rows: {"found": False})
-    r = run_check("driveline-zones", load_driveline("propshaft-phase-error"), tmp_path)
+    # quick: without the step and inertia extrapolation (three more multibody zones)
+    r = run_check("driveline-zones", load_driveline("propshaft-phase-error"), tmp_path, quick=True)
+    assert r.details["convergence"].get("skipped") == "--quick"
     mb = [v for v in r.verdicts if f": {EXUDYN_TORSION}'s" in v.metric and "edge" in v.metric]
     lin = [v for v in r.verdicts if f": {TORSION}'s" in v.metric and "edge" in v.metric and v.counts]
     assert r.status == "fail" and mb and not any(v.passed for v in mb)

@@ -125,7 +125,7 @@ def draw(ax, case: Driveline):
                 lw=3)
         mid = 0.5 * (pts[i] + pts[i + 1])
         ax.annotate(f"{s.name} ({s.support})", mid, textcoords="offset points", xytext=(0, -14),
-                    ha="center", fontsize=7)
+                    ha="right" if i == len(pts) - 2 else "center", fontsize=7)
     for j, joint in enumerate(case.joints, start=1):
         ax.plot(*pts[j], "o", ms=8, mfc="white", mec="k")
         ax.annotate(f"joint {j}: {math.degrees(joint.angle):g} deg\nplane "

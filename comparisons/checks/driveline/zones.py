@@ -66,7 +66,7 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
     zone. Where it does
     not, the linear zone's displacement from the exact chain's middle against the shift its
     validity line predicts (the dropped O(k R^2)), within 30 %: the validity line is itself
-    checked."""
+    checked. ``--quick`` leaves the extrapolation out."""
     verdicts, rows = [], []
     for row in common.modes(case):
         r = row["mode"]
@@ -94,7 +94,8 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
                      "first_order_width": row["width"], "dropped_shift": row["dropped_shift"],
                      "linear_displacement": shift,
                      "edges": {n: list(_edges(z)) for n, z in zs.items()}})
-    conv = convergence(case, common.modes(case))
+    # the extrapolation costs three multibody zones: the full run's, not --quick's
+    conv = {"found": False, "skipped": "--quick"} if quick else convergence(case, common.modes(case))
     if conv["found"]:
         t = common.mode_title(case, conv["mode"])
         verdicts.append(V.at_most(f"{t}: {EXUDYN_TORSION}'s zone middle from the exact chain's, "
