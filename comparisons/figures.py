@@ -27,6 +27,9 @@ def finish(ax, res, out: Path, stem: str):
 
     mark(ax, res.passed)
     w = V.worst(res.verdicts)
+    engine = ax.figure.get_layout_engine()
+    if w is not None and engine is not None:  # room for the verdict line under the axes
+        engine.set(rect=(0.0, 0.04, 1.0, 0.96))
     if w is not None:
         share = "" if w.ratio is None else f": {100 * w.ratio:.0f} % of its tolerance"
         text = f"{'failed' if not w.passed else 'closest'}: {w.metric}{share}"

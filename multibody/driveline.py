@@ -43,6 +43,7 @@ from ujoint.cases import check_nu
 from ujoint.errors import InputError, SolverError
 from ujoint.models import EXUDYN_TORSION
 from ujoint.results import MultiplierResult, ZonesResult
+from ujoint.rotations import rotation
 from ujoint.zone_scan import scan_zones
 
 T_S = 0.5  # revolutions before the map's first reading
@@ -54,13 +55,6 @@ SPECTRAL_RADIUS = 0.9  # generalized-alpha: damps the cross and yoke's fast mode
 # outside the zones of an undamped chain)
 UNSTABLE_TOLERANCE = 1e-7
 HINTS = False
-
-
-def _rotation(axis, angle):
-    """The rotation matrix by ``angle`` about the unit ``axis`` (Rodrigues)."""
-    k = np.asarray(axis, float)
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * K @ K
 
 
 def _frame(z):
@@ -135,7 +129,7 @@ class _Builder:
         cross = self.body(Rc, pj, cross_inertia, w_in + coef[0] * a)
         yoke_angle = 0.0
         if turned:
-            R1 = _rotation(k_in, turned)
+            R1 = rotation(k_in, turned)
             a1 = R1 @ a
             b1 = np.cross(k_out, a1)
             b1 /= np.linalg.norm(b1)
@@ -144,7 +138,7 @@ class _Builder:
             chi = math.atan2(np.cross(R1 @ bb, b1) @ a1, (R1 @ bb) @ b1)
             # the node's Rxyz coordinates add to its reference ones
             to = self.eu.RotationMatrix2RotXYZ
-            delta = np.asarray(to(_rotation(a1, chi) @ R1 @ Rc)) - np.asarray(to(Rc))
+            delta = np.asarray(to(rotation(a1, chi) @ R1 @ Rc)) - np.asarray(to(Rc))
             delta = (delta + math.pi) % (2.0 * math.pi) - math.pi
             nd = mbs.GetObject(cross)["nodeNumber"]
             mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 3 + [float(x) for x in delta])

@@ -457,7 +457,8 @@ def test_the_multibody_chain_starts_its_crosses_where_its_twisted_shafts_put_the
     chain of this file decided it). Read from the assembled system, before any step."""
     import exudyn.utilities as eu
 
-    from multibody.driveline import ExudynTorsion, _geometry, _rotation
+    from multibody.driveline import ExudynTorsion, _geometry
+    from ujoint.rotations import rotation
 
     d = load_driveline("propshaft-z")
     m = ExudynTorsion(d)
@@ -465,14 +466,14 @@ def test_the_multibody_chain_starts_its_crosses_where_its_twisted_shafts_put_the
     F, kin, _ = _geometry(d)
     twist, _ = m.chain.static_twist(d.torque(d.gamma_max))
 
-    def rotation(nd):
+    def node_rotation(nd):
         ref = np.asarray(mbs.GetNodeParameter(nd, "referenceCoordinates"))[3:]
         ini = np.asarray(mbs.GetNodeParameter(nd, "initialCoordinates"))[3:]
         return np.asarray(eu.RotXYZ2RotationMatrix(ref + ini))
 
     bodies = [mbs.GetObject(i) for i in range(mbs.systemData.NumberOfObjects())]
     rigid = [b["nodeNumber"] for b in bodies if b["objectType"] == "RigidBody"]
-    rot = [rotation(nd) for nd in rigid]
+    rot = [node_rotation(nd) for nd in rigid]
     # the order of creation: source, the nodes, then per joint its cross and its yoke
     n = len(m.chain.nodes)
     crosses = rot[1 + n::2][:len(d.joints)]
@@ -481,7 +482,7 @@ def test_the_multibody_chain_starts_its_crosses_where_its_twisted_shafts_put_the
     for j, (Rc, Ry) in enumerate(zip(crosses, yokes), start=1):
         a, b = (x[:, 0] for x in kin.arms[j - 1])
         turned = 0.0 if p_of[j] is None else twist[p_of[j]]
-        a1 = _rotation(F[j - 1][:, 2], turned) @ a
+        a1 = rotation(F[j - 1][:, 2], turned) @ a
         ca, cb = Rc[:, 0], Rc[:, 1]  # the cross's arms (its frame was [a, b, a x b])
         assert np.allclose(ca, a1, atol=1e-12)
         assert abs(cb @ F[j][:, 2]) < 1e-12

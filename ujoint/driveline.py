@@ -35,7 +35,7 @@ import numpy as np
 
 from .case import JOINT_LIMIT_DEG
 from .errors import InputError
-from .rotations import rot_y, rot_z
+from .rotations import rot_y, rot_z, rotation
 
 
 @dataclass(frozen=True)
@@ -130,24 +130,7 @@ class Chain:
         (each located by Brent's method from the best of ``samples`` points), their
         difference over the mean (the mean ratio of every shaft is exactly 1), and the
         equivalent residual angle (deg) of :func:`equivalent_angle`."""
-        from scipy.optimize import minimize_scalar
-
-        t = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
-        s = self.speed(t, shaft)
-        h = t[1] - t[0]
-
-        flat = np.ptp(s) < 1e-13  # constant to round-off: nothing to refine
-
-        def extreme(sign):
-            i = int(np.argmax(sign * s))
-            if flat:
-                return float(s[i])
-            r = minimize_scalar(lambda x: -sign * float(self.speed(x, shaft)[0]),
-                                bounds=(t[i] - h, t[i] + h), method="bounded",
-                                options={"xatol": 1e-12})
-            return float(sign * -r.fun)
-
-        hi, lo = extreme(1.0), extreme(-1.0)
+        hi, lo = extremes(lambda t: self.speed(t, shaft), samples)
         f = hi - lo
         return {"max": hi, "min": lo, "fluctuation": f, "equivalent_angle_deg": equivalent_angle(f)}
 
@@ -165,6 +148,29 @@ class Chain:
         return math.degrees(math.sqrt(abs(total)))
 
 
+def extremes(f, samples: int, flat: float = 1e-13) -> tuple[float, float]:
+    """(largest, least) of ``f(tau)`` (arrays in, arrays out; 2 pi periodic) over a turn:
+    each located by Brent's method to 1e-12 in tau from the best of ``samples`` points; a
+    function flatter than ``flat`` over the samples (constant to round-off) is not refined."""
+    from scipy.optimize import minimize_scalar
+
+    t = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+    s = np.asarray(f(t))
+    h = t[1] - t[0]
+    refine = np.ptp(s) >= flat
+
+    def extreme(sign):
+        i = int(np.argmax(sign * s))
+        if not refine:
+            return float(s[i])
+        r = minimize_scalar(lambda x: -sign * float(f(np.array([x]))[0]),
+                            bounds=(t[i] - h, t[i] + h), method="bounded",
+                            options={"xatol": 1e-12})
+        return float(sign * -r.fun)
+
+    return extreme(1.0), extreme(-1.0)
+
+
 def equivalent_angle(fluctuation: float) -> float:
     """The single joint's angle (deg) whose speed fluctuation ``1 / cos b - cos b`` (its
     ratio runs from cos b to 1 / cos b) is ``fluctuation``."""
@@ -175,9 +181,5 @@ def equivalent_angle(fluctuation: float) -> float:
 
 
 def _turn(axis, angle, v):
-    """Rodrigues: ``v`` (3, N) turned by ``angle`` about the unit ``axis``."""
-    if angle == 0.0:
-        return v
-    c, s = math.cos(angle), math.sin(angle)
-    kv = np.cross(axis, v, axis=0)
-    return v * c + kv * s + np.outer(axis, axis @ v) * (1.0 - c)
+    """``v`` (3, N) turned by ``angle`` about the unit ``axis``."""
+    return v if angle == 0.0 else rotation(axis, angle) @ v

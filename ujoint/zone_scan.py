@@ -67,8 +67,8 @@ def scan_zones(model, gamma: float, nu_lo: float, nu_hi: float, n_scan: int, xto
                        scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
 
 
-def _pair_at_minus_one(mu) -> tuple[float, bool]:
-    """(F, split) of the multiplier pair nearest -1 (the pair of a principal zone: its mode
+def _pair_at_minus_one(mu) -> float:
+    """F of the multiplier pair nearest -1 (the pair of a principal zone: its mode
     turns half a cycle a period): ``F = (pi - theta)^2`` while the pair sits on a circle at
     angles +-theta, ``F = -sigma^2`` once it has split along the negative real axis into
     ``-r e^(+-sigma)``. At a Krein collision both vanish like the distance to the edge with
@@ -79,9 +79,9 @@ def _pair_at_minus_one(mu) -> tuple[float, bool]:
     a, b = mu[order[0]], mu[order[1]]
     if a.real < 0 and b.real < 0 and abs(a.imag) < 1e-12 * abs(a) and abs(b.imag) < 1e-12 * abs(b):
         sigma = 0.5 * abs(math.log(abs(a)) - math.log(abs(b)))
-        return -sigma * sigma, True
+        return -sigma * sigma
     theta = 0.5 * (abs(np.angle(a)) + abs(np.angle(b)))
-    return (math.pi - theta) ** 2, False
+    return (math.pi - theta) ** 2
 
 
 def principal_zone(multipliers, center: float, half: float, xtol: float,
@@ -91,9 +91,10 @@ def principal_zone(multipliers, center: float, half: float, xtol: float,
     the pair nearest -1 collides there (Brent's method on :func:`_pair_at_minus_one`'s F to
     ``xtol``), bracketed by ``center +- half`` (widened up to ``widen`` times by 4 when an
     end is inside the zone) and the spectral radius at the zone's middle. Returns ``{"lo",
-    "hi", "middle", "radius" (at the middle), "growth_per_revolution", "evaluations",
-    "found"}``; ``found`` False (and no edges) when the pair does not split at the middle
-    (a zone closed by damping, or none there). With damping the edges are those of the
+    "hi", "middle", "radius" (at the middle), "growth_per_revolution", "unstable" (the radius
+    past 1 + ``tolerance``), "evaluations", "found"}``; ``found`` False (no edges; "radius"
+    and "nearest": at the pair's nearest approach to -1) when the pair does not split (a
+    zone closed by damping, or none there). With damping the edges are those of the
     frequency lock, the instability lies inside them where the radius passes 1 +
     ``tolerance``."""
     from scipy.optimize import brentq
@@ -108,7 +109,7 @@ def principal_zone(multipliers, center: float, half: float, xtol: float,
         return memo[nu]
 
     def F(nu):
-        return _pair_at_minus_one(at(nu))[0]
+        return _pair_at_minus_one(at(nu))
 
     lo, hi = center - half, center + half
     for _ in range(widen + 1):

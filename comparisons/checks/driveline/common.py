@@ -32,11 +32,11 @@ UNSTABLE = 1e-7
 
 
 def applies(case) -> None:
-    """Refuses a driveline without torsion (its models need a degree of freedom)."""
+    """Refuses a driveline without torsion (its models need a degree of freedom); a
+    single-joint case never reaches it (:func:`comparisons.check.applicability` asks the
+    check's machine first)."""
     from ujoint.driveline_torsion import lumped_torsion
 
-    if not isinstance(case, Driveline):
-        raise NotApplicable("a check of a driveline")
     if not lumped_torsion(case, SEGMENTS).nodes:
         raise NotApplicable("the driveline has no torsional degree of freedom at one element "
                             "a shaft (a rigid coupling and a constant-speed load)")
@@ -65,7 +65,8 @@ def multipliers(name: str, case: Driveline, nu: float, gamma: float,
     return np.ravel(r.multipliers)
 
 
-def modes(case: Driveline) -> list[dict]:
+@lru_cache(maxsize=8)
+def modes(case: Driveline) -> tuple:
     """The modes the checks look at (:data:`SPEED_MARGIN`), each the linear model's
     :func:`reduced_models.torsion.mode_validity` row: ``nu_n``, its zone's first-order
     ``width`` and the ``dropped_shift`` (relative), ``placed``."""
@@ -73,7 +74,7 @@ def modes(case: Driveline) -> list[dict]:
 
     rows = mode_validity(model(TORSION, case))
     keep = [r for r in rows if r["nu_n"] <= SPEED_MARGIN * case.nu_max]
-    return keep if len(keep) >= 2 else rows[:2]
+    return tuple(keep if len(keep) >= 2 else rows[:2])
 
 
 @lru_cache(maxsize=64)
@@ -118,7 +119,7 @@ def draw(ax, case: Driveline):
         p = p + L * np.array([math.cos(lateral), math.sin(lateral)])
         pts.append(p.copy())
     pts = np.array(pts)
-    ax.plot(pts[:1 + 1, 0], pts[:1 + 1, 1], "-", color="0.5", lw=3)
+    ax.plot(pts[:2, 0], pts[:2, 1], "-", color="0.5", lw=3)  # the driver's shaft
     for i in range(1, len(pts) - 1):
         s = case.shafts[i - 1]
         ax.plot(pts[i:i + 2, 0], pts[i:i + 2, 1], "-", color="C0" if s.support == "joints" else "C2",

@@ -13,7 +13,7 @@ from comparisons.figures import finish
 from comparisons.machines import machine
 from comparisons.tolerances import tolerance
 from ujoint.driveline_case import Driveline
-from ujoint.models import DRIVELINE, EXUDYN_TORSION
+from ujoint.models import DRIVELINE, EXUDYN_TORSION, TORSION
 
 from . import common
 
@@ -29,7 +29,7 @@ def box_points(case: Driveline) -> list[tuple[float, float]]:
     chain's modes by :data:`CLEARANCE`, at no torque and the driveline's."""
     from reduced_models.frequencies import natural_frequencies
 
-    nu_n = np.asarray(natural_frequencies(common.model(common.FAMILIES[0], case)).nu_n)
+    nu_n = np.asarray(natural_frequencies(common.model(TORSION, case)).nu_n)
     centres = np.concatenate([nu_n, nu_n / 2.0])
     pts = []
     for share in SPEEDS:
@@ -87,7 +87,6 @@ def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> 
     from ujoint.plotting import _axes
 
     ax = _axes(None, figsize=(8.0, 3.6))
-    ax.figure.get_layout_engine().set(rect=(0.0, 0.04, 1.0, 0.96))  # room for the verdict line
     nus = sorted({p[0] for p in pts})
     for k, row in enumerate(rows):
         for j, gamma in enumerate(sorted({p[1] for p in pts})):

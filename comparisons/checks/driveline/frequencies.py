@@ -118,7 +118,6 @@ def frequencies(case: Driveline, out: Path, quick: bool, thorough: bool = False)
     from ujoint.plotting import _axes
 
     ax = _axes(None, figsize=(8.0, 3.8))
-    ax.figure.get_layout_engine().set(rect=(0.0, 0.04, 1.0, 0.96))  # room for the verdict line
     for row in rows:
         e = row["relative_error_by_segments"]
         ms = [m for m in SEGMENTS if e[m] is not None]

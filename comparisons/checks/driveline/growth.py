@@ -79,7 +79,6 @@ def growth(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> C
     from ujoint.plotting import _axes
 
     ax = _axes(None, figsize=(8.0, 3.8))
-    ax.figure.get_layout_engine().set(rect=(0.0, 0.04, 1.0, 0.96))  # room for the verdict line
     width = 0.25
     x = np.arange(len(rows))
     for k, n in enumerate(common.FAMILIES):

@@ -77,7 +77,6 @@ def kinematics(case: Driveline, out: Path, quick: bool, thorough: bool = False) 
 
     fig, (ax0, ax) = plt.subplots(2, 1, figsize=(9.0, 6.0), constrained_layout=True,
                                   height_ratios=(1.0, 1.3))
-    fig.get_layout_engine().set(rect=(0.0, 0.03, 1.0, 0.97))  # room for the verdict line
     common.draw(ax0, case)
     rev = tau / (2.0 * np.pi)
     for i in range(1, len(speed)):

@@ -13,7 +13,7 @@ from comparisons import verdicts as V
 from comparisons.check import CheckResult, check
 from comparisons.figures import finish
 from comparisons.tolerances import tolerance
-from ujoint.driveline import equivalent_angle
+from ujoint.driveline import equivalent_angle, extremes
 from ujoint.driveline_case import Driveline
 from ujoint.models import DRIVELINE, EXUDYN_TORSION
 
@@ -62,24 +62,9 @@ def closed_form(case: Driveline):
 
 
 def fluctuation_of(speed) -> dict:
-    """Largest minus least of ``speed(tau)`` over a turn: the best of :data:`SAMPLES`
-    points, each refined by a bounded Brent search to 1e-12 in tau."""
-    from scipy.optimize import minimize_scalar
-
-    t = np.linspace(0.0, 2.0 * math.pi, SAMPLES)
-    s = speed(t)
-    h = t[1] - t[0]
-    if np.ptp(s) < 1e-14:
-        return {"max": float(s.max()), "min": float(s.min()), "fluctuation": float(np.ptp(s))}
-
-    def extreme(sign):
-        i = int(np.argmax(sign * s))
-        r = minimize_scalar(lambda x: -sign * float(speed(np.array([x]))[0]),
-                            bounds=(t[i] - h, t[i] + h), method="bounded",
-                            options={"xatol": 1e-12})
-        return float(-sign * r.fun)
-
-    hi, lo = extreme(1.0), extreme(-1.0)
+    """Largest minus least of ``speed(tau)`` over a turn (:func:`ujoint.driveline.extremes`
+    from :data:`SAMPLES` points)."""
+    hi, lo = extremes(speed, SAMPLES, flat=1e-14)
     return {"max": hi, "min": lo, "fluctuation": hi - lo}
 
 
@@ -145,7 +130,6 @@ def residual(case: Driveline, out: Path, quick: bool, thorough: bool = False) ->
     from ujoint.plotting import _axes
 
     ax = _axes(None, figsize=(9.0, 3.6))
-    ax.figure.get_layout_engine().set(rect=(0.0, 0.04, 1.0, 0.96))  # room for the verdict line
     rev = tau / (2.0 * np.pi)
     ax.plot(rev, exact_out - 1.0, "k-", lw=2.5, alpha=0.35, label="exact chain")
     if ref is not None:

@@ -61,10 +61,8 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
     against ``driveline-torsion-exact``, each edge within 1e-3 relative in speed and the
     width within 1 %, and what decides where they differ (:func:`convergence`: the
     multibody zone extrapolated to a zero step and massless crosses within 1e-6 of the
-    exact chain's);
-    ``driveline-torsion`` likewise (its width within 5 %) where its validity line places the
-    zone. Where it does
-    not, the linear zone's displacement from the exact chain's middle against the shift its
+    exact chain's); ``driveline-torsion`` likewise (its width within 5 %) where its validity
+    line places the zone. Where it does not, the linear zone's displacement from the exact chain's middle against the shift its
     validity line predicts (the dropped O(k R^2)), within 30 %: the validity line is itself
     checked. ``--quick`` leaves the extrapolation out."""
     verdicts, rows = [], []
@@ -124,7 +122,6 @@ def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> Ch
 
     fig, axes = plt.subplots(1, len(rows), figsize=(4.2 * len(rows) + 1.5, 3.4),
                              constrained_layout=True, squeeze=False)
-    fig.get_layout_engine().set(rect=(0.0, 0.04, 1.0, 0.96))  # room for the verdict line
     for ax, row in zip(axes[0], rows):
         for k, (n, e) in enumerate(row["edges"].items()):
             if e[0] is None:
