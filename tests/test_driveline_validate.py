@@ -89,6 +89,18 @@ def test_the_principal_zone_is_mathieus():
     assert abs(z["hi"] - mathieu_a(1, q)) < 1e-7
 
 
+def test_the_principal_zones_growth_is_its_own_pairs():
+    """Beside the Mathieu pair, another mode's larger multiplier (1.5, at angle 0.3): the
+    zone's edges and its growth are the pair's, as without it."""
+    q = 0.05
+    mu = _mathieu_multipliers(q)
+    alone = principal_zone(mu, 1.0, 0.2, xtol=1e-11, tolerance=1e-9)
+    other = principal_zone(lambda a: np.append(mu(a), 1.5 * np.exp(0.3j)), 1.0, 0.2,
+                           xtol=1e-11, tolerance=1e-9)
+    assert other["radius"] == pytest.approx(alone["radius"], abs=1e-12)
+    assert other["radius"] < 1.5 and abs(other["lo"] - mathieu_b(1, q)) < 1e-7
+
+
 def test_the_closed_form_residual_is_the_one_joints_relation():
     """The composed closed form: one joint's fluctuation 1 / cos b - cos b; a Z in phase
     constant; unequal angles the one joint of cos b_e = cos b1 / cos b2."""

@@ -67,6 +67,13 @@ def scan_zones(model, gamma: float, nu_lo: float, nu_hi: float, n_scan: int, xto
                        scan_step=float((nu_hi - nu_lo) / (n_scan - 1)), intervals=intervals)
 
 
+def _pair_nearest_minus_one(mu):
+    """The two multipliers nearest -1 in angle (a principal zone's pair)."""
+    mu = np.asarray(mu, dtype=complex)
+    order = np.argsort(np.abs(mu / np.maximum(np.abs(mu), 1e-300) + 1.0))
+    return mu[order[0]], mu[order[1]]
+
+
 def _pair_at_minus_one(mu) -> float:
     """F of the multiplier pair nearest -1 (the pair of a principal zone: its mode
     turns half a cycle a period): ``F = (pi - theta)^2`` while the pair sits on a circle at
@@ -74,9 +81,7 @@ def _pair_at_minus_one(mu) -> float:
     ``-r e^(+-sigma)``. At a Krein collision both vanish like the distance to the edge with
     the same constant, so F is smooth through the edge and a root finder converges on it in a
     few steps (the spectral radius, flat outside and a square root inside, would not)."""
-    mu = np.asarray(mu, dtype=complex)
-    order = np.argsort(np.abs(mu / np.maximum(np.abs(mu), 1e-300) + 1.0))
-    a, b = mu[order[0]], mu[order[1]]
+    a, b = _pair_nearest_minus_one(mu)
     if a.real < 0 and b.real < 0 and abs(a.imag) < 1e-12 * abs(a) and abs(b.imag) < 1e-12 * abs(b):
         sigma = 0.5 * abs(math.log(abs(a)) - math.log(abs(b)))
         return -sigma * sigma
@@ -90,7 +95,9 @@ def principal_zone(multipliers, center: float, half: float, xtol: float,
     pi / Omega come one speed at a time (``multipliers(nu)`` -> array): the two edges where
     the pair nearest -1 collides there (Brent's method on :func:`_pair_at_minus_one`'s F to
     ``xtol``), bracketed by ``center +- half`` (widened up to ``widen`` times by 4 when an
-    end is inside the zone) and the spectral radius at the zone's middle. Returns ``{"lo",
+    end is inside the zone) and the radius of that pair at the zone's middle (the zone's own
+    growth, not the largest of all multipliers: in a damped chain a lightly damped other
+    mode can be larger). Returns ``{"lo",
     "hi", "middle", "radius" (at the middle), "growth_per_revolution", "unstable" (the radius
     past 1 + ``tolerance``), "evaluations", "found"}``; ``found`` False (no edges; "radius"
     and "nearest": at the pair's nearest approach to -1) when the pair does not split (a
@@ -127,14 +134,17 @@ def principal_zone(multipliers, center: float, half: float, xtol: float,
         nus = np.linspace(lo, hi, 17)[1:-1]
         vals = [F(nu) for nu in nus]
         mid = float(nus[int(np.argmin(vals))])
+    def radius_of(nu):  # the zone's own pair: in a damped chain another mode may be larger
+        return float(max(abs(x) for x in _pair_nearest_minus_one(at(nu))))
+
     if F(mid) >= 0:
         return {"found": False, "lo": None, "hi": None, "middle": None,
-                "radius": float(np.max(np.abs(at(mid)))), "growth_per_revolution": None,
+                "radius": radius_of(mid), "growth_per_revolution": None,
                 "evaluations": count[0], "nearest": mid}
     e_lo = brentq(F, lo, mid, xtol=xtol)
     e_hi = brentq(F, mid, hi, xtol=xtol)
     m = 0.5 * (e_lo + e_hi)
-    radius = float(np.max(np.abs(at(m))))
+    radius = radius_of(m)
     return {"found": True, "lo": float(e_lo), "hi": float(e_hi), "middle": float(m),
             "radius": radius, "growth_per_revolution": 2.0 * math.log(radius),
             "unstable": radius > 1.0 + tolerance, "evaluations": count[0]}
