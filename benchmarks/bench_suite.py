@@ -23,14 +23,17 @@ from pathlib import Path
 from trees import ROOT, baseline_tree
 
 
-def run_suite(tree: Path, extra: list[str]) -> tuple[float, str]:
+def run_suite(tree: Path, extra: list[str], must_pass: bool = True) -> tuple[float, str]:
+    """The suite's wall time and output. A baseline may fail a few tests today (the
+    libraries installed now are newer than the ones it passed with): it is still timed,
+    and its result line printed; this tree must pass."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *extra]
     t = time.perf_counter()
     p = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t
     tail = "\n".join(p.stdout.strip().splitlines()[-1:])
-    if p.returncode not in (0, 5):
+    if p.returncode not in (0, 5) and (must_pass or p.returncode != 1):
         raise SystemExit(f"{tree}: the suite failed (exit {p.returncode}): {tail}")
     return wall, p.stdout
 
@@ -49,10 +52,11 @@ def main():
     extra = ["-k", a.k] if a.k else []
     with baseline_tree(a.baseline) as base:
         for _ in range(a.repeat):  # the last run of each counts
-            t_base, _ = run_suite(base, extra)
+            t_base, out_base = run_suite(base, extra, must_pass=False)
             t_now, out = run_suite(ROOT, extra)
-    print(f"baseline {a.baseline}: {t_base / 60:.1f} min")
-    print(f"this tree:        {t_now / 60:.1f} min  (ratio {t_now / t_base:.2f})")
+    print(f"baseline {a.baseline}: {t_base / 60:.1f} min  ({out_base.strip().splitlines()[-1]})")
+    print(f"this tree:        {t_now / 60:.1f} min  (ratio {t_now / t_base:.2f}; "
+          f"{out.strip().splitlines()[-1]})")
     print("slowest tests of this tree:")
     print("\n".join(slowest(out)))
 

@@ -27,9 +27,10 @@ Bodies (global frame: the driver's, its axis Z):
   mean torque ``-T0`` and a damper to a reference body turning at ``Omega t``.
 
 Period map: the torsion's linearized map over one period ``pi / Omega`` of the joints'
-2 Omega excitation, from central differences of runs perturbed in each node's angle and
-speed (``h`` rad, ``h Omega`` rad/s), read at ``t_s`` and ``t_s + pi / Omega``
-(:data:`T_S` revolutions in, after the start's transient in the cross and yoke).
+2 Omega excitation about the chain's periodic steady motion (found by Newton's method on
+the same map, :func:`period_map`), from central differences of runs perturbed in each
+node's angle and speed (``h`` rad, ``h Omega`` rad/s), read at ``t_s`` and ``t_s + pi /
+Omega`` (:data:`T_S` revolutions in, after the start's transient in the cross and yoke).
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ T_S = 0.5  # revolutions before the map's first reading
 DEFAULT_TINY = 1e-5
 DEFAULT_STEPS_PER_REV = 400
 DEFAULT_PERTURBATION = 1e-6  # rad
+ORBIT_ITERATIONS = 8  # maps in the Newton search of the periodic steady motion (2-3 suffice)
 SPECTRAL_RADIUS = 0.9  # generalized-alpha: damps the cross and yoke's fast modes
 # the spectral radius above 1 that counts as unstable: the map's round-off (measured 1e-9
 # outside the zones of an undamped chain)
@@ -354,26 +356,69 @@ class ExudynTorsion:
                 np.concatenate([a[:, i1], w[:, i1] / Omega]))
 
 
+def _map(model, nu, gamma, start, h, central):
+    """The states at t_s and one period later of the run from ``start`` (offsets at t = 0,
+    rad and rad/s), and their derivatives (X, Y) by the start's offset (its speeds per
+    Omega), from runs perturbed by ``h`` in each: central differences, or one-sided ones
+    (half the runs; the orbit's Newton steps need no more). Also the one-sided Y when
+    central (the error estimate)."""
+    n = model.n_dof
+    Omega = nu * model.case.omega0
+    base = model._states(nu, gamma, start)
+    X, Y, Yp = (np.zeros((2 * n, 2 * n)) for _ in range(3))
+    for c in range(2 * n):
+        e = np.zeros(2 * n)
+        e[c] = h if c < n else h * Omega
+        xp, yp = model._states(nu, gamma, start + e)
+        if central:
+            xm, ym = model._states(nu, gamma, start - e)
+            X[:, c], Y[:, c] = (xp - xm) / (2 * h), (yp - ym) / (2 * h)
+            Yp[:, c] = (yp - base[1]) / h - (xp - base[0]) / h
+        else:
+            X[:, c], Y[:, c] = (xp - base[0]) / h, (yp - base[1]) / h
+    return base, X, Y, Yp
+
+
 def period_map(model: ExudynTorsion, nu: float, gamma: float,
-               h: float = DEFAULT_PERTURBATION) -> MultiplierResult:
-    """The torsion's multipliers over one period pi / Omega (module docstring): central
-    differences of ``4 n`` runs perturbed by ``h`` rad in each node's angle and ``h Omega``
-    in its speed. ``error_estimate``: the spectral radius of the central-difference map
-    against the one-sided one (an upper bound of the perturbation error)."""
+               h: float = DEFAULT_PERTURBATION, start=None) -> MultiplierResult:
+    """The torsion's multipliers over one period pi / Omega about the chain's periodic
+    steady motion (module docstring). The orbit: Newton's method on the start's offsets
+    (``start``: the first guess, default none: the static twist on the rigid kinematics)
+    until the state one period after t_s is the state at t_s (every shaft half a turn on)
+    to ``h`` (rad, and per Omega in speed), its steps from one-sided differences; then the
+    map about it from central differences of ``4 n`` runs perturbed by ``h`` rad in each
+    node's angle and ``h Omega`` in its speed. The map along the run from the static twist
+    is not the orbit's: its free oscillation (3e-3 rad/s per Omega on a propeller shaft)
+    moved a two-joint spindle's principal zone by 1.6 ppm. ``error_estimate``: the
+    spectral radius of the central-difference map against the one-sided one (an upper
+    bound of the perturbation error)."""
     check_nu(nu)
     if not (isinstance(h, float) and 0.0 < h < 1e-2):
         raise InputError(f"h must be a float in (0, 0.01) rad, got {h!r}")
     n = model.n_dof
     Omega = nu * model.case.omega0
-    base = model._states(nu, gamma, None)
-    X, Y, Yp = (np.zeros((2 * n, 2 * n)) for _ in range(3))
-    for c in range(2 * n):
-        e = np.zeros(2 * n)
-        e[c] = h if c < n else h * Omega
-        xp, yp = model._states(nu, gamma, e)
-        xm, ym = model._states(nu, gamma, -e)
-        X[:, c], Y[:, c] = (xp - xm) / (2 * h), (yp - ym) / (2 * h)
-        Yp[:, c] = (yp - base[1]) / h - (xp - base[0]) / h
+    e = np.zeros(2 * n) if start is None else np.array(start, dtype=float)
+    if e.shape != (2 * n,) or not np.all(np.isfinite(e)):
+        raise InputError(f"start must be {2 * n} finite offsets (the nodes' angles, rad, then "
+                         f"speeds, rad/s), got {start!r}")
+    half_turn = np.concatenate([np.full(n, math.pi), np.zeros(n)])
+    central, residual, steps = False, math.inf, 0
+    for _ in range(ORBIT_ITERATIONS + 1):
+        base, X, Y, Yp = _map(model, nu, gamma, e, h, central)
+        r = base[1] - half_turn - base[0]
+        r[:n] = np.remainder(r[:n] + math.pi, 2.0 * math.pi) - math.pi  # whatever the wrap
+        residual = float(np.max(np.abs(r)))
+        if central and residual <= h:
+            break
+        if residual > h:
+            step = np.linalg.solve(Y - X, -r)
+            step[n:] *= Omega  # the speeds' offsets in rad/s
+            e, steps = e + step, steps + 1
+        central = True  # every map after the first: the multipliers' (if periodic)
+    else:
+        raise SolverError(f"{model.name} at nu = {nu:g}: no periodic steady motion after "
+                          f"{steps} Newton steps (its period residual {residual:.2g} "
+                          f"against {h:g})")
     M = Y @ np.linalg.inv(X)
     w = np.linalg.eigvals(M)
     w = w[np.argsort(-np.abs(w))]
@@ -388,7 +433,8 @@ def period_map(model: ExudynTorsion, nu: float, gamma: float,
         mode_index=none, mode_share=np.full(len(w), np.nan), error_estimate=err,
         liouville_error=float(abs(abs(np.prod(w)) - 1.0)) if not _damped(model) else 0.0,
         settings={"n_dof": n, "segments": model.segments, "steps_per_rev": model.steps_per_rev,
-                  "tiny": model.tiny, "perturbation": h,
+                  "tiny": model.tiny, "perturbation": h, "orbit_start": e.tolist(),
+                  "orbit_residual": residual, "newton_steps": steps,
                   "idealization": model.case.idealization.as_dict()},
         mode_pair=none)
 
@@ -403,7 +449,7 @@ def zones(model: ExudynTorsion, gamma: float, nu_lo: float, nu_hi: float, n_scan
     """Unstable intervals in [nu_lo, nu_hi] at ``gamma``: a scan of ``n_scan`` period maps,
     every change of stability refined by Brent's method on ``spectral radius - 1`` to
     ``xtol`` in nu. Intervals narrower than the scan step may be missed."""
-    options_.check("zones", options, {"h"})
+    options_.check("zones", options, {"h"})  # not start: the scan's maps find their own
     return scan_zones(model, gamma, nu_lo, nu_hi, n_scan, xtol,
                       lambda nu: period_map(model, nu, gamma, **options),
                       lambda c: f"torsion, multiplier {c.multipliers[0].real:+.4g}",

@@ -251,23 +251,34 @@ def _real_coefficients(Dh, b: _Basis):
     return np.stack([H.real, H.imag], axis=1)
 
 
-def _node_values(coef, kind, steps: int, period: float):
-    """A block's coefficient matrix at every DOP853 stage node of ``steps`` equal steps:
-    (Q, steps * stages, s, s), node ``j * stages + st`` at tau = (j + c_st) h; one matrix
-    product over all blocks of the batch. ``kind`` None: ``coef`` are the complex harmonics
-    (Q, ns, s, s) (numpy's fft order); else the real coefficients of
-    :func:`_real_coefficients`."""
+def _node_trig(kind, ncoef: int, steps: int, period: float):
+    """The trigonometric factors of :func:`_node_values` at every DOP853 stage node of
+    ``steps`` equal steps, node ``j * stages + st`` at tau = (j + c_st) h: for a complex
+    block (``kind`` None, ``ncoef`` harmonics in numpy's fft order) ``exp(2 i m tau)``; else
+    (``ncoef`` = ns/2 + 1 real coefficients) ``cos 2 m tau`` beside ``-sin 2 m tau``, so
+    that one matrix product sums both (two products and their difference took five times
+    as long). They depend on the step count only: every block integrated with it shares
+    them."""
     tau = ((np.arange(steps)[:, None] + _C[None, :]) * (period / steps)).ravel()
     if kind is None:
+        return np.exp(2j * np.outer(tau, _harmonics(ncoef)))
+    arg = 2.0 * np.outer(tau, np.arange(ncoef))
+    return np.hstack([np.cos(arg), -np.sin(arg)])
+
+
+def _node_values(coef, kind, trig):
+    """A block's coefficient matrix at every stage node of :func:`_node_trig`'s ``trig``:
+    (Q, steps * stages, s, s); one matrix product over all blocks of the batch. ``kind``
+    None: ``coef`` are the complex harmonics (Q, ns, s, s) (numpy's fft order); else the
+    real coefficients of :func:`_real_coefficients`."""
+    nodes = trig.shape[0]
+    if kind is None:
         Q, ns, s, _ = coef.shape
-        E = np.exp(2j * np.outer(tau, _harmonics(ns)))
-        D = E @ coef.transpose(1, 0, 2, 3).reshape(ns, Q * s * s)
-    else:
+        D = trig @ coef.transpose(1, 0, 2, 3).reshape(ns, Q * s * s)
+    else:  # the C_m, then the S_m, against trig's cosines, then its minus sines
         Q, _, nh1, s, _ = coef.shape
-        arg = 2.0 * np.outer(tau, np.arange(nh1))
-        D = (np.cos(arg) @ coef[:, 0].transpose(1, 0, 2, 3).reshape(nh1, Q * s * s)
-             - np.sin(arg) @ coef[:, 1].transpose(1, 0, 2, 3).reshape(nh1, Q * s * s))
-    return np.ascontiguousarray(D.reshape(len(tau), Q, s, s).transpose(1, 0, 2, 3))
+        D = trig @ coef.transpose(1, 2, 0, 3, 4).reshape(2 * nh1, Q * s * s)
+    return np.ascontiguousarray(D.reshape(nodes, Q, s, s).transpose(1, 0, 2, 3))
 
 
 def _rk_nodes(Dn, steps: int, period: float):
@@ -442,12 +453,14 @@ def _integrate(groups, period, coarse=False):
         s = idx.shape[1]
         st = _coarse(st) if coarse else st
         W = np.empty((len(pts), s, s), float if kind is not None else complex)
+        ncoef = coef.shape[1] if kind is None else coef.shape[2]
         for n in np.unique(st):
             sel = np.nonzero(st == n)[0]
             per = max(1, int(NODE_BYTES / (n * _NS * s * s * 16)))
+            trig = _node_trig(kind, ncoef, int(n), period)
             for c0 in range(0, len(sel), per):
                 part = sel[c0:c0 + per]
-                W[part] = _rk_nodes(_node_values(coef[part], kind, int(n), period), int(n), period)
+                W[part] = _rk_nodes(_node_values(coef[part], kind, trig), int(n), period)
         out.append(W)
     return out
 

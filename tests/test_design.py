@@ -62,6 +62,7 @@ def lab_margins():
     return design.margins(load_case("lab"), "rigid-linear")
 
 
+@pytest.mark.xdist_group("lab-margins")  # one worker builds the fixture
 def test_margins_onset_is_the_tongue_tip(lab, lab_margins):
     rows = lab_margins
     by = {r["paper_name"]: r for r in rows if r["paper_name"]}
@@ -86,6 +87,7 @@ def test_bend_angle_closed_form(lab):
     assert math.cos(rules.bend_angle(lab)) == pytest.approx(math.cos(lab.alpha0) ** 2)
 
 
+@pytest.mark.xdist_group("lab-margins")  # one worker builds the fixture
 def test_half_critical_rule_flags_zones_it_misses(lab, lab_margins):
     found = rules.rules(lab, lab_margins, "rigid-linear", clear=False)
     half = found[0]

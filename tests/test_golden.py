@@ -17,6 +17,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "golden"))
 
+# every number is computed once, by one worker (the fixture takes half a minute)
+pytestmark = pytest.mark.xdist_group("golden")
+
 GOLDEN = json.loads((ROOT / "tests" / "golden" / "headline.json").read_text())
 
 

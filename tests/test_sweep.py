@@ -184,6 +184,7 @@ def reference_chart(tmp_path_factory):
 # the serial kill is the pool's without workers: the slow tier runs it
 @pytest.mark.parametrize("how", [pytest.param("SIGKILL serial", marks=pytest.mark.slow),
                                  "SIGKILL pool", "SIGINT pool"])
+@pytest.mark.xdist_group("reference-chart")  # one worker builds the reference chart
 def test_killed_chart_resumes_to_identical_result(how, tmp_path, reference_chart):
     ref, ref_doc = reference_chart
     cache = tmp_path / "cache"

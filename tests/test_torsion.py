@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from chains import HEAD, RANGE, joint, rig, shaft, two_joints
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, fsolve
 from scipy.special import mathieu_a, mathieu_b
@@ -18,27 +19,6 @@ from ujoint import models
 from ujoint.driveline import Chain, Joint
 from ujoint.driveline_case import load_driveline, parse_driveline
 from ujoint.errors import CaseError, InputError
-
-HEAD = 'name = "t"\ndescription = "torsion test"\n'
-RANGE = "[operating_range]\nrpm_max = 5000.0\n"
-
-
-def shaft(name, length, ro, ri, support=None):
-    s = (f'[[shaft]]\nname = "{name}"\nlength = {length}\nyoungs_modulus = 2.07e11\n'
-         f"density = 7850.0\nouter_radius = {ro}\ninner_radius = {ri}\n")
-    return s + (f'support = "{support}"\n' if support else "")
-
-
-def joint(deg, plane=0.0):
-    return f"[[joint]]\nangle_deg = {deg}\nplane_deg = {plane}\n"
-
-
-TUBE = shaft("tube", 1.4, 0.0381, 0.0360)
-PINION = shaft("pinion", 0.6, 0.02, 0.0, "rigid")
-
-
-def two_joints(b1, b2, extra=""):
-    return parse_driveline(HEAD + joint(b1) + TUBE + joint(b2, 180.0) + PINION + extra + RANGE)
 
 
 @pytest.mark.parametrize("deg", [1.0, 5.0, 20.0, 40.0])
@@ -239,64 +219,6 @@ def test_a_driver_on_a_coupling_and_an_inertia_load_are_nodes():
     assert C[0, 0] > 0 and C[-1, -1] > 0
 
 
-# ---- the multibody chain (multibody/driveline.py) against the reduced model ---------------
-def _rig(deg):
-    """The built-in Z propeller shaft on its rig (a motor on a coupling of 2000 N m / rad,
-    the input yoke 0.02 kg m^2, a dynamometer of 0.1 kg m^2 taking 100 N m), its joints at
-    ``deg``."""
-    from ujoint.cases import BUILTIN_DRIVELINES, read_text
-
-    text = read_text("propshaft-z", BUILTIN_DRIVELINES, "driveline")[0]
-    return parse_driveline(text.replace("angle_deg = 3.0", f"angle_deg = {deg}"))
-
-
-def test_the_multibody_chains_zone_edges_match_the_reduced_models():
-    """The Mathieu node at a 10 deg joint in Exudyn (cross and yoke bodies, revolute joints,
-    spring-dampers; its own Floquet map): the principal zone's edges within 1e-3 of the
-    reduced model's (measured 5e-5: the integrator's period error at 400 steps a turn and
-    the cross and yoke's 1e-5 inertia)."""
-    from multibody.driveline import ExudynTorsion, period_map
-
-    d = two_joints(3.0, 10.0)
-    z = zones(TorsionLinear(d), 0.0, 4.5, 4.7, n_scan=101).intervals
-    assert len(z) == 1
-    e = ExudynTorsion(d)
-
-    def unstable(nu):
-        return period_map(e, nu, 0.0).spectral_radius > 1.0 + 1e-7
-
-    # each multibody edge within 1e-3 of the reduced one: stable just outside, unstable
-    # just inside (the zone is 7e-3 wide)
-    for edge, inward in ((z[0].nu_lo, 1.0), (z[0].nu_hi, -1.0)):
-        assert unstable(edge * (1.0 + 1e-3 * inward))
-        assert not unstable(edge * (1.0 - 1e-3 * inward))
-
-
-def test_the_multibody_chains_growth_matches_the_reduced_models_mode_by_mode():
-    """A rig (motor on a coupling, a Z propeller shaft at 10 deg, a dynamometer's inertia
-    and 100 N m): inside the principal zone of the second mode every multiplier's modulus
-    of the Exudyn chain matches the reduced model's to 1e-4 (measured: 1.017728 against
-    1.017793; an exact non-linear chain integrated on its own gives 1.017709)."""
-    from multibody.driveline import ExudynTorsion, period_map
-
-    d = _rig(10.0)
-    m = TorsionLinear(d)
-    nu2 = natural_frequencies(m).nu_n[1]
-    z = zones(m, d.gamma_max, 0.98 * nu2, 1.02 * nu2, n_scan=201).intervals
-    assert len(z) == 1 and z[0].label == "nu2/1"
-    mid = z[0].centre
-    red = np.sort(np.abs(m_floquet(m, mid, d.gamma_max)))[::-1]
-    mb = np.sort(np.abs(period_map(ExudynTorsion(d), mid, d.gamma_max).multipliers))[::-1]
-    assert red[0] > 1.01
-    assert mb == pytest.approx(red, abs=1e-4)
-
-
-def m_floquet(m, nu, gamma):
-    from reduced_models.stability import floquet
-
-    return floquet(m, nu, gamma).multipliers[0]
-
-
 # ---- the exact chain (reduced_models/torsion_exact.py) ------------------------------------
 @pytest.mark.parametrize("name", ["propshaft-z", "propshaft-w", "propshaft-phase-error", "rig"])
 def test_the_exact_joints_and_nominal_motion_are_the_chains(name):
@@ -305,7 +227,7 @@ def test_the_exact_joints_and_nominal_motion_are_the_chains(name):
     ratio, and the series of each shaft's nominal motion, to 1e-12."""
     from reduced_models.torsion_exact import TorsionExact
 
-    d = _rig(10.0) if name == "rig" else load_driveline(name)
+    d = rig(10.0) if name == "rig" else load_driveline(name)
     e = TorsionExact(d)
     t = np.linspace(0.0, 2.0 * math.pi, 97)
     k = d.chain().kinematics(t)
@@ -346,7 +268,7 @@ def test_where_the_linear_model_misplaces_a_zone_the_exact_and_multibody_chains_
     from reduced_models.stability import floquet
     from reduced_models.torsion_exact import TorsionExact, multipliers
 
-    d = _rig(10.0)
+    d = rig(10.0)
     g = d.gamma_max
     lin = TorsionLinear(d)
     assert floquet(lin, 0.17957, g).spectral_radius[0] > 1.0005
@@ -420,7 +342,7 @@ def test_the_linear_models_validity_says_which_zones_it_places():
     10 deg, that mode flagged and the stiff modes placed; the Mathieu node placed."""
     from reduced_models.torsion import mode_validity, validity
 
-    d = _rig(10.0)
+    d = rig(10.0)
     m = TorsionLinear(d)
     rows = mode_validity(m, d.gamma_max)
     assert [r["placed"] for r in rows] == [False, True, True]
@@ -434,87 +356,7 @@ def test_the_linear_models_validity_says_which_zones_it_places():
     assert validity(TorsionLinear(two_joints(3.0, 10.0)))[0]["valid"]
 
 
-def test_the_multibody_chain_carries_the_mean_torque_with_its_static_twist():
-    """The Exudyn chain's nodes lag the source, on average over two turns, by the torque
-    times the compliance from the source (a closed form of the springs in series), to 1 %:
-    the load's torque acts against the rotation and with the size the file says."""
-    from multibody.driveline import ExudynTorsion
-
-    d = _rig(3.0)
-    T0 = d.torque(d.gamma_max)
-    t, a, _ = ExudynTorsion(d).run(1.0, d.gamma_max, 4.0)
-    lag = (a - d.omega0 * t[None, :])[:, len(t) // 2:].mean(axis=1)
-    kd, kt, kp = d.driver.stiffness, d.shafts[0].torsional_spring, d.shafts[1].torsional_spring
-    expected = -T0 * np.cumsum([1 / kd, 1 / kt, 1 / kp])
-    assert lag == pytest.approx(expected, rel=1e-2)
-
-
-def test_the_multibody_chain_starts_its_crosses_where_its_twisted_shafts_put_them():
-    """Started at its static twist, every Exudyn cross has its arm a_j on the incoming
-    shaft's turned arm and its arm b_j square to the outgoing axis, and every output yoke's
-    arm on b_j: no constraint violated at t = 0 (its crosses and yokes at the untwisted
-    kinematics narrowed the Z's coupling-mode zone by 5 % under 100 N m; the absolute-angle
-    chain of this file decided it). Read from the assembled system, before any step."""
-    import exudyn.utilities as eu
-
-    from multibody.driveline import ExudynTorsion, _geometry
-    from ujoint.rotations import rotation
-
-    d = load_driveline("propshaft-z")
-    m = ExudynTorsion(d)
-    _, mbs, _, _, _ = m.build(0.18, d.gamma_max)
-    F, kin, _ = _geometry(d)
-    twist, _ = m.chain.static_twist(d.torque(d.gamma_max))
-
-    def node_rotation(nd):
-        ref = np.asarray(mbs.GetNodeParameter(nd, "referenceCoordinates"))[3:]
-        ini = np.asarray(mbs.GetNodeParameter(nd, "initialCoordinates"))[3:]
-        return np.asarray(eu.RotXYZ2RotationMatrix(ref + ini))
-
-    bodies = [mbs.GetObject(i) for i in range(mbs.systemData.NumberOfObjects())]
-    rigid = [b["nodeNumber"] for b in bodies if b["objectType"] == "RigidBody"]
-    rot = [node_rotation(nd) for nd in rigid]
-    # the order of creation: source, the nodes, then per joint its cross and its yoke
-    n = len(m.chain.nodes)
-    crosses = rot[1 + n::2][:len(d.joints)]
-    yokes = rot[2 + n::2][:len(d.joints)]
-    p_of = {j: p for p, _, _, j, _ in m.chain.springs if j is not None}
-    for j, (Rc, Ry) in enumerate(zip(crosses, yokes), start=1):
-        a, b = (x[:, 0] for x in kin.arms[j - 1])
-        turned = 0.0 if p_of[j] is None else twist[p_of[j]]
-        a1 = rotation(F[j - 1][:, 2], turned) @ a
-        ca, cb = Rc[:, 0], Rc[:, 1]  # the cross's arms (its frame was [a, b, a x b])
-        assert np.allclose(ca, a1, atol=1e-12)
-        assert abs(cb @ F[j][:, 2]) < 1e-12
-        assert np.allclose(Ry @ (F[j].T @ b), cb, atol=1e-12)  # the yoke's fork on b_j
-
-
-@pytest.mark.parametrize("name", ["propshaft-z", "propshaft-w", "propshaft-phase-error"])
-def test_the_multibody_chain_turns_as_the_exact_kinematics_say(name):
-    """The rigid chain in Exudyn (crosses of joints, no springs; kinematically driven):
-    every shaft's speed against ujoint.driveline.Chain's exact one, to the integrator's step
-    error (second order: a quarter when the steps double; 7e-8 at 720 a turn); a Z or a W's
-    output constant to 1e-10 (measured 2e-12 to 4e-12); the phase error's output
-    fluctuation that of the exact speeds at the same instants, within twice the step error
-    (measured 3e-9 of 9.53e-4)."""
-    from multibody.driveline import kinematic_speeds
-
-    d = load_driveline(name)
-    errs = []
-    for steps in (720, 1440):
-        tau, w = kinematic_speeds(d, 1.0, steps)
-        exact = d.chain().kinematics(tau).speed
-        errs.append(np.max(np.abs(w - exact)))
-    assert errs[0] < 1e-7 and 3.0 < errs[0] / errs[1] < 5.0
-    out = np.ptp(w[-1])
-    if name == "propshaft-phase-error":
-        assert out == pytest.approx(np.ptp(exact[-1]), abs=2.0 * errs[1])
-        assert out > 9e-4
-    else:
-        assert out < 1e-10
-
-
-def _absolute_chain_multipliers(d, nu, gamma):
+def _absolute_chain_multipliers(d, nu, gamma, h=1e-5):
     """A third implementation of a three-node chain (driver yoke on its coupling, a shaft
     between two joints, a load inertia taking the torque), written here in absolute angles:
     J_i theta_i'' from the springs and the joints' exact functions g_j, each g_j(theta) -
@@ -569,7 +411,7 @@ def _absolute_chain_multipliers(d, nu, gamma):
     z[0] = -T0 / kc
     z[1] = g1(z[0])[0] - T0 / kt
     z[2] = g2(z[1])[0] - T0 / kp
-    hs = np.array([1e-6] * 3 + [1e-6 * Om] * 3)
+    hs = np.array([h] * 3 + [h * Om] * 3)
     for _ in range(8):
         pz = P(z)
         jac = np.column_stack([(P(z + e) - P(z - e)) / (2 * e.sum()) for e in np.diag(hs)])
@@ -583,14 +425,16 @@ def test_the_exact_chain_is_a_third_implementations_on_the_z_propeller_shaft():
     """The Z propeller shaft on its rig under its 100 N m, inside the principal zone of its
     first mode (the whole chain on the coupling, the two joints' modulation cancelling but
     for the tube's inertia and the torque's wind-up): driveline-torsion-exact's multipliers
-    against the absolute-angle chain written above, every modulus to 1e-7. This decided
+    against the absolute-angle chain written above, every modulus to 1e-7, both maps from
+    perturbations of 1e-5 (at the default 1e-6 the integration's tolerance leaves 2e-7 of
+    noise on the moduli of the pairs off the zone, in both implementations). This decided
     between the exact and the Exudyn chain where their zones there differed by 5 % in width
     (the Exudyn chain's crosses started at the untwisted kinematics; the test below)."""
     from reduced_models.torsion_exact import TorsionExact, multipliers
 
     d = load_driveline("propshaft-z")
     g, nu = d.gamma_max, 0.180495591
-    ours = np.sort(np.abs(multipliers(TorsionExact(d), nu, g).multipliers))
+    ours = np.sort(np.abs(multipliers(TorsionExact(d), nu, g, h=1e-5).multipliers))
     ref = np.sort(np.abs(_absolute_chain_multipliers(d, nu, g)))
     assert ref[-1] > 1.00004
     assert ours == pytest.approx(ref, abs=1e-7)
