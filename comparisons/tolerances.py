@@ -122,8 +122,8 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "rel", "", "the chain converges at second order in the element (measured 2.0 "
               "on the propeller shafts): 64 elements leave 2e-5 on their tube's mode"),
     Tolerance("driveline-growth", "multibody growth against the exact chain", 0.01, "rel", "",
-              "measured 0.09 % in a Z's cancelled coupling mode (the residual of the two joints' "
-              "modulations, which magnifies every small difference) and 2e-5 in its tube's mode"),
+              "measured 6e-5 in a Z's cancelled coupling mode (the residual of the two joints' "
+              "modulations, which magnifies every small difference) and 5e-5 in its tube's mode"),
     Tolerance("driveline-growth", "linear growth against the exact chain", 0.05, "rel", "",
               "the linear model is first order in each joint's harmonic R: O(R) of the width "
               "(0.4 % at 3 deg in the tube's mode; R is 1.5 % at 10 deg)"),
@@ -133,7 +133,7 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "the multibody chain's period error and its crosses' small inertia shift the "
               "zones by 2.4e-5"),
     Tolerance("driveline-zones", "multibody width against the exact chain", 0.01, "rel", "",
-              "as its growth: 0.08 % in a Z's cancelled coupling mode"),
+              "as its growth: 1.2e-4 in a Z's cancelled coupling mode"),
     Tolerance("driveline-zones", "linear width against the exact chain", 0.05, "rel", "",
               "as its growth: first order in R"),
     Tolerance("driveline-zones", "linear zone's displacement against its validity estimate",
@@ -143,7 +143,7 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               1e-6, "at_most", "", "the multibody chain's zones sit 2.4e-5 low at 400 steps a "
               "revolution: its integrator's period error (omega h)^2 / 12 = 2.1e-5 and its "
               "crosses' and yokes' inertia (1e-5 of a node's), 3e-6; extrapolated in both the "
-              "remainder is 4e-8 on the Z propeller shaft"),
+              "remainder is 2e-9 on the Z propeller shaft (the map about the periodic motion)"),
     Tolerance("driveline-flutter", "growth off the zones", 2e-6, "at_most", "/rev",
               "the multipliers' resolution: 1e-8 to 1e-7 a period"),
 )}

@@ -180,7 +180,10 @@ def multipliers(model: TorsionExact, nu: float, gamma: float, **options):
     options_.check("driveline-torsion-exact multipliers", options, SHOOTING_OPTIONS)
     # no torque continuation by default: the chain's steady motion is a small forced one,
     # which Newton finds from the rigid chain's in a few steps
-    options = {"continuation": 1, **options}
+    # and central differences of 1e-5 rad (shooting's 1e-6 leaves up to 2e-7 of integration
+    # noise on the moduli of the pairs off a zone of the Z and W propeller shafts, which an
+    # undamped chain has on the unit circle; 1e-5 leaves below 1e-8)
+    options = {"continuation": 1, "h": 1e-5, **options}
     return orbit_multipliers(model, nu, gamma, linear=TorsionLinear(model.case, model.segments),
                              **options)
 

@@ -426,15 +426,30 @@ def test_the_exact_chain_is_a_third_implementations_on_the_z_propeller_shaft():
     first mode (the whole chain on the coupling, the two joints' modulation cancelling but
     for the tube's inertia and the torque's wind-up): driveline-torsion-exact's multipliers
     against the absolute-angle chain written above, every modulus to 1e-7, both maps from
-    perturbations of 1e-5 (at the default 1e-6 the integration's tolerance leaves 2e-7 of
-    noise on the moduli of the pairs off the zone, in both implementations). This decided
+    perturbations of 1e-5 (at 1e-6 the integration's tolerance leaves 2e-7 of noise on the
+    moduli of the pairs off the zone, in both implementations). This decided
     between the exact and the Exudyn chain where their zones there differed by 5 % in width
     (the Exudyn chain's crosses started at the untwisted kinematics; the test below)."""
     from reduced_models.torsion_exact import TorsionExact, multipliers
 
     d = load_driveline("propshaft-z")
     g, nu = d.gamma_max, 0.180495591
-    ours = np.sort(np.abs(multipliers(TorsionExact(d), nu, g, h=1e-5).multipliers))
+    ours = np.sort(np.abs(multipliers(TorsionExact(d), nu, g).multipliers))
     ref = np.sort(np.abs(_absolute_chain_multipliers(d, nu, g)))
     assert ref[-1] > 1.00004
     assert ours == pytest.approx(ref, abs=1e-7)
+
+
+@pytest.mark.parametrize("name", ["propshaft-z", "propshaft-w"])
+def test_off_the_zones_the_exact_chains_multipliers_are_on_the_unit_circle(name):
+    """An undamped chain is Hamiltonian, so off every zone its multipliers lie on the unit
+    circle: driveline-torsion-exact's, at a quarter and three quarters of the top speed
+    under the driveline's torque (the flutter check's points), to 2e-8 (shooting's
+    perturbation of 1e-6 left them up to 2e-7 off: integration noise)."""
+    from reduced_models.torsion_exact import TorsionExact, multipliers
+
+    d = load_driveline(name)
+    m = TorsionExact(d)
+    for rpm in (1250.0, 3750.0):
+        w = multipliers(m, rpm * math.pi / 30.0 / d.omega0, d.gamma_max).multipliers
+        assert np.max(np.abs(np.abs(w) - 1.0)) < 2e-8
