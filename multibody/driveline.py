@@ -51,7 +51,8 @@ T_S = 0.5  # revolutions before the map's first reading
 DEFAULT_TINY = 1e-5
 DEFAULT_STEPS_PER_REV = 400
 DEFAULT_PERTURBATION = 1e-6  # rad
-ORBIT_ITERATIONS = 8  # maps in the Newton search of the periodic steady motion (2-3 suffice)
+ORBIT_ITERATIONS = 8  # maps in the Newton search of the periodic steady motion (one step
+# reached it on the propeller shafts and a spindle: the map is nearly linear)
 SPECTRAL_RADIUS = 0.9  # generalized-alpha: damps the cross and yoke's fast modes
 # the spectral radius above 1 that counts as unstable: the map's round-off (measured 1e-9
 # outside the zones of an undamped chain)
@@ -385,7 +386,8 @@ def period_map(model: ExudynTorsion, nu: float, gamma: float,
     steady motion (module docstring). The orbit: Newton's method on the start's offsets
     (``start``: the first guess, default none: the static twist on the rigid kinematics)
     until the state one period after t_s is the state at t_s (every shaft half a turn on)
-    to ``h`` (rad, and per Omega in speed), its steps from one-sided differences; then the
+    to ``h`` (rad, and per Omega in speed), its first step from one-sided differences and
+    any later one from the central map of the check before it; then the
     map about it from central differences of ``4 n`` runs perturbed by ``h`` rad in each
     node's angle and ``h Omega`` in its speed. The map along the run from the static twist
     is not the orbit's: its free oscillation (3e-3 rad/s per Omega on a propeller shaft)
