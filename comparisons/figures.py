@@ -27,9 +27,8 @@ def finish(ax, res, out: Path, stem: str):
 
     mark(ax, res.passed)
     w = V.worst(res.verdicts)
-    engine = ax.figure.get_layout_engine()
-    if w is not None and engine is not None:  # room for the verdict line under the axes
-        engine.set(rect=(0.0, 0.04, 1.0, 0.96))
+    if w is not None:  # room for the verdict line under the axes
+        _leave_room(ax.figure, (0.0, 0.04, 1.0, 0.96))
     if w is not None:
         share = "" if w.ratio is None else f": {100 * w.ratio:.0f} % of its tolerance"
         text = f"{'failed' if not w.passed else 'closest'}: {w.metric}{share}"
@@ -37,6 +36,20 @@ def finish(ax, res, out: Path, stem: str):
                        color=colour(w.passed))
     res.figure = f"{stem}_{res.case}.png"
     save(ax, out / res.figure)
+
+
+def _leave_room(fig, rect):
+    """Lay ``fig`` out inside ``rect``: through its layout engine where it has one that
+    takes a rectangle (tight or constrained), again by ``tight_layout`` where the figure
+    was laid out once by it (matplotlib >= 3.11 leaves a placeholder engine there, whose
+    ``set`` raises)."""
+    from matplotlib.layout_engine import ConstrainedLayoutEngine, TightLayoutEngine
+
+    engine = fig.get_layout_engine()
+    if isinstance(engine, (TightLayoutEngine, ConstrainedLayoutEngine)):
+        engine.set(rect=rect)
+    elif engine is not None:
+        fig.tight_layout(rect=rect)
 
 
 def colour(ok):

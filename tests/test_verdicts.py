@@ -70,6 +70,25 @@ def test_worst_is_the_first_failure_or_the_closest_call():
     assert V.worst([a, c, b]) is c
 
 
+@pytest.mark.parametrize("layout", ["tight once", "constrained", "none"])
+def test_a_figure_gets_its_verdict_line_under_any_layout(layout, tmp_path):
+    """The forced check lays its figure out once by ``tight_layout`` and then adds the
+    verdict line: matplotlib 3.11 leaves a placeholder engine there whose ``set`` raises
+    (the main job died on it)."""
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures import finish
+
+    fig, axes = plt.subplots(1, 2, constrained_layout=layout == "constrained")
+    if layout == "tight once":
+        fig.tight_layout()
+    r = CheckResult(name="x", case="c", models=[], metrics={}, tolerance="1 %",
+                    verdicts=[V.rel("a", 1.002, 1.0, 0.01)])
+    finish(axes[0], r, tmp_path, "forced")
+    assert r.figure == "forced_c.png" and (tmp_path / r.figure).stat().st_size > 0
+    plt.close(fig)
+
+
 def test_bisection_finds_edges_it_was_not_told():
     lo_edge, hi_edge = 0.06391, 0.06996
     calls = []
