@@ -9,7 +9,8 @@ and cross arms, :class:`ujoint.driveline.Chain`).
 Bodies (global frame: the driver's, its axis Z):
 
 * the **source**: a body on a revolute joint about Z whose spin coordinate is prescribed
-  ``Omega t`` (a coordinate constraint, as in :mod:`.model`);
+  ``Omega t`` (a coordinate constraint, as in :mod:`.model`); a torque-driven source is
+  instead the chain's node 0, free, with the mean torque ``T0`` about Z on it;
 * every **node** of the lumped chain: a rigid body (Tait-Bryan node, spin last) of the
   node's polar inertia on a revolute joint to ground about its shaft's fixed axis, at the
   node's station along it (the lateral motion is held: this is the torsion alone);
@@ -268,12 +269,15 @@ class ExudynTorsion:
         body, on_axis, prescribed = B.body, B.on_axis, B.prescribed
 
         constraints = []
-        source, cc, _ = prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
-        constraints.append((cc, 0.0))
+        source = None
+        if ch.source_node is None:
+            source, cc, _ = prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
+            constraints.append((cc, 0.0))
         bodies = []  # the node bodies
         for i, (name, J, s, z) in enumerate(ch.nodes):
             R = F[s]
-            pos = origins[s - 1] + R[:, 2] * z if s > 0 else origins[0] - 0.05 * R[:, 2]
+            pos = (origins[s - 1] + R[:, 2] * z if s > 0 else
+                   origins[0] - (0.1 if i == ch.source_node else 0.05) * R[:, 2])
             b = body(R, pos, J, speed[s], off[i], off[n + i])
             on_axis(b, pos, R[:, 2])
             bodies.append(b)
@@ -281,7 +285,10 @@ class ExudynTorsion:
         def item(idx):
             return source if idx is None else bodies[idx]
 
-        for p, q, k, j, _ in ch.springs:
+        if ch.source_node is not None:  # the torque-driven source: the mean torque on it
+            mbs.CreateTorque(itemNumber=bodies[ch.source_node],
+                             loadVector=list(T0 * F[0][:, 2]))
+        for i_spring, (p, q, k, j, _) in enumerate(ch.springs):
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
             if j is not None:
@@ -299,7 +306,8 @@ class ExudynTorsion:
             axis = F[s][:, 2]
             mbs.CreateTorsionalSpringDamper(itemNumbers=[left, right], position=list(origins[s]),
                                             axis=list(axis), stiffness=k, damping=(
-                                                d.driver.damping if (p is None and j is None) else 0.0),
+                                                d.driver.damping if (i_spring == 0 and d.driver.elastic)
+                                                else 0.0),
                                             offset=0.0)
         if ch.load_node is not None:
             ln = ch.load_node

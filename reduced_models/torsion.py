@@ -1,7 +1,9 @@
 """Torsion of a driveline: lumped inertias and shaft springs coupled through Hooke joints.
 
 The machine (:class:`ujoint.driveline_case.Driveline`): a source turning at the driving
-speed Omega, an optional elastic coupling (``[driver]``) to the first joint's input yoke,
+speed Omega (or a torque-driven source inertia, its mean speed held by a constant-speed
+load: a free node whose constant torque balances the chain's mean torque, so it enters
+the deviations only through its inertia), an optional elastic coupling (``[driver]``) to the first joint's input yoke,
 the chain's shafts as torsional springs ``G J / l`` (``segments`` elements each), the joints,
 and the load on the last shaft's far end (``[load]``: a constant-speed dynamometer, or an
 inertia with viscous damping about the mean speed). The mean torque ``T0`` runs through
@@ -64,7 +66,7 @@ class TorsionLinear(LinearModel):
     """The driveline's torsion, linear and 2 tau periodic (module docstring).
 
     Coordinates: the angles of the free nodes from their nominal motion (rad), ``dof_names``
-    ``driver`` (the input yoke on an elastic coupling) and ``<shaft>.<k>`` (the k-th node of
+    ``source`` (a torque-driven source), ``driver`` (the input yoke on an elastic coupling) and ``<shaft>.<k>`` (the k-th node of
     a shaft, the last one its far end, the load on the last shaft's)."""
 
     name = TORSION
@@ -134,8 +136,11 @@ class TorsionLinear(LinearModel):
                 c_, s_ = _re(-kk * S[-1] / 2j)
                 fc[p] += c_
                 fs[p] += s_
-        if d.driver.elastic:
-            C[0, 0] += nu * d.driver.damping / (Jr * w0)
+        if d.driver.elastic:  # the coupling's damper, across springs[0] (from the source)
+            p, q = self._springs[0][:2]
+            c = nu * d.driver.damping / (Jr * w0)
+            for a, b, v in ((p, p, c), (q, q, c), (p, q, -c), (q, p, -c)):
+                add(C, a, b, v)
         if self._load_node is not None:
             ln = self._load_node
             C[ln, ln] += nu * d.load.damping / (Jr * w0)

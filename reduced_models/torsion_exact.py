@@ -141,7 +141,9 @@ class TorsionExact:
                 spd[i] = w + v[i]
                 acc0[i] = dw
             torque = np.zeros_like(y)
-            for p, q, k, j, _ in ch.springs:
+            if ch.source_node is not None:  # a torque-driven source: the mean torque
+                torque[ch.source_node] += T0
+            for i_spring, (p, q, k, j, _) in enumerate(ch.springs):
                 xp = tau if p is None else ang[p]
                 if j is not None:
                     gp, dg, _ = self.joint(j, xp)
@@ -150,8 +152,8 @@ class TorsionExact:
                 xq = tau + load_mean + o_load if q is None else ang[q]
                 phi = xq - gp
                 t_q = -k * phi
-                if p is None and j is None and cd:  # the coupling's damper on the twist rate
-                    t_q = t_q - cd * (spd[q] - 1.0)
+                if i_spring == 0 and cd:  # the coupling's damper on the twist rate
+                    t_q = t_q - cd * (spd[q] - (1.0 if p is None else spd[p]))
                 if q is not None:
                     torque[q] += t_q
                 if p is not None:

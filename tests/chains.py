@@ -39,3 +39,36 @@ def m_floquet(m, nu, gamma):
     from reduced_models.stability import floquet
 
     return floquet(m, nu, gamma).multipliers[0]
+
+
+def assert_multibody_zone_edges(d, lo, hi, rel=1e-3):
+    """The Exudyn chain of driveline ``d`` brackets the reduced model's principal zone
+    ``(lo, hi)`` at no torque to ``rel``: unstable just inside each edge, stable just
+    outside (its spectral radius against 1 + 1e-7, the map's resolution)."""
+    from multibody.driveline import ExudynTorsion, period_map
+
+    e = ExudynTorsion(d)
+
+    def unstable(nu):
+        return period_map(e, nu, 0.0).spectral_radius > 1.0 + 1e-7
+
+    for edge, inward in ((lo, 1.0), (hi, -1.0)):
+        assert unstable(edge * (1.0 + rel * inward))
+        assert not unstable(edge * (1.0 - rel * inward))
+
+
+def second_zone_middle(d):
+    """(the middle of the principal zone of the second mode of driveline ``d`` under its
+    load's torque, by the linear model, and the linear model's multipliers' moduli there,
+    largest first)."""
+    import numpy as np
+
+    from reduced_models.frequencies import natural_frequencies
+    from reduced_models.stability import zones
+    from reduced_models.torsion import TorsionLinear
+
+    m = TorsionLinear(d)
+    nu2 = natural_frequencies(m).nu_n[1]
+    z = zones(m, d.gamma_max, 0.98 * nu2, 1.02 * nu2, n_scan=201).intervals
+    assert len(z) == 1 and z[0].label == "nu2/1"
+    return z[0].centre, np.sort(np.abs(m_floquet(m, z[0].centre, d.gamma_max)))[::-1]

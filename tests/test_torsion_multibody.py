@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from chains import m_floquet, rig, two_joints
+from chains import assert_multibody_zone_edges, rig, second_zone_middle, two_joints
 
-from reduced_models.frequencies import natural_frequencies
 from reduced_models.stability import zones
 from reduced_models.torsion import TorsionLinear
 from ujoint.driveline_case import load_driveline, parse_driveline
@@ -19,21 +18,11 @@ def test_the_multibody_chains_zone_edges_match_the_reduced_models():
     spring-dampers; its own Floquet map): the principal zone's edges within 1e-3 of the
     reduced model's (measured 5e-5: the integrator's period error at 400 steps a turn and
     the cross and yoke's 1e-5 inertia)."""
-    from multibody.driveline import ExudynTorsion, period_map
-
     d = two_joints(3.0, 10.0)
     z = zones(TorsionLinear(d), 0.0, 4.5, 4.7, n_scan=101).intervals
     assert len(z) == 1
-    e = ExudynTorsion(d)
-
-    def unstable(nu):
-        return period_map(e, nu, 0.0).spectral_radius > 1.0 + 1e-7
-
-    # each multibody edge within 1e-3 of the reduced one: stable just outside, unstable
-    # just inside (the zone is 7e-3 wide)
-    for edge, inward in ((z[0].nu_lo, 1.0), (z[0].nu_hi, -1.0)):
-        assert unstable(edge * (1.0 + 1e-3 * inward))
-        assert not unstable(edge * (1.0 - 1e-3 * inward))
+    # each multibody edge within 1e-3 of the reduced one (the zone is 7e-3 wide)
+    assert_multibody_zone_edges(d, z[0].nu_lo, z[0].nu_hi)
 
 
 def test_the_multibody_chains_growth_matches_the_reduced_models_mode_by_mode():
@@ -44,12 +33,7 @@ def test_the_multibody_chains_growth_matches_the_reduced_models_mode_by_mode():
     from multibody.driveline import ExudynTorsion, period_map
 
     d = rig(10.0)
-    m = TorsionLinear(d)
-    nu2 = natural_frequencies(m).nu_n[1]
-    z = zones(m, d.gamma_max, 0.98 * nu2, 1.02 * nu2, n_scan=201).intervals
-    assert len(z) == 1 and z[0].label == "nu2/1"
-    mid = z[0].centre
-    red = np.sort(np.abs(m_floquet(m, mid, d.gamma_max)))[::-1]
+    mid, red = second_zone_middle(d)
     mb = np.sort(np.abs(period_map(ExudynTorsion(d), mid, d.gamma_max).multipliers))[::-1]
     assert red[0] > 1.01
     assert mb == pytest.approx(red, abs=1e-4)

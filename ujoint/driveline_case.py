@@ -2,7 +2,7 @@
 
 A driveline file has ``[[joint]]`` and ``[[shaft]]`` arrays where a single-joint case has one
 ``[joint]`` table (so the two kinds cannot be confused, and every single-joint case file stays
-what it was). Joint j connects shaft j - 1 (shaft 0 is the driver, at constant speed) to
+what it was). Joint j connects shaft j - 1 (shaft 0 is the driver's) to
 shaft j; there are as many shafts as joints, the last one the output::
 
     name = "propshaft-z"
@@ -23,7 +23,9 @@ shaft j; there are as many shafts as joints, the last one the output::
     [driver]             # optional: the source turns at the driving speed; an elastic
     stiffness = 2.0e4    # coupling (N m / rad, damping N m s / rad) to the first joint's
     inertia = 0.05       # input yoke of this inertia (kg m^2); without it the yoke turns
-                         # with the source
+                         # with the source. kind = "torque": the source is an inertia
+                         # (source_inertia, kg m^2) driven by the mean torque, its speed
+                         # held by a constant-speed load
     [load]               # optional: "constant-speed" (a dynamometer; default) or "inertia"
     kind = "inertia"     # (kg m^2, on the last shaft's far end); torque: the mean torque the
     inertia = 2.0        # chain carries (N m, default 0); damping: viscous about the mean
@@ -66,24 +68,35 @@ _SHAFT = {"name": False, "length": True, "youngs_modulus": True, "density": True
           "support": False, "bearing": False}
 _JOINT = {"angle_deg": True, "plane_deg": False, "phase_deg": False}
 _BEARING = ("kx", "ky", "cx", "cy")
-_DRIVER = ("stiffness", "damping", "inertia")
+_DRIVER = ("kind", "stiffness", "damping", "inertia", "source_inertia")
+DRIVER_KINDS = ("constant-speed", "torque")
 LOAD_KINDS = ("constant-speed", "inertia")
 _LOAD = ("kind", "inertia", "torque", "damping")
 
 
 @dataclass(frozen=True)
 class Driver:
-    """The driver: a source turning at the constant driving speed. ``stiffness`` (N m / rad;
-    None: rigid) and ``damping`` (N m s / rad) couple it to the first joint's input yoke of
-    ``inertia`` (kg m^2); with a rigid coupling the yoke turns with the source."""
+    """The driver: a source turning at the constant driving speed (``kind``
+    ``constant-speed``), or (``torque``) a source of inertia ``source_inertia`` (kg m^2: an
+    engine's flywheel, a motor's rotor) driven by a constant torque, the mean torque the
+    chain carries, whose speed the constant-speed load holds on average. ``stiffness``
+    (N m / rad; None: rigid) and ``damping`` (N m s / rad) couple the source to the first
+    joint's input yoke of ``inertia`` (kg m^2); with a rigid coupling the yoke turns with
+    the source."""
 
     stiffness: float | None = None
     damping: float = 0.0
     inertia: float = 0.0
+    kind: str = "constant-speed"
+    source_inertia: float = 0.0
 
     @property
     def elastic(self) -> bool:
         return self.stiffness is not None
+
+    @property
+    def torque_driven(self) -> bool:
+        return self.kind == "torque"
 
 
 @dataclass(frozen=True)
@@ -154,13 +167,15 @@ class DrivelineIdealization:
 
     def as_dict(self) -> dict:
         d, lo = self.driver, self.load
-        return {"driver": "constant-speed" + (", elastic coupling" if d.elastic else ""),
+        return {"driver": d.kind + (", elastic coupling" if d.elastic else ""),
                 "load": lo.kind}
 
     def describe(self) -> str:
         d, lo = self.driver, self.load
-        drv = (f"driver on a coupling of {d.stiffness:g} N m/rad (yoke {d.inertia:g} kg m^2)"
-               if d.elastic else "driver at constant speed")
+        src = (f"torque-driven source of {d.source_inertia:g} kg m^2" if d.torque_driven
+               else "driver at constant speed")
+        drv = (f"{src} on a coupling of {d.stiffness:g} N m/rad (yoke {d.inertia:g} kg m^2)"
+               if d.elastic else src)
         load = ("a constant-speed load" if lo.kind == "constant-speed"
                 else f"a load of {lo.inertia:g} kg m^2")
         return f"{drv}, {load} taking {lo.torque:g} N m"
@@ -289,6 +304,10 @@ def parse_driveline(text: str, source: str = "<string>") -> Driveline:
         fail("field 'operating_range.rpm_max'", f"must be > 0, got {rpm!r}")
     out = Driveline(doc["name"], doc["description"], joints, shafts, rpm, source,
                     _driver(doc.get("driver", {}), fail), _load(doc.get("load", {}), fail))
+    if out.driver.torque_driven and out.load.kind != "constant-speed":
+        fail("field 'driver.kind'", "a torque-driven source needs a load that holds the speed "
+             "(load kind = \"constant-speed\"): with an inertia load nothing would fix the "
+             "chain's angle and mean speed (a rigid-body mode)")
     try:
         out.chain()  # the joints' angle limits, named by joint
     except InputError as exc:
@@ -320,20 +339,30 @@ def _non_negative(t, where, key, fail) -> float:
 
 def _driver(t, fail) -> Driver:
     t = _table(t, "driver", _DRIVER, fail)
-    damping, inertia = (_non_negative(t, "driver", k, fail) for k in ("damping", "inertia"))
+    kind = t.get("kind", "constant-speed")
+    if kind not in DRIVER_KINDS:
+        fail("field 'driver.kind'", f"must be one of {', '.join(DRIVER_KINDS)}, got {kind!r}")
+    damping, inertia, source = (_non_negative(t, "driver", k, fail)
+                                for k in ("damping", "inertia", "source_inertia"))
+    if kind == "torque" and source <= 0:
+        fail("field 'driver.source_inertia'", "must be > 0 for a torque-driven source (kind = "
+             "\"torque\": a torque on no inertia has no equation of motion)")
+    if kind == "constant-speed" and "source_inertia" in t:
+        fail("field 'driver.source_inertia'", "a source at constant speed has no inertia "
+             "that matters: give kind = \"torque\"")
     if "stiffness" not in t:
         if inertia or damping:
             fail("field 'driver.stiffness'", "missing: without an elastic coupling the first "
                  "joint's input yoke turns with the source, so its inertia and damping do "
                  "nothing")
-        return Driver()
+        return Driver(kind=kind, source_inertia=source)
     k = _number(t["stiffness"], "field 'driver.stiffness'", fail)
     if k <= 0:
         fail("field 'driver.stiffness'", f"must be > 0, got {k!r}")
     if inertia <= 0:
         fail("field 'driver.inertia'", "must be > 0 with an elastic coupling (the input "
              "yoke's inertia; a massless yoke on a spring has no equation of motion)")
-    return Driver(k, damping, inertia)
+    return Driver(k, damping, inertia, kind, source)
 
 
 def _load(t, fail) -> Load:

@@ -24,11 +24,14 @@ class LumpedTorsion:
     (the source at p, a constant-speed load at q); ``joint`` j > 0 when the spring starts
     at joint j's massless output yoke (its p is then joint j's input node), else None.
     ``load_node``: the node the load's inertia, damping and torque act on (None: the load
-    turns at the driving speed)."""
+    turns at the driving speed); ``source_node``: a torque-driven source's node (node 0, the
+    mean torque acts on it; None: the source is prescribed, p = None). The coupling's
+    damper, where the driver has one, lies across ``springs[0]``."""
 
     nodes: tuple
     springs: tuple
     load_node: int | None
+    source_node: int | None = None
 
     @property
     def inertia(self) -> np.ndarray:
@@ -56,17 +59,22 @@ def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
     inertia goes half to each of its nodes, except that a joint's output yoke is massless
     and its share goes to the next node (so a joint relates two coordinates by its exact
     function and the mass matrix is constant); with one element a shaft's inertia sits at
-    its far end. The far node of the last shaft carries the load's inertia."""
+    its far end. The far node of the last shaft carries the load's inertia; a torque-driven
+    source is node 0, with its own inertia, at compliance zero (the twist is measured from
+    it)."""
     if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) \
             or not 1 <= segments <= 200:
         raise InputError(f"segments must be an integer in 1..200, got {segments!r}")
     m = int(segments)
     nodes, springs = [], []
     prev, compliance = None, 0.0
+    if d.driver.torque_driven:
+        nodes.append(("source", d.driver.source_inertia, 0, 0.0))
+        prev = 0
     if d.driver.elastic:
         nodes.append(("driver", d.driver.inertia, 0, 0.0))
-        prev = 0
-        springs.append((None, prev, d.driver.stiffness, None, 0.0))
+        springs.append((prev, len(nodes) - 1, d.driver.stiffness, None, 0.0))
+        prev = len(nodes) - 1
         compliance = 1.0 / d.driver.stiffness
     fixed = d.load.kind == "constant-speed"
     last = len(d.shafts)
@@ -90,7 +98,8 @@ def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
             compliance += 1.0 / k
             p = q
         prev = p
-    return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1)
+    return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1,
+                         0 if d.driver.torque_driven else None)
 
 
 def model_chain(model: str, case, segments: int = 1) -> LumpedTorsion:

@@ -132,8 +132,9 @@ def draw(ax, case: Driveline):
         ax.annotate(f"joint {j}: {math.degrees(joint.angle):g} deg\nplane "
                     f"{math.degrees(joint.plane):g} deg, phase {math.degrees(joint.phase):g} deg",
                     pts[j], textcoords="offset points", xytext=(0, 10), ha="center", fontsize=7)
+    # under the driver's shaft from its far end (to its left a long law ran off the figure)
     ax.annotate(f"driver:\n{case.idealization.as_dict()['driver']}", pts[0],
-                textcoords="offset points", xytext=(-6, 0), ha="right", va="center", fontsize=7)
+                textcoords="offset points", xytext=(0, -8), ha="left", va="top", fontsize=7)
     ax.annotate(f"load:\n{case.load.kind},\n{case.load.torque:g} N m", pts[-1],
                 textcoords="offset points", xytext=(6, -6), ha="left", va="top", fontsize=7)
     ax.set_aspect("equal", adjustable="datalim")

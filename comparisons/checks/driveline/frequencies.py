@@ -29,15 +29,17 @@ def frequency_function(case: Driveline):
     from the source by transfer matrices (a uniform shaft: ``[[cos kl, sin kl / (GJ k)],
     [-GJ k sin kl, cos kl]]``, ``k = omega sqrt(rho / G)``; a coupling: the angle jumps by
     T / k_c; an inertia: the torque drops by J omega^2 theta), ``f`` the free end's torque
-    after the load's inertia, or the end's angle for a constant-speed load. A straight Hooke
+    after the load's inertia, or the end's angle for a constant-speed load. A prescribed
+    source starts the state at (0, 1); a torque-driven one is a free end with its inertia,
+    (1, -J_s omega^2). A straight Hooke
     joint is a rigid connection (its speed ratio is 1 on average and exactly at zero angle)."""
     d, load = case.driver, case.load
 
     def f(omega):
         w2 = omega * omega
-        theta, torque = 0.0, 1.0
+        theta, torque = (1.0, -d.source_inertia * w2) if d.torque_driven else (0.0, 1.0)
         if d.elastic:
-            theta = torque / d.stiffness
+            theta += torque / d.stiffness
             torque -= d.inertia * w2 * theta
         for s in case.shafts:
             GJ = s.torsional_spring * s.length
