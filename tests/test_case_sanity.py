@@ -38,10 +38,13 @@ def _edit(tmp_path, old, new):
                          + sorted(str(p) for p in (ROOT / "examples").glob("*.toml")))
 def test_shipped_cases_load_without_warnings(spec):
     """The laboratory values are 3 % off the geometry on purpose, automotive's eta 4.6 %:
-    neither is worth a warning."""
+    neither is worth a warning. A shipped driveline (examples/engine_bench.toml) loads as
+    one."""
+    from ujoint.driveline_case import load_machine
+
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        load_case(spec)
+        load_machine(spec)
 
 
 @pytest.mark.parametrize("old,new,field,needles", [
