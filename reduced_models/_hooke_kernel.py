@@ -1,11 +1,19 @@
-"""Compiled right-hand side and fixed-step integrator of the exact Hooke-joint rigid shaft.
+"""Compiled right-hand sides of the reduced non-linear rigid shafts, the exact Hooke joint's
+(:func:`evaluate`) and eqs 19-20's (:func:`eqs_19_20`), and their one fixed-step DOP853
+integrator (:func:`integrate`, ``kind`` ``HOOKE`` or ``EQS_19_20``) and trajectory.
 
-The equations are derived in :mod:`.hooke_exact` (Kane's equations in the joint angles);
-this module only evaluates them. Everything is in SI with rates in rad/s; the state passed
-in and out is ``(theta1, theta2, dtheta1/dtau, dtheta2/dtau)`` in ``tau = Omega t``.
+Everything in one module on purpose: numba's cache does not see a change in a compiled
+function of another module that a cached one calls (it kept the old integrator), and a
+compiled function that takes the right-hand side as an argument is not cached at all.
 
-``p`` (float64 array, see :data:`P_NAMES`) holds the machine and the idealization codes;
-``D``, ``C0``, ``S0`` are the constant frames of :class:`.hooke_exact.RigidExactHooke`.
+The exact joint (:mod:`.hooke_exact`, Kane's equations in the joint angles): SI with rates
+in rad/s; the state passed in and out is ``(theta1, theta2, dtheta1/dtau, dtheta2/dtau)``
+in ``tau = Omega t``; ``p`` (float64 array, see :data:`P_NAMES`) holds the machine and the
+idealization codes; ``D``, ``C0``, ``S0`` are the constant frames of
+:class:`.hooke_exact.RigidExactHooke`. Eqs 19-20 (:class:`.rigid.RigidNonlinear`, the same
+equations as its numpy ``rhs``, without Python's per-call cost): the state (gamma, beta,
+gamma', beta') in tau, ``p`` of :data:`EQS_19_20_P` (bearing 0: the paper's moving axes,
+1: fixed axes).
 """
 
 from __future__ import annotations
@@ -21,6 +29,18 @@ DIR_FOLLOWER, DIR_AXIAL, DIR_SEMITANGENTIAL = 0, 1, 2
 BEARING_MOVING, BEARING_FIXED = 0, 1
 P_NAMES = ("Omega", "T0", "l", "J", "Jz", "ic", "kx", "ky", "cx", "cy", "law", "direction",
            "bearing", "alpha0", "delta0")
+EQS_19_20_P = ("nu", "Gamma", "eta", "Kx", "Ky", "Cx", "Cy", "alpha0", "delta0", "bearing")
+HOOKE, EQS_19_20 = 0, 1
+H_OMEGA = 0.08  # step of the fixed-step integration, per unit of the fastest rate (rad)
+MIN_STEPS = 48
+
+
+def steps_for(case, nu: float, per: float) -> int:
+    """Fixed steps over ``per`` (tau) for a rigid shaft of ``case``: the fastest rate is the
+    bearing modes' nu_n / nu (at rest, raised by the torque and the gyroscopic terms by far
+    less than the margin H_OMEGA leaves) plus the joint's 2 per tau."""
+    w = math.sqrt(max(case.Kx_t, case.Ky_t)) / nu + 2.0
+    return max(MIN_STEPS, int(math.ceil(per * w / H_OMEGA)))
 
 
 @nb.njit(cache=True)
@@ -145,9 +165,58 @@ def _f(tau, x, p, D, C0, S0):
 
 
 @nb.njit(cache=True)
-def integrate(X0, t0, t1, steps, p, D, C0, S0, A, B, C):
+def eqs_19_20(tau, x, p):
+    """dx/dtau of eqs 19-20 (:class:`.rigid.RigidNonlinear`, the exact speed ratio) at
+    ``tau``, state (gamma, beta, gamma', beta'), ``p`` of :data:`EQS_19_20_P`."""
+    nu, G, eta = p[0], p[1], p[2]
+    Kx, Ky, Cx, Cy = p[3], p[4], p[5], p[6]
+    a0, d0 = p[7], p[8]
+    g, b, gd, bd = x[0], x[1], x[2], x[3]
+    ca, sa, cd, sd = math.cos(a0), math.sin(a0), math.cos(d0), math.sin(d0)
+    ct, st = math.cos(tau), math.sin(tau)
+    # the driving arm in the undeflected driven frame, and the exact speed ratio p2
+    ua = ca * ct
+    ub = sa * sd * ct + cd * st
+    uc = sa * cd * ct - sd * st
+    p2 = ca * cd / (ua * ua + ub * ub)
+    cb, sb, cg, sg = math.cos(b), math.sin(b), math.cos(g), math.sin(g)
+    # the arm in the moving frame; the joint's moment T0 / (e_n . K) along e_n, over T0
+    ax2 = cb * ua - sb * uc
+    ay2 = sb * sg * ua + cg * ub + cb * sg * uc
+    az2 = sb * cg * ua - sg * ub + cb * cg * uc
+    jc = -sa * sb * cg - ca * sd * sg + ca * cd * cb * cg
+    mjx, mjy = -az2 * ax2 / jc, -az2 * ay2 / jc
+    if int(p[9]) == 0:  # eqs 11-12 over J Omega0^2
+        mbx = -Ky * sg * cb - Cy * nu * gd
+        mby = -Kx * sb - Cx * nu * bd * cg
+    else:  # along the fixed axes on the end (sb cg, -sg, cb cg), moment r x F in x2y2z2
+        rx, ry, rz = sb * cg, -sg, cb * cg
+        vx, vy = cb * cg * bd - sb * sg * gd, -cg * gd
+        fx = -Kx * rx - Cx * nu * vx
+        fy = -Ky * ry - Cy * nu * vy
+        mx_, my_, mz_ = -rz * fy, rz * fx, rx * fy - ry * fx
+        mbx = cb * mx_ - sb * mz_
+        mby = sb * sg * mx_ + cg * my_ + cb * sg * mz_
+    mx = 2.0 * G * mjx + mbx
+    my = 2.0 * G * mjy + mby
+    nu2 = nu * nu
+    gdd = (mx - nu2 * ((1.0 - eta) * bd * bd * cg * sg + eta * bd * cg * p2)) / nu2
+    bdd = (my - nu2 * ((eta - 2.0) * bd * gd * sg - eta * gd * p2)) / (nu2 * cg)
+    return np.array([gd, bd, gdd, bdd])
+
+
+@nb.njit(cache=True)
+def _rhs_of(kind, t, x, p, D, C0, S0):
+    if kind == HOOKE:
+        return evaluate(t, x, p, D, C0, S0)[0]
+    return eqs_19_20(t, x, p)
+
+
+@nb.njit(cache=True)
+def integrate(kind, X0, t0, t1, steps, p, D, C0, S0, A, B, C):
     """Every row of ``X0`` integrated from ``t0`` to ``t1`` (tau) with ``steps`` fixed
-    DOP853 steps (tableau A, B, C); returns the final states."""
+    DOP853 steps (tableau A, B, C); returns the final states. ``D, C0, S0``: the exact
+    joint's frames (any 3 x 3 arrays for eqs 19-20)."""
     m, n = X0.shape
     ns = len(B)
     h = (t1 - t0) / steps
@@ -162,7 +231,7 @@ def integrate(X0, t0, t1, steps, p, D, C0, S0, A, B, C):
                 for j in range(i):
                     if A[i, j] != 0.0:
                         xi += h * A[i, j] * Kst[j]
-                Kst[i] = _f(t + C[i] * h, xi, p, D, C0, S0)
+                Kst[i] = _rhs_of(kind, t + C[i] * h, xi, p, D, C0, S0)
             for i in range(ns):
                 x += h * B[i] * Kst[i]
         out[r] = x

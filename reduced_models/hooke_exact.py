@@ -46,7 +46,7 @@ the joint state ``x`` at ``tau`` and ``S(x) = -x - o`` at ``tau + pi`` (``o`` th
 offset, constant, from the undeflected shaft's joint angles at ``pi``) put the shaft in the
 same lateral state. So the lateral period map in joint coordinates is
 ``P(x) = S(Phi_pi(x))``, and its multipliers are those of the lateral motion
-(:meth:`half_turn_map`, used by :mod:`.orbit`).
+(:meth:`fixed_step_map`, used by :mod:`.orbit`).
 """
 
 from __future__ import annotations
@@ -73,8 +73,6 @@ from ._tableau import C as _C
 # the rigid shaft's torsion is rigid by construction; "elastic" is accepted in its
 # quasi-static limit (see RigidExactHooke.validity): the bearing modes lie far below torsion
 IMPLEMENTS = Implements({"driver": ("constant-speed",), "torque_form": ("consistent", "paper")})
-H_OMEGA = 0.08  # step of the fixed-step integration, per unit of the fastest rate (rad)
-MIN_STEPS = 48
 
 
 class RigidExactHooke:
@@ -180,25 +178,21 @@ class RigidExactHooke:
         return f
 
     def steps(self, nu: float, per: float = math.pi) -> int:
-        """Fixed steps over ``per`` (tau): the fastest rate is the bearing modes' nu_n / nu
-        (at rest, raised by the torque and the gyroscopic terms by far less than the margin
-        H_OMEGA leaves) plus the joint's 2 per tau."""
-        c = self.case
-        w = math.sqrt(max(c.Kx_t, c.Ky_t)) / nu + 2.0
-        return max(MIN_STEPS, int(math.ceil(per * w / H_OMEGA)))
+        """Fixed steps over ``per`` (tau) (:func:`._hooke_kernel.steps_for`)."""
+        return kern.steps_for(self.case, nu, per)
 
     def flow(self, nu, gamma, X0, t0, t1, steps=None):
         """Rows of X0 integrated from tau = t0 to t1 (compiled fixed-step DOP853)."""
         steps = self.steps(nu, t1 - t0) if steps is None else int(steps)
         X = np.ascontiguousarray(np.atleast_2d(X0), dtype=float)
-        out = kern.integrate(X, float(t0), float(t1), steps, self.parameters(nu, gamma),
-                             self.D, self.C0, self.S0, _A, _B, _C)
+        out = kern.integrate(kern.HOOKE, X, float(t0), float(t1), steps,
+                              self.parameters(nu, gamma), self.D, self.C0, self.S0, _A, _B, _C)
         if not np.all(np.isfinite(out)):
             raise SolverError(f"{self.case.name}, {self.name}, nu = {nu:g}, Gamma = "
                               f"{gamma:g}: the integration left the finite numbers")
         return out
 
-    def half_turn_map(self, nu: float, gamma: float, steps=None):
+    def fixed_step_map(self, nu: float, gamma: float, steps=None):
         """``P(X)``: the symmetric image of the state after half a driving turn (module
         docstring), for each row of X; ``steps`` fixed steps (default :meth:`steps`)."""
         def P(X):

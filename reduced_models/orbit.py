@@ -6,7 +6,8 @@ moment through the bent joint deflects the shaft (a mean offset plus a 2 Omega p
 the shaft's stability is that of the periodic motion it actually runs in. This module
 finds that motion and its multipliers for the non-linear rigid model of eqs 19-20
 (``rhs(nu, gamma)(tau, x)``, forcing of period pi in tau) and for the exact Hooke joint of
-:mod:`.hooke_exact` (its own ``half_turn_map``, compiled and batched):
+:mod:`.hooke_exact`, each through its compiled, batched fixed-step map
+(``fixed_step_map``; eqs 19-20 with the exact speed ratio, else DOP853 over ``rhs``):
 
 1. **Shooting.** The period map ``P(x)`` is one integration over ``[0, pi]``; its Jacobian
    ``J`` by central differences (step ``h``), all ``2 n + 1`` integrations in one batch.
@@ -19,7 +20,7 @@ finds that motion and its multipliers for the non-linear rigid model of eqs 19-2
    that dominates its eigenvector (:func:`.frequencies.dominant_modes`; the exact joint's
    eigenvectors are first carried to the bearing-end angles). Error estimate: the spectral
    radius from the Jacobian at ``h`` against ``2 h`` (central differences are second order in
-   h), and for the exact joint's fixed steps the radius at 4/5 of the steps (order 8).
+   h), and for a compiled map's fixed steps the radius at 4/5 of the steps (order 8).
 
 It is the reduced models' independent counterpart of :func:`multibody.floquet.period_map`
 about the multibody model's steady motion.
@@ -40,11 +41,19 @@ from ujoint.results import MultiplierResult
 from .frequencies import dominant_modes, modes_at_rest
 
 
+def compiled_map(model, nu, gamma, steps=None):
+    """The model's compiled fixed-step period map (the exact joint's half-turn map, eqs
+    19-20's with the exact speed ratio), or None."""
+    get = getattr(model, "fixed_step_map", None)
+    return None if get is None else get(nu, gamma, steps)
+
+
 def batched_period_map(model, nu, gamma, rtol, where, steps=None):
-    """``P(X)`` on rows of X: the exact joint's compiled half-turn map, or one DOP853
-    integration over pi per row of ``model.rhs``."""
-    if hasattr(model, "half_turn_map"):
-        return model.half_turn_map(nu, gamma, steps)
+    """``P(X)`` on rows of X: the model's compiled fixed-step map (:func:`compiled_map`),
+    or one DOP853 integration over pi per row of ``model.rhs``."""
+    P = compiled_map(model, nu, gamma, steps)
+    if P is not None:
+        return P
     f = model.rhs(nu, gamma)
 
     def one_by_one(X):
@@ -116,7 +125,8 @@ def orbit_multipliers(model, nu: float, gamma: float, linear=None, h: float = 1e
     check_nu(nu)
     if not (math.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
-    exact = hasattr(model, "half_turn_map")
+    exact = hasattr(model, "lateral")  # joint coordinates (the exact joint)
+    fixed = compiled_map(model, nu, gamma) is not None
     if linear is None:  # names the multipliers by the at-rest modes, which every law shares
         from .rigid import RigidLinear
 
@@ -146,13 +156,14 @@ def orbit_multipliers(model, nu: float, gamma: float, linear=None, h: float = 1e
     rho = float(np.abs(w[0]))
     err = abs(rho - float(np.max(np.abs(np.linalg.eigvals(J2))))) / 3.0
     settings = {}
-    if exact:  # the fixed steps' own error: the radius at 4/5 of the steps (order 8)
+    if fixed:  # the fixed steps' own error: the radius at 4/5 of the steps (order 8)
         n_steps = model.steps(nu)
         coarse = int(round(0.8 * n_steps))
-        _, Jc = _map_and_jacobian(model.half_turn_map(nu, gamma, coarse), x, h)
+        _, Jc = _map_and_jacobian(compiled_map(model, nu, gamma, coarse), x, h)
         err = max(err, abs(rho - float(np.max(np.abs(np.linalg.eigvals(Jc)))))
                   / ((n_steps / coarse) ** 8 - 1.0))
         settings["steps_per_half_turn"] = n_steps
+    if exact:
         Xg = _to_bearing_angles(model, x, X)
         k = model.lateral(x, 0.0)
         orbit_deg = float(np.degrees(np.max(np.abs(np.arcsin(np.clip(k[:2], -1, 1))))))

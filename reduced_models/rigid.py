@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ujoint.cases import LOAD_TANGENT_SHARE, Case
-from ujoint.errors import InputError
+from ujoint.errors import InputError, SolverError
 from ujoint.idealization import Implements
 from ujoint.models import RIGID_LINEAR, RIGID_NONLINEAR
 
@@ -179,6 +179,41 @@ class RigidNonlinear:
             return np.array([gd, bd, gdd, bdd])
 
         return f
+
+    # ---- the compiled period map (the exact speed ratio) -----------------------------------
+    def steps(self, nu: float, per: float = np.pi) -> int:
+        """Fixed steps over ``per`` (tau) (:func:`._hooke_kernel.steps_for`)."""
+        from . import _hooke_kernel as kern
+
+        return kern.steps_for(self.case, nu, per)
+
+    def parameters(self, nu: float, gamma: float) -> np.ndarray:
+        """The compiled right-hand side's ``p`` (:data:`._hooke_kernel.EQS_19_20_P`)."""
+        c = self.case
+        return np.array([nu, gamma, c.eta, c.Kx_t, c.Ky_t, c.Cx_t, c.Cy_t, c.alpha0, c.delta0,
+                         0.0 if self.bearing == "paper" else 1.0])
+
+    def fixed_step_map(self, nu: float, gamma: float, steps=None):
+        """``P(X)``: every row of X integrated over one period pi of eqs 19-20 with
+        :meth:`steps` fixed DOP853 steps, compiled (:func:`._hooke_kernel.eqs_19_20`); None where the
+        speed ratio is not the exact one (the Python right-hand side serves the others)."""
+        if self.speed_ratio != "exact":
+            return None
+        from . import _hooke_kernel as kern
+        from ._tableau import A, B, C
+
+        n = self.steps(nu) if steps is None else int(steps)
+        p, eye = self.parameters(nu, gamma), np.eye(3)
+
+        def P(X):
+            X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
+            out = kern.integrate(kern.EQS_19_20, X, 0.0, np.pi, n, p, eye, eye, eye, A, B, C)
+            if not np.all(np.isfinite(out)):
+                raise SolverError(f"{self.case.name}, {self.name}, nu = {nu:g}, Gamma = "
+                                  f"{gamma:g}: the integration left the finite numbers")
+            return out
+
+        return P
 
     def observe(self, x, stations=(0.5, 1.0)):
         return _observe_rigid(self.case, x, stations)

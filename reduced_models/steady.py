@@ -7,7 +7,8 @@ The period map of a reduced model over one excitation period pi (in tau = Omega 
   integration of the fundamental matrix and of the forced solution); its steady state is
   ``(I - Phi)^-1 b`` and its Jacobian ``Phi`` itself, exact, no differences;
 * a **non-linear** model (``rhs``; eqs 19-20, the exact Hooke joint): one integration per
-  state (the exact joint's compiled fixed-step map), the Jacobian by central differences.
+  state (a compiled fixed-step map for eqs 19-20 with the exact speed ratio and for the
+  exact joint, else DOP853), the Jacobian by central differences.
 
 The parameter is ``nu``, ``gamma`` or a joint angle (``alpha0``/``delta0`` in degrees; the
 model is rebuilt for each value by ``factory``). Amplitudes (:data:`ujoint.steady.MEASURES`)

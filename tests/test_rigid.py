@@ -91,3 +91,33 @@ def test_nonlinear_rhs_is_eq19_20_at_a_large_state(lab):
     out = m.rhs(nu, gamma)(tau, np.array([g, b, gd, bd]))
     assert out[2] == pytest.approx(gdd, rel=1e-13)
     assert out[3] == pytest.approx(bdd, rel=1e-13)
+
+
+@pytest.mark.parametrize("bearing", ["moving-axes", "fixed-axes"])
+def test_the_compiled_period_map_of_eqs_19_20_is_the_python_right_hand_sides(lab, bearing):
+    """The compiled fixed-step map of eqs 19-20 (reduced_models._hooke_kernel.eqs_19_20, the steady
+    states' and orbit multipliers' map) against DOP853 at rtol 1e-12 over the numpy
+    right-hand side RigidNonlinear.rhs, a separate implementation: the same map to 1e-11
+    of the state (measured 8e-13) at a 1 deg joint near the forced resonance, in zone I
+    and at a high speed, from states up to 0.5 rad and rates up to 0.3 per tau; and the
+    orbit multipliers in zone I to 1e-9 (measured 8e-11)."""
+    import math
+
+    from scipy.integrate import solve_ivp
+
+    from reduced_models.orbit import orbit_multipliers
+
+    case = lab.with_idealization(bearing=bearing).replace(alpha0=math.radians(1.0),
+                                                         delta0=math.radians(1.0))
+    m = RigidNonlinear(case)
+    X = np.random.default_rng(1).uniform(-1, 1, (4, 4)) * np.array([0.5, 0.5, 0.3, 0.3])
+    for nu, g in ((0.0591, 0.0002), (0.0669, 0.0008), (0.5, 0.001)):
+        f = m.rhs(nu, g)
+        ref = np.array([solve_ivp(f, (0, math.pi), x, method="DOP853", rtol=1e-12,
+                                  atol=1e-15).y[:, -1] for x in X])
+        assert np.max(np.abs(m.fixed_step_map(nu, g)(X) - ref)) < 1e-11 * np.max(np.abs(ref))
+    compiled = orbit_multipliers(m, 0.0669, 0.0008)
+    m.fixed_step_map = lambda *args: None  # the DOP853 map over the same right-hand side
+    python = orbit_multipliers(m, 0.0669, 0.0008)
+    assert compiled.settings["steps_per_half_turn"] > 0
+    assert np.max(np.abs(compiled.multipliers - python.multipliers)) < 1e-9
