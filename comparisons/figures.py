@@ -27,9 +27,8 @@ def finish(ax, res, out: Path, stem: str):
 
     mark(ax, res.passed)
     w = V.worst(res.verdicts)
-    if w is not None:  # room for the verdict line under the axes
-        _leave_room(ax.figure, (0.0, 0.04, 1.0, 0.96))
     if w is not None:
+        _leave_room(ax.figure, (0.0, 0.04, 1.0, 0.96))  # room for the verdict line
         share = "" if w.ratio is None else f": {100 * w.ratio:.0f} % of its tolerance"
         text = f"{'failed' if not w.passed else 'closest'}: {w.metric}{share}"
         ax.figure.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6,

@@ -306,8 +306,7 @@ class ExudynTorsion:
             axis = F[s][:, 2]
             mbs.CreateTorsionalSpringDamper(itemNumbers=[left, right], position=list(origins[s]),
                                             axis=list(axis), stiffness=k, damping=(
-                                                d.driver.damping if (i_spring == 0 and d.driver.elastic)
-                                                else 0.0),
+                                                ch.coupling_damping if i_spring == 0 else 0.0),
                                             offset=0.0)
         if ch.load_node is not None:
             ln = ch.load_node

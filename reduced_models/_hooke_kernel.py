@@ -23,6 +23,12 @@ import math
 import numba as nb
 import numpy as np
 
+from ujoint.errors import SolverError
+
+from ._tableau import A as _A
+from ._tableau import B as _B
+from ._tableau import C as _C
+
 # codes of the idealization fields, in the order of ujoint.cases' tuples
 LAW_DRIVING_TORQUE, LAW_NOMINAL_POWER, LAW_CONSTANT, LAW_MEASURED_POWER = 0, 1, 2, 3
 DIR_FOLLOWER, DIR_AXIAL, DIR_SEMITANGENTIAL = 0, 1, 2
@@ -235,6 +241,17 @@ def integrate(kind, X0, t0, t1, steps, p, D, C0, S0, A, B, C):
             for i in range(ns):
                 x += h * B[i] * Kst[i]
         out[r] = x
+    return out
+
+
+def flow(kind, X0, t0, t1, steps, p, D, C0, S0, where: str):
+    """Rows of ``X0`` integrated from tau = ``t0`` to ``t1`` by :func:`integrate` with the
+    engines' tableau; a SolverError naming ``where`` when the integration leaves the finite
+    numbers."""
+    X = np.ascontiguousarray(np.atleast_2d(X0), dtype=float)
+    out = integrate(kind, X, float(t0), float(t1), int(steps), p, D, C0, S0, _A, _B, _C)
+    if not np.all(np.isfinite(out)):
+        raise SolverError(f"{where}: the integration left the finite numbers")
     return out
 
 

@@ -184,13 +184,9 @@ class RigidExactHooke:
     def flow(self, nu, gamma, X0, t0, t1, steps=None):
         """Rows of X0 integrated from tau = t0 to t1 (compiled fixed-step DOP853)."""
         steps = self.steps(nu, t1 - t0) if steps is None else int(steps)
-        X = np.ascontiguousarray(np.atleast_2d(X0), dtype=float)
-        out = kern.integrate(kern.HOOKE, X, float(t0), float(t1), steps,
-                              self.parameters(nu, gamma), self.D, self.C0, self.S0, _A, _B, _C)
-        if not np.all(np.isfinite(out)):
-            raise SolverError(f"{self.case.name}, {self.name}, nu = {nu:g}, Gamma = "
-                              f"{gamma:g}: the integration left the finite numbers")
-        return out
+        return kern.flow(kern.HOOKE, X0, t0, t1, steps, self.parameters(nu, gamma), self.D,
+                         self.C0, self.S0, f"{self.case.name}, {self.name}, nu = {nu:g}, "
+                         f"Gamma = {gamma:g}")
 
     def fixed_step_map(self, nu: float, gamma: float, steps=None):
         """``P(X)``: the symmetric image of the state after half a driving turn (module

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ujoint.cases import LOAD_TANGENT_SHARE, Case
-from ujoint.errors import InputError, SolverError
+from ujoint.errors import InputError
 from ujoint.idealization import Implements
 from ujoint.models import RIGID_LINEAR, RIGID_NONLINEAR
 
@@ -200,20 +200,11 @@ class RigidNonlinear:
         if self.speed_ratio != "exact":
             return None
         from . import _hooke_kernel as kern
-        from ._tableau import A, B, C
 
         n = self.steps(nu) if steps is None else int(steps)
         p, eye = self.parameters(nu, gamma), np.eye(3)
-
-        def P(X):
-            X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
-            out = kern.integrate(kern.EQS_19_20, X, 0.0, np.pi, n, p, eye, eye, eye, A, B, C)
-            if not np.all(np.isfinite(out)):
-                raise SolverError(f"{self.case.name}, {self.name}, nu = {nu:g}, Gamma = "
-                                  f"{gamma:g}: the integration left the finite numbers")
-            return out
-
-        return P
+        where = f"{self.case.name}, {self.name}, nu = {nu:g}, Gamma = {gamma:g}"
+        return lambda X: kern.flow(kern.EQS_19_20, X, 0.0, np.pi, n, p, eye, eye, eye, where)
 
     def observe(self, x, stations=(0.5, 1.0)):
         return _observe_rigid(self.case, x, stations)

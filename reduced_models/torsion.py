@@ -86,6 +86,7 @@ class TorsionLinear(LinearModel):
         self._shaft_of = chain.shaft_of
         self._springs = chain.springs
         self._load_node = chain.load_node
+        self._coupling_damping = chain.coupling_damping
 
     # ---- the periodic form ----------------------------------------------------------------
     def coefficients(self, nu, gamma):
@@ -136,9 +137,9 @@ class TorsionLinear(LinearModel):
                 c_, s_ = _re(-kk * S[-1] / 2j)
                 fc[p] += c_
                 fs[p] += s_
-        if d.driver.elastic:  # the coupling's damper, across springs[0] (from the source)
+        if self._coupling_damping:  # across springs[0] (from the source)
             p, q = self._springs[0][:2]
-            c = nu * d.driver.damping / (Jr * w0)
+            c = nu * self._coupling_damping / (Jr * w0)
             for a, b, v in ((p, p, c), (q, q, c), (p, q, -c), (q, p, -c)):
                 add(C, a, b, v)
         if self._load_node is not None:

@@ -125,7 +125,7 @@ class TorsionExact:
         shafts = ch.shaft_of
         distinct = sorted(set(int(x) for x in shafts))
         load_mean = self._load_mean  # the load turns at exactly the driving speed
-        cd = d.driver.damping * Om if d.driver.elastic else 0.0
+        cd = ch.coupling_damping * Om
         cl = d.load.damping * Om
 
         def f(tau, x):

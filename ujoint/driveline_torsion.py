@@ -25,13 +25,15 @@ class LumpedTorsion:
     at joint j's massless output yoke (its p is then joint j's input node), else None.
     ``load_node``: the node the load's inertia, damping and torque act on (None: the load
     turns at the driving speed); ``source_node``: a torque-driven source's node (node 0, the
-    mean torque acts on it; None: the source is prescribed, p = None). The coupling's
-    damper, where the driver has one, lies across ``springs[0]``."""
+    mean torque acts on it; None: the source is prescribed, p = None);
+    ``coupling_damping`` (N m s / rad): the driver's coupling's damper, across
+    ``springs[0]`` (0 without a coupling)."""
 
     nodes: tuple
     springs: tuple
     load_node: int | None
     source_node: int | None = None
+    coupling_damping: float = 0.0
 
     @property
     def inertia(self) -> np.ndarray:
@@ -99,7 +101,8 @@ def lumped_torsion(d, segments: int = 1) -> LumpedTorsion:
             p = q
         prev = p
     return LumpedTorsion(tuple(nodes), tuple(springs), None if fixed else len(nodes) - 1,
-                         0 if d.driver.torque_driven else None)
+                         0 if d.driver.torque_driven else None,
+                         d.driver.damping if d.driver.elastic else 0.0)
 
 
 def model_chain(model: str, case, segments: int = 1) -> LumpedTorsion:
