@@ -58,17 +58,37 @@ def plan(cases, only=None):
 
 
 class Heartbeat:
-    """A line every ``every`` seconds while a check runs (a CI log must not go silent)."""
+    """A line every ``every`` seconds of each check still running (a CI log must not go
+    silent): ``text`` running from the start, :meth:`add` and :meth:`remove` for checks
+    that run side by side."""
 
-    def __init__(self, progress, text, every=30.0):
-        self.progress, self.text, self.every = progress, text, every
+    def __init__(self, progress, text=None, every=30.0):
+        self.progress, self.every = progress, every
+        self.running: dict[str, list[float]] = {}  # text -> [its start, its last line]
+        self.lock = threading.Lock()
         self.stop = threading.Event()
-        self.t0 = time.perf_counter()
         self.thread = threading.Thread(target=self._beat, daemon=True)
+        if text:
+            self.add(text)
+
+    def add(self, text):
+        with self.lock:
+            now = time.perf_counter()
+            self.running[text] = [now, now]
+
+    def remove(self, text):
+        with self.lock:
+            self.running.pop(text, None)
 
     def _beat(self):
-        while not self.stop.wait(self.every):
-            self.progress(f"{self.text} still running ({time.perf_counter() - self.t0:.0f} s)")
+        while not self.stop.wait(self.every / 5):
+            now = time.perf_counter()
+            with self.lock:
+                due = [(text, t) for text, t in self.running.items() if now - t[1] >= self.every]
+                for _, t in due:
+                    t[1] = now
+            for text, (t0, _) in due:
+                self.progress(f"{text} still running ({now - t0:.0f} s)")
 
     def __enter__(self):
         self.thread.start()
@@ -80,14 +100,29 @@ class Heartbeat:
         return False
 
 
+def _run_or_error(name: str, case: Case, out: Path, quick: bool, thorough: bool) -> CheckResult:
+    """:func:`run_check`, a solver that fails failing the check, loudly (its status
+    "error" and the reason), not the run."""
+    try:
+        return run_check(name, case, out, quick, thorough)
+    except UjointError as exc:
+        return CheckResult(name=name, case=case.name, models=[], metrics={}, tolerance="-",
+                           status="error", reason=f"the check could not run: {exc}")
+
+
 def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
               heartbeat: float = 30.0, thorough: bool = False):
-    """Run the checks on every case; writes report.md and results.json after each."""
+    """Run the checks on every case; writes report.md and results.json after each.
+
+    The checks run side by side, one per local worker process (:func:`ujoint.sweep.lanes`:
+    two on two cores, each then computing its own sweeps), so that one check's serial
+    stretches (a single long branch, a plot) do not leave the other cores idle; each
+    check's numbers are those it gives alone. The results keep the plan's order whatever
+    order the checks finish in; ``--workers 1`` runs them one after the other."""
     from comparisons.safety import box_safety
 
     items = plan(cases, only)
     out.mkdir(parents=True, exist_ok=True)
-    results = []
     context = {"safety": {}, "scales": {c.name: (c.rpm(1.0), c.torque(1.0)) for c in cases}}
     for c in cases:  # the design question first: is the practical box stable?
         try:
@@ -99,27 +134,28 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
             "could not be assessed" if "error" in sf else "stable" if sf["stable"] else
             f"NOT stable (worst growth {sf['worst']['growth_per_revolution']:+.3g} per revolution "
             f"at nu = {sf['worst']['nu']:.4g}, Gamma = {sf['worst']['gamma']:.3g})"))
-    runnable = [(n, c) for n, c, why in items if why is None]
-    k = 0
-    for n, c, why in items:
+    done = {}  # plan index -> result: what is written, in the plan's order
+    for i, (n, c, why) in enumerate(items):
         if why is not None:
-            r = not_applicable(n, c, why)
+            done[i] = not_applicable(n, c, why)
             progress(f"[validate] {n} on {c.name}: not applicable ({why})")
-        else:
-            k += 1
-            tag = f"[validate {k}/{len(runnable)}] {n} on {c.name}"
-            progress(f"{tag} ...")
-            try:
-                with Heartbeat(progress, tag, heartbeat):
-                    r = run_check(n, c, out, quick, thorough)
-            except UjointError as exc:  # a solver that fails fails the check, loudly
-                r = CheckResult(name=n, case=c.name, models=[], metrics={}, tolerance="-",
-                                status="error", reason=f"the check could not run: {exc}")
-            progress(f"{tag}: {r.status} "
-                     f"({r.seconds:.0f} s)")
-        results.append(r)
-        write_results(out, results, quick, context, thorough)
-    return results
+    runnable = [i for i, (_, _, why) in enumerate(items) if why is None]
+    tags = {i: f"[validate {k + 1}/{len(runnable)}] {items[i][0]} on {items[i][1].name}"
+            for k, i in enumerate(runnable)}
+    tasks = [(items[i][0], items[i][1], out, quick, thorough) for i in runnable]
+    with Heartbeat(progress, every=heartbeat) as beat:
+        for event in sweep.side_by_side(_run_or_error, tasks, sweep.lanes(len(tasks)),
+                                        label="validate"):
+            i = runnable[event[1]]
+            if event[0] == "start":
+                progress(f"{tags[i]} ...")
+                beat.add(tags[i])
+                continue
+            r = done[i] = event[2]
+            beat.remove(tags[i])
+            progress(f"{tags[i]}: {r.status} ({r.seconds:.0f} s)")
+            write_results(out, [done[j] for j in sorted(done)], quick, context, thorough)
+    return [done[i] for i in range(len(items))]
 
 
 def write_results(out: Path, results, quick, context=None, thorough=False):

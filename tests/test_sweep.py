@@ -221,6 +221,63 @@ def test_worker_that_dies_is_reported(lab):
         sweep.map(_die, [3, 4], chunk=1)
 
 
+def _squares_in_a_lane(k, n):
+    """A task as validate's checks are: a sweep of its own inside, and what it saw."""
+    c = config.current()
+    return sweep.map(_square, range(n), common=(k,)), (c.workers, c.cache, c.cache_dir,
+                                                       c.progress)
+
+
+def _lane_boom(k):
+    if k == 1:
+        raise InputError(f"task {k} refused")
+    return k
+
+
+def _lane_dies(k):
+    os._exit(1)
+
+
+def test_tasks_side_by_side_give_what_they_give_one_after_the_other(tmp_path):
+    """Two lanes: each task's values those of the serial run, the tasks started in the
+    order given and never more than two at once, each lane with the parent's cache and
+    its share of the workers (one of two), progress off."""
+    tasks = [(k, 3 + k) for k in range(5)]
+    with config.settings(workers=2, cache=True, cache_dir=str(tmp_path)):
+        events = list(sweep.side_by_side(_squares_in_a_lane, tasks, lanes=2))
+    starts = [e[1] for e in events if e[0] == "start"]
+    assert starts == list(range(5))
+    running, most = set(), 0
+    for e in events:
+        (running.add if e[0] == "start" else running.remove)(e[1])
+        most = max(most, len(running))
+    assert most == 2 and not running
+    done = {e[1]: e[2] for e in events if e[0] == "done"}
+    for k, n in tasks:
+        assert done[k][0] == [k * x * x for x in range(n)]
+        assert done[k][1] == (1, True, str(tmp_path), False)
+    with config.settings(workers=1):
+        serial = list(sweep.side_by_side(_squares_in_a_lane, tasks, lanes=1))
+    assert [e for e in serial if e[0] == "done"][2][2][0] == done[2][0]
+
+
+def test_lanes_follow_the_backend_and_the_tasks():
+    with config.settings(workers=2):
+        assert (sweep.lanes(1), sweep.lanes(2), sweep.lanes(8)) == (1, 2, 2)
+    with config.settings(workers=1):
+        assert sweep.lanes(8) == 1
+    with config.settings(workers=3, scheduler="tcp://127.0.0.1:1"):
+        assert sweep.lanes(8) == 1  # the cluster takes the sweeps inside each task
+
+
+def test_a_lane_error_reaches_the_caller_and_a_dead_lane_is_reported():
+    with config.settings(workers=2), pytest.raises(InputError, match="task 1 refused"):
+        list(sweep.side_by_side(_lane_boom, [(0,), (1,)], lanes=2))
+    with config.settings(workers=2), pytest.raises(SolverError, match="checks: the process of "
+                                                                     r"task \d of 2 died"):
+        list(sweep.side_by_side(_lane_dies, [(0,), (1,)], lanes=2, label="checks"))
+
+
 def test_progress_bar_only_when_asked(capsys):
     with config.settings(workers=1, progress=False):
         sweep.map(_square, range(4), common=(1,))

@@ -368,3 +368,27 @@ def test_beam_fits_are_set_beside_the_beams_own_multipliers():
     assert bad.beside and not bad.counts and "measurement failure of the fit" in bad.metric
     assert good.beside and "measurement failure" not in good.metric
     assert alone.counts and not alone.beside
+
+
+def test_checks_side_by_side_write_what_they_write_one_after_the_other(tmp_path):
+    """validate's two lanes (two workers) against one after the other (one worker): the
+    same results.json but for the seconds, in the plan's order (a not-applicable check
+    among them), whatever order the checks finished in."""
+    from comparisons.validate import run_suite
+    from ujoint import config
+    from ujoint.cases import load_case
+
+    only = ["frequencies", "driveline-kinematics", "kinematics"]
+    docs, lines = [], []
+    for workers in (2, 1):
+        with config.settings(workers=workers, cache=False):
+            run_suite([load_case("lab")], tmp_path / str(workers), only=only,
+                      progress=lines.append)
+        doc = json.loads((tmp_path / str(workers) / "results.json").read_text())
+        for c in doc["checks"]:
+            c.pop("seconds"), c.pop("work")
+        docs.append(doc)
+    assert [c["name"] for c in docs[0]["checks"]] == only
+    assert [c["status"] for c in docs[0]["checks"]] == ["pass", "not applicable", "pass"]
+    assert docs[0] == docs[1]
+    assert sum("kinematics on laboratory ..." in x for x in lines) == 2

@@ -29,6 +29,7 @@ from __future__ import annotations
 import atexit
 import concurrent.futures as cf
 import contextlib
+import dataclasses
 import multiprocessing
 import time
 from dataclasses import dataclass
@@ -272,6 +273,73 @@ def _run_local(fn, common, chunks, keys, todo, out, cache, cfg, bar, label):
         raise
     except BaseException:  # interrupted: do not wait for the running chunks
         _POOL.pop(cfg.n_workers, None)
+        _kill_pool(pool)
+        raise
+
+
+# ---- tasks side by side ------------------------------------------------------------------------
+def lanes(tasks: int) -> int:
+    """How many of ``tasks`` independent long tasks (e.g. validate's checks) run side by
+    side: one per local worker process, at most one per task; 1 under a Dask scheduler (its
+    cluster takes the sweeps inside each task) or for a single task."""
+    cfg = config.current()
+    if cfg.scheduler or tasks < 2:
+        return 1
+    return max(1, min(cfg.n_workers, tasks))
+
+
+def _lane(settings: dict, lanes: int, fn, args):
+    """What a lane process runs: one task under the parent's settings, with its share of the
+    workers for the task's own sweeps (on two cores and two lanes: one, so its chunks run in
+    this process) and of the cores for its compiled kernels' threads, progress bars off (the
+    parent reports). BLAS keeps the parent's threads: the code outside the chunks must give
+    the numbers it gives there (exudyn-beam's at-rest eigenproblem moves by 6e-5 from two
+    BLAS threads to one)."""
+    _limit_threads(max(1, config.available_cores() // lanes))
+    workers = max(1, (settings.get("workers") or config.available_cores()) // lanes)
+    with config.settings(**{**settings, "workers": workers, "progress": False}):
+        return fn(*args)
+
+
+def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
+    """``fn(*task)`` for every task, at most ``lanes`` at a time, each in a lane process of
+    its own (spawn; see :func:`_lane`): a generator of ``("start", i)`` when task ``i``
+    starts (in the order given) and ``("done", i, value)`` when it finishes (in the order
+    they finish). The tasks must be independent: each computes as it would alone, so the
+    values are those of ``[fn(*t) for t in tasks]`` (the sweeps inside give the same numbers
+    on any backend), only the wall time changes.
+
+    A task that raises stops the rest with its error; a lane process that dies is a
+    :class:`~ujoint.errors.SolverError`; an interrupt kills the lanes at once. With
+    ``lanes`` 1 the tasks run here, one after the other."""
+    tasks = list(tasks)
+    if lanes <= 1 or len(tasks) < 2:
+        for i, t in enumerate(tasks):
+            yield ("start", i)
+            yield ("done", i, fn(*t))
+        return
+    _shutdown_pools()  # the lanes take the cores; idle sweep workers would only hold memory
+    cfg = dataclasses.asdict(config.current())
+    pool = cf.ProcessPoolExecutor(max_workers=lanes, initializer=_worker_init,
+                                  mp_context=multiprocessing.get_context("spawn"))
+    running, nxt = {}, 0
+    try:
+        while nxt < len(tasks) or running:
+            while nxt < len(tasks) and len(running) < lanes:
+                running[pool.submit(_lane, cfg, lanes, fn, tasks[nxt])] = nxt
+                yield ("start", nxt)
+                nxt += 1
+            finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+            for f in sorted(finished, key=running.get):
+                i = running.pop(f)
+                try:
+                    value = f.result()
+                except cf.process.BrokenProcessPool:
+                    raise SolverError(f"{label}: the process of task {i + 1} of {len(tasks)} "
+                                      "died (killed, or out of memory)") from None
+                yield ("done", i, value)
+        pool.shutdown(wait=True)
+    except BaseException:  # an error, an interrupt or a consumer that stopped: no waiting
         _kill_pool(pool)
         raise
 
