@@ -87,6 +87,9 @@ class Check:
     run: object  # (case, out, quick, thorough) -> CheckResult
     applies: object = None  # (case) -> None, raises NotApplicable(reason) when it cannot apply
     machine: str = JOINT  # what it checks: a single-joint case or a driveline (ujoint.models)
+    # minutes where the others take seconds (on the built-in cases): validate starts these
+    # first in its lanes, so that the short ones fill the other lanes beside them
+    long: bool = False
 
     @property
     def doc(self) -> str:
@@ -98,11 +101,12 @@ CHECKS: dict = {}
 ALIASES = {"fig15": "nonlinear"}
 
 
-def check(name, applies=None, machine=JOINT):
+def check(name, applies=None, machine=JOINT, long=False):
     """Register a check of a ``machine`` (:data:`ujoint.models.JOINT` or ``DRIVELINE``);
-    ``applies(case)`` raises NotApplicable when it cannot apply."""
+    ``applies(case)`` raises NotApplicable when it cannot apply; ``long``: see
+    :attr:`Check.long`."""
     def deco(fn):
-        CHECKS[name] = Check(name, fn, applies, machine)
+        CHECKS[name] = Check(name, fn, applies, machine, long)
         return fn
     return deco
 

@@ -117,8 +117,9 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
     The checks run side by side, one per local worker process (:func:`ujoint.sweep.lanes`:
     two on two cores, each then computing its own sweeps), so that one check's serial
     stretches (a single long branch, a plot) do not leave the other cores idle; each
-    check's numbers are those it gives alone. The results keep the plan's order whatever
-    order the checks finish in; ``--workers 1`` runs them one after the other."""
+    check's numbers are those it gives alone. The long checks (:attr:`comparisons.check.
+    Check.long`) start first; the results keep the plan's order whatever order the checks
+    ran and finished in; ``--workers 1`` runs them one after the other."""
     from comparisons.safety import box_safety
 
     items = plan(cases, only)
@@ -142,6 +143,7 @@ def run_suite(cases, out: Path, quick: bool = False, only=None, progress=print,
     runnable = [i for i, (_, _, why) in enumerate(items) if why is None]
     tags = {i: f"[validate {k + 1}/{len(runnable)}] {items[i][0]} on {items[i][1].name}"
             for k, i in enumerate(runnable)}
+    runnable.sort(key=lambda i: not CHECKS[items[i][0]].long)  # the long ones first (stable)
     tasks = [(items[i][0], items[i][1], out, quick, thorough) for i in runnable]
     with Heartbeat(progress, every=heartbeat) as beat:
         for event in sweep.side_by_side(_run_or_error, tasks, sweep.lanes(len(tasks)),

@@ -22,6 +22,10 @@ monodromy matrices. :func:`period_map` measures that map:
    between two measured states does not need the start to be exact.
 3. **Map.** Central differences give ``X = dz(t_s)/d delta`` and ``Y = dz(t_s + T)/d delta``
    and the period map ``M = Y X^-1``; its eigenvalues are the multipliers over one period.
+   ``differences="forward"``: one-sided differences from the base run, ``2m + 3`` or
+   ``2m + 5`` runs instead of ``4m + 1`` (the validate growth check's beam rows; central under
+   ``--thorough``). On the laboratory's three beam points the two maps' growth rates agree
+   to 1e-7 /s, four orders under those rows' tolerances.
 4. **Steady motion.** With an angled joint the base run (no perturbation) is not periodic:
    the torque through the bent joint deflects the shaft. Its periodic steady motion is
    found by shooting, Newton on ``z(t_s + T) = z(t_s)`` with the measured map, each step
@@ -34,8 +38,11 @@ monodromy matrices. :func:`period_map` measures that map:
 
 Error estimate: the difference of the spectral radius between the central-difference map
 and the one-sided one (an upper bound of the O(h) perturbation error and the Newton noise
-over ``h``), plus, with ``step_check``, the step error from a second set of runs at 3/4 of
-the steps (generalized-alpha is second order: ``|rho - rho_c| / ((4/3)^2 - 1)``).
+over ``h``); for forward differences, the size of the one-sided map's O(h) error in its
+dominant multiplier, from the quadratic term along that multiplier's eigenvector (2 or 4
+runs) and first-order perturbation of the eigenvalue (:func:`_map`); plus, with
+``step_check``, the step error from a second set of runs at 3/4 of the steps
+(generalized-alpha is second order: ``|rho - rho_c| / ((4/3)^2 - 1)``).
 
 What the map leaves out: ``exudyn-beam``'s motion outside its ``n_modes`` lateral modes
 (higher bending, torsion and axial motion, which the node translations cannot all show) is
@@ -72,6 +79,7 @@ T_S, T_END = 0.125, 0.625  # revolutions: the map is from t_s to t_s + pi / Omeg
 STEPS_PER_MODE_PERIOD = 32
 DEFAULT_PERTURBATION = 1e-5  # of the shaft length
 DEFAULT_BEAM_MODES = 6
+DIFFERENCES = ("central", "forward")  # the period map's difference quotients (period_map)
 # The torque ramps in over 1/16 revolution, done before t_s = 1/8: a step at t = 0 fails the
 # beam's first Newton step, and 1/16 revolution is still 19x the torsion period of the
 # laboratory beam at nu = 0.02 (quasi-static)
@@ -226,35 +234,76 @@ def run_starts(model, basis, nu, gamma, settings, starts, t_end=T_END):
                      label=f"floquet {model.name} nu={nu:g}")
 
 
-def _map(model, basis, nu, gamma, settings, h, offset=None):
-    """(M, X, base states, one-sided M, outside share) from 4 m + 1 runs about the start
-    ``offset`` (basis coefficients; None: the steady rotation)."""
+def _degenerate(model, nu, gamma, name, A):
+    if np.linalg.cond(A) > 1e8:
+        raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}:"
+                          f" the measured start states are degenerate ({name}: condition "
+                          f"{np.linalg.cond(A):.1e}); no result")
+
+
+def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central"):
+    """(M, X, base states, perturbation error of rho, outside share, runs) about the start
+    ``offset`` (basis coefficients; None: the steady rotation).
+
+    ``central``: 4 m + 1 runs, the error the difference of the spectral radius from the
+    one-sided map of the same runs (an upper bound of the central map's O(h^2) error and
+    the solver's noise over h). ``forward``: 2 m + 1 runs for the one-sided map, and 2 or 4
+    more, a pair of runs at ``+-h`` along the real and the imaginary part of the dominant
+    multiplier's eigenvector (in the start coefficients, ``u = X^-1 v``): their even part
+    is the quadratic term ``(h / 2) G''[d, d]`` that makes the one-sided columns' O(h)
+    error, and its first-order effect on that multiplier, ``|w^H (qY - lambda qX)| / |w^H
+    v|`` summed over the parts, is the estimate (``w``, ``v``: left and right
+    eigenvectors). It is an estimate of the size, not a bound: on the laboratory's three
+    beam points 0.3 and 0.7 of the central-minus-forward difference in the two zone points
+    and 1e4 times it at the torque-flutter point, where both are five orders under the
+    growth rows' tolerances."""
     n2 = 2 * basis.size
     base = np.zeros(n2) if offset is None else offset
+    central = differences == "central"
     starts = [base]
     for j in range(n2):
         e = np.zeros(n2)
         e[j] = h
-        starts += [base + e, base - e]
+        starts += [base + e, base - e] if central else [base + e]
     res = run_starts(model, basis, nu, gamma, settings, starts)
     b0, b1, bn = res[0]
-    X = np.empty((n2, n2))
-    Y = np.empty((n2, n2))
-    Y1 = np.empty((n2, n2))
-    X1 = np.empty((n2, n2))
-    outside = 0.0
-    for j in range(n2):
-        (p0, p1, pn), (m0, m1, mn) = res[1 + 2 * j], res[2 + 2 * j]
-        X[:, j], Y[:, j] = (p0 - m0) / (2 * h), (p1 - m1) / (2 * h)
-        X1[:, j], Y1[:, j] = (p0 - b0) / h, (p1 - b1) / h
-        if basis.modes is not None:
+    plus = res[1::2] if central else res[1:]
+    X1 = np.column_stack([(p0 - b0) / h for p0, _, _ in plus])
+    Y1 = np.column_stack([(p1 - b1) / h for _, p1, _ in plus])
+    _degenerate(model, nu, gamma, "X (one-sided)", X1)
+    M1 = Y1 @ np.linalg.inv(X1)
+    outside = 0.0  # the perturbed runs' motion the basis does not fit
+    if basis.modes is not None:
+        for j in range(n2):
+            pn, mn = plus[j][2], (res[2 + 2 * j][2] if central else bn)
             outside = max(outside, basis.outside(pn[0] - mn[0], pn[1] - mn[1]))
-    for name, A in (("X", X), ("X (one-sided)", X1)):
-        if np.linalg.cond(A) > 1e8:
-            raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}:"
-                              f" the measured start states are degenerate ({name}: condition "
-                              f"{np.linalg.cond(A):.1e}); no result")
-    return Y @ np.linalg.inv(X), X, (b0, b1), Y1 @ np.linalg.inv(X1), outside
+    if central:
+        minus = res[2::2]
+        X = np.column_stack([(p[0] - m[0]) / (2 * h) for p, m in zip(plus, minus)])
+        Y = np.column_stack([(p[1] - m[1]) / (2 * h) for p, m in zip(plus, minus)])
+        _degenerate(model, nu, gamma, "X", X)
+        M = Y @ np.linalg.inv(X)
+        return M, X, (b0, b1), abs(_radius(M) - _radius(M1)), outside, len(starts)
+    from scipy.linalg import eig
+
+    lam, wl, vr = eig(M1, left=True)
+    i = int(np.argmax(np.abs(lam)))
+    v, w = vr[:, i], wl[:, i]
+    u = np.linalg.solve(X1, v)
+    scale = float(np.max(np.abs(u)))
+    dirs = [u.real / scale] + ([u.imag / scale] if np.linalg.norm(u.imag) > 1e-9 * scale
+                               else [])
+    more = run_starts(model, basis, nu, gamma, settings,
+                      [base + sign * h * d for d in dirs for sign in (1.0, -1.0)])
+    # the even part of each pair of runs, (G(hd) + G(-hd) - 2 G(0)) / 2h = (h / 2) G''[d, d]:
+    # the quadratic term that is the one-sided columns' O(h) error, along the eigenvector
+    # (the odd terms, linear and cubic, cancel)
+    err = 0.0
+    for k, d in enumerate(dirs):
+        (p0, p1, _), (m0, m1, _) = more[2 * k], more[2 * k + 1]
+        qX, qY = (p0 + m0 - 2 * b0) / (2 * h), (p1 + m1 - 2 * b1) / (2 * h)
+        err += scale * abs(np.vdot(w, qY - lam[i] * qX)) / abs(np.vdot(w, v))
+    return M1, X1, (b0, b1), float(err), outside, len(starts) + len(more)
 
 
 def floquet_settings(model: ExudynModel, nu: float, basis: Basis):
@@ -282,7 +331,8 @@ def _radius(M):
 
 def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None = None,
                perturbation: float = DEFAULT_PERTURBATION, step_check: bool | None = None,
-               settings=None, basis: Basis | None = None) -> MultiplierResult:
+               settings=None, basis: Basis | None = None,
+               differences: str = "central") -> MultiplierResult:
     """Multipliers of the multibody model at (nu, Gamma) over one period ``pi`` (see the
     module docstring), as a :class:`ujoint.results.MultiplierResult` like the reduced
     models' :func:`reduced_models.multipliers.multipliers`: growth per revolution and per
@@ -295,8 +345,14 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     step error (default: on for exudyn-rigid, where it costs 0.2 s; off for the beam, where
     it doubles two minutes); ``settings``: :class:`.simulate.StepSettings` (default
     :func:`floquet_settings`), or a dict of its fields to change in the default (the CLI's
-    ``--steps-per-rev``, ``--newton-atol``)."""
+    ``--steps-per-rev``, ``--newton-atol``); ``differences``: ``"central"`` (4 m + 1 runs a
+    map) or ``"forward"`` (2 m + 3 or 2 m + 5: the one-sided map and its O(h) error in the
+    dominant multiplier, see :func:`_map`; the shooting's maps, the step check's and the
+    final one alike)."""
     check_nu(nu)
+    if differences not in DIFFERENCES:
+        raise InputError(f"differences must be one of {', '.join(DIFFERENCES)}, got "
+                         f"{differences!r}")
     if not (math.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     if not (math.isfinite(perturbation) and 1e-9 <= perturbation <= 1e-2):
@@ -313,8 +369,8 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         st = settings
     st = type(st)(**{**st.__dict__, "samples_per_rev": SAMPLES_PER_REV})
     h = perturbation * model.case.length
-    M, X, (b0, b1), M1, outside = _map(model, basis, nu, gamma, st, h)
-    runs = 4 * basis.size + 1
+    M, X, (b0, b1), err, outside, runs = _map(model, basis, nu, gamma, st, h,
+                                              differences=differences)
     # the steady motion: shooting (Newton on z(t_s + T) = z(t_s), with the measured map),
     # each step checked by a run started on its fixed point
     offset, z0, z1 = np.zeros(2 * basis.size), b0, b1
@@ -339,8 +395,9 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         else:
             newton += 1
         if long_step:
-            M, X, (z0, z1), M1, outside = _map(model, basis, nu, gamma, st, h, offset)
-            runs += 4 * basis.size + 1
+            M, X, (z0, z1), err, outside, more = _map(model, basis, nu, gamma, st, h, offset,
+                                                      differences)
+            runs += more
         else:
             (z0, z1, _), = run_starts(model, basis, nu, gamma, st, [offset])
             runs += 1
@@ -356,18 +413,17 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
                           "small-motion steady state to linearize about); no result")
     orbit = float(np.linalg.norm(z0[:basis.size]))  # displacement part (m)
     if not mapped_here:  # linearize about the periodic orbit, not about the transient
-        M, X, _, M1, outside = _map(model, basis, nu, gamma, st, h, offset)
-        runs += 4 * basis.size + 1
+        M, X, _, err, outside, more = _map(model, basis, nu, gamma, st, h, offset, differences)
+        runs += more
     rho = _radius(M)
-    err = abs(rho - _radius(M1))
     step_err = None
     if step_check is None:
         step_check = model.shaft == "rigid"
     if step_check:
         coarse = 8 * max(4, round(0.75 * st.steps_per_rev / 8))
         st_c = type(st)(**{**st.__dict__, "steps_per_rev": coarse})
-        Mc, *_ = _map(model, basis, nu, gamma, st_c, h, offset)
-        runs += 4 * basis.size + 1
+        Mc, *_, more = _map(model, basis, nu, gamma, st_c, h, offset, differences)
+        runs += more
         ratio = (st.steps_per_rev / coarse) ** 2 - 1.0
         step_err = abs(rho - _radius(Mc)) / ratio
         err += step_err
@@ -388,7 +444,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         growth_per_second=per_tau * nu * c.omega0, mode_nu_n=basis.nu_n[idx],
         mode_index=idx, mode_share=share, error_estimate=float(err),
         liouville_error=math.nan,
-        settings={**model.describe(), "method": "perturbed runs", "n_modes": n,
+        settings={**model.describe(), "method": "perturbed runs", "differences": differences, "n_modes": n,
                   "mode_kind": list(basis.kind), "perturbation_m": h,
                   "steps_per_rev": st.steps_per_rev, "step_error": step_err,
                   "integrator": integrator.estimate(basis, c, nu * c.omega0, st.steps_per_rev,

@@ -99,9 +99,35 @@ def test_beam_bearing_pair_against_flexible(mb_lab):
     assert 0.0 <= r.settings["outside"] < 0.1
 
 
+def test_beam_forward_differences_against_central(mb_lab):
+    """exudyn-beam (8 elements, two modes) in zone I: the forward-difference map (one-sided
+    columns, the size of its perturbation error from the quadratic term along the dominant
+    eigenvector) against the central one: the spectral radii within ten forward estimates,
+    the estimate not zero, and fewer runs."""
+    sc, g = straight(mb_lab), growth_gamma(mb_lab)
+    z = zone(mb_lab, g)
+    nu = 0.5 * (z["nu_lo"] + z["nu_hi"])
+    beam = make_model("exudyn-beam", sc, elements=8)
+    c = period_map(beam, nu, g, n_modes=2)
+    f = period_map(beam, nu, g, n_modes=2, differences="forward")
+    # the central estimate is |rho_c - rho_forward| itself, so the forward one is held to
+    # the difference: an estimate of its size (0.3..1e4 times it on the laboratory's beam)
+    diff = abs(f.spectral_radius - c.spectral_radius)
+    assert 0.0 < f.error_estimate < 1e-4
+    assert diff <= 10.0 * f.error_estimate, (diff, f.error_estimate)
+    # each map 4 m + 1 = 9 runs central, 2 m + 3 or 2 m + 5 = 7 or 9 forward, plus the
+    # shooting's single runs
+    maps = (c.settings["runs"] - c.settings["shooting_steps"]) / 9
+    assert maps == round(maps) and f.settings["shooting_steps"] == c.settings["shooting_steps"]
+    assert f.settings["runs"] - f.settings["shooting_steps"] in (7 * maps, 9 * maps)
+    assert f.settings["differences"] == "forward"
+    assert f.of_pair(0) == pytest.approx(c.of_pair(0), rel=1e-4)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"n_modes": 3}, "exactly 2 lateral modes"),
     ({"perturbation": 0.5}, "perturbation"),
+    ({"differences": "backward"}, "differences must be one of central, forward"),
 ])
 def test_bad_input(lab, kwargs, match):
     with pytest.raises(InputError, match=match):

@@ -295,7 +295,7 @@ def _plot_regime(ax, branches, title):
     ax.legend(fontsize=6, loc="upper left")
 
 
-@check("forced", applies=_forced_applies)
+@check("forced", applies=_forced_applies, long=True)
 def forced(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Section 8 as resonance curves of periodic steady states (:mod:`ujoint.steady`):
     branches continued in nu through the resonance 2 nu = nu_n2(nu) (at speed, so the

@@ -48,7 +48,7 @@ def _growth_applies(case):
     points.growth_points(case, points.growth_gamma(case))
 
 
-@check("growth", applies=_growth_applies)
+@check("growth", applies=_growth_applies, long=True)
 def growth(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Growth rates, mode by mode where the models have several.
 
@@ -67,8 +67,9 @@ def growth(case: Case, out: Path, quick: bool, thorough: bool = False) -> CheckR
     5e-3 (the same linear physics; generalized-alpha's damping is 2e-6).
 
     Flexible shaft (full suite): exudyn-beam's own multipliers per mode pair
-    (:func:`_beam_floquet_rows`: six lateral modes, perturbed runs of one period) against
-    the consistent flexible model (N = 3, docs/torque.md), pair by pair, in 1/s: at the
+    (:func:`_beam_floquet_rows`: six lateral modes, perturbed runs of one period, forward
+    differences; central under ``--thorough``) against the consistent flexible model
+    (N = 3, docs/torque.md), pair by pair, in 1/s: at the
     torque flutter point (straight joint, nu = 0.3 nu_n1), in the principal nu1 zone at the
     growth torque (parametric bearing pair and fluttering bending pairs together) and at a
     quarter of it; tolerance 5 %. The paper form of eq 31 is shown beside them: it has no
@@ -275,7 +276,8 @@ def _beam_pairs(case: Case, sc: Case, gamma: float, fits: bool = True) -> dict:
             row["verdict"] = V.absolute(f"{key}: exudyn-beam", meas, ref, tol,
                                         f"{FLEXIBLE} (consistent)", unit="/s", failure=failure)
             rows[key] = row
-    floquet_rows = _beam_floquet_rows(beam, pts, reduced, untorqued)
+    floquet_rows = _beam_floquet_rows(beam, pts, reduced, untorqued,
+                                      "central" if fits else "forward")
     _fits_beside(rows, floquet_rows)
     rows.update(floquet_rows)
     rows["_machine"] = found
@@ -309,15 +311,16 @@ def _fits_beside(fit_rows: dict, floquet_rows: dict):
         row["fit_vs_multipliers"] = "disagrees" if off else "agrees"
 
 
-def _beam_floquet_rows(beam, pts, reduced, untorqued) -> dict:
+def _beam_floquet_rows(beam, pts, reduced, untorqued, differences) -> dict:
     """The beam's own multipliers per pair (:func:`multibody.floquet.period_map`, six
-    at-rest lateral modes) against the consistent flexible model's, at the same points as
-    the time-response rows: tolerance 5 % of the larger of the reduced rate and the pair's
+    at-rest lateral modes; ``differences``: forward in the main job, 15 or 17 runs a point
+    instead of 25, central under ``--thorough``) against the consistent flexible model's, at
+    the same points as the time-response rows: tolerance 5 % of the larger of the reduced rate and the pair's
     rate without torque (``untorqued``), or the Floquet estimate's own error (converted to
     1/s), whichever is larger."""
     try:
         maps = mb_floquet.period_maps(beam, [(nu, g) for _, nu, g in pts],
-                                      n_modes=BEAM_FLOQUET_MODES)
+                                      n_modes=BEAM_FLOQUET_MODES, differences=differences)
         failure = None
     except UjointError as exc:
         maps, failure = [None] * len(pts), f"{EXUDYN_BEAM} Floquet failed: {exc}"
@@ -333,7 +336,8 @@ def _beam_floquet_rows(beam, pts, reduced, untorqued) -> dict:
             key = f"{pname}, {pair_name(order)} (Floquet)"
             rows[key] = {"nu": nu, "gamma": g, "consistent": ref,
                          "paper form": paper_form.of_pair(order), "beam": meas,
-                         "method": "Floquet (perturbed runs of one period)",
+                         "method": f"Floquet (perturbed runs of one period, {differences} "
+                                   "differences)",
                          "outside": None if r is None else r.settings["outside"],
                          "integrator_share": None if r is None else
                          r.settings["integrator"]["largest_share"],
