@@ -278,6 +278,51 @@ def test_a_lane_error_reaches_the_caller_and_a_dead_lane_is_reported():
         list(sweep.side_by_side(_lane_dies, [(0,), (1,)], lanes=2, label="checks"))
 
 
+LANE_SCRIPT = """
+import sys
+sys.path.insert(0, {here!r})
+from lanetask import task
+from ujoint import config, sweep
+
+if __name__ == "__main__":
+    with config.settings(workers=2):
+        list(sweep.side_by_side(task, [(0,), (1,)], lanes=2))
+"""
+
+
+def test_lanes_of_a_killed_parent_exit(tmp_path):
+    """SIGKILL of the process that runs the lanes: each lane (a task that would sleep two
+    minutes) is gone within a few seconds, not left running its check."""
+    (tmp_path / "lanetask.py").write_text(
+        "import os, time\n"
+        "def task(k):\n"
+        f"    open(os.path.join({str(tmp_path)!r}, f'lane{{k}}.pid'), 'w').write(str(os.getpid()))\n"
+        "    time.sleep(120)\n")
+    (tmp_path / "run.py").write_text(LANE_SCRIPT.format(here=str(tmp_path)))
+    proc = subprocess.Popen([sys.executable, str(tmp_path / "run.py")], cwd=tmp_path,
+                            env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])})
+    pids = [tmp_path / f"lane{k}.pid" for k in (0, 1)]
+    t0 = time.time()
+    while not all(p.exists() and p.read_text() for p in pids):
+        assert proc.poll() is None and time.time() - t0 < 60, "the lanes did not start"
+        time.sleep(0.1)
+    lanes = [int(p.read_text()) for p in pids]
+    proc.kill()
+    proc.wait()
+    t0 = time.time()
+    def running(pid):
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+        except OSError:
+            return False
+
+    alive = lanes
+    while alive and time.time() - t0 < 10:
+        time.sleep(0.2)
+        alive = [q for q in lanes if running(q)]
+    assert not alive, f"lanes {alive} still running after their parent was killed"
+
+
 def test_progress_bar_only_when_asked(capsys):
     with config.settings(workers=1, progress=False):
         sweep.map(_square, range(4), common=(1,))

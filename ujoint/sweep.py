@@ -31,6 +31,7 @@ import concurrent.futures as cf
 import contextlib
 import dataclasses
 import multiprocessing
+import os
 import time
 from dataclasses import dataclass
 
@@ -288,6 +289,22 @@ def lanes(tasks: int) -> int:
     return max(1, min(cfg.n_workers, tasks))
 
 
+def _lane_init(parent: int):
+    """A lane ignores Ctrl-C (the parent stops it) and exits when its parent is gone: a
+    killed ``validate`` (SIGKILL, SIGTERM) must not leave checks running for minutes."""
+    import threading
+
+    _worker_init()
+
+    def watch():
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _lane(settings: dict, lanes: int, fn, args):
     """What a lane process runs: one task under the parent's settings, with its share of the
     workers for the task's own sweeps (on two cores and two lanes: one, so its chunks run in
@@ -310,8 +327,9 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
     on any backend), only the wall time changes.
 
     A task that raises stops the rest with its error; a lane process that dies is a
-    :class:`~ujoint.errors.SolverError`; an interrupt kills the lanes at once. With
-    ``lanes`` 1 the tasks run here, one after the other."""
+    :class:`~ujoint.errors.SolverError`; an interrupt kills the lanes at once, and a lane
+    whose parent was killed exits within a second (:func:`_lane_init`). With ``lanes`` 1
+    the tasks run here, one after the other."""
     tasks = list(tasks)
     if lanes <= 1 or len(tasks) < 2:
         for i, t in enumerate(tasks):
@@ -320,7 +338,8 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
         return
     _shutdown_pools()  # the lanes take the cores; idle sweep workers would only hold memory
     cfg = dataclasses.asdict(config.current())
-    pool = cf.ProcessPoolExecutor(max_workers=lanes, initializer=_worker_init,
+    pool = cf.ProcessPoolExecutor(max_workers=lanes, initializer=_lane_init,
+                                  initargs=(os.getpid(),),
                                   mp_context=multiprocessing.get_context("spawn"))
     running, nxt = {}, 0
     try:
