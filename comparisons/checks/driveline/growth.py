@@ -37,7 +37,7 @@ def growth_verdict(metric, value, reference, reference_name, rel, **kw):
                       reference_name, unit="/rev", **kw)
 
 
-@check("driveline-growth", applies=common.applies, machine=DRIVELINE)
+@check("driveline-growth", applies=common.applies, machine=DRIVELINE, long=True)
 def growth(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Per mode (every mode below 3 nu_max, at least two) at the driveline's torque: the
     growth per revolution at the middle of its principal zone (between the edges where the

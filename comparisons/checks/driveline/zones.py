@@ -53,7 +53,7 @@ def _edges(z) -> tuple:
     return (z["lo"], z["hi"]) if z["found"] else (None, None)
 
 
-@check("driveline-zones", applies=common.applies, machine=DRIVELINE)
+@check("driveline-zones", applies=common.applies, machine=DRIVELINE, long=True)
 def zones(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """Per mode (every mode below 3 nu_max, at least two) at the driveline's torque, the
     edges of its principal zone (where the multiplier pair collides at -1, Brent's method
