@@ -261,6 +261,24 @@ def test_tasks_side_by_side_give_what_they_give_one_after_the_other(tmp_path):
     assert [e for e in serial if e[0] == "done"][2][2][0] == done[2][0]
 
 
+def _blas_in_lane(k):
+    return sweep._blas_threads()
+
+
+def test_a_lane_runs_with_the_parents_blas_threads():
+    """The BLAS thread count changes low digits of some results (exudyn-beam's at-rest
+    frequencies by 6e-5), so a lane takes the parent's, whatever a new process starts
+    with: here one, set in the parent."""
+    from threadpoolctl import threadpool_limits
+
+    with config.settings(workers=2), threadpool_limits(1, user_api="blas"):
+        parent = sweep._blas_threads()
+        seen = [e[2] for e in sweep.side_by_side(_blas_in_lane, [(0,), (1,)], lanes=2)
+                if e[0] == "done"]
+    assert parent and set(parent.values()) == {1}
+    assert seen == [parent, parent]
+
+
 def test_lanes_follow_the_backend_and_the_tasks():
     with config.settings(workers=2):
         assert (sweep.lanes(1), sweep.lanes(2), sweep.lanes(8)) == (1, 2, 2)

@@ -305,16 +305,34 @@ def _lane_init(parent: int):
     threading.Thread(target=watch, daemon=True).start()
 
 
-def _lane(settings: dict, lanes: int, fn, args):
+def _blas_threads() -> dict | None:
+    """Each BLAS library's threads in this process now, by its file prefix (numpy's and
+    scipy's OpenBLAS are two libraries; both loaded first); None without threadpoolctl."""
+    try:
+        import scipy.linalg  # noqa: F401  (loads scipy's own BLAS)
+        from threadpoolctl import threadpool_info
+    except ImportError:
+        return None
+    return {i["prefix"]: i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}
+
+
+def _lane(settings: dict, lanes: int, blas: dict | None, fn, args):
     """What a lane process runs: one task under the parent's settings, with its share of the
     workers for the task's own sweeps (on two cores and two lanes: one, so its chunks run in
     this process) and of the cores for its compiled kernels' threads, progress bars off (the
-    parent reports). BLAS keeps the parent's threads: the code outside the chunks must give
+    parent reports). BLAS gets the parent's threads, set explicitly (a spawned process
+    may start with another count: one in a CI run): the code outside the chunks must give
     the numbers it gives there (exudyn-beam's at-rest eigenproblem moves by 6e-5 from two
     BLAS threads to one)."""
     _limit_threads(max(1, config.available_cores() // lanes))
     workers = max(1, (settings.get("workers") or config.available_cores()) // lanes)
-    with config.settings(**{**settings, "workers": workers, "progress": False}):
+    limits = contextlib.nullcontext()
+    if blas:
+        import scipy.linalg  # noqa: F401  (both BLAS libraries loaded before they are set)
+        from threadpoolctl import threadpool_limits
+
+        limits = threadpool_limits(limits=blas)
+    with limits, config.settings(**{**settings, "workers": workers, "progress": False}):
         return fn(*args)
 
 
@@ -337,7 +355,7 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
             yield ("done", i, fn(*t))
         return
     _shutdown_pools()  # the lanes take the cores; idle sweep workers would only hold memory
-    cfg = dataclasses.asdict(config.current())
+    cfg, blas = dataclasses.asdict(config.current()), _blas_threads()
     pool = cf.ProcessPoolExecutor(max_workers=lanes, initializer=_lane_init,
                                   initargs=(os.getpid(),),
                                   mp_context=multiprocessing.get_context("spawn"))
@@ -345,7 +363,7 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
     try:
         while nxt < len(tasks) or running:
             while nxt < len(tasks) and len(running) < lanes:
-                running[pool.submit(_lane, cfg, lanes, fn, tasks[nxt])] = nxt
+                running[pool.submit(_lane, cfg, lanes, blas, fn, tasks[nxt])] = nxt
                 yield ("start", nxt)
                 nxt += 1
             finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
