@@ -22,10 +22,11 @@ monodromy matrices. :func:`period_map` measures that map:
    between two measured states does not need the start to be exact.
 3. **Map.** Central differences give ``X = dz(t_s)/d delta`` and ``Y = dz(t_s + T)/d delta``
    and the period map ``M = Y X^-1``; its eigenvalues are the multipliers over one period.
-   ``differences="forward"``: one-sided differences from the base run, ``2m + 3`` or
-   ``2m + 5`` runs instead of ``4m + 1`` (the validate growth check's beam rows; central under
-   ``--thorough``). On the laboratory's three beam points the two maps' growth rates agree
-   to 1e-7 /s, four orders under those rows' tolerances.
+   ``differences="forward"``: one-sided differences from the base run, ``2m + 1`` runs a
+   map instead of ``4m + 1``, and 2 or 4 more once, for the final map's error (the
+   validate growth check's beam rows; central under ``--thorough``). On the laboratory's
+   three beam points the two maps' growth rates agree to 1e-7 /s, four orders under those
+   rows' tolerances.
 4. **Steady motion.** With an angled joint the base run (no perturbation) is not periodic:
    the torque through the bent joint deflects the shaft. Its periodic steady motion is
    found by shooting, Newton on ``z(t_s + T) = z(t_s)`` with the measured map, each step
@@ -40,7 +41,7 @@ Error estimate: the difference of the spectral radius between the central-differ
 and the one-sided one (an upper bound of the O(h) perturbation error and the Newton noise
 over ``h``); for forward differences, the size of the one-sided map's O(h) error in its
 dominant multiplier, from the quadratic term along that multiplier's eigenvector (2 or 4
-runs) and first-order perturbation of the eigenvalue (:func:`_map`); plus, with
+runs) and first-order perturbation of the eigenvalue (:func:`_forward_error`); plus, with
 ``step_check``, the step error from a second set of runs at 3/4 of the steps
 (generalized-alpha is second order: ``|rho - rho_c| / ((4/3)^2 - 1)``).
 
@@ -235,10 +236,11 @@ def run_starts(model, basis, nu, gamma, settings, starts, t_end=T_END):
 
 
 def _degenerate(model, nu, gamma, name, A):
-    if np.linalg.cond(A) > 1e8:
+    cond = np.linalg.cond(A)
+    if cond > 1e8:
         raise SolverError(f"{model.case.name}, {model.name}, nu = {nu:g}, Gamma = {gamma:g}:"
                           f" the measured start states are degenerate ({name}: condition "
-                          f"{np.linalg.cond(A):.1e}); no result")
+                          f"{cond:.1e}); no result")
 
 
 def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central"):
@@ -247,16 +249,9 @@ def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central
 
     ``central``: 4 m + 1 runs, the error the difference of the spectral radius from the
     one-sided map of the same runs (an upper bound of the central map's O(h^2) error and
-    the solver's noise over h). ``forward``: 2 m + 1 runs for the one-sided map, and 2 or 4
-    more, a pair of runs at ``+-h`` along the real and the imaginary part of the dominant
-    multiplier's eigenvector (in the start coefficients, ``u = X^-1 v``): their even part
-    is the quadratic term ``(h / 2) G''[d, d]`` that makes the one-sided columns' O(h)
-    error, and its first-order effect on that multiplier, ``|w^H (qY - lambda qX)| / |w^H
-    v|`` summed over the parts, is the estimate (``w``, ``v``: left and right
-    eigenvectors). It is an estimate of the size, not a bound: on the laboratory's three
-    beam points 0.3 and 0.7 of the central-minus-forward difference in the two zone points
-    and 1e4 times it at the torque-flutter point, where both are five orders under the
-    growth rows' tolerances."""
+    the solver's noise over h). ``forward``: 2 m + 1 runs for the one-sided map, its error
+    None: it costs runs of its own (:func:`_forward_error`), spent on the final map only,
+    not on the shooting's or the step check's."""
     n2 = 2 * basis.size
     base = np.zeros(n2) if offset is None else offset
     central = differences == "central"
@@ -284,8 +279,23 @@ def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central
         _degenerate(model, nu, gamma, "X", X)
         M = Y @ np.linalg.inv(X)
         return M, X, (b0, b1), abs(_radius(M) - _radius(M1)), outside, len(starts)
+    return M1, X1, (b0, b1), None, outside, len(starts)
+
+
+def _forward_error(model, basis, nu, gamma, settings, h, offset, base_states, M1, X1):
+    """(error of rho, runs): the size of the one-sided map ``M1 = Y1 X1^-1`` 's O(h) error,
+    measured about the start ``offset`` whose base run gave ``base_states``. A pair of runs
+    at ``+-h`` along the real and the imaginary part of the dominant multiplier's
+    eigenvector (in the start coefficients, ``u = X^-1 v``): their even part is the
+    quadratic term ``(h / 2) G''[d, d]`` that makes the one-sided columns' O(h) error, and
+    its first-order effect on that multiplier, ``|w^H (qY - lambda qX)| / |w^H v|`` summed
+    over the parts, is the estimate (``w``, ``v``: left and right eigenvectors). It is an
+    estimate of the size, not a bound: on the laboratory's three beam points 0.3 and 0.7 of
+    the central-minus-forward difference in the two zone points and 1e4 times it at the
+    torque-flutter point, where both are five orders under the growth rows' tolerances."""
     from scipy.linalg import eig
 
+    b0, b1 = base_states
     lam, wl, vr = eig(M1, left=True)
     i = int(np.argmax(np.abs(lam)))
     v, w = vr[:, i], wl[:, i]
@@ -293,17 +303,17 @@ def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central
     scale = float(np.max(np.abs(u)))
     dirs = [u.real / scale] + ([u.imag / scale] if np.linalg.norm(u.imag) > 1e-9 * scale
                                else [])
-    more = run_starts(model, basis, nu, gamma, settings,
-                      [base + sign * h * d for d in dirs for sign in (1.0, -1.0)])
+    runs = run_starts(model, basis, nu, gamma, settings,
+                      [offset + sign * h * d for d in dirs for sign in (1.0, -1.0)])
     # the even part of each pair of runs, (G(hd) + G(-hd) - 2 G(0)) / 2h = (h / 2) G''[d, d]:
     # the quadratic term that is the one-sided columns' O(h) error, along the eigenvector
     # (the odd terms, linear and cubic, cancel)
     err = 0.0
-    for k, d in enumerate(dirs):
-        (p0, p1, _), (m0, m1, _) = more[2 * k], more[2 * k + 1]
+    for k in range(len(dirs)):
+        (p0, p1, _), (m0, m1, _) = runs[2 * k], runs[2 * k + 1]
         qX, qY = (p0 + m0 - 2 * b0) / (2 * h), (p1 + m1 - 2 * b1) / (2 * h)
         err += scale * abs(np.vdot(w, qY - lam[i] * qX)) / abs(np.vdot(w, v))
-    return M1, X1, (b0, b1), float(err), outside, len(starts) + len(more)
+    return float(err), len(runs)
 
 
 def floquet_settings(model: ExudynModel, nu: float, basis: Basis):
@@ -346,9 +356,9 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     it doubles two minutes); ``settings``: :class:`.simulate.StepSettings` (default
     :func:`floquet_settings`), or a dict of its fields to change in the default (the CLI's
     ``--steps-per-rev``, ``--newton-atol``); ``differences``: ``"central"`` (4 m + 1 runs a
-    map) or ``"forward"`` (2 m + 3 or 2 m + 5: the one-sided map and its O(h) error in the
-    dominant multiplier, see :func:`_map`; the shooting's maps, the step check's and the
-    final one alike)."""
+    map) or ``"forward"`` (2 m + 1: the one-sided map, for the shooting's maps, the step
+    check's and the final one alike; 2 or 4 runs more once, for the final map's O(h) error
+    in the dominant multiplier, :func:`_forward_error`)."""
     check_nu(nu)
     if differences not in DIFFERENCES:
         raise InputError(f"differences must be one of {', '.join(DIFFERENCES)}, got "
@@ -374,6 +384,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     # the steady motion: shooting (Newton on z(t_s + T) = z(t_s), with the measured map),
     # each step checked by a run started on its fixed point
     offset, z0, z1 = np.zeros(2 * basis.size), b0, b1
+    mapped_at = (offset, (b0, b1))  # the start of the map in hand and its base run's states
     periodicity, newton, long_steps = _periodicity(z0, z1, h), 0, 0
     cap = SHOOTING_STEP * model.case.length
     mapped_here = True  # the map in hand was measured about the current start
@@ -397,6 +408,7 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
         if long_step:
             M, X, (z0, z1), err, outside, more = _map(model, basis, nu, gamma, st, h, offset,
                                                       differences)
+            mapped_at = (offset, (z0, z1))
             runs += more
         else:
             (z0, z1, _), = run_starts(model, basis, nu, gamma, st, [offset])
@@ -413,7 +425,12 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
                           "small-motion steady state to linearize about); no result")
     orbit = float(np.linalg.norm(z0[:basis.size]))  # displacement part (m)
     if not mapped_here:  # linearize about the periodic orbit, not about the transient
-        M, X, _, err, outside, more = _map(model, basis, nu, gamma, st, h, offset, differences)
+        M, X, bases, err, outside, more = _map(model, basis, nu, gamma, st, h, offset,
+                                               differences)
+        mapped_at = (offset, bases)
+        runs += more
+    if err is None:  # forward differences: the final map's error, measured once
+        err, more = _forward_error(model, basis, nu, gamma, st, h, *mapped_at, M, X)
         runs += more
     rho = _radius(M)
     step_err = None

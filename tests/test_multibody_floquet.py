@@ -115,11 +115,11 @@ def test_beam_forward_differences_against_central(mb_lab):
     diff = abs(f.spectral_radius - c.spectral_radius)
     assert 0.0 < f.error_estimate < 1e-4
     assert diff <= 10.0 * f.error_estimate, (diff, f.error_estimate)
-    # each map 4 m + 1 = 9 runs central, 2 m + 3 or 2 m + 5 = 7 or 9 forward, plus the
-    # shooting's single runs
+    # each map 4 m + 1 = 9 runs central, 2 m + 1 = 5 forward and 2 or 4 once for the final
+    # map's error, plus the shooting's single runs
     maps = (c.settings["runs"] - c.settings["shooting_steps"]) / 9
     assert maps == round(maps) and f.settings["shooting_steps"] == c.settings["shooting_steps"]
-    assert f.settings["runs"] - f.settings["shooting_steps"] in (7 * maps, 9 * maps)
+    assert f.settings["runs"] - f.settings["shooting_steps"] in (5 * maps + 2, 5 * maps + 4)
     assert f.settings["differences"] == "forward"
     assert f.of_pair(0) == pytest.approx(c.of_pair(0), rel=1e-4)
 

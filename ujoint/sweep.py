@@ -286,7 +286,7 @@ def lanes(tasks: int) -> int:
     cfg = config.current()
     if cfg.scheduler or tasks < 2:
         return 1
-    return max(1, min(cfg.n_workers, tasks))
+    return min(cfg.n_workers, tasks)
 
 
 def _lane_init(parent: int):
@@ -316,23 +316,21 @@ def _blas_threads() -> dict | None:
     return {i["prefix"]: i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}
 
 
-def _lane(settings: dict, lanes: int, blas: dict | None, fn, args):
-    """What a lane process runs: one task under the parent's settings, with its share of the
-    workers for the task's own sweeps (on two cores and two lanes: one, so its chunks run in
-    this process) and of the cores for its compiled kernels' threads, progress bars off (the
-    parent reports). BLAS gets the parent's threads, set explicitly (a spawned process
-    may start with another count: one in a CI run): the code outside the chunks must give
-    the numbers it gives there (exudyn-beam's at-rest eigenproblem moves by 6e-5 from two
-    BLAS threads to one)."""
-    _limit_threads(max(1, config.available_cores() // lanes))
-    workers = max(1, (settings.get("workers") or config.available_cores()) // lanes)
+def _lane(settings: dict, threads: int, blas: dict | None, fn, args):
+    """What a lane process runs: one task under ``settings`` (the parent's, with the lane's
+    share of the workers for the task's own sweeps and progress off: the parent reports),
+    ``threads`` for its compiled kernels, and the parent's BLAS threads, set explicitly (a
+    spawned process may start with another count: one in a CI run): the code outside the
+    chunks must give the numbers it gives there (exudyn-beam's at-rest eigenproblem moves
+    by 6e-5 from two BLAS threads to one)."""
+    _limit_threads(threads)
     limits = contextlib.nullcontext()
     if blas:
         import scipy.linalg  # noqa: F401  (both BLAS libraries loaded before they are set)
         from threadpoolctl import threadpool_limits
 
         limits = threadpool_limits(limits=blas)
-    with limits, config.settings(**{**settings, "workers": workers, "progress": False}):
+    with limits, config.settings(**settings):
         return fn(*args)
 
 
@@ -355,7 +353,12 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
             yield ("done", i, fn(*t))
         return
     _shutdown_pools()  # the lanes take the cores; idle sweep workers would only hold memory
-    cfg, blas = dataclasses.asdict(config.current()), _blas_threads()
+    cfg = config.current()
+    # each lane's share: of the workers for its sweeps (one of two on two cores: its chunks
+    # run in the lane), of the cores for its kernels
+    settings = {**dataclasses.asdict(cfg), "workers": max(1, cfg.n_workers // lanes),
+                "progress": False}
+    threads, blas = max(1, config.available_cores() // lanes), _blas_threads()
     pool = cf.ProcessPoolExecutor(max_workers=lanes, initializer=_lane_init,
                                   initargs=(os.getpid(),),
                                   mp_context=multiprocessing.get_context("spawn"))
@@ -363,7 +366,7 @@ def side_by_side(fn, tasks, lanes: int, label: str = "tasks"):
     try:
         while nxt < len(tasks) or running:
             while nxt < len(tasks) and len(running) < lanes:
-                running[pool.submit(_lane, cfg, lanes, blas, fn, tasks[nxt])] = nxt
+                running[pool.submit(_lane, settings, threads, blas, fn, tasks[nxt])] = nxt
                 yield ("start", nxt)
                 nxt += 1
             finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
