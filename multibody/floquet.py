@@ -22,11 +22,9 @@ monodromy matrices. :func:`period_map` measures that map:
    between two measured states does not need the start to be exact.
 3. **Map.** Central differences give ``X = dz(t_s)/d delta`` and ``Y = dz(t_s + T)/d delta``
    and the period map ``M = Y X^-1``; its eigenvalues are the multipliers over one period.
-   ``differences="forward"``: one-sided differences from the base run, ``2m + 1`` runs a
-   map instead of ``4m + 1``, and 2 or 4 more once, for the final map's error (the
-   validate growth check's beam rows; central under ``--thorough``). On the laboratory's
-   three beam points the two maps' growth rates agree to 1e-7 /s, four orders under those
-   rows' tolerances.
+   ``differences="forward"`` (the growth check's beam rows but under ``--thorough``):
+   one-sided differences, ``2m + 1`` runs a map instead of ``4m + 1``; on the laboratory's
+   beam the growth rates agree with the central ones to 1e-7 /s.
 4. **Steady motion.** With an angled joint the base run (no perturbation) is not periodic:
    the torque through the bent joint deflects the shaft. Its periodic steady motion is
    found by shooting, Newton on ``z(t_s + T) = z(t_s)`` with the measured map, each step
@@ -40,8 +38,9 @@ monodromy matrices. :func:`period_map` measures that map:
 Error estimate: the difference of the spectral radius between the central-difference map
 and the one-sided one (an upper bound of the O(h) perturbation error and the Newton noise
 over ``h``); for forward differences, the size of the one-sided map's O(h) error in its
-dominant multiplier, from the quadratic term along that multiplier's eigenvector (2 or 4
-runs) and first-order perturbation of the eigenvalue (:func:`_forward_error`); plus, with
+dominant multiplier, from the quadratic term along its eigenvector (:func:`_forward_error`,
+2 or 4 runs; on the laboratory's beam 0.3 to 1e4 times the central-minus-forward
+difference); plus, with
 ``step_check``, the step error from a second set of runs at 3/4 of the steps
 (generalized-alpha is second order: ``|rho - rho_c| / ((4/3)^2 - 1)``).
 
@@ -247,19 +246,14 @@ def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central
     """(M, X, base states, perturbation error of rho, outside share, runs) about the start
     ``offset`` (basis coefficients; None: the steady rotation).
 
-    ``central``: 4 m + 1 runs, the error the difference of the spectral radius from the
-    one-sided map of the same runs (an upper bound of the central map's O(h^2) error and
-    the solver's noise over h). ``forward``: 2 m + 1 runs for the one-sided map, its error
-    None: it costs runs of its own (:func:`_forward_error`), spent on the final map only,
-    not on the shooting's or the step check's."""
+    ``central``: 4 m + 1 runs, the error from the one-sided map of the same runs (module
+    docstring). ``forward``: 2 m + 1 runs, the error None: :func:`_forward_error` measures
+    it with runs of its own, for the final map only."""
     n2 = 2 * basis.size
     base = np.zeros(n2) if offset is None else offset
     central = differences == "central"
-    starts = [base]
-    for j in range(n2):
-        e = np.zeros(n2)
-        e[j] = h
-        starts += [base + e, base - e] if central else [base + e]
+    signs = (1.0, -1.0) if central else (1.0,)
+    starts = [base] + [base + sign * h * e for e in np.eye(n2) for sign in signs]
     res = run_starts(model, basis, nu, gamma, settings, starts)
     b0, b1, bn = res[0]
     plus = res[1::2] if central else res[1:]
@@ -283,16 +277,8 @@ def _map(model, basis, nu, gamma, settings, h, offset=None, differences="central
 
 
 def _forward_error(model, basis, nu, gamma, settings, h, offset, base_states, M1, X1):
-    """(error of rho, runs): the size of the one-sided map ``M1 = Y1 X1^-1`` 's O(h) error,
-    measured about the start ``offset`` whose base run gave ``base_states``. A pair of runs
-    at ``+-h`` along the real and the imaginary part of the dominant multiplier's
-    eigenvector (in the start coefficients, ``u = X^-1 v``): their even part is the
-    quadratic term ``(h / 2) G''[d, d]`` that makes the one-sided columns' O(h) error, and
-    its first-order effect on that multiplier, ``|w^H (qY - lambda qX)| / |w^H v|`` summed
-    over the parts, is the estimate (``w``, ``v``: left and right eigenvectors). It is an
-    estimate of the size, not a bound: on the laboratory's three beam points 0.3 and 0.7 of
-    the central-minus-forward difference in the two zone points and 1e4 times it at the
-    torque-flutter point, where both are five orders under the growth rows' tolerances."""
+    """(error of rho, runs): the size, not a bound, of the one-sided map ``M1``'s O(h) error
+    in its dominant multiplier, about the start ``offset`` whose base run gave ``base_states``."""
     from scipy.linalg import eig
 
     b0, b1 = base_states
@@ -305,9 +291,10 @@ def _forward_error(model, basis, nu, gamma, settings, h, offset, base_states, M1
                                else [])
     runs = run_starts(model, basis, nu, gamma, settings,
                       [offset + sign * h * d for d in dirs for sign in (1.0, -1.0)])
-    # the even part of each pair of runs, (G(hd) + G(-hd) - 2 G(0)) / 2h = (h / 2) G''[d, d]:
-    # the quadratic term that is the one-sided columns' O(h) error, along the eigenvector
-    # (the odd terms, linear and cubic, cancel)
+    # runs at +-h along the real and imaginary parts d of u = X^-1 v; the even part of each
+    # pair, (G(hd) + G(-hd) - 2 G(0)) / 2h = (h / 2) G''[d, d], is the quadratic term that
+    # makes the one-sided columns' O(h) error (the odd terms cancel); its first-order effect
+    # on the multiplier lambda is |w^H (qY - lambda qX)| / |w^H v| (w, v: left, right)
     err = 0.0
     for k in range(len(dirs)):
         (p0, p1, _), (m0, m1, _) = runs[2 * k], runs[2 * k + 1]
@@ -356,13 +343,10 @@ def period_map(model: ExudynModel, nu: float, gamma: float, n_modes: int | None 
     it doubles two minutes); ``settings``: :class:`.simulate.StepSettings` (default
     :func:`floquet_settings`), or a dict of its fields to change in the default (the CLI's
     ``--steps-per-rev``, ``--newton-atol``); ``differences``: ``"central"`` (4 m + 1 runs a
-    map) or ``"forward"`` (2 m + 1: the one-sided map, for the shooting's maps, the step
-    check's and the final one alike; 2 or 4 runs more once, for the final map's O(h) error
-    in the dominant multiplier, :func:`_forward_error`)."""
+    map) or ``"forward"`` (2 m + 1, and 2 or 4 once for the final map's error)."""
     check_nu(nu)
     if differences not in DIFFERENCES:
-        raise InputError(f"differences must be one of {', '.join(DIFFERENCES)}, got "
-                         f"{differences!r}")
+        raise InputError(f"differences must be one of {', '.join(DIFFERENCES)}, got {differences!r}")
     if not (math.isfinite(gamma) and gamma >= 0):
         raise InputError(f"gamma must be finite and >= 0, got {gamma!r}")
     if not (math.isfinite(perturbation) and 1e-9 <= perturbation <= 1e-2):
