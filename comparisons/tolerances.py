@@ -146,6 +146,17 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "remainder is 2e-9 on the Z propeller shaft (the map about the periodic motion)"),
     Tolerance("driveline-flutter", "growth off the zones", 2e-6, "at_most", "/rev",
               "the multipliers' resolution: 1e-8 to 1e-7 a period"),
+    Tolerance("driveline-combination", "zone centre between families", 0.01, "rel", "",
+              "the bound asked for; measured 1.0e-3 on the Z propeller shaft at 32 beam elements "
+              "(4.1e-3 at 16), about the beam's own stiffness error (its first bending 0.14 % "
+              "high at 32)"),
+    Tolerance("driveline-combination", "growth at the zone centres", 0.10, "rel", "",
+              "reported beside: the reduced growth moves by 11 % from 1 to 6 torsion elements a "
+              "shaft (not converged); at 1 the multibody's is 2.7 % above it on the Z propeller "
+              "shaft"),
+    Tolerance("driveline-combination", "multibody growth floor", 2e-4, "abs", "/rev",
+              "what one strobed run of 100 revolutions resolves: off its zones the multibody "
+              "driveline's largest multiplier is within 1e-4 a period of the unit circle"),
 )}
 
 

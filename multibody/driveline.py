@@ -114,14 +114,18 @@ class _Builder:
         return b, cc, lag
 
     def joint(self, incoming, j, kin, F, origins, speed, cross_inertia, yoke_inertia,
-              turned: float = 0.0):
+              turned: float = 0.0, output=None, pinned: bool = False):
         """Joint j's cross on a revolute joint about its arm a_j to ``incoming``, joined
         across its arm b_j to the output yoke (a body on its own revolute joint, so the two
         rotations only); returns the yoke. ``turned``: the incoming body starts turned by
         this angle (rad) about its axis from the rigid chain's position (its static twist):
         the cross and the yoke then start where that input puts them (the cross turned with
         the input and about a_j so that b_j stays square to the output axis, the yoke by the
-        exact joint's output angle), so that no constraint is violated at t = 0."""
+        exact joint's output angle), so that no constraint is violated at t = 0.
+        ``output``: a beam's end node marker to join the cross to about b_j (a revolute:
+        the cross pins the beam's end) instead of a yoke, returned as given; ``incoming`` a
+        marker (a beam's far end) and ``pinned``: the yoke's revolute holds the cross's
+        position too (the beam's end is free otherwise)."""
         mbs = self.mbs
         a, bb = (x[:, 0] for x in kin.arms[j - 1])
         pj = origins[j - 1]
@@ -147,12 +151,17 @@ class _Builder:
             nd = mbs.GetObject(cross)["nodeNumber"]
             mbs.SetNodeParameter(nd, "initialCoordinates", [0.0] * 3 + [float(x) for x in delta])
             yoke_angle = math.atan2(np.cross(bb, b1) @ k_out, bb @ b1)
-        mbs.CreateGenericJoint(itemNumbers=[incoming, cross], position=list(pj),
+        mbs.CreateGenericJoint(itemNumbers=[incoming, cross], position=[] if pinned else list(pj),
                                rotationMatrixAxes=_frame(a), constrainedAxes=[1, 1, 1, 1, 1, 0])
+        if output is not None:
+            mbs.CreateGenericJoint(itemNumbers=[cross, output], position=[],
+                                   rotationMatrixAxes=_frame(bb), constrainedAxes=[1, 1, 1, 1, 1, 0])
+            return output
         yoke = self.body(F[j], pj, yoke_inertia, speed[j], yoke_angle)
         self.on_axis(yoke, pj, F[j][:, 2])
         mbs.CreateGenericJoint(itemNumbers=[cross, yoke], position=list(pj),
-                               rotationMatrixAxes=_frame(bb), constrainedAxes=[0, 0, 0, 1, 1, 0])
+                               rotationMatrixAxes=_frame(bb),
+                               constrainedAxes=[int(pinned)] * 3 + [1, 1, 0])
         return yoke
 
 
@@ -225,6 +234,11 @@ class ExudynTorsion:
     """The torsion of a driveline in Exudyn (module docstring)."""
 
     name = EXUDYN_TORSION
+    # the shafts that bend (their nodes and inner springs become a beam: the subclass
+    # multibody.driveline_lateral.ExudynLateral) and the revolutions over which the mean
+    # torque is ramped in from an untwisted start (0: applied at t = 0 on the static twist)
+    bending: tuple = ()
+    ramp: float = 0.0
 
     def __init__(self, case, segments: int = 1, tiny: float = DEFAULT_TINY,
                  steps_per_rev: int = DEFAULT_STEPS_PER_REV):
@@ -260,7 +274,8 @@ class ExudynTorsion:
         # every node starts at its static twist under the mean torque (so that the torque,
         # applied from t = 0, starts no free oscillation), plus the perturbation
         twist, load_lag = ch.static_twist(T0)
-        off[:n] += twist
+        if not self.ramp:
+            off[:n] += twist
         small = self.tiny * float(ch.inertia.min())
 
         SC = exu.SystemContainer()
@@ -273,8 +288,11 @@ class ExudynTorsion:
         if ch.source_node is None:
             source, cc, _ = prescribed(F[0], origins[0] - 0.1 * F[0][:, 2], Omega, 0.0)
             constraints.append((cc, 0.0))
-        bodies = []  # the node bodies
+        bodies = []  # the node bodies (None: a node of a bending shaft, in its beam)
         for i, (name, J, s, z) in enumerate(ch.nodes):
+            if s in self.bending:
+                bodies.append(None)
+                continue
             R = F[s]
             pos = (origins[s - 1] + R[:, 2] * z if s > 0 else
                    origins[0] - (0.1 if i == ch.source_node else 0.05) * R[:, 2])
@@ -285,13 +303,24 @@ class ExudynTorsion:
         def item(idx):
             return source if idx is None else bodies[idx]
 
+        ramped = []  # (object or load, parameter, its full value): set to value x ramp(t)
         if ch.source_node is not None:  # the torque-driven source: the mean torque on it
-            mbs.CreateTorque(itemNumber=bodies[ch.source_node],
-                             loadVector=list(T0 * F[0][:, 2]))
+            ld = mbs.CreateTorque(itemNumber=bodies[ch.source_node],
+                                  loadVector=list(T0 * F[0][:, 2]))
+            ramped.append((ld, "loadVector", T0 * F[0][:, 2]))
+        beams = {i: self._beam(mbs, i, F, origins, speed[i], start) for i in self.bending}
         for i_spring, (p, q, k, j, _) in enumerate(ch.springs):
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
-            if j is not None:
+            if s in beams and j is None:
+                continue  # within a bending shaft: its beam's torsion
+            if j is not None and j in beams:  # the cross joined to the beam's first node
+                B.joint(item(p), j, kin, F, origins, speed, small, small, output=beams[j][0])
+                continue
+            if j is not None and j - 1 in beams:  # the cross on the beam's far end
+                left = B.joint(beams[j - 1][1], j, kin, F, origins, speed, small, small,
+                               pinned=True)
+            elif j is not None:
                 left = B.joint(item(p), j, kin, F, origins, speed, small, small,
                                turned=0.0 if p is None else float(off[p]))
             else:
@@ -299,8 +328,11 @@ class ExudynTorsion:
             if q is None:  # the constant-speed load: a prescribed body at the end
                 R = F[len(d.shafts)]
                 pos = origins[-1] + 0.05 * R[:, 2]
-                right, cc, _ = prescribed(R, pos, Omega, load_lag)
-                constraints.append((cc, load_lag))
+                lag = 0.0 if self.ramp else load_lag
+                right, cc, _ = prescribed(R, pos, Omega, lag)
+                constraints.append((cc, lag))
+                if self.ramp:
+                    ramped.append((cc, "lag", load_lag))
             else:
                 right = bodies[q]
             axis = F[s][:, 2]
@@ -314,25 +346,46 @@ class ExudynTorsion:
             pos = origins[-1] + 0.05 * R[:, 2]
             load_ref, cc, _ = prescribed(R, pos, Omega, 0.0)
             constraints.append((cc, 0.0))
-            mbs.CreateTorsionalSpringDamper(itemNumbers=[bodies[ln], load_ref], position=list(pos),
-                                            axis=list(R[:, 2]), stiffness=0.0,
-                                            damping=d.load.damping, torque=-T0)
+            sd = mbs.CreateTorsionalSpringDamper(
+                itemNumbers=[bodies[ln], load_ref], position=list(pos), axis=list(R[:, 2]),
+                stiffness=0.0, damping=d.load.damping, torque=-T0)
+            ramped.append((sd, "torque", -T0))
+        t_ramp = self.ramp * 2.0 * math.pi / Omega
+        ramping = [bool(self.ramp)]  # until the first step after the ramp sets the full values
 
         def pre(mbs_, t):
+            r = 1.0 if t >= t_ramp else 0.5 * (1.0 - math.cos(math.pi * t / t_ramp))
+            lags = {c: v * r for c, name, v in ramped if name == "lag"}
             for c, lag in constraints:
-                mbs_.SetObjectParameter(c, "offset", Omega * t + lag)
+                mbs_.SetObjectParameter(c, "offset", Omega * t + lags.get(c, lag))
+            if ramping[0]:
+                ramping[0] = t < t_ramp
+                for c, name, v in ramped:
+                    if name == "loadVector":
+                        mbs_.SetLoadParameter(c, name, list(v * r))
+                    elif name == "torque":
+                        mbs_.SetObjectParameter(c, name, v * r)
             return True
 
         mbs.SetPreStepUserFunction(pre)
         sensors = []
         ovt = exu.OutputVariableType
         for b in bodies:  # Rxyz coordinates: the last is the spin about the node's axis
+            if b is None:
+                continue
             nd = mbs.GetObject(b)["nodeNumber"]
             sensors.append(tuple(mbs.AddSensor(eu.SensorNode(
                 nodeNumber=nd, storeInternal=True, outputVariableType=v))
                 for v in (ovt.Coordinates, ovt.Coordinates_t)))
+        sensors += self._beam_sensors(mbs, beams)
         mbs.Assemble()
         return SC, mbs, sensors, Omega, F
+
+    def _beam(self, mbs, i, F, origins, w, start):  # pragma: no cover - the subclass's
+        raise NotImplementedError
+
+    def _beam_sensors(self, mbs, beams) -> list:
+        return []
 
     def run(self, nu, gamma, revolutions, start=None):
         """(t, angles (n, T) about each node's axis from its reference, speeds (n, T))."""
@@ -433,18 +486,28 @@ def period_map(model: ExudynTorsion, nu: float, gamma: float,
     w = w[np.argsort(-np.abs(w))]
     one_sided = np.linalg.eigvals((Yp + X) @ np.linalg.inv(X))
     err = abs(float(np.max(np.abs(one_sided))) - float(abs(w[0])))
+    return multiplier_result(
+        model, nu, gamma, w, err,
+        {"n_dof": n, "segments": model.segments, "steps_per_rev": model.steps_per_rev,
+         "tiny": model.tiny, "perturbation": h, "orbit_start": e.tolist(),
+         "orbit_residual": residual, "newton_steps": steps},
+        liouville=float(abs(abs(np.prod(w)) - 1.0)) if not _damped(model) else 0.0)
+
+
+def multiplier_result(model, nu, gamma, w, error, settings, liouville=0.0, share=None):
+    """The :class:`MultiplierResult` of a driveline's multipliers ``w`` over one period
+    pi / Omega (largest first); ``share``: each one's mode's share of a kind (None: not
+    known)."""
     per_period = np.log(np.abs(w))
     none = np.full(len(w), -1)
     return MultiplierResult(
         case=model.case.name, model=model.name, nu=float(nu), gamma=float(gamma),
         multipliers=w, growth_per_revolution=2.0 * per_period,
-        growth_per_second=per_period * Omega / math.pi, mode_nu_n=np.full(len(w), np.nan),
-        mode_index=none, mode_share=np.full(len(w), np.nan), error_estimate=err,
-        liouville_error=float(abs(abs(np.prod(w)) - 1.0)) if not _damped(model) else 0.0,
-        settings={"n_dof": n, "segments": model.segments, "steps_per_rev": model.steps_per_rev,
-                  "tiny": model.tiny, "perturbation": h, "orbit_start": e.tolist(),
-                  "orbit_residual": residual, "newton_steps": steps,
-                  "idealization": model.case.idealization.as_dict()},
+        growth_per_second=per_period * nu * model.case.omega0 / math.pi,
+        mode_nu_n=np.full(len(w), np.nan), mode_index=none,
+        mode_share=np.full(len(w), np.nan) if share is None else share, error_estimate=error,
+        liouville_error=liouville,
+        settings={**settings, "idealization": model.case.idealization.as_dict()},
         mode_pair=none)
 
 

@@ -146,6 +146,35 @@ def element_matrices(h):
     return integral(N, N), integral(d1, d1), integral(d2, d2), integral(d2, d1)
 
 
+def span_matrices(ne: int, X2: float, Xd: float, Xp: float):
+    """Nodal matrices of the span of a uniform spinning shaft in ``ne`` Hermite elements on
+    Z = z / l in [0, 1], coordinates ``(u/l, u', v/l, v')`` per node, in the weak form
+    divided by ``rho A l^3 Omega0^2`` (module docstring): (mass with rotary inertia ``Xd``,
+    gyroscopic per unit spin ``Xp (du' v' - dv' u')``, bending ``X2 (du'' u'' + dv'' v'')``,
+    the span torque's ``dv'' u' - du'' v''`` per unit G1, and the bending patterns
+    ``X2 (du'' u'' + dv'' v'')`` and ``X2 (du'' v'' - dv'' u'')`` of the Kelvin-Voigt terms).
+    One assembly for the single shaft and a driveline's intermediate shafts."""
+    h = 1.0 / ne
+    nn = 4 * (ne + 1)
+    E00, E11, E22, E21 = element_matrices(h)
+    e = np.arange(ne)
+    iu = np.stack([4 * e, 4 * e + 1, 4 * e + 4, 4 * e + 5], axis=1)  # (ne, 4)
+    iv = iu + 2
+
+    def block(rows, cols, A):
+        out = np.zeros((nn, nn))
+        np.add.at(out, (rows[:, :, None], cols[:, None, :]), np.broadcast_to(A, (ne, 4, 4)))
+        return out
+
+    Suu, Svv = block(iu, iu, E22), block(iv, iv, E22)
+    Ruu, Rvv = block(iu, iu, E11), block(iv, iv, E11)
+    M = block(iu, iu, E00) + block(iv, iv, E00) + Xd * (Ruu + Rvv)
+    G = Xp * (block(iu, iv, E11) - block(iv, iu, E11))
+    Kt = block(iv, iu, E21) - block(iu, iv, E21)
+    S = X2 * (Suu + Svv)
+    return M, G, S.copy(), Kt, S, X2 * (block(iu, iv, E22) - block(iv, iu, E22))
+
+
 def _check_choice(value, name, choices):
     if value not in choices:
         raise InputError(f"{name} must be one of {choices}, got {value!r}")
@@ -229,27 +258,9 @@ class FiniteElementShaft(LinearModel):
         Xp = Ip / (rhoA * l**2) if rayleigh else 0.0  # I_p / (rho A l^2)
         mu = c.kelvin_voigt_time
 
-        E00, E11, E22, E21 = element_matrices(h)
-        e = np.arange(ne)
-        iu = np.stack([4 * e, 4 * e + 1, 4 * e + 4, 4 * e + 5], axis=1)  # (ne, 4)
-        iv = iu + 2
-
-        def block(rows, cols, A):
-            out = np.zeros((nn, nn))
-            np.add.at(out, (rows[:, :, None], cols[:, None, :]),
-                      np.broadcast_to(A, (ne, 4, 4)))
-            return out
-
-        Suu, Svv = block(iu, iu, E22), block(iv, iv, E22)
-        Suv, Svu = block(iu, iv, E22), block(iv, iu, E22)
-        Ruu, Rvv = block(iu, iu, E11), block(iv, iv, E11)
-        Ruv, Rvu = block(iu, iv, E11), block(iv, iu, E11)
-        M = block(iu, iu, E00) + block(iv, iv, E00) + Xd * (Ruu + Rvv)
-        G = Xp * (Ruv - Rvu)  # I_p omega (du' v' - dv' u')
-        Kb = X2 * (Suu + Svv)
-        KV_C = mu * W0 * X2 * (Suu + Svv)  # per unit nu
-        KV_K = mu * W0 * X2 * (Suv - Svu)  # per unit nu p2
-        Kt = block(iv, iu, E21) - block(iu, iv, E21)  # T (dv'' u' - du'' v'), per unit G1
+        M, G, Kb, Kt, S, A = span_matrices(ne, X2, Xd, Xp)
+        KV_C = mu * W0 * S  # per unit nu
+        KV_K = mu * W0 * A  # per unit nu p2
 
         uL, upL, vL, vpL = 4 * ne, 4 * ne + 1, 4 * ne + 2, 4 * ne + 3
         up0, vp0 = 1, 3

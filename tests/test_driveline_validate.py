@@ -44,7 +44,8 @@ rpm_max = 3000.0
 def test_a_driveline_derives_its_own_checks_and_a_joint_its_own():
     d, lab = load_driveline("propshaft-z"), load_case("lab")
     assert checks_for(d) == ["driveline-kinematics", "driveline-residual", "driveline-frequencies",
-                             "driveline-growth", "driveline-zones", "driveline-flutter"]
+                             "driveline-growth", "driveline-zones", "driveline-flutter",
+                             "driveline-combination"]
     assert not any(n.startswith("driveline-") for n in checks_for(lab))
     items = plan([d], ["frequencies", "driveline-residual"])
     why = {n: w for n, _, w in items}
@@ -246,3 +247,53 @@ def test_the_driveline_report_is_what_validate_writes(tmp_path):
     run_suite([load_driveline("propshaft-z")], tmp_path, progress=lambda *_: None)
     page = Path(__file__).resolve().parents[1] / "docs" / "validate" / "propshaft-z" / "report.md"
     assert same_but_last_digits(page.read_text(), (tmp_path / "report.md").read_text()) == []
+
+
+def _reduced_as_multibody(monkeypatch, stretch: float):
+    """The multibody driveline's multipliers replaced by the reduced model's at the speed
+    times ``stretch`` (its frequencies then appear ``1 / stretch`` of the reduced ones')."""
+    from types import SimpleNamespace
+
+    import multibody.driveline_lateral as mdl
+    from reduced_models.multipliers import multipliers
+    from ujoint import models
+
+    def fake(model, nu, gamma, revolutions=None, kick=None):
+        m = models.make("driveline-lateral", model.case, segments=1)
+        r = multipliers(m, nu * stretch, gamma)
+        mu, at_rest = np.ravel(r.multipliers), np.ravel(r.mode_nu_n)
+        o = np.argsort(-np.abs(mu))
+        # the multipliers whose dominant at-rest mode is the FE shaft's bending
+        shaft = np.concatenate([sp.nu_n for sp in m.spans])
+        bending = np.min(np.abs(at_rest[:, None] / shaft[None] - 1.0), axis=1) < 1e-3
+        return SimpleNamespace(nu=nu, multipliers=mu[o], error_estimate=0.0,
+                               mode_share=bending[o].astype(float),
+                               growth_per_revolution=2.0 * np.log(np.abs(mu[o])))
+
+    monkeypatch.setattr(mdl, "multipliers", fake)
+
+
+@pytest.mark.parametrize("stretch, passes", [(1.0, True), (1.02, False)])
+def test_the_combination_check_sees_a_zone_two_percent_off(tmp_path, monkeypatch, stretch, passes):
+    """With the reduced model's multipliers standing in for the multibody driveline's the
+    combination check passes (its zone's centre from the frequencies it identifies 1 % below
+    the zone within 1e-4 of the reduced one's); with them 2 % off in speed (the multibody
+    frequencies 2 % low) its centre verdict fails."""
+    _reduced_as_multibody(monkeypatch, stretch)
+    r = run_check("driveline-combination", load_driveline("propshaft-z"), tmp_path, quick=True)
+    assert r.passed is passes
+    failed = [v.metric for v in r.verdicts if v.counts and not v.passed]
+    centre = "the zone's centre: multibody against reduced"
+    assert (centre in failed) is not passes and (failed == []) is passes
+    c = next(v for v in r.verdicts if v.metric == centre)
+    assert abs(c.value / c.reference - 1.0) < (1e-4 if passes else 0.03)
+    assert r.metrics["reduced"]["label"] == "(nu1+nu3)/2"
+
+
+def test_the_combination_check_is_not_for_a_driveline_that_does_not_bend(tmp_path):
+    from comparisons.checks.driveline.combination import applies
+    from comparisons.points import NotApplicable
+
+    d = parse_driveline(ROD + '[load]\nkind = "inertia"\ninertia = 0.5\n', "rod.toml")
+    with pytest.raises(NotApplicable, match="held by two crosses"):
+        applies(d)

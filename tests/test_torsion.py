@@ -326,7 +326,7 @@ def test_the_driveline_models_run_from_the_command_line():
     (("floquet", "--case", "propshaft-z", "--model", "driveline-torsion-exact", "--nu", "1",
       "--gamma", "0", "--method", "hill"), "--method hill applies to"),
     (("frequencies", "--case", "lab", "--model", "rigid", "--segments", "4"),
-     "--segments applies to driveline-torsion only"),
+     "--segments applies to driveline-torsion, driveline-lateral only"),
 ])
 def test_the_command_line_refuses_a_driveline_mixed_with_a_joint_in_one_line(argv, says):
     from cli_inprocess import run_cli

@@ -73,6 +73,8 @@ EXUDYN_BEAM = "exudyn-beam"
 TORSION = "driveline-torsion"
 TORSION_EXACT = "driveline-torsion-exact"
 EXUDYN_TORSION = "exudyn-driveline-torsion"
+LATERAL = "driveline-lateral"
+EXUDYN_LATERAL = "exudyn-driveline-lateral"
 RIGID_ALIAS = "rigid"  # the CLI's short name of rigid-linear (eq 21)
 
 
@@ -314,3 +316,16 @@ register(ModelSpec(
     "Exudyn: a driveline's torsion, bodies on revolute joints and cardan crosses",
     {"floquet": "multibody.driveline:period_map", "zones": "multibody.driveline:zones"},
     flags={"segments": "segments"}, multipliers_from=_PERTURBED, machine=DRIVELINE))
+register(ModelSpec(
+    LATERAL, REDUCED, "reduced_models.driveline_lateral:DrivelineLateral",
+    "driveline: the intermediate shafts bending between their crosses (FE), coupled to the "
+    "torsion through the joints", {k: _LINEAR[k] for k in ("frequencies", "floquet", "zones", "chart")},
+    methods=_ENGINES, flags={"segments": "segments", "elements": "elements", "modes": "modes"},
+    machine=DRIVELINE))
+register(ModelSpec(
+    EXUDYN_LATERAL, MULTIBODY, "multibody.driveline_lateral:ExudynLateral",
+    "Exudyn: a driveline whose intermediate shafts bend, beams between cardan crosses",
+    {"floquet": "multibody.driveline_lateral:multipliers"},
+    flags={"segments": "segments", "elements": "elements"},
+    multipliers_from="one long run strobed once a period (multibody/driveline_lateral.py)",
+    machine=DRIVELINE))

@@ -17,7 +17,8 @@ METHODS = ("monodromy", "hill", "dop853")
 # comparisons.validate.CHECKS' names, likewise (its import loads every model)
 CHECK_NAMES = ("frequencies", "kinematics", "growth", "angled-joint", "zone-edge", "nonlinear",
                "forced", "flutter", "driveline-kinematics", "driveline-residual",
-               "driveline-frequencies", "driveline-growth", "driveline-zones", "driveline-flutter")
+               "driveline-frequencies", "driveline-growth", "driveline-zones", "driveline-flutter",
+               "driveline-combination")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -11,3 +11,4 @@ from . import frequencies  # noqa: F401
 from . import growth  # noqa: F401
 from . import zones  # noqa: F401
 from . import flutter  # noqa: F401
+from . import combination  # noqa: F401

@@ -13,34 +13,64 @@ from comparisons.figures import finish
 from comparisons.machines import machine
 from comparisons.tolerances import tolerance
 from ujoint.driveline_case import Driveline
-from ujoint.models import DRIVELINE, EXUDYN_TORSION, TORSION
+from ujoint.models import DRIVELINE, EXUDYN_LATERAL, EXUDYN_TORSION, LATERAL, TORSION
 
 from . import common
 
 TOL = tolerance("driveline-flutter", "growth off the zones")
+FLOOR = tolerance("driveline-combination", "multibody growth floor")
 SPEEDS = (0.25, 0.5, 0.75, 1.0)  # shares of the largest operating speed
+LATERAL_SPEEDS = (0.5, 1.0)  # the multibody bending driveline's (one long run a point)
 # a speed closer than this (relative) to a mode's zone, principal (nu_n) or second (nu_n / 2),
 # is moved off it: the check is about growth the zones do not explain
 CLEARANCE = 2e-3
+# with bending, every sum of two modes' frequencies makes a zone too, and the whirl's
+# gyroscopic shift (0.2 % on the propeller shafts) moves them from the at-rest sums
+LATERAL_CLEARANCE = 1e-2
+
+
+def _off_zones(case, name, speeds, clearance, combinations=False) -> list:
+    """The speeds (shares of nu_max), each moved off every zone of model ``name``'s at-rest
+    modes by ``clearance``: principal (nu_n) and second (nu_n / 2), and with
+    ``combinations`` every (nu_i + nu_j) / 2."""
+    from reduced_models.frequencies import natural_frequencies
+
+    nu_n = np.asarray(natural_frequencies(common.model(name, case)).nu_n)
+    centres = [nu_n, nu_n / 2.0]
+    if combinations:
+        i, j = np.triu_indices(len(nu_n), 1)
+        centres.append(0.5 * (nu_n[i] + nu_n[j]))
+    centres = np.concatenate(centres)
+    pts = []
+    for share in speeds:
+        nu = share * case.nu_max
+        for _ in range(20):
+            near = centres[np.abs(nu / centres - 1.0) < clearance]
+            if not len(near):
+                break
+            nu = float(near.min()) * (1.0 - 2.0 * clearance)
+        pts.append(nu)
+    return pts
 
 
 def box_points(case: Driveline) -> list[tuple[float, float]]:
     """(nu, Gamma): the speeds :data:`SPEEDS` of nu_max, each moved off every zone of the
     chain's modes by :data:`CLEARANCE`, at no torque and the driveline's."""
-    from reduced_models.frequencies import natural_frequencies
-
-    nu_n = np.asarray(natural_frequencies(common.model(TORSION, case)).nu_n)
-    centres = np.concatenate([nu_n, nu_n / 2.0])
-    pts = []
-    for share in SPEEDS:
-        nu = share * case.nu_max
-        for _ in range(10):
-            near = centres[np.abs(nu / centres - 1.0) < CLEARANCE]
-            if not len(near):
-                break
-            nu = float(near[0]) * (1.0 - 2.0 * CLEARANCE)
-        pts.append(nu)
+    pts = _off_zones(case, TORSION, SPEEDS, CLEARANCE)
     return [(nu, g) for nu in pts for g in (0.0, common.operating_gamma(case))]
+
+
+def lateral_points(case: Driveline, speeds=SPEEDS, torques=None) -> list[tuple[float, float]]:
+    """The box points of the bending driveline: off its zones, sums included, by
+    :data:`LATERAL_CLEARANCE`; no torque and the driveline's (``torques``: the groups)."""
+    pts = _off_zones(case, LATERAL, speeds, LATERAL_CLEARANCE, combinations=True)
+    gammas = (0.0, common.operating_gamma(case)) if torques is None else torques
+    return [(nu, g) for nu in pts for g in gammas]
+
+
+def bends(case: Driveline) -> bool:
+    """A shaft held by two crosses: the bending families apply."""
+    return any(s.support == "joints" for s in case.shafts)
 
 
 @check("driveline-flutter", applies=common.applies, machine=DRIVELINE)
@@ -55,45 +85,61 @@ def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> 
     multibody chain's is not (recorded): generalized-alpha damps the chain's stiff modes
     numerically (omega h reaches 0.6 for the propeller shafts' third mode at a quarter of the
     top speed), which also makes its verdict blind to growth in those modes. This is the chain's
-    torsion: the intermediate shaft's lateral motion, where the single joint's follower
-    torque flutters, is not in these models."""
-    pts = box_points(case)
+    torsion. Where a shaft is held by two crosses its bending, where the single joint's
+    follower torque flutters, is checked too: ``driveline-lateral`` at the same shares of
+    nu_max moved 1 % off every zone of its modes, sums included (2e-6 /rev, Liouville beside),
+    and ``exudyn-driveline-lateral`` at half and all of nu_max under the driveline's torque
+    (its floor 2e-4 /rev, what one strobed run resolves)."""
     verdicts, rows = [], []
     damped = bool(case.driver.damping or case.load.damping)
-    for name in common.FAMILIES:
+    families = [(n, box_points(case), TOL) for n in common.FAMILIES]
+    if bends(case):
+        families += [(LATERAL, lateral_points(case), TOL),
+                     (EXUDYN_LATERAL, lateral_points(case, LATERAL_SPEEDS,
+                                                     (common.operating_gamma(case),)), FLOOR)]
+    pts = families[0][1]
+    for name, pts_, tol in families:
         g, liou = [], []
-        for nu, gamma in pts:
+        for nu, gamma in pts_:
             mu = common.multipliers(name, case, nu, gamma)
             g.append(2.0 * math.log(float(np.max(np.abs(mu)))))
             liou.append(abs(abs(complex(np.prod(mu))) - 1.0))
         worst = int(np.argmax(g))
         verdicts.append(V.at_most(f"{name}: largest growth off the zones over the box", g[worst],
-                                  TOL, unit="/rev"))
-        if not damped and name != EXUDYN_TORSION:
+                                  tol, unit="/rev"))
+        if not damped and name not in (EXUDYN_TORSION, EXUDYN_LATERAL):
             verdicts.append(V.at_most(f"{name}: |product of the multipliers| - 1 (Liouville)",
                                       max(liou), 1e-5, beside=True))
-        rows.append({"model": name, "growth_per_revolution": g, "worst_point": list(pts[worst]),
+        rows.append({"model": name, "points": [list(p) for p in pts_],
+                     "growth_per_revolution": g, "worst_point": list(pts_[worst]),
                      "liouville": max(liou)})
-    models_ = [common.model(n, case) for n in common.FAMILIES]
+    names = [f[0] for f in families]
+    models_ = [common.model(n, case) for n in names]
     res = CheckResult(
-        name="driveline-flutter", case=case.name, models=list(common.FAMILIES),
+        name="driveline-flutter", case=case.name, models=names,
         metrics={"points": [list(p) for p in pts], "models": rows},
         tolerance=f"<= {TOL:g} /rev", verdicts=verdicts,
-        machines={"torsion": machine(*models_, note=f"{common.SEGMENTS} element a shaft in "
-                                     "every family")},
+        machines={"torsion": machine(*models_[:3], note=f"{common.SEGMENTS} element a shaft "
+                                     "in every family")} | ({} if len(models_) == 3 else {
+            "bending": machine(*models_[3:], note="the shafts held by two crosses bend (FE "
+                               "shaft, beam elements); the torsion as above")}),
         details={"damped": damped, "clearance": CLEARANCE},
         summary="largest growth off the zones: " + ", ".join(
             f"{row['model']} {max(row['growth_per_revolution']):.1e}" for row in rows) + " /rev")
     from ujoint.plotting import _axes
 
     ax = _axes(None, figsize=(8.0, 3.6))
-    nus = sorted({p[0] for p in pts})
     for k, row in enumerate(rows):
-        for j, gamma in enumerate(sorted({p[1] for p in pts})):
-            y = [row["growth_per_revolution"][i] for i, p in enumerate(pts) if p[1] == gamma]
-            ax.plot([case.rpm(n) for n in nus], y, "os"[j] + "-", color=f"C{k}", ms=5,
+        pts_ = [tuple(p) for p in row["points"]]
+        for j, gamma in enumerate(sorted({p[1] for p in pts_})):
+            x = [case.rpm(p[0]) for p in pts_ if p[1] == gamma]
+            y = [row["growth_per_revolution"][i] for i, p in enumerate(pts_) if p[1] == gamma]
+            ax.plot(x, y, "os"[j] + "-", color=f"C{k}", ms=5,
                     label=f"{row['model']}, {case.torque(gamma):.0f} N m")
     ax.axhline(TOL, color="C3", ls="--", lw=0.8, label=f"tolerance {TOL:g} /rev")
+    if bends(case):
+        ax.axhline(FLOOR, color="C4", ls=":", lw=0.8,
+                   label=f"{EXUDYN_LATERAL}'s floor {FLOOR:g} /rev")
     ax.set_yscale("symlog", linthresh=1e-10)
     ax.set_xlabel("driving speed (rpm)")
     ax.set_ylabel("largest growth per revolution")
