@@ -308,7 +308,7 @@ class ExudynTorsion:
             ld = mbs.CreateTorque(itemNumber=bodies[ch.source_node],
                                   loadVector=list(T0 * F[0][:, 2]))
             ramped.append((ld, "loadVector", T0 * F[0][:, 2]))
-        beams = {i: self._beam(mbs, i, F, origins, speed[i], start) for i in self.bending}
+        beams = {i: self._beam(mbs, i, F, origins, speed[i]) for i in self.bending}
         for i_spring, (p, q, k, j, _) in enumerate(ch.springs):
             # the shaft the spring lies on: joint j's outgoing one, else its nodes' shaft
             s = j if j is not None else ch.nodes[q if q is not None else p][2]
@@ -381,7 +381,7 @@ class ExudynTorsion:
         mbs.Assemble()
         return SC, mbs, sensors, Omega, F
 
-    def _beam(self, mbs, i, F, origins, w, start):  # pragma: no cover - the subclass's
+    def _beam(self, mbs, i, F, origins, w):  # pragma: no cover - the subclass's
         raise NotImplementedError
 
     def _beam_sensors(self, mbs, beams) -> list:

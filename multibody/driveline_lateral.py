@@ -47,8 +47,9 @@ import numpy as np
 
 from ujoint.case import shear_modulus_of
 from ujoint.cases import check_nu
+from ujoint.driveline_torsion import model_bending
 from ujoint.errors import InputError
-from ujoint.models import EXUDYN_LATERAL
+from ujoint.models import EXUDYN_LATERAL, EXUDYN_TORSION
 from ujoint.results import MultiplierResult
 
 from .driveline import DEFAULT_TINY, ExudynTorsion, _settings, _solve, multiplier_result
@@ -91,16 +92,12 @@ class ExudynLateral(ExudynTorsion):
                              f"revolution), got {steps_per_rev!r}")
         if not (isinstance(ramp, (int, float)) and 1.0 <= ramp <= 100.0):
             raise InputError(f"model {self.name}: ramp must be 1..100 revolutions, got {ramp!r}")
-        self.bending = tuple(i for i, s in enumerate(case.shafts, start=1) if s.support == "joints")
-        if not self.bending:
-            raise InputError(f"{case.source}: model {self.name}: no shaft is held by two "
-                             "crosses (support = \"joints\"): nothing bends; use "
-                             "exudyn-driveline-torsion")
+        self.bending = model_bending(self.name, case, EXUDYN_TORSION)
         self.elements, self.ramp = elements, float(ramp)
         self.kick = 0.0
 
     # ---- the beams -------------------------------------------------------------------------
-    def _beam(self, mbs, i, F, origins, w, start):
+    def _beam(self, mbs, i, F, origins, w):
         import exudyn as exu
         import exudyn.utilities as eu
 
@@ -164,7 +161,8 @@ class ExudynLateral(ExudynTorsion):
         steps = k0 + strobes * half
         t_end = steps / self.steps_per_rev * 2.0 * math.pi / Omega
         # Newton's absolute tolerance: the torsion's (:mod:`.driveline`), or the round-off of
-        # the beams' axial forces (EA 1e8 N on the propeller shaft: 3e-6 N was out of reach, 1e-4 N stalled at times)
+        # the beams' axial forces (EA 1e8 N on the propeller shaft: 3e-6 N was out of reach,
+        # 1e-4 N stalled at times)
         ea = max(self.case.shafts[i - 1].youngs_modulus * self.case.shafts[i - 1].area
                  for i in self.bending)
         scale = max(float(self.chain.inertia.max()) * Omega ** 2, 1.0)
@@ -198,12 +196,13 @@ class ExudynLateral(ExudynTorsion):
         bending[2 * sum(len(x) == 2 for x in sensors):] = True
         return Z, bending
 
+
 def dmd_multipliers(Z: np.ndarray, bending=None, delays: int = DELAYS,
                     tol: float = RANK_TOLERANCE):
     """(multipliers, residual, each multiplier's mode's share in the ``bending`` columns) of
-    the map that takes each strobed deviation ``Z`` (K + 1, m; the kicked run's state less
-    the unkicked one's) to the next (module docstring). The
-    columns are dimensionless already and are not scaled: a column the run hardly excites
+    the map that takes each strobed deviation ``Z`` (K + 1, m; half the difference of the
+    runs kicked both ways) to the next (module docstring). The columns are dimensionless
+    already and are not scaled: a column the run hardly excites
     (below :data:`QUIET` of the largest, such as the second bending shape read from a kick in
     the first) is dropped, as its round-off would otherwise weigh as much as the motion."""
     rms = np.sqrt(np.mean(Z ** 2, axis=0))
@@ -236,8 +235,8 @@ def multipliers(model: ExudynLateral, nu: float, gamma: float,
     docstring)."""
     Z, bending = model.strobes(nu, gamma, revolutions, kick)
     # half the difference of the runs kicked both ways: the deviation without its even
-    # orders (kicked against unkicked, the square of a growing mode showed as a multiplier
-    # of its squared modulus at angle 0)
+    # orders in the kick (the products of the base run's free motion with the kicked one
+    # are odd and stay: dmd_multipliers leaves out the modes they make, EXCITED)
     Z = 0.5 * (Z - model.strobes(nu, gamma, revolutions, -kick)[0])
     mu, residual, share = dmd_multipliers(Z, bending)
     return multiplier_result(

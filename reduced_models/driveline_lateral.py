@@ -57,8 +57,9 @@ import math
 import numpy as np
 from scipy.linalg import eigh
 
+from ujoint.driveline_torsion import model_bending
 from ujoint.errors import InputError
-from ujoint.models import LATERAL
+from ujoint.models import LATERAL, TORSION
 
 from .fe import span_matrices
 from .system import LinearModel, PeriodicCoefficients
@@ -93,7 +94,7 @@ def end_law(sigma: float, e, c):
 class _Span:
     """One intermediate shaft's bending (module docstring): its modes, end slopes and ends."""
 
-    def __init__(self, d, index, elements, modes, kin, frames, springs, unit):
+    def __init__(self, d, index, elements, modes, kin, tau, frames, springs, unit):
         s = d.shafts[index - 1]
         self.name, self.index = s.name, index
         rhoA = s.density * s.area
@@ -101,7 +102,7 @@ class _Span:
         ref = rhoA * s.length ** 3 * w0 ** 2
         Ip = s.density * 2.0 * s.area_moment  # polar inertia per length
         X2 = s.youngs_modulus * s.area_moment / s.length / ref
-        M, G, Kb, Kt, _, _ = span_matrices(elements, X2, 0.5 * Ip / (rhoA * s.length ** 2),
+        M, G, Kb, Kt, _ = span_matrices(elements, X2, 0.5 * Ip / (rhoA * s.length ** 2),
                                            Ip / (rhoA * s.length ** 2))
         ne = elements
         keep = np.setdiff1d(np.arange(4 * (ne + 1)), [0, 2, 4 * ne, 4 * ne + 2])
@@ -131,8 +132,18 @@ class _Span:
             e /= np.linalg.norm(e, axis=1)[:, None]
             kn = frames[nb][:, 2]
             c = (F[:, :2].T @ kn) / (F[:, 2] @ kn)
-            spring = next(sp for sp in springs if sp[3] == j)
-            self.ends.append((end, sigma, e, c, spring))
+            p, q, k, _, _ = next(sp for sp in springs if sp[3] == j)
+            S = self.slopes[end]  # (2, modes)
+            K, f, G, dG = end_law(sigma, e, c)
+            # the law's (mean, cos 2 tau, sin 2 tau) parts on this shaft's modes, once: the
+            # coefficients only scale them by the torque and the spring
+            self.ends.append({
+                "p": p, "q": q, "k": k / unit,
+                "K": [S.T @ h @ S for h in _harmonics(K, tau)],  # per unit torque
+                "GG": [S.T @ h @ S for h in _harmonics(G[:, :, None] * G[:, None, :], tau)],
+                "f": [S.T @ h for h in _harmonics(f, tau)],  # per unit torque
+                "G": [S.T @ h for h in _harmonics(G, tau)],
+                "dG": [S.T @ h for h in _harmonics(dG, tau)]})
 
 
 class DrivelineLateral(LinearModel):
@@ -152,19 +163,15 @@ class DrivelineLateral(LinearModel):
         if modes > 4 * elements - 2:
             raise InputError(f"model {self.name}: modes = {modes} exceeds the "
                              f"{4 * elements - 2} free coordinates of {elements} elements")
-        held = [i for i, s in enumerate(case.shafts, start=1) if s.support == "joints"]
-        if not held:
-            raise InputError(f"{case.source}: model {self.name}: no shaft is held by two "
-                             "crosses (support = \"joints\"): nothing bends; use "
-                             "driveline-torsion")
+        held = model_bending(self.name, case, TORSION)
         self.case, self.segments = case, int(segments)
         self.elements, self.modes = int(elements), int(modes)
         self.speed_ratio = "exact"
         ch = case.chain()
-        self._tau = np.linspace(0.0, 2.0 * math.pi, HARMONIC_SAMPLES, endpoint=False)
-        kin = ch.kinematics(self._tau)
+        tau = np.linspace(0.0, 2.0 * math.pi, HARMONIC_SAMPLES, endpoint=False)
+        kin = ch.kinematics(tau)
         unit = case.J * case.omega0 ** 2
-        self.spans = [_Span(case, i, self.elements, self.modes, kin, ch.frames(),
+        self.spans = [_Span(case, i, self.elements, self.modes, kin, tau, ch.frames(),
                             self.torsion._springs, unit) for i in held]
         nt = self.torsion.n_dof
         self._offset = [nt + self.modes * k for k in range(len(held))]
@@ -191,24 +198,20 @@ class DrivelineLateral(LinearModel):
             A["Cp"][b, b] = nu ** 2 * sp.G
             A["K0"][b, b] = sp.Kb
             A["Kp"][b, b] = tt * sp.Kt
-            for end, sigma, e, c, (p, q, k, _, _) in sp.ends:
-                S = sp.slopes[end]  # (2, modes)
-                kk = k / unit
-                K, fe_, G, dG = end_law(sigma, e, c)
+            for end in sp.ends:
+                kk, H = end["k"], ("Kc", "Ks")
                 # slope-slope: the joint's law times T0, and k G G^T (the torque's change)
-                for mean, v in (("Kp", tt * K), ("K0", kk * G[:, :, None] * G[:, None, :])):
-                    for name, h in zip((mean, "Kc", "Ks"), _harmonics(v, self._tau)):
-                        A[name][b, b] += S.T @ h @ S
-                for name, v in zip(("f0", "fc", "fs"), _harmonics(tt * fe_, self._tau)):
-                    f[name][b] += S.T @ v
+                for name, h, g in zip(("Kp",) + H, end["K"], end["GG"]):
+                    A[name][b, b] += tt * h
+                    A["K0" if name == "Kp" else name][b, b] += kk * g
+                for name, v in zip(("f0", "fc", "fs"), end["f"]):
+                    f[name][b] += tt * v
                 # the couplings with the torsion: the Hessian of the joint spring's energy
-                for node, v in ((p, kk * G + tt * dG), (q, -kk * G)):
-                    if node is None:
-                        continue
-                    for name, h in zip(("K0", "Kc", "Ks"), _harmonics(v, self._tau)):
-                        row = S.T @ h
-                        A[name][b, node] += row
-                        A[name][node, b] += row
+                for name, g, dg in zip(("K0",) + H, end["G"], end["dG"]):
+                    for node, row in ((end["p"], kk * g + tt * dg), (end["q"], -kk * g)):
+                        if node is not None:
+                            A[name][b, node] += row
+                            A[name][node, b] += row
         return PeriodicCoefficients(**A, **f, alpha0=0.0, delta0=0.0)
 
     def end_map(self):

@@ -150,9 +150,9 @@ def span_matrices(ne: int, X2: float, Xd: float, Xp: float):
     """Nodal matrices of the span of a uniform spinning shaft in ``ne`` Hermite elements on
     Z = z / l in [0, 1], coordinates ``(u/l, u', v/l, v')`` per node, in the weak form
     divided by ``rho A l^3 Omega0^2`` (module docstring): (mass with rotary inertia ``Xd``,
-    gyroscopic per unit spin ``Xp (du' v' - dv' u')``, bending ``X2 (du'' u'' + dv'' v'')``,
-    the span torque's ``dv'' u' - du'' v''`` per unit G1, and the bending patterns
-    ``X2 (du'' u'' + dv'' v'')`` and ``X2 (du'' v'' - dv'' u'')`` of the Kelvin-Voigt terms).
+    gyroscopic per unit spin ``Xp (du' v' - dv' u')``, bending ``X2 (du'' u'' + dv'' v'')``
+    (also the Kelvin-Voigt damping's pattern), the span torque's ``dv'' u' - du'' v''`` per
+    unit G1, and the Kelvin-Voigt circulatory pattern ``X2 (du'' v'' - dv'' u'')``).
     One assembly for the single shaft and a driveline's intermediate shafts."""
     h = 1.0 / ne
     nn = 4 * (ne + 1)
@@ -171,8 +171,7 @@ def span_matrices(ne: int, X2: float, Xd: float, Xp: float):
     M = block(iu, iu, E00) + block(iv, iv, E00) + Xd * (Ruu + Rvv)
     G = Xp * (block(iu, iv, E11) - block(iv, iu, E11))
     Kt = block(iv, iu, E21) - block(iu, iv, E21)
-    S = X2 * (Suu + Svv)
-    return M, G, S.copy(), Kt, S, X2 * (block(iu, iv, E22) - block(iv, iu, E22))
+    return M, G, X2 * (Suu + Svv), Kt, X2 * (block(iu, iv, E22) - block(iv, iu, E22))
 
 
 def _check_choice(value, name, choices):
@@ -258,7 +257,8 @@ class FiniteElementShaft(LinearModel):
         Xp = Ip / (rhoA * l**2) if rayleigh else 0.0  # I_p / (rho A l^2)
         mu = c.kelvin_voigt_time
 
-        M, G, Kb, Kt, S, A = span_matrices(ne, X2, Xd, Xp)
+        M, G, S, Kt, A = span_matrices(ne, X2, Xd, Xp)
+        Kb = S.copy()  # the bearing springs are added to it below
         KV_C = mu * W0 * S  # per unit nu
         KV_K = mu * W0 * A  # per unit nu p2
 

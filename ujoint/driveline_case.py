@@ -199,6 +199,12 @@ class Driveline:
         return Chain(self.joints, source=self.source)
 
     @property
+    def bending_shafts(self) -> tuple:
+        """The chain indices (shaft j follows joint j) of the shafts held by a cross at each
+        end (``support = "joints"``): the ones that bend between the joints."""
+        return tuple(i for i, s in enumerate(self.shafts, start=1) if s.support == "joints")
+
+    @property
     def digest(self) -> str:
         """Digest of every parameter (not the name or the source): two drivelines with the
         same digest are the same machine."""

@@ -119,3 +119,14 @@ def model_chain(model: str, case, segments: int = 1) -> LumpedTorsion:
                          "of freedom (a rigid coupling, one element and a constant-speed load): "
                          "give [driver] a stiffness, the load an inertia or more segments")
     return chain
+
+
+def model_bending(model: str, case, instead: str) -> tuple:
+    """The shafts that bend (:attr:`Driveline.bending_shafts`) for the bending model named
+    ``model``; refuses, in one line, a driveline where none does (``instead``: the model to
+    use there)."""
+    held = case.bending_shafts
+    if not held:
+        raise InputError(f"{case.source}: model {model}: no shaft is held by two crosses "
+                         f"(support = \"joints\"): nothing bends; use {instead}")
+    return held

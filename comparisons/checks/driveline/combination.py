@@ -35,7 +35,7 @@ REVOLUTIONS = {"quick": 60.0, "default": 100.0, "thorough": 100.0}
 
 def applies(case) -> None:
     common.applies(case)
-    if not any(s.support == "joints" for s in case.shafts):
+    if not case.bending_shafts:
         raise NotApplicable("no shaft is held by two crosses: nothing bends between joints")
     if not any(j.angle for j in case.joints):
         raise NotApplicable("every joint is straight: no joint couples bending and torsion")

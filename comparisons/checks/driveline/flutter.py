@@ -68,11 +68,6 @@ def lateral_points(case: Driveline, speeds=SPEEDS, torques=None) -> list[tuple[f
     return [(nu, g) for nu in pts for g in gammas]
 
 
-def bends(case: Driveline) -> bool:
-    """A shaft held by two crosses: the bending families apply."""
-    return any(s.support == "joints" for s in case.shafts)
-
-
 @check("driveline-flutter", applies=common.applies, machine=DRIVELINE)
 def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> CheckResult:
     """The torque through a chain of Hooke joints is conservative (a load torque on the
@@ -93,7 +88,7 @@ def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> 
     verdicts, rows = [], []
     damped = bool(case.driver.damping or case.load.damping)
     families = [(n, box_points(case), TOL) for n in common.FAMILIES]
-    if bends(case):
+    if case.bending_shafts:
         families += [(LATERAL, lateral_points(case), TOL),
                      (EXUDYN_LATERAL, lateral_points(case, LATERAL_SPEEDS,
                                                      (common.operating_gamma(case),)), FLOOR)]
@@ -115,14 +110,17 @@ def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> 
                      "liouville": max(liou)})
     names = [f[0] for f in families]
     models_ = [common.model(n, case) for n in names]
+    nt = len(common.FAMILIES)  # the torsion's models first, then the bending ones
+    machines = {"torsion": machine(*models_[:nt], note=f"{common.SEGMENTS} element a shaft in "
+                                   "every family")}
+    if models_[nt:]:
+        machines["bending"] = machine(*models_[nt:], note="the shafts held by two crosses bend "
+                                      "(FE shaft, beam elements); the torsion as above")
     res = CheckResult(
         name="driveline-flutter", case=case.name, models=names,
         metrics={"points": [list(p) for p in pts], "models": rows},
         tolerance=f"<= {TOL:g} /rev", verdicts=verdicts,
-        machines={"torsion": machine(*models_[:3], note=f"{common.SEGMENTS} element a shaft "
-                                     "in every family")} | ({} if len(models_) == 3 else {
-            "bending": machine(*models_[3:], note="the shafts held by two crosses bend (FE "
-                               "shaft, beam elements); the torsion as above")}),
+        machines=machines,
         details={"damped": damped, "clearance": CLEARANCE},
         summary="largest growth off the zones: " + ", ".join(
             f"{row['model']} {max(row['growth_per_revolution']):.1e}" for row in rows) + " /rev")
@@ -137,7 +135,7 @@ def flutter(case: Driveline, out: Path, quick: bool, thorough: bool = False) -> 
             ax.plot(x, y, "os"[j] + "-", color=f"C{k}", ms=5,
                     label=f"{row['model']}, {case.torque(gamma):.0f} N m")
     ax.axhline(TOL, color="C3", ls="--", lw=0.8, label=f"tolerance {TOL:g} /rev")
-    if bends(case):
+    if case.bending_shafts:
         ax.axhline(FLOOR, color="C4", ls=":", lw=0.8,
                    label=f"{EXUDYN_LATERAL}'s floor {FLOOR:g} /rev")
     ax.set_yscale("symlog", linthresh=1e-10)
