@@ -151,9 +151,9 @@ TOLERANCES = {t.check + ":" + t.quantity: t for t in (
               "(4.1e-3 at 16), about the beam's own stiffness error (its first bending 0.14 % "
               "high at 32)"),
     Tolerance("driveline-combination", "growth at the zone centres", 0.10, "rel", "",
-              "reported beside: the reduced growth moves by 11 % from 1 to 6 torsion elements a "
+              "reported beside: the reduced growth moves by 6 % from 1 to 4 torsion elements a "
               "shaft (not converged); at 1 the multibody's is 2.7 % above it on the Z propeller "
-              "shaft"),
+              "shaft, 31 % on a spindle with 6 and 4 deg joints"),
     Tolerance("driveline-combination", "multibody growth floor", 2e-4, "abs", "/rev",
               "what one strobed run of 100 revolutions resolves: off its zones the multibody "
               "driveline's largest multiplier is within 1e-4 a period of the unit circle"),

@@ -182,6 +182,11 @@ def _settings(exu, t_end, steps, rtol=1e-10, atol=1e-12):
     ti.endTime, ti.numberOfSteps, ti.verboseMode = t_end, steps, 0
     ti.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
     ti.newton.relativeTolerance, ti.newton.absoluteTolerance = rtol, atol
+    # the readings are taken by step index (a period is a whole number of steps): Exudyn's
+    # default halves a step whose Newton fails, which moved the strobes of a spindle's run
+    # off their times by up to 0.9 of a step (31334 steps for 27200, and a fitted map that
+    # missed 30 % of the motion); a step that fails is a failure here
+    ti.adaptiveStep = False
     s.solution.file.write = False
     s.solution.sensors.writePeriod = t_end / steps * (1 - 1e-9)
     return s

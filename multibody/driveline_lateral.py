@@ -20,7 +20,9 @@ own revolute joint holds: the cross pins that end too. The other shafts, the dri
 load are :class:`.driveline.ExudynTorsion`'s. The run starts untwisted and straight; the
 mean torque is ramped in over ``ramp`` revolutions (``(1 - cos)/2``), and the beam's inner
 nodes get a lateral velocity ``kick Omega l sin(pi z / l)`` in both planes, in one run and
-its opposite in another.
+its opposite in another. The steps are fixed (a period is a whole number of them, the
+strobes are read by index): where Newton fails the run is repeated at twice the steps, at
+most :data:`REFINE` times, both kicks at the finer steps (the result's ``steps_per_rev``).
 
 Multipliers (:func:`multipliers`). The state at ``t_k = t_0 + k pi / Omega`` (``t_0`` the end
 of the ramp plus :data:`SETTLE` revolutions) is read from sensors: the beam's inner nodes'
@@ -48,7 +50,7 @@ import numpy as np
 from ujoint.case import shear_modulus_of
 from ujoint.cases import check_nu
 from ujoint.driveline_torsion import model_bending
-from ujoint.errors import InputError
+from ujoint.errors import InputError, SolverError
 from ujoint.models import EXUDYN_LATERAL, EXUDYN_TORSION
 from ujoint.results import MultiplierResult
 
@@ -72,6 +74,10 @@ QUIET = 1e-3
 # its products with the kicked motion showed as multipliers of about the square of the
 # growing one's modulus at 1e-4 of the motion
 EXCITED = 1e-2
+# where Newton fails (the end of the torque ramp on a spindle with a 0.01 kg m2 driver, at
+# any elements and tolerance, 400 steps a revolution), the run is repeated at twice the
+# steps, at most this many times (800 converged there in one iteration a step)
+REFINE = 2
 MODES = 2  # the bending shapes read, sin(k pi z / l), k = 1..MODES, in both planes
 
 
@@ -95,6 +101,7 @@ class ExudynLateral(ExudynTorsion):
         self.bending = model_bending(self.name, case, EXUDYN_TORSION)
         self.elements, self.ramp = elements, float(ramp)
         self.kick = 0.0
+        self.steps_used = steps_per_rev  # the last run's (:data:`REFINE`)
 
     # ---- the beams -------------------------------------------------------------------------
     def _beam(self, mbs, i, F, origins, w):
@@ -143,23 +150,19 @@ class ExudynLateral(ExudynTorsion):
         return out
 
     # ---- runs ------------------------------------------------------------------------------
-    def strobes(self, nu: float, gamma: float, revolutions: float = DEFAULT_REVOLUTIONS,
-                kick: float = DEFAULT_KICK) -> tuple[np.ndarray, np.ndarray]:
-        """The state at the strobes (module docstring), (K + 1, observables), scaled: lengths
-        per shaft length, speeds per Omega; and which observables are the bending's."""
+    def _strobed_run(self, nu, gamma, revolutions, kick, spr):
+        """One run kicked by ``kick`` at ``spr`` steps a revolution: (the system container,
+        which keeps the system alive, the system, sensors, Omega, the shafts' frames); a
+        SolverError where Newton fails."""
         import exudyn as exu
 
-        check_nu(nu)
         self.kick = float(kick)
         try:
             SC, mbs, sensors, Omega, F = self.build(nu, gamma)
         finally:
             self.kick = 0.0
-        half = self.steps_per_rev // 2
-        k0 = int(round((self.ramp + SETTLE) * self.steps_per_rev))
-        strobes = 2 * int(round(revolutions))
-        steps = k0 + strobes * half
-        t_end = steps / self.steps_per_rev * 2.0 * math.pi / Omega
+        steps = int(round((self.ramp + SETTLE) * spr)) + int(round(revolutions)) * spr
+        t_end = steps / spr * 2.0 * math.pi / Omega
         # Newton's absolute tolerance: the torsion's (:mod:`.driveline`), or the round-off of
         # the beams' axial forces (EA 1e8 N on the propeller shaft: 3e-6 N was out of reach,
         # 1e-4 N stalled at times)
@@ -172,7 +175,31 @@ class ExudynLateral(ExudynTorsion):
         # Newton diverged within two revolutions on the propeller shaft
         st.timeIntegration.newton.useModifiedNewton = True
         st.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
-        _solve(exu, mbs, st, f"{self.name} at nu = {nu:g}")
+        _solve(exu, mbs, st, f"{self.name} at nu = {nu:g}, {spr} steps a revolution")
+        return SC, mbs, sensors, Omega, F
+
+    def strobes(self, nu: float, gamma: float, revolutions: float = DEFAULT_REVOLUTIONS,
+                kick: float = DEFAULT_KICK, steps_per_rev: int | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """The state at the strobes (module docstring), (K + 1, observables), scaled: lengths
+        per shaft length, speeds per Omega; and which observables are the bending's. The run
+        is at ``steps_per_rev`` (the model's by default), doubled where Newton fails
+        (:data:`REFINE`); the steps it took are left in ``steps_used``."""
+        check_nu(nu)
+        first = self.steps_per_rev if steps_per_rev is None else steps_per_rev
+        for k in range(REFINE + 1):
+            spr = first * 2 ** k
+            try:
+                SC, mbs, sensors, Omega, F = self._strobed_run(nu, gamma, revolutions, kick, spr)
+                break
+            except SolverError as exc:
+                if k == REFINE:
+                    raise SolverError(f"{exc} (from {first} steps a revolution, doubled "
+                                      f"{REFINE} times)") from None
+        self.steps_used = spr
+        half = spr // 2
+        k0 = int(round((self.ramp + SETTLE) * spr))
+        strobes = 2 * int(round(revolutions))
         idx = k0 + half * np.arange(strobes + 1)
         cols, beam = [], {}
         for sens in sensors:
@@ -234,13 +261,17 @@ def multipliers(model: ExudynLateral, nu: float, gamma: float,
     """The multipliers over one period ``pi / Omega`` of the modes one run excites (module
     docstring)."""
     Z, bending = model.strobes(nu, gamma, revolutions, kick)
+    spr = model.steps_used
+    Zm = model.strobes(nu, gamma, revolutions, -kick, steps_per_rev=spr)[0]
+    if model.steps_used != spr:  # the second run needed finer steps: both at those
+        Z = model.strobes(nu, gamma, revolutions, kick, steps_per_rev=model.steps_used)[0]
     # half the difference of the runs kicked both ways: the deviation without its even
     # orders in the kick (the products of the base run's free motion with the kicked one
     # are odd and stay: dmd_multipliers leaves out the modes they make, EXCITED)
-    Z = 0.5 * (Z - model.strobes(nu, gamma, revolutions, -kick)[0])
+    Z = 0.5 * (Z - Zm)
     mu, residual, share = dmd_multipliers(Z, bending)
     return multiplier_result(
         model, nu, gamma, mu, residual,
         {"elements": model.elements, "segments": model.segments,
-         "steps_per_rev": model.steps_per_rev, "ramp": model.ramp, "revolutions": revolutions,
+         "steps_per_rev": model.steps_used, "ramp": model.ramp, "revolutions": revolutions,
          "kick": kick, "residual": residual}, share=share)

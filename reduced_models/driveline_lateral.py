@@ -35,13 +35,21 @@ joint's output angle, now also a function of the shaft's end slope: ``dg / ds = 
 ``G = -sigma J e e^T c`` (``J = [[0, 1], [-1, 0]]``), the part of the moment above that the
 torque's change ``dT = k (dx_p + G . s - dx_q)`` carries. The Hessian of V gives the coupling
 both ways (symmetric): ``k G`` against ``dx_p`` and ``-k G`` against ``dx_q``, ``k G G^T`` on
-the slopes, and ``T0 dG / dpsi`` against ``dx_p`` (the input turns the arm ``e``; for the joint
+the slopes (all of the square of the kept ``G = G0 + Gc cos 2tau + Gs sin 2tau``, its
+``4 tau`` part too, :func:`_square`), and ``T0 dG / dpsi`` against ``dx_p`` (the input turns the arm ``e``; for the joint
 at z = l the arm is the output yoke's, turned by the input node through the joint). These
 2 Omega couplings make the lateral-torsional combination zones at ``2 Omega = omega_whirl +
 omega_torsion``.
 
-Dropped: O(beta^2) in the coupling (the speed ratio ``g' = 1`` in it, the 4 Omega harmonic
-of ``G G^T`` and of ``e e^T``), the spin's 2 Omega fluctuation in the gyroscopic terms,
+Why the whole square: the spring ``k`` next to the joint stiffens as the shafts are cut
+finer, and only the square lets the chain beyond turn with the joint's output at no cost
+(at a frozen tau and no torque the stiffness condensed onto the bending is the bare shaft's;
+a test). With the ``4 tau`` part dropped, the part left over was a ``4 Omega`` stiffness
+``~ k`` that nothing relieved: a zone at half the bending frequency (1.2e-4 wide with one
+element a shaft, 2.4e-4 with two, the same with no torque), which is gone.
+
+Dropped: O(beta^2) in the coupling (the speed ratio ``g' = 1`` in it; ``G``'s own ``4 tau``
+harmonic and ``e e^T``'s), the spin's 2 Omega fluctuation in the gyroscopic terms,
 products of the torque with the slopes' static deflection (second order). Damping: the
 torsion's (coupling, load); no material damping in the bending.
 
@@ -73,6 +81,15 @@ def _harmonics(X, tau):
     c, s = np.cos(2.0 * tau), np.sin(2.0 * tau)
     e = (slice(None),) + (None,) * (np.ndim(X) - 1)
     return X.mean(axis=0), 2.0 * (X * c[e]).mean(axis=0), 2.0 * (X * s[e]).mean(axis=0)
+
+
+def _square(g0, gc, gs):
+    """(mean, cos 2 tau, sin 2 tau, cos 4 tau, sin 4 tau) parts of g g^T for
+    g = g0 + gc cos 2 tau + gs sin 2 tau: the square of the coupling the model keeps, all of
+    it, so that the joint spring's energy stays a square (module docstring)."""
+    o = np.outer
+    return [o(g0, g0) + 0.5 * (o(gc, gc) + o(gs, gs)), o(g0, gc) + o(gc, g0),
+            o(g0, gs) + o(gs, g0), 0.5 * (o(gc, gc) - o(gs, gs)), 0.5 * (o(gc, gs) + o(gs, gc))]
 
 
 def end_law(sigma: float, e, c):
@@ -137,12 +154,13 @@ class _Span:
             K, f, G, dG = end_law(sigma, e, c)
             # the law's (mean, cos 2 tau, sin 2 tau) parts on this shaft's modes, once: the
             # coefficients only scale them by the torque and the spring
+            g = [S.T @ h for h in _harmonics(G, tau)]
             self.ends.append({
                 "p": p, "q": q, "k": k / unit,
                 "K": [S.T @ h @ S for h in _harmonics(K, tau)],  # per unit torque
-                "GG": [S.T @ h @ S for h in _harmonics(G[:, :, None] * G[:, None, :], tau)],
+                "GG": _square(*g),
                 "f": [S.T @ h for h in _harmonics(f, tau)],  # per unit torque
-                "G": [S.T @ h for h in _harmonics(G, tau)],
+                "G": g,
                 "dG": [S.T @ h for h in _harmonics(dG, tau)]})
 
 
@@ -186,9 +204,10 @@ class DrivelineLateral(LinearModel):
         d = self.case
         unit = d.J * d.omega0 ** 2
         tt = d.torque(gamma) / unit
-        A = {name: np.zeros((n, n)) for name in ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc")}
+        A = {name: np.zeros((n, n))
+             for name in ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc", "K4s", "K4c")}
         f = {name: np.zeros(n) for name in ("f0", "fs", "fc")}
-        for name in A:
+        for name in ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc"):
             A[name][:nt, :nt] = getattr(pt, name)
         for name in f:
             f[name][:nt] = getattr(pt, name)
@@ -201,9 +220,10 @@ class DrivelineLateral(LinearModel):
             for end in sp.ends:
                 kk, H = end["k"], ("Kc", "Ks")
                 # slope-slope: the joint's law times T0, and k G G^T (the torque's change)
-                for name, h, g in zip(("Kp",) + H, end["K"], end["GG"]):
+                for name, h in zip(("Kp",) + H, end["K"]):
                     A[name][b, b] += tt * h
-                    A["K0" if name == "Kp" else name][b, b] += kk * g
+                for name, g in zip(("K0",) + H + ("K4c", "K4s"), end["GG"]):
+                    A[name][b, b] += kk * g
                 for name, v in zip(("f0", "fc", "fs"), end["f"]):
                     f[name][b] += tt * v
                 # the couplings with the torsion: the Hessian of the joint spring's energy

@@ -89,8 +89,10 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         # Kr ~ nu (rotating damping): Kr(nu) / nu^2 = Kr(1) / nu
         rotating = bool(np.any(base.Kr) or np.any(one.Kr))  # a fifth term only if needed
+        quartic = any(bool(np.any(getattr(pc, n))) for pc in (base, one) for n in ("K4s", "K4c"))
         K = np.stack([k_term(n) for n in ("K0", "Kp", "Ks", "Kc")]
-                     + ([k_term("Kr") * nu[:, None, None]] if rotating else []))
+                     + ([k_term("Kr") * nu[:, None, None]] if rotating else [])
+                     + ([k_term("K4s"), k_term("K4c")] if quartic else []))
         C = np.stack([(Minv @ base.C0)[None] / nu[:, None, None],
                       np.broadcast_to(Minv @ base.Cp, (len(nu),) + base.Cp.shape)])
     bad = ~(np.isfinite(K).all(axis=(0, 2, 3)) & np.isfinite(C).all(axis=(0, 2, 3)))
@@ -103,7 +105,8 @@ def hill_system(model: LinearModel, nu, gamma) -> HillSystem:
         t = np.asarray(t, dtype=float)
         p1, p2 = speed_ratios(t, a0, d0, form)
         rows = [np.ones_like(t), p1, np.sin(2 * t), np.cos(2 * t)]
-        return np.stack(rows + [p2] if rotating else rows)
+        return np.stack(rows + ([p2] if rotating else [])
+                        + ([np.sin(4 * t), np.cos(4 * t)] if quartic else []))
 
     def fC(t):
         t = np.asarray(t, dtype=float)

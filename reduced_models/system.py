@@ -7,7 +7,9 @@ speed ratio ``nu`` and torque group ``Gamma``, a :class:`PeriodicCoefficients`:
     M q'' + (C0 + p2(tau) Cp) q' + (K0 + p1(tau) Kp + p2(tau) Kr + sin 2tau Ks + cos 2tau Kc) q
         = f0 + sin 2tau fs + cos 2tau fc
 
-which is eq 21 (rigid) or eq 31 (flexible) term by term. ``Kr`` is the circulatory
+which is eq 21 (rigid) or eq 31 (flexible) term by term; a model may add
+``sin 4tau K4s + cos 4tau K4c`` (zero unless given: the square of a 2tau coupling in a
+Hessian, :mod:`.driveline_lateral`). ``Kr`` is the circulatory
 stiffness of rotating (material, Kelvin-Voigt) damping, proportional to the spin
 ``Omega p2``: it is not in the paper and is zero unless a case sets
 ``shaft.material_damping_ratio``.
@@ -25,6 +27,7 @@ K matrix affine in Gamma. The coefficient period is pi
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable, Protocol, Sequence
 
@@ -55,10 +58,13 @@ class PeriodicCoefficients:
     delta0: float
     speed_ratio: str = "exact"
     Kr: np.ndarray | None = None  # None: no rotating damping
+    K4s: np.ndarray | None = None  # None: no 4 tau harmonic
+    K4c: np.ndarray | None = None
 
     def __post_init__(self):
-        if self.Kr is None:
-            object.__setattr__(self, "Kr", np.zeros_like(self.K0))
+        for name in ("Kr", "K4s", "K4c"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros_like(self.K0))
 
     @property
     def n_dof(self) -> int:
@@ -71,7 +77,8 @@ class PeriodicCoefficients:
         s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
         e = (...,) + (None, None)
         C = self.C0 + p2[e] * self.Cp
-        K = self.K0 + p1[e] * self.Kp + p2[e] * self.Kr + s[e] * self.Ks + c[e] * self.Kc
+        K = self.K0 + p1[e] * self.Kp + p2[e] * self.Kr + s[e] * self.Ks + c[e] * self.Kc \
+            + np.sin(4.0 * tau)[e] * self.K4s + np.cos(4.0 * tau)[e] * self.K4c
         f = self.f0 + s[..., None] * self.fs + c[..., None] * self.fc
         return C, K, f
 
@@ -151,7 +158,8 @@ class LinearModel:
         Minv = np.linalg.inv(pc.M)
         a0, d0, form = pc.alpha0, pc.delta0, pc.speed_ratio
         MC0, MCp = Minv @ pc.C0, Minv @ pc.Cp
-        MK0, MKp, MKr, MKs, MKc = (Minv @ k for k in (pc.K0, pc.Kp, pc.Kr, pc.Ks, pc.Kc))
+        MK0, MKp, MKr, MKs, MKc, MK4s, MK4c = (
+            Minv @ k for k in (pc.K0, pc.Kp, pc.Kr, pc.Ks, pc.Kc, pc.K4s, pc.K4c))
         g0, gs, gc = (Minv @ f for f in (pc.f0, pc.fs, pc.fc))
         shape = (2 * n, columns + 1) if columns else (2 * n,)
 
@@ -160,7 +168,9 @@ class LinearModel:
             p1, p2 = speed_ratios(tau, a0, d0, form)
             s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
             q, qd = x[:n], x[n:]
-            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + p2 * MKr + s * MKs + c * MKc) @ q
+            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + p2 * MKr + s * MKs + c * MKc
+                                             + math.sin(4.0 * tau) * MK4s
+                                             + math.cos(4.0 * tau) * MK4c) @ q
             force = g0 + s * gs + c * gc
             if columns:
                 acc[:, -1] += force

@@ -131,3 +131,39 @@ def test_bad_options_and_a_driveline_with_nothing_to_bend():
     with pytest.raises(InputError, match="one.toml: model driveline-lateral: no shaft is held"):
         DrivelineLateral(one)
     assert TUBE and PINION  # the shared texts the two-joint helper builds on
+
+
+def test_the_square_of_the_coupling_has_its_four_tau_part():
+    """``_square`` against the product g(tau) g(tau)^T sampled directly, g = g0 + gc cos 2tau
+    + gs sin 2tau: the 4 tau harmonic is a part of it (dropped, the joint spring's energy was
+    no square and the relief below failed)."""
+    from reduced_models.driveline_lateral import _square
+
+    rng = np.random.default_rng(3)
+    g0, gc, gs = rng.normal(size=(3, 4))
+    parts = _square(g0, gc, gs)
+    for t in (0.0, 0.37, 1.9, 2.6):
+        g = g0 + gc * math.cos(2 * t) + gs * math.sin(2 * t)
+        rebuilt = (parts[0] + parts[1] * math.cos(2 * t) + parts[2] * math.sin(2 * t)
+                   + parts[3] * math.cos(4 * t) + parts[4] * math.sin(4 * t))
+        np.testing.assert_allclose(rebuilt, np.outer(g, g), atol=1e-13)
+
+
+@pytest.mark.parametrize("segments", [1, 4])
+def test_a_twist_at_a_joint_costs_nothing_when_the_chain_can_follow(segments):
+    """The end slope turns the joint's output (g = x_p + G . s); with the load free (an
+    inertia) the chain beyond can turn with it at no cost, so at any frozen tau and no
+    torque, the stiffness condensed statically onto the bending is the bare shaft's. Reference:
+    that statement. With the 4 tau part of k G G^T dropped the condensed stiffness stayed
+    2.5e-4 above the shaft's at 4 torsion elements a shaft, growing with the elements (6e-5
+    at 1, 1e-3 at 16: k grows with them); kept, 5e-6 is left (the speed ratio taken as 1 in
+    the coupling, O(beta^2) of it)."""
+    m = DrivelineLateral(load_driveline("propshaft-z"), segments=segments)
+    pc = m.coefficients(1.0, 0.0)
+    nt = m.torsion.n_dof
+    t, b = slice(0, nt), slice(nt, None)
+    Kb = m.spans[0].Kb
+    for tau in (0.0, 0.3, 1.1):
+        _, K, _ = pc.at(tau)
+        Kc = K[b, b] - K[b, t] @ np.linalg.solve(K[t, t], K[t, b])
+        assert np.abs(Kc - Kb).max() <= 2e-5 * np.abs(Kb).max()

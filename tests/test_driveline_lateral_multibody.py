@@ -86,3 +86,44 @@ def test_the_multibody_combination_zone_grows_as_the_reduced_one():
     assert at.growth_per_revolution[0] == pytest.approx(g_r, rel=0.1)
     # the pair that leaves the unit circle: moduli rho and 1 / rho (undamped)
     assert np.min(np.abs(np.abs(at.multipliers) * abs(at.multipliers[0]) - 1.0)) < 1e-4
+
+
+def test_identified_frequencies_stay_near_the_mode_sought():
+    """A multiplier of the period pi / Omega at angle pi nu_x / nu reads back as nu_x; an
+    alias of another mode farther than the band (a spindle's whirl read at 1.27 for one at
+    rest at 1.00) is not taken for the mode sought."""
+    nu = 0.45
+    mu = np.exp(1j * math.pi * np.array([1.01, 1.27]) / nu)
+    assert _identified(mu[:1], nu, 1.0, 2) == pytest.approx([1.01], rel=1e-12)
+    assert _identified(mu[1:], nu, 1.0, 2) == []
+
+
+def test_a_run_newton_fails_is_repeated_at_finer_steps(monkeypatch):
+    """Exudyn's own step halving moved the strobes off their times (they are read by step
+    index), so it is off: a run whose Newton fails is repeated at twice the steps, both kicks
+    at the steps the harder one needed, and says so where every refinement fails."""
+    import exudyn as exu
+
+    import multibody.driveline_lateral as DL
+    from multibody.driveline import _settings
+    from ujoint.errors import SolverError
+
+    assert _settings(exu, 1.0, 10).timeIntegration.adaptiveStep is False
+    e = ExudynLateral(load_driveline("propshaft-z"), elements=4, steps_per_rev=200, ramp=1.0)
+    real = DL.ExudynLateral._strobed_run
+    tried = []
+
+    def fails_coarse(self, nu, gamma, revolutions, kick, spr):
+        tried.append((kick > 0, spr))
+        if spr < (400 if kick > 0 else 800):
+            raise SolverError(f"Newton failed at {spr}")
+        return real(self, nu, gamma, revolutions, kick, spr)
+
+    monkeypatch.setattr(DL.ExudynLateral, "_strobed_run", fails_coarse)
+    r = multipliers(e, 0.3, 0.0, revolutions=3)
+    assert r.settings["steps_per_rev"] == 800
+    assert tried == [(True, 200), (True, 400), (False, 400), (False, 800), (True, 800)]
+    monkeypatch.setattr(DL.ExudynLateral, "_strobed_run",
+                        lambda *a: (_ for _ in ()).throw(SolverError("Newton failed")))
+    with pytest.raises(SolverError, match="from 200 steps a revolution, doubled 2 times"):
+        e.strobes(0.3, 0.0, 3)

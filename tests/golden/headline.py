@@ -151,16 +151,17 @@ def _numbers() -> dict:
         f"{f4[0]:.0f}, {f4[1]:.0f} and {f4[2]:.0f} rpm"))
     change = abs(f16[1] / f4[1] - 1.0)
     out["driveline torsion second change"] = (float(change), f"{100 * change:.1f} %")
-    # the tube bending between the joints: its half-critical zone, the combination zone
+    # the tube bending between the joints: the combination zone (no half-critical zone:
+    # the one once printed was the unrelieved 4 Omega part of k G G^T, reduced_models/
+    # driveline_lateral.py)
     from reduced_models.driveline_lateral import DrivelineLateral
 
     lat = DrivelineLateral(d)
     out["driveline tube rayleigh rpm"] = (float(lat.spans[0].nu_n[0]),
                                           f"at {d.rpm(lat.spans[0].nu_n[0]):.0f} rpm at rest")
-    for key, lo, hi in (("half-critical", 0.49, 0.51), ("combination", 0.57, 0.61)):
-        zs = zones(lat, d.gamma_max, lo, hi, n_scan=41).intervals
-        out[f"driveline {key} zone"] = (zs[0].centre, f"{d.rpm(zs[0].nu_lo):.0f} .. "
-                                        f"{d.rpm(zs[0].nu_hi):.0f} rpm")
+    zs = zones(lat, d.gamma_max, 0.57, 0.61, n_scan=41).intervals
+    out["driveline combination zone"] = (zs[0].centre, f"{d.rpm(zs[0].nu_lo):.0f} .. "
+                                         f"{d.rpm(zs[0].nu_hi):.0f} rpm")
     g = 2.0 * math.log(floquet(lat, zs[0].centre, d.gamma_max).spectral_radius[0])
     out["driveline combination growth"] = (g, f"{g:.2e} per revolution")
     r = kinematics(load_driveline("propshaft-phase-error")).residual

@@ -16,6 +16,7 @@ from comparisons.points import NotApplicable
 from comparisons.tolerances import tolerance
 from ujoint import models
 from ujoint.driveline_case import Driveline
+from ujoint.errors import SolverError
 from ujoint.models import DRIVELINE, EXUDYN_LATERAL, LATERAL, TORSION
 
 from . import common
@@ -29,6 +30,9 @@ WINDOW = 0.02  # the reduced scan: half the sum of the frequencies -+ this (rela
 # test with the reduced multipliers standing in): its growth there is counted only where the
 # reduced zone is wider than this (relative)
 WIDE = 1e-3
+# a frequency the multibody run identifies lies within this of the reduced at-rest one (the
+# whirl's gyroscopic split and the families' difference are a few tenths of a %)
+BAND = 0.05
 ELEMENTS = {"quick": 16, "default": 32, "thorough": 64}  # the beam's (0.56, 0.14, 0.035 % stiff)
 REVOLUTIONS = {"quick": 60.0, "default": 100.0, "thorough": 100.0}
 
@@ -61,17 +65,19 @@ def _reduced_zone(m, case, gamma):
 
 
 def _identified(mu, nu, near, count):
-    """The ``count`` frequencies (units of Omega0) of the multipliers ``mu`` of a period
-    pi / Omega closest to ``near``: a mode at nu_x turns its multiplier by pi nu_x / nu, so
-    its frequency is nu (2k +- theta / pi) for the multiplier's angle theta, the k that puts
-    it nearest; one frequency per conjugate pair. Near a combination zone one mode's alias
-    lies near the other's frequency (that is the resonance): give the multipliers of one
-    kind of mode only (their ``mode_share``)."""
+    """At most ``count`` frequencies (units of Omega0) of the multipliers ``mu`` of a period
+    pi / Omega closest to ``near`` and within :data:`BAND` of it: a mode at nu_x turns its
+    multiplier by pi nu_x / nu, so its frequency is nu (2k +- theta / pi) for the
+    multiplier's angle theta, the k that puts it nearest; one frequency per conjugate pair.
+    Near a combination zone one mode's alias lies near the other's frequency (that is the
+    resonance): give the multipliers of one kind of mode only (their ``mode_share``). Farther
+    than the band an alias of another mode is nearer than the mode sought (on a spindle, a
+    whirl at 1.27 for one at rest at 1.00): none is taken there."""
     theta = np.unique(np.round(np.abs(np.angle(np.asarray(mu))), 12))
     k = np.arange(0, int(near / nu) + 3)
     cand = np.concatenate([nu * (2 * k[:, None] + s * theta[None] / math.pi).ravel()
                            for s in (1.0, -1.0)])
-    cand = np.unique(cand[cand > 0])
+    cand = np.unique(cand[np.abs(cand / near - 1.0) < BAND])
     return sorted(cand[np.argsort(np.abs(cand - near))[:count]])
 
 
@@ -88,9 +94,11 @@ def combination(case: Driveline, out: Path, quick: bool, thorough: bool = False)
     at the reduced centre +-1 % it must not. Verdicts: the centres within 1 %, the multibody
     growth above its floor at its centre and below it at +-1 %. The growth at the two
     centres (within 10 %) is reported beside, not counted: the reduced model's is not
-    converged in the torsion's elements a shaft (1, 2, 4, 6: 5.98, 5.85, 5.60, 5.34e-3 /rev
-    on the Z propeller shaft, falling about linearly; the centre moves by 1.5e-4), a defect
-    of the lumped torsion at the joint that a converged reference must decide. Where the
+    converged in the torsion's elements a shaft (1, 2, 4: 5.97, 5.85, 5.61e-3 /rev on the Z
+    propeller shaft; the centre moves by 1.5e-4), with the joint spring's energy a whole
+    square (the relief test), so not its unrelieved part; a converged reference must decide.
+    The multibody run's torsional and whirl frequencies are taken within 5 % of the at-rest
+    ones (farther, an alias of another mode is nearer). Where the
     reduced model has no such zone (the joints' couplings of the first bending shape
     cancelled), the multibody growth at the reduced sum -1 % and at its own centre must stay
     below its floor. A zone narrower than 1e-3 relative (a W's, 1.4e-4: its two joints'
@@ -118,10 +126,15 @@ def combination(case: Driveline, out: Path, quick: bool, thorough: bool = False)
     centre_r = z.centre if z is not None else 0.5 * (nu_t + nu_b)
     below, g_lo = run(centre_r * (1.0 - OFFSET))
     mu, share = np.asarray(below.multipliers), np.asarray(below.mode_share)
-    tors = _identified(mu[share < 0.5], below.nu, nu_t, 1)[0]
+    tors = _identified(mu[share < 0.5], below.nu, nu_t, 1)
     whirl = _identified(mu[share >= 0.5], below.nu, nu_b, 2)
     ident = {"torsion": tors, "whirl": whirl, "at_nu": below.nu}
-    centre_e = 0.5 * (tors + max(whirl))
+    if not tors or not whirl:
+        raise SolverError(
+            f"{EXUDYN_LATERAL} at nu = {below.nu:g}: no multiplier of a "
+            f"{'torsional' if not tors else 'bending'} mode within {100 * BAND:g} % of the "
+            f"at-rest {nu_t if not tors else nu_b:.4g} (multipliers {np.round(mu, 6).tolist()})")
+    centre_e = 0.5 * (tors[0] + max(whirl))
     _, g_e = run(centre_e)
     if z is not None:
         g_r = float(2.0 * math.log(floquet(m, centre_r, gamma).spectral_radius[0]))
