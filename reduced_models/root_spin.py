@@ -159,5 +159,6 @@ class RootSpin:
             return np.concatenate([v, np.zeros(e)])
 
         return replace(pc, M=M, C0=pad(pc.C0), Cp=pad(pc.Cp), K0=K0, Kp=pad(pc.Kp),
-                       Ks=pad(pc.Ks), Kc=pad(pc.Kc), Kr=pad(pc.Kr), f0=padv(pc.f0),
+                       Ks=pad(pc.Ks), Kc=pad(pc.Kc), Kr=pad(pc.Kr), K4s=pad(pc.K4s),
+                       K4c=pad(pc.K4c), f0=padv(pc.f0),
                        fs=padv(pc.fs), fc=padv(pc.fc))
