@@ -204,10 +204,10 @@ class DrivelineLateral(LinearModel):
         d = self.case
         unit = d.J * d.omega0 ** 2
         tt = d.torque(gamma) / unit
-        A = {name: np.zeros((n, n))
-             for name in ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc", "K4s", "K4c")}
+        torsion = ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc")  # the torsion's terms
+        A = {name: np.zeros((n, n)) for name in torsion + ("K4s", "K4c")}
         f = {name: np.zeros(n) for name in ("f0", "fs", "fc")}
-        for name in ("M", "C0", "Cp", "K0", "Kp", "Ks", "Kc"):
+        for name in torsion:
             A[name][:nt, :nt] = getattr(pt, name)
         for name in f:
             f[name][:nt] = getattr(pt, name)

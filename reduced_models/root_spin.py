@@ -38,7 +38,7 @@ with two modes at the laboratory rod's bending pair near nu_n = 18.4 (x = 0.76).
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import fields, replace
 
 import numpy as np
 
@@ -158,7 +158,8 @@ class RootSpin:
         def padv(v):
             return np.concatenate([v, np.zeros(e)])
 
-        return replace(pc, M=M, C0=pad(pc.C0), Cp=pad(pc.Cp), K0=K0, Kp=pad(pc.Kp),
-                       Ks=pad(pc.Ks), Kc=pad(pc.Kc), Kr=pad(pc.Kr), K4s=pad(pc.K4s),
-                       K4c=pad(pc.K4c), f0=padv(pc.f0),
-                       fs=padv(pc.fs), fc=padv(pc.fc))
+        # every matrix and vector of the form padded (a term added to it later is padded
+        # too: the 4 tau terms once were not), then the two this coupling writes
+        grown = {f.name: (pad if v.ndim == 2 else padv)(v) for f in fields(pc)
+                 if isinstance(v := getattr(pc, f.name), np.ndarray)}
+        return replace(pc, **{**grown, "M": M, "K0": K0})

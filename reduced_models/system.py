@@ -27,7 +27,6 @@ K matrix affine in Gamma. The coefficient period is pi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Callable, Protocol, Sequence
 
@@ -158,8 +157,9 @@ class LinearModel:
         Minv = np.linalg.inv(pc.M)
         a0, d0, form = pc.alpha0, pc.delta0, pc.speed_ratio
         MC0, MCp = Minv @ pc.C0, Minv @ pc.Cp
-        MK0, MKp, MKr, MKs, MKc, MK4s, MK4c = (
-            Minv @ k for k in (pc.K0, pc.Kp, pc.Kr, pc.Ks, pc.Kc, pc.K4s, pc.K4c))
+        MK0, MKp, MKr, MKs, MKc = (Minv @ k for k in (pc.K0, pc.Kp, pc.Kr, pc.Ks, pc.Kc))
+        # the 4 tau terms only where a model has them: every other model's rhs stays as it was
+        quartic = [(w, Minv @ k) for w, k in ((np.sin, pc.K4s), (np.cos, pc.K4c)) if np.any(k)]
         g0, gs, gc = (Minv @ f for f in (pc.f0, pc.fs, pc.fc))
         shape = (2 * n, columns + 1) if columns else (2 * n,)
 
@@ -168,9 +168,10 @@ class LinearModel:
             p1, p2 = speed_ratios(tau, a0, d0, form)
             s, c = np.sin(2.0 * tau), np.cos(2.0 * tau)
             q, qd = x[:n], x[n:]
-            acc = -(MC0 + p2 * MCp) @ qd - (MK0 + p1 * MKp + p2 * MKr + s * MKs + c * MKc
-                                             + math.sin(4.0 * tau) * MK4s
-                                             + math.cos(4.0 * tau) * MK4c) @ q
+            K = MK0 + p1 * MKp + p2 * MKr + s * MKs + c * MKc
+            for w, MK4 in quartic:
+                K = K + w(4.0 * tau) * MK4
+            acc = -(MC0 + p2 * MCp) @ qd - K @ q
             force = g0 + s * gs + c * gc
             if columns:
                 acc[:, -1] += force
